@@ -1,0 +1,103 @@
+// Strict YAML reading for every config block (vehicle, wind, gps, estimator, controller, ...).
+//
+// A `ConfigMap` wraps one YAML mapping together with the file it came from and its dotted key
+// path (e.g. `vehicle.motor`). Readers take values by key; each read marks the key as used, and
+// `finish()` rejects any key that was never read, so a typo is an error rather than a silent
+// default. Every failure is a `ConfigError` whose message has the form
+// `file:line:col: key: what is wrong, got X` (line and column 1-based). yaml-cpp marks carry line
+// and column but not the file; a missing key has no mark of its own, so it is reported at the
+// mark of the parent map.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace y6sim {
+
+/// The one exception type for bad configuration input.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Formats `file:line:col: key: what, got X` (the `, got X` part only when `got` is non-empty).
+std::string formatConfigError(const std::string& file, const YAML::Mark& mark, const std::string& key,
+                              const std::string& what, const std::string& got = {});
+
+/// Renders a scalar or a short flow form of a node for "got X" in messages.
+std::string describeNode(const YAML::Node& node);
+
+/// Loads a YAML file; syntax errors become ConfigError with the parser's line and column.
+YAML::Node loadYamlFile(const std::string& path);
+
+/// One YAML mapping being read strictly. Not copyable into two readers of the same keys.
+class ConfigMap {
+ public:
+  /// `node` must be a map (else ConfigError at its mark); `path` is its dotted key ("" for root).
+  ConfigMap(YAML::Node node, std::string file, std::string path);
+
+  bool has(const std::string& key) const;
+
+  // Numbers. `positive` means > 0, `nonNegative` means >= 0; all reject NaN and infinity.
+  double number(const std::string& key);
+  double number(const std::string& key, double fallback);
+  double positive(const std::string& key);
+  double positive(const std::string& key, double fallback);
+  double nonNegative(const std::string& key);
+  double nonNegative(const std::string& key, double fallback);
+  /// A finite number in [lo, hi].
+  double inRange(const std::string& key, double lo, double hi);
+  double inRange(const std::string& key, double lo, double hi, double fallback);
+  int integer(const std::string& key, long lo, long hi);
+  int integer(const std::string& key, long lo, long hi, int fallback);
+  std::uint64_t seed(const std::string& key, std::uint64_t fallback);
+  bool boolean(const std::string& key, bool fallback);
+  std::string string(const std::string& key);
+  std::string string(const std::string& key, const std::string& fallback);
+  /// A string that must be one of `choices`.
+  std::string choice(const std::string& key, const std::vector<std::string>& choices);
+  std::string choice(const std::string& key, const std::vector<std::string>& choices,
+                     const std::string& fallback);
+  /// A sequence of exactly three finite numbers.
+  Eigen::Vector3d vec3(const std::string& key);
+  Eigen::Vector3d vec3(const std::string& key, const Eigen::Vector3d& fallback);
+  /// A sequence of finite numbers (any length >= min_size).
+  std::vector<double> numbers(const std::string& key, std::size_t min_size = 0);
+
+  /// A nested map, read strictly by the returned reader.
+  ConfigMap map(const std::string& key);
+  /// Nested map or an empty one if absent (reported, if ever needed, at this map's mark).
+  ConfigMap mapOrEmpty(const std::string& key);
+  /// The raw node of a key (marked as used); throws if missing.
+  YAML::Node node(const std::string& key);
+
+  /// Throws for the first key that was never read.
+  void finish() const;
+
+  /// Throws a ConfigError located at `key` (or at the map if the key is absent).
+  [[noreturn]] void fail(const std::string& key, const std::string& what, const std::string& got = {}) const;
+  [[noreturn]] void failAt(const YAML::Node& where, const std::string& key, const std::string& what,
+                           const std::string& got = {}) const;
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+  std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  YAML::Mark mark() const { return node_.Mark(); }
+
+ private:
+  YAML::Node required(const std::string& key);
+  double finiteNumber(const YAML::Node& value, const std::string& key) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+}  // namespace y6sim
