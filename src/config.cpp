@@ -1,5 +1,6 @@
 #include "y6sim/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -69,10 +70,38 @@ void ConfigMap::failAt(const YAML::Node& where, const std::string& key, const st
   throw ConfigError(formatConfigError(file_, where.Mark(), keyPath(key), what, got));
 }
 
+namespace {
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
 YAML::Node ConfigMap::required(const std::string& key) {
   const YAML::Node& n = node_;
   YAML::Node v = n[key];
-  if (!v) fail(key, "required key is missing");
+  if (!v) {
+    // A missing key is most often a misspelt one: point at the misspelling when there is one.
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.Scalar();
+      const std::size_t dist = editDistance(k, key);
+      if (!used_.count(k) && dist <= 2 && 4 * dist <= key.size()) {
+        throw ConfigError(formatConfigError(file_, kv.first.Mark(), keyPath(k),
+                                            "unknown key (did you mean '" + key + "'?)"));
+      }
+    }
+    fail(key, "required key is missing");
+  }
   used_.insert(key);
   return v;
 }

@@ -55,11 +55,14 @@ void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const doubl
     xdot[sx::kV + i] = a_W[i];
   }
 
-  // Attitude kinematics: dq/dt = 0.5 q * (0, omega_B).
-  xdot[sx::kQ] = 0.5 * (-qx * wx - qy * wy - qz * wz);
-  xdot[sx::kQ + 1] = 0.5 * (qw * wx + qy * wz - qz * wy);
-  xdot[sx::kQ + 2] = 0.5 * (qw * wy - qx * wz + qz * wx);
-  xdot[sx::kQ + 3] = 0.5 * (qw * wz + qx * wy - qy * wx);
+  // Attitude kinematics: dq/dt = 0.5 q * (0, omega_B), plus a norm-restoring term
+  // -k (|q|^2 - 1) q that vanishes on the unit sphere and makes it attracting, so integration
+  // error cannot accumulate into a non-unit quaternion between re-normalisations.
+  const double restore = -kQuaternionNormGain * (1.0 / inv_n2 - 1.0);
+  xdot[sx::kQ] = 0.5 * (-qx * wx - qy * wy - qz * wz) + restore * qw;
+  xdot[sx::kQ + 1] = 0.5 * (qw * wx + qy * wz - qz * wy) + restore * qx;
+  xdot[sx::kQ + 2] = 0.5 * (qw * wy - qx * wz + qz * wx) + restore * qy;
+  xdot[sx::kQ + 3] = 0.5 * (qw * wz + qx * wy - qy * wx) + restore * qz;
 
   // Euler's equation with a diagonal inertia: I domega = tau - omega x I omega.
   const Eigen::Vector3d& I = p.inertia_kg_m2;

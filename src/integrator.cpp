@@ -147,11 +147,11 @@ class Rk4Integrator final : public Integrator {
 
   void advanceTo(double t1) override {
     while (t_ < t1) {
-      // Shorten the last step to land exactly on t1 (and avoid a sliver step from rounding).
-      double h = h_;
-      if (t_ + h > t1 - 1e-12 * h_) h = t1 - t_;
+      // The last step is shortened (or stretched by rounding) to land exactly on t1.
+      const bool last = t_ + h_ >= t1 - 1e-9 * h_;
+      const double h = last ? t1 - t_ : h_;
       step(h);
-      t_ = (h == h_) ? t_ + h : t1;
+      t_ = last ? t1 : t_ + h;
     }
   }
 

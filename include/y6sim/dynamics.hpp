@@ -32,6 +32,11 @@ constexpr int kSize = 19;
 
 using StateVector = Eigen::Matrix<double, sx::kSize, 1>;
 
+/// Gain k (1/s) of the quaternion norm-restoring term -k (|q|^2 - 1) q in dq/dt. The unit
+/// sphere then attracts at rate 2k; 10/s keeps the norm within ~1e-10 of 1 at tight tolerances
+/// while staying far from stiff at the integrator's millisecond steps.
+constexpr double kQuaternionNormGain = 10.0;
+
 /// Collective thrust along z_B (N) and body torque (N m).
 struct Wrench {
   double thrust_N = 0.0;

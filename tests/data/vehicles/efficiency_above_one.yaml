@@ -1,0 +1,18 @@
+vehicle:
+  mass_kg: 2.2
+  inertia_kg_m2: [0.018, 0.025, 0.033]
+  arm_length_m: 0.28
+  gravity_m_s2: 9.80665
+  k_f: 8.54858e-6
+  k_tau: 1.367773e-7
+  coaxial:
+    lower_efficiency: 1.3
+  motor:
+    tau_up_s: 0.0125
+    tau_down_s: 0.025
+    omega_min_rad_s: 100
+    omega_max_rad_s: 1100
+  drag:
+    rotor_drag: 8.06428e-5
+    body_cd_area_m2: 0.06
+    air_density_kg_m3: 1.225

@@ -1,0 +1,141 @@
+// Truth-model checks: hover trim, eq. (2) term by term, Y6 symmetry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.hpp"
+#include "y6sim/dynamics.hpp"
+#include "y6sim/mixer.hpp"
+#include "y6sim/random.hpp"
+
+namespace y6sim {
+namespace {
+
+StateVector derivativeOf(const VehicleParams& p, const StateVector& x, const RotorArray& cmd,
+                         const Eigen::Vector3d& wind = Eigen::Vector3d::Zero()) {
+  StateVector xdot;
+  stateDerivative(p, makeGeometry(p), x.data(), cmd, wind, xdot.data());
+  return xdot;
+}
+
+TEST(Dynamics, TrimHoldsHoverIncludingYaw) {
+  // Given the default Y6 level at rest with rotors at the computed trim speeds
+  const VehicleParams p = test::defaultVehicle();
+  const RotorArray trim = trimRotorSpeeds(p);
+  EXPECT_NEAR(trim[0], 648.558, 1e-3);
+  EXPECT_DOUBLE_EQ(trim[1], trim[0] / std::sqrt(p.lower_efficiency));
+  for (double yaw_deg : {0.0, 37.0, -120.0}) {
+    const StateVector x = hoverState(p, Eigen::Vector3d(1, 2, 10), yaw_deg * M_PI / 180.0);
+    // When the command equals the trim speeds, without wind
+    const StateVector xdot = derivativeOf(p, x, trim);
+    // Then linear and angular accelerations vanish, and so do the motor and attitude rates
+    EXPECT_LT(xdot.segment<3>(sx::kV).norm(), 1e-12) << "yaw " << yaw_deg;
+    EXPECT_LT(xdot.segment<3>(sx::kOmega).norm(), 1e-12) << "yaw " << yaw_deg;
+    EXPECT_LT(std::abs(xdot[sx::kOmega + 2]), 1e-12);
+    EXPECT_LT(xdot.segment<6>(sx::kRotor).norm(), 1e-12);
+    EXPECT_LT(xdot.segment<4>(sx::kQ).norm(), 1e-14);
+  }
+}
+
+TEST(Dynamics, TorquesMatchPaperEquation2TermByTerm) {
+  const VehicleParams p = test::defaultVehicle();
+  const RotorGeometry g = makeGeometry(p);
+  const double l = p.arm_length_m, c = p.k_tau / p.k_f;
+  Rng rng(42);
+  for (int trial = 0; trial < 200; ++trial) {
+    RotorArray F;
+    for (int i = 0; i < kNumRotors; ++i) F[i] = rng.uniform(0.0, 12.0);
+    const Wrench w = wrenchFromRotorForces(p, g, F);
+    // Eq. (1): T = sum F_i.  Eq. (2) with tau_i = (K_tau/K_F) F_i (eq. 6, efficiency in F_i).
+    const double T = F.sum();
+    const double tau_p = (F[4] + F[5] - F[0] - F[1]) * std::sqrt(3.0) / 2.0 * l;
+    const double tau_q = (F[2] + F[3]) * l - (F[0] + F[1] + F[4] + F[5]) * 0.5 * l;
+    const double tau_r = c * (F[0] + F[2] + F[4] - F[1] - F[3] - F[5]);
+    EXPECT_NEAR(w.thrust_N, T, 1e-12);
+    EXPECT_NEAR(w.torque_B.x(), tau_p, 1e-12);
+    EXPECT_NEAR(w.torque_B.y(), tau_q, 1e-12);
+    EXPECT_NEAR(w.torque_B.z(), tau_r, 1e-14);
+  }
+}
+
+TEST(Dynamics, ModelAccelerationsFollowTheWrench) {
+  // The derivative's angular acceleration at omega = 0 equals I^-1 tau of eq. (2), and the
+  // vertical acceleration at level attitude equals T/m - g, for random rotor speeds.
+  const VehicleParams p = test::defaultVehicle();
+  const Mixer mixer(p);
+  Rng rng(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 5));
+    RotorArray w;
+    for (int i = 0; i < kNumRotors; ++i) w[i] = rng.uniform(p.omega_min_rad_s, p.omega_max_rad_s);
+    x.segment<6>(sx::kRotor) = w;
+    const StateVector xdot = derivativeOf(p, x, w);
+    const Wrench wr = mixer.forward(w);
+    EXPECT_NEAR(xdot[sx::kV + 2], wr.thrust_N / p.mass_kg - p.gravity_m_s2, 1e-12);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(xdot[sx::kOmega + k], wr.torque_B[k] / p.inertia_kg_m2[k], 1e-10);
+    }
+  }
+}
+
+TEST(Dynamics, MirroredRotorCommandsGiveMirroredRoll) {
+  // Mirroring about the body x-z plane swaps arms A and C (rotors 1<->5, 2<->6) and must flip
+  // the roll torque and leave thrust and pitch unchanged.
+  const VehicleParams p = test::defaultVehicle();
+  const Mixer mixer(p);
+  Rng rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    RotorArray w;
+    for (int i = 0; i < kNumRotors; ++i) w[i] = rng.uniform(200.0, 1000.0);
+    RotorArray m = w;
+    std::swap(m[0], m[4]);
+    std::swap(m[1], m[5]);
+    const Wrench a = mixer.forward(w), b = mixer.forward(m);
+    EXPECT_NEAR(a.thrust_N, b.thrust_N, 1e-12);
+    EXPECT_NEAR(a.torque_B.x(), -b.torque_B.x(), 1e-12);
+    EXPECT_NEAR(a.torque_B.y(), b.torque_B.y(), 1e-12);
+  }
+}
+
+TEST(Dynamics, ArmsAre120DegreesApartWithEqualLeverArms) {
+  const VehicleParams p = test::defaultVehicle();
+  const RotorGeometry g = makeGeometry(p);
+  for (int arm = 0; arm < 3; ++arm) {
+    const Eigen::Vector2d r = g.position_B[2 * arm];
+    EXPECT_NEAR(r.norm(), p.arm_length_m, 1e-15);
+    EXPECT_EQ(g.position_B[2 * arm], g.position_B[2 * arm + 1]);  // coaxial pair
+    const Eigen::Vector2d next = g.position_B[(2 * arm + 2) % 6];
+    EXPECT_NEAR(std::acos(r.dot(next) / (r.norm() * next.norm())), 2.0 * M_PI / 3.0, 1e-12);
+  }
+}
+
+TEST(Dynamics, DragOpposesAirRelativeVelocity) {
+  // Given a level vehicle moving at 10 m/s along x into a 5 m/s headwind (wind along -x)
+  const VehicleParams p = test::defaultVehicle();
+  const Eigen::Vector3d v_rel(15.0, 0.0, 0.0);
+  const double rotor_sum = trimRotorSpeeds(p).sum();
+  const Eigen::Vector3d f = dragForce(p, v_rel, Eigen::Vector3d::UnitZ(), rotor_sum);
+  const double expected = -p.rotor_drag * rotor_sum * 15.0 - 0.5 * p.air_density_kg_m3 * p.body_cd_area_m2 * 225.0;
+  EXPECT_NEAR(f.x(), expected, 1e-12);
+  EXPECT_NEAR(f.y(), 0.0, 1e-15);
+  // Rotor drag acts only in the rotor plane: a vertical air-relative velocity sees body drag only.
+  const Eigen::Vector3d fz = dragForce(p, Eigen::Vector3d(0, 0, -3), Eigen::Vector3d::UnitZ(), rotor_sum);
+  EXPECT_NEAR(fz.z(), 0.5 * p.air_density_kg_m3 * p.body_cd_area_m2 * 9.0, 1e-12);
+}
+
+TEST(Dynamics, MotorLagUsesSeparateUpAndDownTimeConstants) {
+  const VehicleParams p = test::defaultVehicle();
+  StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 5));
+  x.segment<6>(sx::kRotor).setConstant(600.0);
+  RotorArray cmd;
+  cmd << 700, 500, 2000, 0, 600, 650;  // 2000 and 0 are clamped to the speed limits
+  const StateVector xdot = derivativeOf(p, x, cmd);
+  EXPECT_NEAR(xdot[sx::kRotor + 0], 100.0 / p.tau_up_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 1], -100.0 / p.tau_down_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 2], (p.omega_max_rad_s - 600.0) / p.tau_up_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 3], (p.omega_min_rad_s - 600.0) / p.tau_down_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 4], 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace y6sim
