@@ -49,6 +49,9 @@ class CvodeIntegrator final : public Integrator {
     y_.reset(N_VNew_Serial(n_, ctx_.get()));
     if (!y_) throw IntegratorError("N_VNew_Serial failed");
     N_VConst(0.0, y_.get());
+    // Fused vector operations let CVODE update its Nordsieck history in one call per step
+    // instead of one per column: for a 19-state problem the per-call overhead dominates.
+    check(N_VEnableFusedOps_Serial(y_.get(), SUNTRUE), "N_VEnableFusedOps_Serial", 0.0);
     mem_.reset(CVodeCreate(CV_ADAMS, ctx_.get()));
     if (!mem_) throw IntegratorError("CVodeCreate failed");
     check(CVodeSetErrHandlerFn(mem_.get(), silentErrorHandler, nullptr), "CVodeSetErrHandlerFn", 0.0);
@@ -65,6 +68,9 @@ class CvodeIntegrator final : public Integrator {
     accumulateStats();
     std::copy(x0, x0 + n_, N_VGetArrayPointer(y_.get()));
     check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit", t0);
+    if (options_.initial_step_s > 0.0) {
+      check(CVodeSetInitStep(mem_.get(), options_.initial_step_s), "CVodeSetInitStep", t0);
+    }
     t_ = t0;
     ++resets_;
   }

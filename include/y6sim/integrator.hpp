@@ -32,6 +32,9 @@ struct IntegratorOptions {
   double rel_tol = 1e-8;      ///< CVODE relative tolerance (-)
   double abs_tol = 1e-9;      ///< CVODE absolute tolerance, all components (state units)
   long max_steps = 100000;    ///< CVODE internal steps allowed per advance call
+  /// CVODE first step after each reset (s); 0 lets CVODE estimate it, which costs about three
+  /// RHS evaluations per reset. The closed loop uses 1/20 of the inner-loop tick.
+  double initial_step_s = 0.0;
   double rk4_step_s = 1e-3;   ///< RK4 step (s)
 };
 
