@@ -1,0 +1,198 @@
+// Closed loop: the three controllers on the shared inner loop flying the truth model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.hpp"
+#include "y6sim/simulation.hpp"
+
+namespace y6sim {
+namespace {
+
+SimulationSetup idealSetup(const std::string& controller) {
+  SimulationSetup s;
+  s.vehicle = test::defaultVehicle();
+  const GainsSet gains = loadGainsFile(test::sourcePath("scenarios/controllers/paper_gains.yaml"));
+  s.inner_loop = gains.inner_loop;
+  s.controller = controllerConfig(gains, controller);
+  s.gps = gpsPreset("ideal");
+  s.estimator.mode = EstimatorMode::kTruth;
+  s.estimator.gyro_noise_std_rad_s = 0.0;
+  s.integrator.rel_tol = 1e-6;
+  s.integrator.abs_tol = 1e-8;
+  s.rates.log_hz = 0.0;
+  return s;
+}
+
+double rmsError(const RunResult& r, double from_s = 0.0) {
+  double sum = 0.0;
+  long n = 0;
+  for (std::size_t i = 0; i < r.t_s.size(); ++i) {
+    if (r.t_s[i] < from_s) continue;
+    sum += (r.p_W[i] - r.p_ref_W[i]).squaredNorm();
+    ++n;
+  }
+  return std::sqrt(sum / std::max(1L, n));
+}
+
+struct StepBound {
+  double settle_s;     ///< 10 cm settling time after the step (s)
+  double overshoot_m;  ///< overshoot beyond 5 m (m)
+};
+
+// Stated bounds, from the measured responses with the paper gains (docs/controllers.md) plus
+// margin: pid_fcu 4.5 s / 0.48 m; pid_pos 15.5 s / 0.81 m (its slow integral mode, k_i/k_p ~
+// 0.15 1/s, winds up during the step); ann_pd 3.0 s / 0.01 m.
+StepBound stepBound(const std::string& c) {
+  if (c == "pid_fcu") return {6.0, 0.6};
+  if (c == "pid_pos") return {18.0, 1.0};
+  return {4.5, 0.2};
+}
+
+class ClosedLoopEach : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ClosedLoopEach, HoldsHoverWithin5cmRms) {
+  SimulationSetup s = idealSetup(GetParam());
+  s.trajectory = makeHover(Eigen::Vector3d(0, 0, 10), 20.0);
+  const RunResult r = runSimulation(s);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  EXPECT_LT(rmsError(r), 0.05);
+  EXPECT_LT(r.max_tilt_deg, 5.0);
+}
+
+TEST_P(ClosedLoopEach, SettlesA5mLateralStep) {
+  // Given hover at the origin and a 5 m step in x at t = 1 s
+  SimulationSetup s = idealSetup(GetParam());
+  s.trajectory = makeFunctionTrajectory(
+      [](double t) {
+        ReferenceSample ref;
+        ref.p_W = Eigen::Vector3d(t >= 1.0 ? 5.0 : 0.0, 0.0, 10.0);
+        return ref;
+      },
+      20.0);
+  const RunResult r = runSimulation(s);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  double overshoot = 0.0, settle = 0.0;
+  for (std::size_t i = 0; i < r.t_s.size(); ++i) {
+    overshoot = std::max(overshoot, r.p_W[i].x() - 5.0);
+    if ((r.p_W[i] - Eigen::Vector3d(5, 0, 10)).norm() > 0.10) settle = r.t_s[i];
+  }
+  RecordProperty("settling_s", std::to_string(settle - 1.0));
+  RecordProperty("overshoot_m", std::to_string(overshoot));
+  std::printf("%s: 5 m step settles (10 cm) in %.2f s, overshoot %.3f m, max tilt %.1f deg\n",
+              GetParam().c_str(), settle - 1.0, overshoot, r.max_tilt_deg);
+  EXPECT_LT(settle - 1.0, stepBound(GetParam()).settle_s);
+  EXPECT_LT(overshoot, stepBound(GetParam()).overshoot_m);
+  EXPECT_LE(r.max_tilt_deg, 50.0 + 1.0);  // the tilt limit, plus the inner loop's transient
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, ClosedLoopEach, ::testing::Values("pid_fcu", "pid_pos", "ann_pd"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(ClosedLoop, PidFcuRespectsHorizontalSpeedLimit) {
+  // Given MPC_XY_VEL_MAX = 6 m/s and a 60 m leg flown at 10 m/s by the reference
+  SimulationSetup s = idealSetup("pid_fcu");
+  auto fcu = std::get<PidFcuConfig>(s.controller);
+  fcu.MPC_XY_VEL_MAX = 6.0;
+  s.controller = fcu;
+  s.trajectory = makeFunctionTrajectory(
+      [](double t) {
+        ReferenceSample ref;
+        const double x = std::clamp(10.0 * (t - 1.0), 0.0, 60.0);
+        ref.p_W = Eigen::Vector3d(x, 0.0, 10.0);
+        ref.v_W = Eigen::Vector3d((t > 1.0 && t < 7.0) ? 10.0 : 0.0, 0.0, 0.0);
+        return ref;
+      },
+      20.0);
+  const RunResult r = runSimulation(s);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  double vmax = 0.0;
+  for (const auto& v : r.v_W) vmax = std::max(vmax, v.head<2>().norm());
+  // Then the ground speed stays within 5 % of the limit, and the limit is actually reached
+  EXPECT_LT(vmax, 6.0 * 1.05);
+  EXPECT_GT(vmax, 6.0 * 0.9);
+}
+
+TEST(ClosedLoop, InnerLoopReachesCommanded30DegRoll) {
+  // Given hover, when the inner loop is asked for 30 deg of roll at hover thrust
+  const VehicleParams p = test::defaultVehicle();
+  const Mixer mixer(p);
+  const GainsSet gains = loadGainsFile(test::sourcePath("scenarios/controllers/paper_gains.yaml"));
+  InnerLoop inner(gains.inner_loop, mixer);
+  const RotorGeometry g = makeGeometry(p);
+  StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 50));
+  RotorArray cmd = trimRotorSpeeds(p);
+  IntegratorOptions o;
+  auto integ = makeIntegrator(o, sx::kSize, [&](double, const double* xs, double* xdot) {
+    stateDerivative(p, g, xs, cmd, Eigen::Vector3d::Zero(), xdot);
+  });
+  const Eigen::Quaterniond q_sp(Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()));
+  const double dt = 1.0 / 250.0;
+  double t90 = -1.0, peak = 0.0;
+  bool saturated_rp = false;
+  for (int k = 0; k < 250; ++k) {
+    const Eigen::Quaterniond q = quaternionOf(x).normalized();
+    const MixerOutput& out = inner.update(q_sp, p.mass_kg * p.gravity_m_s2 / std::cos(M_PI / 6.0), q,
+                                          x.segment<3>(sx::kOmega), dt);
+    saturated_rp = saturated_rp || out.roll_pitch_saturated;
+    cmd = out.omega_cmd_rad_s;
+    integ->reset(k * dt, x.data());
+    integ->advanceTo((k + 1) * dt);
+    std::copy(integ->state(), integ->state() + sx::kSize, x.data());
+    const Eigen::Vector3d z_B = quaternionOf(x).normalized() * Eigen::Vector3d::UnitZ();
+    const double roll = std::atan2(-z_B.y(), z_B.z()) * 180.0 / M_PI;
+    peak = std::max(peak, roll);
+    if (t90 < 0.0 && roll >= 27.0) t90 = (k + 1) * dt;
+  }
+  // Then 90 % of the roll is reached within 0.35 s (attitude P 6.5/s: time constant 0.15 s,
+  // rate-limited at 220 deg/s, plus the rate loop and motor lags), with under 10 % overshoot.
+  std::printf("30 deg roll: 90 %% at %.3f s, peak %.2f deg\n", t90, peak);
+  EXPECT_GT(t90, 0.0);
+  EXPECT_LT(t90, 0.35);
+  EXPECT_LT(peak, 33.0);
+  EXPECT_FALSE(saturated_rp);
+}
+
+TEST(ClosedLoop, MixerSaturationKeepsRollPitchAuthorityAtFullThrust) {
+  // Given the inner loop asked for full thrust and a roll correction at the same time
+  const VehicleParams p = test::defaultVehicle();
+  const Mixer mixer(p);
+  InnerLoop inner(InnerLoopParams{}, mixer);
+  const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond q_sp(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+  const MixerOutput out = inner.update(q_sp, 2.0 * yawBalancedThrustLimit(p), q, Eigen::Vector3d::Zero(), 0.004);
+  // Then the roll torque the rate loop asks for is delivered and the thrust gives way
+  EXPECT_TRUE(out.thrust_saturated);
+  EXPECT_FALSE(out.roll_pitch_saturated);
+  EXPECT_NEAR(out.achieved.torque_B.x(), inner.torqueNormalised().x() * mixer.maxTorque().x(), 1e-9);
+  EXPECT_GT(out.achieved.torque_B.x(), 0.1);
+}
+
+TEST(ClosedLoop, AllControllersFinishA30sCircleInDrydenWindWithRtkGps) {
+  for (const std::string name : {"pid_fcu", "pid_pos", "ann_pd"}) {
+    SimulationSetup s = idealSetup(name);
+    s.gps = gpsPreset("rtk");
+    s.estimator = estimatorDefaults(s.gps);
+    s.wind.speed_m_s = 5.0;
+    s.wind.direction_from_deg = 90.0;
+    s.wind.turbulence = true;
+    s.wind.w20_m_s = 5.0;
+    s.wind.turbulence_altitude_m = 10.0;
+    s.seed = 3;
+    s.trajectory = makeCircle(Eigen::Vector3d(0, 0, 10), 2.0, 1.0, 30.0 / (4.0 * M_PI), 0.0);
+    const RunResult r = runSimulation(s);
+    EXPECT_EQ(r.status, RunStatus::kCompleted) << name << ": " << r.message;
+    EXPECT_NEAR(r.end_time_s, 30.0, 1e-9) << name;
+    std::printf("%s: circle in wind, RMS error %.3f m, max tilt %.1f deg\n", name.c_str(), rmsError(r), r.max_tilt_deg);
+    EXPECT_LT(rmsError(r), 1.5) << name;
+  }
+}
+
+}  // namespace
+}  // namespace y6sim
