@@ -163,8 +163,10 @@ RunResult runSimulation(const SimulationSetup& s) {
       break;
     }
 
-    // Position controller at its own rate, on the estimate.
-    if (t + 1e-9 >= next_pos * dt_pos) {
+    if (s.open_loop) {
+      cmd = s.open_loop->at(t);
+    } else if (t + 1e-9 >= next_pos * dt_pos) {
+      // Position controller at its own rate, on the estimate.
       PositionControllerInput in;
       in.t_s = t;
       in.p_W = est.p_W;
@@ -183,7 +185,7 @@ RunResult runSimulation(const SimulationSetup& s) {
     }
 
     // Inner loop on the measured attitude and rates.
-    cmd = inner.update(sp.q_sp_WB, sp.thrust_N, est.q_WB, est.omega_B, dt_in).omega_cmd_rad_s;
+    if (!s.open_loop) cmd = inner.update(sp.q_sp_WB, sp.thrust_N, est.q_WB, est.omega_B, dt_in).omega_cmd_rad_s;
 
     if (logging && k % log_every == 0) {
       std::vector<double> row;

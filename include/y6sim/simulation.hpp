@@ -24,6 +24,7 @@
 #include "y6sim/estimator.hpp"
 #include "y6sim/gps.hpp"
 #include "y6sim/integrator.hpp"
+#include "y6sim/open_loop.hpp"
 #include "y6sim/trajectory.hpp"
 #include "y6sim/vehicle.hpp"
 #include "y6sim/wind.hpp"
@@ -48,6 +49,9 @@ struct SimulationSetup {
   std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
   std::shared_ptr<const Trajectory> trajectory;
   double duration_s = -1.0;                 ///< < 0: the trajectory's duration
+  /// `open_loop` controller: when set, these rotor commands are played instead of the position
+  /// controller and inner loop (the trajectory then only gives the start point and reference).
+  std::shared_ptr<const RotorCommandSchedule> open_loop;
 };
 
 enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError };
