@@ -140,6 +140,7 @@ RunResult runSimulation(const SimulationSetup& s) {
     const Eigen::Vector3d z_B = quaternionOf(x).normalized() * Eigen::Vector3d::UnitZ();
     const double tilt_deg = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI;
     r.max_tilt_deg = std::max(r.max_tilt_deg, tilt_deg);
+    r.tilt_deg.push_back(tilt_deg);
     r.end_time_s = t;
 
     // End conditions.

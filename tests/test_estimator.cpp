@@ -41,11 +41,10 @@ struct RunStats {
   Eigen::Vector3d rms_minus_bias = Eigen::Vector3d::Zero();  ///< rms of p_est - p - b_gps (m)
   Eigen::Vector3d vel_rms = Eigen::Vector3d::Zero();   ///< rms of v_est - v (m/s)
   double max_fix_lag_m = 0.0;  ///< max |fix - p(arrival)|: what an uncompensated filter would see
-  std::vector<double> t, err_norm_h;  ///< horizontal error history (only if recorded)
 };
 
 RunStats run(const GpsParams& gps_params, const EstimatorParams& est_params, double duration_s, double settle_s,
-             std::uint64_t seed, bool record = false) {
+             std::uint64_t seed) {
   Gps gps(gps_params, deriveSeed(seed, "gps"));
   Estimator est(est_params, kG, deriveSeed(seed, "estimator"));
   RunStats s;
@@ -68,10 +67,6 @@ RunStats run(const GpsParams& gps_params, const EstimatorParams& est_params, dou
       s.max_fix_lag_m = std::max(s.max_fix_lag_m, (fix->p_W - truth.p_W).norm());
     }
     const Eigen::Vector3d e = est.state().p_W - truth.p_W;
-    if (record) {
-      s.t.push_back(t);
-      s.err_norm_h.push_back(e.head<2>().norm());
-    }
     if (t < settle_s) continue;
     s.max_abs = s.max_abs.cwiseMax(e.cwiseAbs());
     sq += e.cwiseProduct(e);
@@ -160,36 +155,66 @@ TEST(Estimator, RtkPositionErrorStdFallsInTheBandSetByTheGpsBias) {
 }
 
 TEST(Estimator, KeepsPredictingThroughATwoSecondDropoutAndRecovers) {
-  // Given RTK GPS with no fixes arriving in [30, 32) s, the filter dead-reckons on the
-  // accelerometer: the horizontal error may drift by at most 2 cm from its value at 30 s (the
-  // velocity error of ~1 cm/s times 2 s plus the accelerometer random walk of a few mm), its
-  // covariance grows, and within 3 s of the first new fix the error is back to the size it
-  // had before the dropout (within 2 cm).
+  // Given RTK GPS with 50 dropouts of 2 s (no fixes arriving in [40 k + 30, 40 k + 32) s), the
+  // filter dead-reckons on the accelerometer. Expected horizontal drift over a dropout: the
+  // velocity error (rms 6 mm/s per axis in the RTK test) times 2 s, 1.75 cm rms, plus the
+  // accelerometer random walk, 0.5 cm per axis: about 1.9 cm rms. Bounds: rms drift < 3 cm,
+  // worst of 50 < 7 cm. Recovery: 3 s after the last dropped fix, the error minus the GPS bias
+  // (the part the filter controls) is back under 2 cm rms (the no-dropout figure is 1.0 cm)
+  // and 4 cm at worst.
   GpsParams gps = gpsPreset("rtk");
-  gps.dropouts.push_back(GpsDropout{30.0, 32.0});
-  const RunStats s = run(gps, estimatorDefaults(gps), 40.0, 1.0, 3, true);
-  auto at = [&](double t) { return s.err_norm_h[static_cast<std::size_t>(std::lround(t * kLoopHz))]; };
-  const double before = at(30.0);
-  double drift = 0.0;
-  for (double t = 30.0; t < 32.0; t += 1.0 / kLoopHz) drift = std::max(drift, std::abs(at(t) - before));
-  EXPECT_LT(drift, 0.02);
-  EXPECT_LT(std::abs(at(35.0) - before), 0.02);
-  std::printf("[ figure ] 2 s dropout: horizontal error %.4f m at 30 s, max drift %.4f m, %.4f m at 32 s, %.4f m at 35 s\n",
-              before, drift, at(32.0), at(35.0));
-
-  // The covariance grows during the dropout and shrinks again after it.
-  Gps g(gps, 1);
-  Estimator est(estimatorDefaults(gps), kG, 2);
-  double std_30 = 0.0, std_32 = 0.0, std_34 = 0.0;
-  for (long i = 0; i <= 34 * 250; ++i) {
+  const int dropouts = 50;
+  for (int k = 0; k < dropouts; ++k) gps.dropouts.push_back(GpsDropout{40.0 * k + 30.0, 40.0 * k + 32.0});
+  Gps g(gps, deriveSeed(3, "gps"));
+  Estimator est(estimatorDefaults(gps), kG, deriveSeed(3, "estimator"));
+  Eigen::Vector3d e_start = Eigen::Vector3d::Zero(), bias = Eigen::Vector3d::Zero();
+  double drift_sq = 0.0, drift_max = 0.0, rec_sq = 0.0, rec_max = 0.0;
+  for (long i = 0; i <= 40L * dropouts * 250; ++i) {
     const double t = i / kLoopHz;
     const EstimatorInput truth = truthAt(t);
     g.recordTruth(t, truth.p_W);
     if (i == 0) est.initialize(truth); else est.predict(truth);
-    if (auto fix = g.poll(t)) est.correct(*fix);
-    if (i == 30 * 250) std_30 = est.positionStd_m().x();
-    if (i == 32 * 250 - 1) std_32 = est.positionStd_m().x();
-    if (i == 34 * 250) std_34 = est.positionStd_m().x();
+    if (auto fix = g.poll(t)) {
+      est.correct(*fix);
+      bias = fix->bias_W;
+    }
+    const Eigen::Vector3d e = est.state().p_W - truth.p_W;
+    const long phase = i % (40 * 250);
+    if (phase == 30 * 250) e_start = e;
+    if (phase == 32 * 250 - 1) {  // last tick before the first new fix
+      const double d = (e - e_start).head<2>().norm();
+      drift_sq += d * d;
+      drift_max = std::max(drift_max, d);
+    }
+    if (phase == 35 * 250) {
+      const double r = (e - bias).head<2>().norm();
+      rec_sq += r * r;
+      rec_max = std::max(rec_max, r);
+    }
+  }
+  const double drift_rms = std::sqrt(drift_sq / dropouts), rec_rms = std::sqrt(rec_sq / dropouts);
+  EXPECT_LT(drift_rms, 0.03);
+  EXPECT_LT(drift_max, 0.07);
+  EXPECT_LT(rec_rms, 0.02);
+  EXPECT_LT(rec_max, 0.04);
+  std::printf("[ figure ] 2 s dropouts (50): horizontal drift rms %.4f m, max %.4f m; 3 s after: |e - b| rms %.4f m, "
+              "max %.4f m\n",
+              drift_rms, drift_max, rec_rms, rec_max);
+
+  // The covariance grows during the dropout and shrinks again after it.
+  gps.dropouts.resize(1);
+  Gps g2(gps, 1);
+  Estimator est2(estimatorDefaults(gps), kG, 2);
+  double std_30 = 0.0, std_32 = 0.0, std_34 = 0.0;
+  for (long i = 0; i <= 34 * 250; ++i) {
+    const double t = i / kLoopHz;
+    const EstimatorInput truth = truthAt(t);
+    g2.recordTruth(t, truth.p_W);
+    if (i == 0) est2.initialize(truth); else est2.predict(truth);
+    if (auto fix = g2.poll(t)) est2.correct(*fix);
+    if (i == 30 * 250) std_30 = est2.positionStd_m().x();
+    if (i == 32 * 250 - 1) std_32 = est2.positionStd_m().x();
+    if (i == 34 * 250) std_34 = est2.positionStd_m().x();
   }
   EXPECT_GT(std_32, 1.5 * std_30);
   EXPECT_LT(std_34, 1.1 * std_30);

@@ -70,9 +70,10 @@ struct RunResult {
   double end_time_s = 0.0;
   IntegratorStats integrator_stats;
   TimeSeries series;             ///< at rates.log_hz
-  /// Truth samples at every inner tick for the metrics: t, p, p_ref, v.
+  /// Truth samples at every inner tick for the metrics: t, p, p_ref, v, tilt.
   std::vector<double> t_s;
   std::vector<Eigen::Vector3d> p_W, p_ref_W, v_W;
+  std::vector<double> tilt_deg;  ///< angle between z_B and z_W (deg)
   double max_tilt_deg = 0.0;
   long position_updates = 0;
   double controller_wall_ns = 0.0;  ///< summed wall time of the position-controller updates (not deterministic)
