@@ -37,10 +37,11 @@ YAML::Node loadYamlFile(const std::string& path) {
   }
 }
 
-ConfigMap::ConfigMap(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
+ConfigMap::ConfigMap(YAML::Node node, std::string file, std::string path,
+                     std::shared_ptr<const ConfigOrigins> origins)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), origins_(std::move(origins)) {
   if (!node_.IsMap()) {
-    throw ConfigError(formatConfigError(file_, node_.Mark(), path_.empty() ? "(top level)" : path_,
+    throw ConfigError(formatConfigError(fileOf(path_), node_.Mark(), path_.empty() ? "(top level)" : path_,
                                         "expected a map of keys", describeNode(node_)));
   }
   // yaml-cpp keeps duplicate keys as separate pairs and returns the first on lookup: reject them,
@@ -49,7 +50,7 @@ ConfigMap::ConfigMap(YAML::Node node, std::string file, std::string path)
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();
     if (!seen.insert(k).second) {
-      throw ConfigError(formatConfigError(file_, kv.first.Mark(), keyPath(k), "duplicate key"));
+      throw ConfigError(formatConfigError(fileOf(keyPath(k)), kv.first.Mark(), keyPath(k), "duplicate key"));
     }
   }
 }
@@ -62,12 +63,12 @@ bool ConfigMap::has(const std::string& key) const {
 void ConfigMap::fail(const std::string& key, const std::string& what, const std::string& got) const {
   const YAML::Node& n = node_;
   const YAML::Node v = n[key];
-  throw ConfigError(formatConfigError(file_, v ? v.Mark() : node_.Mark(), keyPath(key), what, got));
+  throw ConfigError(formatConfigError(fileOf(v ? keyPath(key) : path_), v ? v.Mark() : node_.Mark(), keyPath(key), what, got));
 }
 
 void ConfigMap::failAt(const YAML::Node& where, const std::string& key, const std::string& what,
                        const std::string& got) const {
-  throw ConfigError(formatConfigError(file_, where.Mark(), keyPath(key), what, got));
+  throw ConfigError(formatConfigError(fileOf(keyPath(key)), where.Mark(), keyPath(key), what, got));
 }
 
 namespace {
@@ -96,7 +97,7 @@ YAML::Node ConfigMap::required(const std::string& key) {
       const std::string k = kv.first.Scalar();
       const std::size_t dist = editDistance(k, key);
       if (!used_.count(k) && dist <= 2 && 4 * dist <= key.size()) {
-        throw ConfigError(formatConfigError(file_, kv.first.Mark(), keyPath(k),
+        throw ConfigError(formatConfigError(fileOf(keyPath(k)), kv.first.Mark(), keyPath(k),
                                             "unknown key (did you mean '" + key + "'?)"));
       }
     }
@@ -241,19 +242,46 @@ Eigen::Vector3d ConfigMap::vec3(const std::string& key, const Eigen::Vector3d& f
   return has(key) ? vec3(key) : fallback;
 }
 
-ConfigMap ConfigMap::map(const std::string& key) { return ConfigMap(required(key), file_, keyPath(key)); }
+ConfigMap ConfigMap::map(const std::string& key) { return ConfigMap(required(key), file_, keyPath(key), origins_); }
 
 ConfigMap ConfigMap::mapOrEmpty(const std::string& key) {
   if (has(key)) return map(key);
   YAML::Node empty(YAML::NodeType::Map);
-  return ConfigMap(empty, file_, keyPath(key));
+  return ConfigMap(empty, file_, keyPath(key), origins_);
+}
+
+const std::string& ConfigMap::fileOf(const std::string& key_path) const {
+  if (!origins_) return file_;
+  // Longest recorded prefix that ends at a path boundary ('.' or '[').
+  std::string p = key_path;
+  while (true) {
+    const auto it = origins_->find(p);
+    if (it != origins_->end()) return it->second;
+    const std::size_t cut = p.find_last_of(".[");
+    if (cut == std::string::npos || cut == 0) break;
+    p.resize(cut);
+  }
+  return file_;
+}
+
+std::vector<ConfigMap> ConfigMap::mapList(const std::string& key, std::size_t min_size) {
+  const YAML::Node v = required(key);
+  if (!v.IsSequence()) failAt(v, key, "expected a list of maps", describeNode(v));
+  if (v.size() < min_size) {
+    failAt(v, key, "expected at least " + std::to_string(min_size) + " items", describeNode(v));
+  }
+  std::vector<ConfigMap> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    out.emplace_back(v[i], file_, keyPath(key) + "[" + std::to_string(i) + "]", origins_);
+  }
+  return out;
 }
 
 void ConfigMap::finish() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();
     if (!used_.count(k)) {
-      throw ConfigError(formatConfigError(file_, kv.first.Mark(), keyPath(k), "unknown key"));
+      throw ConfigError(formatConfigError(fileOf(keyPath(k)), kv.first.Mark(), keyPath(k), "unknown key"));
     }
   }
 }

@@ -78,9 +78,11 @@ RunResult runSimulation(const SimulationSetup& s) {
   ctx.thrust_max_N = yawBalancedThrustLimit(vp);
   std::unique_ptr<Controller> controller = makeController(s.controller, ctx);
   InnerLoop inner(s.inner_loop, mixer);
-  Wind wind(s.wind, deriveSeed(s.seed, "wind"));
-  Gps gps(s.gps, deriveSeed(s.seed, "gps"));
-  Estimator estimator(s.estimator, vp.gravity_m_s2, deriveSeed(s.seed, "estimator"));
+  // Each noise model has its own stream: the block's `seed` if given, else derived from the
+  // scenario seed, so the same seed gives every controller the same wind and sensor noise.
+  Wind wind(s.wind, s.wind.seed.value_or(deriveSeed(s.seed, "wind")));
+  Gps gps(s.gps, s.gps.seed.value_or(deriveSeed(s.seed, "gps")));
+  Estimator estimator(s.estimator, vp.gravity_m_s2, s.estimator.seed.value_or(deriveSeed(s.seed, "estimator")));
 
   const ReferenceSample ref0 = traj.sample(0.0);
   StateVector x = hoverState(vp, ref0.p_W, ref0.yaw_rad);

@@ -110,8 +110,8 @@ TEST(Estimator, TracksAnAcceleratingTrajectoryWithIdealGpsWithinOneCentimetre) {
 
 TEST(Estimator, WithoutLatencyCompensationTheSameFixesWouldCostDecimetres) {
   // Control experiment for the test above: relabel each fix as referring to its arrival time
-  // (what a filter ignoring the latency does); the error grows to several cm (v d = 0.4 m
-  // scaled by the filter gain), which the compensated filter does not show.
+  // (what a filter ignoring the latency does). The filter trusts the ideal GPS (R = 1 mm), so
+  // its error grows to the lag of the fixes, up to v d = 0.4-0.5 m; bound: > 3 cm.
   const GpsParams gps_params = gpsPreset("ideal");
   Gps gps(gps_params, 1);
   Estimator est(noiselessSensors(gps_params), kG, 2);
@@ -128,6 +128,7 @@ TEST(Estimator, WithoutLatencyCompensationTheSameFixesWouldCostDecimetres) {
     if (t > 5.0) worst = std::max(worst, (est.state().p_W - truth.p_W).norm());
   }
   EXPECT_GT(worst, 0.03);
+  std::printf("[ figure ] ideal GPS without latency compensation: max |e| %.4f m\n", worst);
 }
 
 TEST(Estimator, RtkPositionErrorStdFallsInTheBandSetByTheGpsBias) {

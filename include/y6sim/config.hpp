@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -36,11 +38,17 @@ std::string describeNode(const YAML::Node& node);
 /// Loads a YAML file; syntax errors become ConfigError with the parser's line and column.
 YAML::Node loadYamlFile(const std::string& path);
 
+/// Which file each dotted key path came from, when a tree was merged from several files
+/// (scenario includes). A key's file is that of its longest recorded prefix.
+using ConfigOrigins = std::map<std::string, std::string>;
+
 /// One YAML mapping being read strictly. Not copyable into two readers of the same keys.
 class ConfigMap {
  public:
   /// `node` must be a map (else ConfigError at its mark); `path` is its dotted key ("" for root).
-  ConfigMap(YAML::Node node, std::string file, std::string path);
+  /// `origins` (optional) names the file of merged-in subtrees; `file` is the default.
+  ConfigMap(YAML::Node node, std::string file, std::string path,
+            std::shared_ptr<const ConfigOrigins> origins = nullptr);
 
   bool has(const std::string& key) const;
 
@@ -86,6 +94,10 @@ class ConfigMap {
                            const std::string& got = {}) const;
 
   const std::string& file() const { return file_; }
+  /// The file that provided the dotted key path `key_path`.
+  const std::string& fileOf(const std::string& key_path) const;
+  /// The items of a list of maps, each read strictly with path `key[i]`.
+  std::vector<ConfigMap> mapList(const std::string& key, std::size_t min_size = 0);
   const std::string& path() const { return path_; }
   std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   YAML::Mark mark() const { return node_.Mark(); }
@@ -98,6 +110,7 @@ class ConfigMap {
   std::string file_;
   std::string path_;
   std::set<std::string> used_;
+  std::shared_ptr<const ConfigOrigins> origins_;
 };
 
 }  // namespace y6sim
