@@ -40,12 +40,13 @@ struct StepBound {
   double overshoot_m;  ///< overshoot beyond 5 m (m)
 };
 
-// Stated bounds, from the measured responses with the paper gains (docs/controllers.md) plus
-// margin: pid_fcu 4.5 s / 0.48 m; pid_pos 15.5 s / 0.81 m (its slow integral mode, k_i/k_p ~
-// 0.15 1/s, winds up during the step); ann_pd 3.0 s / 0.01 m.
+// Stated bounds, from the measured responses with the tuned paper gains (docs/controllers.md) plus
+// margin: pid_fcu 4.48 s / 0.48 m; pid_pos 5.87 s / 0.67 m (k_i 1.0 1/s^3, the integral wound up
+// during the step and capped at 1.5 m/s^2; with the starting point k_i 0.3 it was 15.5 s / 0.81 m);
+// ann_pd 2.98 s / 0.02 m.
 StepBound stepBound(const std::string& c) {
   if (c == "pid_fcu") return {6.0, 0.6};
-  if (c == "pid_pos") return {18.0, 1.0};
+  if (c == "pid_pos") return {7.5, 0.85};
   return {4.5, 0.2};
 }
 

@@ -4,12 +4,39 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace y6sim::cli {
 
 void setupVehicleInfo(CLI::App& app, int& exit_code);
+void setupValidate(CLI::App& app, int& exit_code);
+void setupRun(CLI::App& app, int& exit_code);
+void setupCompare(CLI::App& app, int& exit_code);
+void setupSweep(CLI::App& app, int& exit_code);
 
 /// Registers every subcommand.
-inline void setupCommands(CLI::App& app, int& exit_code) { setupVehicleInfo(app, exit_code); }
+inline void setupCommands(CLI::App& app, int& exit_code) {
+  setupRun(app, exit_code);
+  setupCompare(app, exit_code);
+  setupSweep(app, exit_code);
+  setupValidate(app, exit_code);
+  setupVehicleInfo(app, exit_code);
+}
+
+/// Splits "a,b,c".
+std::vector<std::string> splitList(const std::string& text);
+
+/// A one-line progress display on stderr when it is a terminal ("\r[12/60] ...").
+class Progress {
+ public:
+  explicit Progress(std::size_t total);
+  void done(const std::string& what);
+  void finish();
+
+ private:
+  std::size_t total_, count_ = 0;
+  bool tty_;
+};
 
 }  // namespace y6sim::cli

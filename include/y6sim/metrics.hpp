@@ -1,0 +1,120 @@
+// Tracking metrics of a run (design.md section 8), for the whole run and per named segment, from
+// the truth state.
+//
+// Inputs: the truth samples of a run (time t (s), position p_W and reference p_ref_W (m),
+// velocity v_W (m/s), tilt (deg), normally the inner-tick vectors of `RunResult`), the named
+// time segments of the reference, the reference path as a polyline (m) and the metric sample
+// rate (Hz). Output: one `Metrics` per segment, "whole" first. Plain data in, data out; no
+// dependency on the simulation or the trajectory types.
+//
+// Sampling: every metric is computed on a fixed-rate grid t_j = t_0 + j / sample_rate_hz
+// (t_0 the first sample time, up to the last sample time), with p, p_ref, v and tilt linearly
+// interpolated between the input samples, so that results do not depend on the input tick rate
+// and every sample carries the same weight in time. A segment holds the grid points with
+// t_start_s <= t_j < t_end_s. The acceleration is the central difference of the interpolated
+// truth velocity between the neighbouring grid points, (v_{j+1} - v_{j-1}) / (2 / rate)
+// (one-sided at the two ends of the run), so a velocity kink at a zero-order-hold tick or a very
+// short last tick cannot create a spike. Only the leading run of finite samples is used (a
+// diverged run's last, non-finite state is dropped). docs/metrics.md has the definitions and
+// how they map to the paper's table columns.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace y6sim {
+
+/// A named time interval of the reference: grid points with t_start_s <= t < t_end_s.
+struct MetricSegment {
+  std::string name;
+  double t_start_s = 0.0;  ///< first time included (s)
+  double t_end_s = 0.0;    ///< first time excluded (s)
+};
+
+/// Views of the truth samples of one run; all vectors have the same length, t_s non-decreasing.
+/// The referenced vectors must outlive the call (e.g. bind to a `RunResult`'s members).
+struct FlightSamples {
+  const std::vector<double>& t_s;                ///< sample times (s)
+  const std::vector<Eigen::Vector3d>& p_W;       ///< truth position (m)
+  const std::vector<Eigen::Vector3d>& p_ref_W;   ///< reference position at the same times (m)
+  const std::vector<Eigen::Vector3d>& v_W;       ///< truth velocity (m/s)
+  const std::vector<double>& tilt_deg;           ///< angle between z_B and z_W (deg)
+};
+
+/// Metrics over the grid points of one segment; all NaN (and samples = 0) for an empty segment.
+/// Time-indexed error e(t) = p(t) - p_ref(t).
+struct Metrics {
+  // Time-indexed errors
+  double euclidean_m = 0.0;        ///< mean_t |e|_2 (m)
+  double rmse_m = 0.0;             ///< sqrt(mean_t |e|_2^2) (m)
+  double mae_m = 0.0;              ///< mean_t (|e_x| + |e_y| + |e_z|) (m)
+  double std_m = 0.0;              ///< population standard deviation over t of |e|_2 (m)
+  // Path errors
+  double contour_m = 0.0;          ///< mean_t distance from p(t) to the whole reference polyline (m)
+  double max_deviation_m = 0.0;    ///< max_t of that distance (m)
+  // Extremes
+  double max_speed_m_s = 0.0;      ///< max_t |v| (m/s)
+  double max_accel_m_s2 = 0.0;     ///< max_t |dv/dt|, central difference at the grid rate (m/s^2)
+  double max_tilt_deg = 0.0;       ///< max_t tilt (deg)
+  // Extent
+  double duration_s = 0.0;         ///< flown time inside the segment (s): the overlap of
+                                   ///< [t_start, t_end) with the run's sample span; 0 if none
+  std::size_t samples = 0;         ///< grid points in the segment
+};
+
+struct SegmentMetrics {
+  std::string segment;  ///< "whole" or the segment's name
+  Metrics m;
+};
+
+/// Metrics for the whole run (named "whole", first) and for each segment in the given order.
+/// `path_polyline` is the whole reference path (contour is measured to all of it, not only to
+/// the segment's part); empty: contour and max_deviation are NaN. No samples: every entry is
+/// empty (NaN). Throws std::invalid_argument for vectors of different lengths, decreasing
+/// times, a rate that is not finite and > 0, or a segment with t_end_s < t_start_s.
+std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const std::vector<MetricSegment>& segments,
+                                           const std::vector<Eigen::Vector3d>& path_polyline,
+                                           double sample_rate_hz);
+
+/// One metric for tables and JSON: its key, unit and one-line definition.
+struct MetricDefinition {
+  std::string name;        ///< key, e.g. "contour"
+  std::string unit;        ///< e.g. "m", "m/s^2", "" for counts
+  std::string definition;  ///< one line
+};
+
+/// All metrics in table order: euclidean, rmse, mae, std, contour, max_deviation, max_speed,
+/// max_accel, max_tilt_deg, duration, samples.
+const std::vector<MetricDefinition>& metricDefinitions();
+
+/// The value of the metric with key `name` (samples as a double). Throws std::invalid_argument
+/// naming the key and the valid keys when it is unknown.
+double metricValue(const Metrics& m, const std::string& name);
+
+/// Exact distance from points to a polyline (m), in O(log M) per query for a query near the
+/// path: a bounding-volume hierarchy of axis-aligned boxes over runs of consecutive polyline
+/// segments, searched branch-and-bound (a box farther than the best distance found is skipped,
+/// so the result is the exact minimum over all segments). One point: distance to that point.
+class PolylineDistance {
+ public:
+  /// Throws std::invalid_argument for an empty or non-finite polyline.
+  explicit PolylineDistance(std::vector<Eigen::Vector3d> polyline_W);
+  /// Distance from p_W to the nearest point of the polyline (m); NaN if p_W is not finite.
+  double operator()(const Eigen::Vector3d& p_W) const;
+
+ private:
+  struct Node {
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero();  ///< bounding box of the node's segments: min corner (m)
+    Eigen::Vector3d hi = Eigen::Vector3d::Zero();  ///< max corner (m)
+    std::size_t first = 0, last = 0; ///< segment indices [first, last) (segment i: points i, i+1)
+    int left = -1, right = -1;       ///< child nodes; -1 for a leaf
+  };
+  int build(std::size_t first, std::size_t last);
+
+  std::vector<Eigen::Vector3d> points_W_;  ///< polyline vertices (m); one point is doubled
+  std::vector<Node> nodes_;                ///< nodes_[0] is the root
+};
+
+}  // namespace y6sim

@@ -1,0 +1,128 @@
+// `y6sim compare SCENARIO...` and `y6sim sweep SCENARIO --set KEY=V1,V2,...`: batches of
+// flights over controllers and seeds (and values), with tidy CSV and Markdown tables.
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "y6sim/output.hpp"
+#include "y6sim/study.hpp"
+
+namespace y6sim::cli {
+namespace {
+
+struct BatchOptions {
+  std::vector<std::string> scenarios;
+  std::string controllers;  ///< comma list; empty: each scenario's own list
+  std::string seeds;        ///< empty: each scenario's seed
+  unsigned jobs = 0;        ///< 0: all cores
+  std::string out = "results";
+  std::vector<std::string> sets;  ///< fixed overrides
+  std::string sweep;              ///< sweep: KEY=V1,V2,...
+};
+
+/// Writes each finished run's metrics JSON at once, so an interrupted batch keeps them.
+std::function<void(std::size_t, const RunRecord&)> perRunWriter(const std::string& out, Progress& progress) {
+  return [&out, &progress](std::size_t, const RunRecord& r) {
+    std::string stem = out + "/runs/" + r.scenario + "/" + r.controller;
+    if (!r.sweep_value.empty()) stem += "_" + r.sweep_value;
+    writeFileAtomic(stem + "_seed" + std::to_string(r.seed) + ".json", metricsJson(r));
+    progress.done(r.scenario + " " + r.controller + (r.sweep_value.empty() ? "" : " " + r.sweep_value) + " seed " +
+                  std::to_string(r.seed) + ": " + toString(r.status));
+  };
+}
+
+std::vector<std::string> controllersFor(const BatchOptions& o, const Scenario& sc) {
+  if (o.controllers.empty()) return sc.controllers;
+  return splitList(o.controllers);
+}
+
+std::vector<std::uint64_t> seedsFor(const BatchOptions& o, const Scenario& sc) {
+  if (o.seeds.empty()) return {sc.seed};
+  return parseSeeds(o.seeds);
+}
+
+int runCompare(const BatchOptions& o) {
+  std::vector<ConfigOverride> overrides;
+  for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
+  std::vector<std::unique_ptr<Scenario>> scenarios;
+  std::vector<BatchJob> jobs;
+  for (const auto& f : o.scenarios) scenarios.push_back(std::make_unique<Scenario>(loadScenario(f, overrides)));
+  for (const auto& sc : scenarios) {
+    for (const auto& c : controllersFor(o, *sc)) {
+      controllerConfig(sc->gains, c);  // unknown names fail before any flight
+      for (const auto seed : seedsFor(o, *sc)) jobs.push_back({sc.get(), c, seed, ""});
+    }
+  }
+  Progress progress(jobs.size());
+  const std::vector<RunRecord> records = runBatch(jobs, o.jobs, perRunWriter(o.out, progress));
+  progress.finish();
+  writeFileAtomic(o.out + "/compare.csv", tidyCsv(records));
+  writeFileAtomic(o.out + "/tables.md", paperTablesMarkdown(records));
+  std::cout << paperTablesMarkdown(records);
+  std::size_t failed = 0;
+  for (const auto& r : records) failed += r.status == RunStatus::kCompleted ? 0 : 1;
+  std::cout << records.size() << " runs (" << failed << " not completed); wrote " << o.out << "/compare.csv, "
+            << o.out << "/tables.md and " << o.out << "/runs/\n";
+  return 0;
+}
+
+int runSweep(const BatchOptions& o) {
+  const ConfigOverride sweep = parseOverride(o.sweep);
+  const std::vector<std::string> values = splitList(sweep.value);
+  if (values.empty()) throw std::invalid_argument("--set " + sweep.key_path + ": no values");
+  std::vector<ConfigOverride> fixed;
+  for (const auto& s : o.sets) fixed.push_back(parseOverride(s));
+  std::vector<std::unique_ptr<Scenario>> scenarios;
+  std::vector<BatchJob> jobs;
+  for (const auto& v : values) {
+    std::vector<ConfigOverride> ov = fixed;
+    ov.push_back({sweep.key_path, v});
+    scenarios.push_back(std::make_unique<Scenario>(loadScenario(o.scenarios.front(), ov)));
+    const Scenario& sc = *scenarios.back();
+    for (const auto& c : controllersFor(o, sc)) {
+      controllerConfig(sc.gains, c);
+      for (const auto seed : seedsFor(o, sc)) jobs.push_back({&sc, c, seed, v});
+    }
+  }
+  Progress progress(jobs.size());
+  const std::vector<RunRecord> records = runBatch(jobs, o.jobs, perRunWriter(o.out, progress));
+  progress.finish();
+  const std::string base = o.out + "/sweep_" + scenarios.front()->name;
+  writeFileAtomic(base + ".csv", tidyCsv(records, sweep.key_path));
+  const std::string table = sweepTableMarkdown(records, sweep.key_path);
+  writeFileAtomic(base + ".md", table);
+  std::cout << table << "wrote " << base << ".csv and " << base << ".md\n";
+  return 0;
+}
+
+void addBatchOptions(CLI::App* sub, BatchOptions& o) {
+  sub->add_option("--controllers", o.controllers, "comma list (default: the scenario's controllers)");
+  sub->add_option("--seeds", o.seeds, "seeds: N, A-B or a comma list (default: the scenario's seed)");
+  sub->add_option("--jobs", o.jobs, "worker threads (default: all cores)");
+  sub->add_option("--out", o.out, "output folder")->capture_default_str();
+}
+
+}  // namespace
+
+void setupCompare(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<BatchOptions>();
+  CLI::App* sub = app.add_subcommand("compare", "Every controller on every scenario and seed, with the paper's tables");
+  sub->add_option("scenarios", opt->scenarios, "scenario YAML files")->required()->check(CLI::ExistingFile);
+  addBatchOptions(sub, *opt);
+  sub->add_option("--set", opt->sets, "override a scenario key in every scenario: KEY.PATH=VALUE (repeatable)");
+  sub->callback([opt, &exit_code]() { exit_code = runCompare(*opt); });
+}
+
+void setupSweep(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<BatchOptions>();
+  CLI::App* sub = app.add_subcommand("sweep", "A scenario flown for each value of one key (e.g. Table I's neurons)");
+  sub->add_option("scenario", opt->scenarios, "scenario YAML file")->required()->expected(1)->check(CLI::ExistingFile);
+  sub->add_option("--set", opt->sweep, "KEY.PATH=V1,V2,... the swept key and its values")->required();
+  sub->add_option("--fix", opt->sets, "a fixed override KEY.PATH=VALUE (repeatable)");
+  addBatchOptions(sub, *opt);
+  sub->callback([opt, &exit_code]() { exit_code = runSweep(*opt); });
+}
+
+}  // namespace y6sim::cli

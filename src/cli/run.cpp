@@ -1,0 +1,72 @@
+// `y6sim run SCENARIO`: one flight; writes the time-series CSV and the metrics JSON and prints
+// a one-screen summary.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "y6sim/output.hpp"
+#include "y6sim/study.hpp"
+
+namespace y6sim::cli {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string controller;               ///< empty: the scenario's first controller
+  std::optional<std::uint64_t> seed;    ///< absent: the scenario's seed
+  std::string out = "results/runs";
+  std::string integrator;               ///< empty: the scenario's
+  std::vector<std::string> sets;
+};
+
+int runRun(const RunOptions& o) {
+  std::vector<ConfigOverride> overrides;
+  for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
+  if (!o.integrator.empty()) overrides.push_back({"integrator.method", o.integrator});
+  const Scenario sc = loadScenario(o.scenario, overrides);
+  const std::string controller = o.controller.empty() ? sc.controllers.front() : o.controller;
+  controllerConfig(sc.gains, controller);  // rejects an unknown name before flying
+  const std::uint64_t seed = o.seed.value_or(sc.seed);
+
+  RunResult run;
+  const RunRecord r = runAndMeasure(sc, controller, seed, &run, true);
+  const std::string stem = o.out + "/" + sc.name + "/" + controller + "_seed" + std::to_string(seed);
+  writeFileAtomic(stem + ".csv", timeSeriesCsv(run.series));
+  writeFileAtomic(stem + ".json", metricsJson(r));
+
+  std::printf("%s / %s / seed %llu: %s at t = %.2f s%s%s\n", sc.name.c_str(), controller.c_str(),
+              static_cast<unsigned long long>(seed), toString(r.status), r.end_time_s, r.message.empty() ? "" : ": ",
+              r.message.c_str());
+  std::printf("%-14s %8s %8s %8s %8s %8s %8s %9s %9s %8s\n", "segment", "contour", "max_dev", "euclid", "rmse",
+              "mae", "std", "max_v", "max_a", "tilt");
+  for (const auto& s : r.metrics) {
+    const Metrics& m = s.m;
+    std::printf("%-14s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %9.2f %9.2f %8.1f\n", s.segment.c_str(), m.contour_m,
+                m.max_deviation_m, m.euclidean_m, m.rmse_m, m.mae_m, m.std_m, m.max_speed_m_s, m.max_accel_m_s2,
+                m.max_tilt_deg);
+  }
+  std::printf("(m, m/s, m/s^2, deg)  integrator: %ld steps, %ld RHS evaluations; %.2f s wall, %.0fx real time\n",
+              r.integrator_stats.steps, r.integrator_stats.rhs_evals, r.wall_s,
+              r.wall_s > 0 ? r.end_time_s / r.wall_s : 0.0);
+  std::printf("wrote %s.csv and %s.json\n", stem.c_str(), stem.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void setupRun(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* sub = app.add_subcommand("run", "Fly one scenario with one controller and seed");
+  sub->add_option("scenario", opt->scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  sub->add_option("--controller", opt->controller, "pid_fcu, pid_pos or ann_pd (default: the scenario's first)");
+  sub->add_option("--seed", opt->seed, "seed of wind and sensor noise (default: the scenario's)");
+  sub->add_option("--out", opt->out, "output folder")->capture_default_str();
+  sub->add_option("--integrator", opt->integrator, "cvode or rk4 (default: the scenario's)")
+      ->check(CLI::IsMember({"cvode", "rk4"}));
+  sub->add_option("--set", opt->sets, "override a scenario key: KEY.PATH=VALUE (repeatable)");
+  sub->callback([opt, &exit_code]() { exit_code = runRun(*opt); });
+}
+
+}  // namespace y6sim::cli

@@ -1,0 +1,53 @@
+// `y6sim validate FILE...`: checks scenario, vehicle or gains files without flying.
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "y6sim/scenario.hpp"
+
+namespace y6sim::cli {
+namespace {
+
+struct ValidateOptions {
+  std::vector<std::string> files;
+};
+
+int runValidate(const ValidateOptions& o) {
+  int failures = 0;
+  for (const auto& f : o.files) {
+    try {
+      // A file with a trajectory is a scenario; otherwise it is a fragment meant for include
+      // (vehicle and/or gains blocks), validated by the same readers.
+      const MergedYaml merged = loadMergedYaml(f);
+      const YAML::Node& root = merged.root;
+      if (root["trajectory"]) {
+        const Scenario sc = loadScenario(f);
+        std::cout << f << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s)\n";
+      } else {
+        ConfigMap m(merged.root, f, "", merged.origins);
+        if (m.has("vehicle")) {
+          ConfigMap v = m.map("vehicle");
+          loadVehicle(v);
+        }
+        loadGains(m);
+        m.finish();
+        std::cout << f << ": ok\n";
+      }
+    } catch (const std::exception& e) {
+      std::cerr << e.what() << '\n';
+      ++failures;
+    }
+  }
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void setupValidate(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<ValidateOptions>();
+  CLI::App* sub = app.add_subcommand("validate", "Check scenario, vehicle or gains files without flying");
+  sub->add_option("files", opt->files, "YAML files")->required();
+  sub->callback([opt, &exit_code]() { exit_code = runValidate(*opt); });
+}
+
+}  // namespace y6sim::cli
