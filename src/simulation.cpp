@@ -51,6 +51,7 @@ std::vector<std::string> seriesColumns(const Controller& c) {
   for (int i = 1; i <= kNumRotors; ++i) cols.push_back("rotor_" + std::to_string(i));
   add3("wind");
   add3("gps");
+  add3("gps_err");
   add3("est_p");
   add3("est_v");
   add3("a_des");
@@ -120,6 +121,7 @@ RunResult runSimulation(const SimulationSetup& s) {
   sp.thrust_N = vp.mass_kg * vp.gravity_m_s2;
   sp.q_sp_WB = quaternionOf(x);
   Eigen::Vector3d last_fix = Eigen::Vector3d::Constant(std::nan(""));
+  Eigen::Vector3d last_fix_error = last_fix;
 
   for (long k = 0; k <= n_ticks; ++k) {
     const double t = k * dt_in;
@@ -131,6 +133,7 @@ RunResult runSimulation(const SimulationSetup& s) {
     if (auto fix = gps.poll(t)) {
       estimator.correct(*fix);
       last_fix = fix->p_W;
+      last_fix_error = fix->error_W;
     }
     const EstimatedState& est = estimator.state();
 
@@ -206,6 +209,7 @@ RunResult runSimulation(const SimulationSetup& s) {
       put(x.segment<6>(sx::kRotor));
       put(wind_W);
       put(last_fix);
+      put(last_fix_error);
       put(est.p_W);
       put(est.v_W);
       put(sp.a_des_W);

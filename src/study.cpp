@@ -43,6 +43,8 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   const std::vector<Eigen::Vector3d> p = tail(run.p_W), p_ref = tail(run.p_ref_W), v = tail(run.v_W);
   const FlightSamples flight{t_s, p, p_ref, v, tilt};
   r.metrics = computeMetrics(flight, segments, traj.pathPolyline(0.05), scenario.metrics_rate_hz);
+  r.segments = traj.segments();
+  r.metrics_start_s = scenario.metrics_start_s;
   if (result) *result = std::move(run);
   return r;
 }
@@ -55,10 +57,16 @@ std::string metricsJson(const RunRecord& r) {
   o << "  \"status\": " << jsonString(toString(r.status)) << ",\n  \"message\": " << jsonString(r.message)
     << ",\n  \"end_time_s\": " << formatNumber(r.end_time_s) << ",\n  \"integrator\": {\"steps\": "
     << r.integrator_stats.steps << ", \"rhs_evals\": " << r.integrator_stats.rhs_evals << ", \"resets\": "
-    << r.integrator_stats.resets << "},\n  \"segments\": [\n";
+    << r.integrator_stats.resets << "},\n  \"metrics_start_s\": " << formatNumber(r.metrics_start_s)
+    << ",\n  \"trajectory_segments\": [";
+  for (std::size_t i = 0; i < r.segments.size(); ++i) {
+    o << (i ? ", " : "") << "{\"name\": " << jsonString(r.segments[i].name) << ", \"t_start_s\": "
+      << formatNumber(r.segments[i].t_start_s) << ", \"t_end_s\": " << formatNumber(r.segments[i].t_end_s) << "}";
+  }
+  o << "],\n  \"segments\": [\n";
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const SegmentMetrics& s = r.metrics[i];
-    o << "    {\"segment\": " << jsonString(s.segment) << ", \"samples\": " << s.m.samples;
+    o << "    {\"segment\": " << jsonString(s.segment);
     for (const auto& d : metricDefinitions()) {
       const double v = metricValue(s.m, d.name);
       o << ", " << jsonString(d.name) << ": " << (std::isfinite(v) ? formatNumber(v) : "null");

@@ -29,6 +29,8 @@ struct RunRecord {
   std::string message;
   double end_time_s = 0.0;
   std::vector<SegmentMetrics> metrics;  ///< "whole" first, then each segment
+  std::vector<TrajectorySegment> segments;  ///< the trajectory's named elements and their times
+  double metrics_start_s = 0.0;             ///< metrics use the truth from this time on (s)
   double controller_ms_per_update = 0.0;  ///< measured wall time per position update (not deterministic)
   double wall_s = 0.0;                    ///< wall time of the run (not deterministic)
   IntegratorStats integrator_stats;

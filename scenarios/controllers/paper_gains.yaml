@@ -1,7 +1,7 @@
 # Gains of the three position controllers and of the shared inner loop, used by every scenario.
 # Tuned only on the tuning set of tests/test_tuning.cpp (hover 20 s, 5 m steps on x, y and z, a
 # slow 10 m x 5 m figure-eight; ideal sensors and no wind, and again with 5 m/s wind + Dryden, RTK
-# GPS and the Kalman estimator), never on the paper scenarios (design.md section 6, tuning protocol).
+# GPS and the Kalman estimator), never on the paper scenarios (design.md 6, tuning protocol).
 # docs/controllers.md has the candidates tried, their figures and the rationale.
 
 inner_loop:                 # PX4 multicopter defaults (mc_att_control, mc_rate_control)
