@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <set>
+#include <sstream>
 
 #include "y6sim/estimator.hpp"
 #include "y6sim/gps.hpp"
@@ -109,17 +110,14 @@ void applyOverride(MergedYaml& m, const ConfigOverride& o) {
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
-  YAML::Node node = m.root;
+  YAML::Node node;
+  node.reset(m.root);
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     const YAML::Node& cnode = node;
-    YAML::Node next = cnode[parts[i]];
-    if (!next) {
-      node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = cnode[parts[i]];
-    } else if (!next.IsMap()) {
-      throw ConfigError("--set " + o.key_path + ": '" + parts[i] + "' is not a map");
-    }
-    node = next;
+    if (!cnode[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node child = node[parts[i]];
+    if (!child.IsMap()) throw ConfigError("--set " + o.key_path + ": '" + parts[i] + "' is not a map");
+    node.reset(child);  // rebind the handle (operator= would overwrite the node's content)
   }
   node[parts.back()] = value;
   (*m.origins)[o.key_path] = "--set " + o.key_path;
@@ -129,6 +127,26 @@ void applyOverride(MergedYaml& m, const ConfigOverride& o) {
 double trajectoryAltitude(const Trajectory& t) { return t.sample(0.0).p_W.z(); }
 
 }  // namespace
+
+void validateFragment(const std::string& path) {
+  const MergedYaml merged = loadMergedYaml(path);
+  ConfigMap root(merged.root, path, "", merged.origins);
+  if (root.has("vehicle")) {
+    ConfigMap v = root.map("vehicle");
+    loadVehicle(v);
+  }
+  loadGains(root);
+  Scenario scratch;
+  // Without a trajectory the turbulence altitude defaults to a nominal 10 m.
+  loadEnvironmentBlocks(root, 10.0, scratch);
+  if (root.has("metrics")) {
+    ConfigMap mm = root.map("metrics");
+    mm.inRange("sample_rate_hz", 1.0, scratch.setup.rates.inner_hz, 50.0);
+    mm.nonNegative("start_s", 0.0);
+    mm.finish();
+  }
+  root.finish();
+}
 
 ConfigOverride parseOverride(const std::string& text) {
   const std::size_t eq = text.find('=');
@@ -181,7 +199,24 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     ConfigMap t = root.map("trajectory");
     sc.setup.trajectory = loadTrajectory(t);
   }
-  const double altitude = trajectoryAltitude(*sc.setup.trajectory);
+  loadEnvironmentBlocks(root, trajectoryAltitude(*sc.setup.trajectory), sc);
+  {
+    ConfigMap mm = root.mapOrEmpty("metrics");
+    sc.metrics_rate_hz = mm.inRange("sample_rate_hz", 1.0, sc.setup.rates.inner_hz, sc.metrics_rate_hz);
+    sc.metrics_start_s = mm.nonNegative("start_s", 0.0);
+    if (sc.metrics_start_s >= sc.setup.trajectory->duration_s()) {
+      std::ostringstream what;
+      what << "must be before the end of the trajectory (" << sc.setup.trajectory->duration_s() << " s)";
+      mm.fail("start_s", what.str(), describeNode(mm.node("start_s")));
+    }
+    mm.finish();
+  }
+  sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
+  root.finish();
+  return sc;
+}
+
+void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
   {
     ConfigMap w = root.mapOrEmpty("wind");
     sc.setup.wind = loadWind(w, altitude);
@@ -212,20 +247,6 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     io.max_steps = i.integer("max_steps", 10, 100000000, 100000);
     i.finish();
   }
-  {
-    ConfigMap mm = root.mapOrEmpty("metrics");
-    sc.metrics_rate_hz = mm.inRange("sample_rate_hz", 1.0, sc.setup.rates.inner_hz, sc.metrics_rate_hz);
-    sc.metrics_start_s = mm.nonNegative("start_s", 0.0);
-    if (sc.metrics_start_s >= sc.setup.trajectory->duration_s()) {
-      mm.fail("start_s", "must be before the end of the trajectory (" +
-                             std::to_string(sc.setup.trajectory->duration_s()) + " s)",
-              std::to_string(sc.metrics_start_s));
-    }
-    mm.finish();
-  }
-  sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
-  root.finish();
-  return sc;
 }
 
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed) {

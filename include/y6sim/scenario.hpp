@@ -47,6 +47,13 @@ struct Scenario {
 /// Loads, merges and validates a scenario file (ConfigError on any problem).
 Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
 
+/// Reads the wind, gps, estimator, rates and integrator blocks into `sc.setup` (scenario and
+/// fragment files share it); `altitude` is the default turbulence altitude (m).
+void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc);
+
+/// Validates a file meant for `include:` (vehicle, gains and environment blocks, no trajectory).
+void validateFragment(const std::string& path);
+
 /// The simulation setup of one controller and seed of a scenario.
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
 

@@ -16,22 +16,20 @@ int runValidate(const ValidateOptions& o) {
   int failures = 0;
   for (const auto& f : o.files) {
     try {
-      // A file with a trajectory is a scenario; otherwise it is a fragment meant for include
-      // (vehicle and/or gains blocks), validated by the same readers.
+      // A file with any scenario-level key is a scenario; otherwise it is a fragment meant for
+      // include (vehicle, gains or environment blocks), validated by the same readers.
       const MergedYaml merged = loadMergedYaml(f);
       const YAML::Node& root = merged.root;
-      if (root["trajectory"]) {
+      bool scenario = false;
+      for (const char* key : {"trajectory", "name", "description", "controllers", "seed", "duration_s"}) {
+        scenario = scenario || static_cast<bool>(root[key]);
+      }
+      if (scenario) {
         const Scenario sc = loadScenario(f);
         std::cout << f << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s)\n";
       } else {
-        ConfigMap m(merged.root, f, "", merged.origins);
-        if (m.has("vehicle")) {
-          ConfigMap v = m.map("vehicle");
-          loadVehicle(v);
-        }
-        loadGains(m);
-        m.finish();
-        std::cout << f << ": ok\n";
+        validateFragment(f);
+        std::cout << f << ": ok (include fragment)\n";
       }
     } catch (const std::exception& e) {
       std::cerr << e.what() << '\n';

@@ -1,0 +1,15 @@
+# bad_empty_trajectory.yaml: one fault (see tests/test_scenario.cpp).
+include:
+  - ../../../scenarios/vehicles/y6_default.yaml
+  - ../../../scenarios/controllers/paper_gains.yaml
+name: base
+controllers: [pid_pos, ann_pd]
+seed: 4
+wind:
+  speed_m_s: 2.0
+  direction_from_deg: 90.0
+gps:
+  preset: rtk
+trajectory:
+  kind: sequence
+  elements: []
