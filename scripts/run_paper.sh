@@ -1,14 +1,36 @@
 #!/usr/bin/env bash
-# The main job: the paper's comparisons, written to results/. Grows with the project: today it
-# checks the vehicle and records the core benchmark; the closed-loop comparisons (Tables I-III)
-# are added as their commands land (see README, "Status").
+# The main job: the paper's comparisons, written to results/.
+#   results/compare.csv, results/tables.md   Tables II and III (20 seeds per controller)
+#   results/sweep_circle_5m.{csv,md}         Table I (hidden-neuron sweep, 5 seeds)
+#   results/series/<scenario>/...            time series of one seed per controller (figures)
+#   results/figures/*.png, results/REPORT.md  figures and the reproduction report
+#   results/vehicle.txt, results/bench.json  the vehicle's derived figures, the benchmarks
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${BUILD_DIR:-build}
+y6sim="$bin/y6sim"
+seeds=${Y6SIM_SEEDS:-1-20}
 mkdir -p results
-"$bin/y6sim" vehicle-info scenarios/vehicles/y6_default.yaml | tee results/vehicle.txt
+"$y6sim" vehicle-info scenarios/vehicles/y6_default.yaml > results/vehicle.txt
+"$y6sim" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
+  --seeds "$seeds" --out results
+"$y6sim" sweep scenarios/circle_5m.yaml --set ann_pd.ann.hidden_neurons=3,9,20,50,100,500 \
+  --controllers ann_pd --seeds 1-5 --out results
+for c in pid_fcu pid_pos ann_pd; do
+  for s in zigzag_line circle; do
+    "$y6sim" run "scenarios/$s.yaml" --controller "$c" --seed 1 --out results/series > /dev/null
+  done
+done
 if [ -x "$bin/y6sim_bench" ]; then
   "$bin/y6sim_bench" --benchmark_out=results/bench.json.tmp --benchmark_out_format=json \
-    --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+    --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > /dev/null
   mv results/bench.json.tmp results/bench.json
 fi
+if [ -f scripts/plot.py ]; then
+  /usr/bin/python3 scripts/plot.py --series results/series --scenario zigzag_line \
+    --sweep results/sweep_circle_5m.csv --out results/figures
+fi
+if [ -f scripts/report.py ]; then
+  /usr/bin/python3 scripts/report.py --results results --scenarios scenarios
+fi
+echo "results/ written"

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Regenerates tests/golden/paper_metrics.csv on purpose (after a deliberate model or controller
+# change): the paper scenarios, every controller, seeds 1-2, selected metrics per segment, each
+# with its tolerance band (2 % of the value plus 0.005 in the metric's unit).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${BUILD_DIR:-build}/y6sim
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$bin" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
+  --controllers pid_fcu,pid_pos,ann_pd --seeds 1-2 --out "$tmp/paper" > /dev/null
+"$bin" compare scenarios/circle_5m.yaml --controllers pid_fcu,pid_pos,ann_pd --seeds 1-2 --out "$tmp/c5" > /dev/null
+{
+  echo "scenario,controller,seed,segment,metric,value,band"
+  for f in "$tmp/paper/compare.csv" "$tmp/c5/compare.csv"; do
+    awk -F, 'NR > 1 && ($6 == "contour" || $6 == "euclidean" || $6 == "mae" || $6 == "std" ||
+                        $6 == "max_speed" || $6 == "max_accel" || $6 == "max_tilt_deg") && $7 != "nan" {
+      v = $7 + 0; a = v < 0 ? -v : v;
+      printf "%s,%s,%s,%s,%s,%s,%.6g\n", $1, $2, $3, $5, $6, $7, 0.02 * a + 0.005 }' "$f"
+  done
+} > tests/golden/paper_metrics.csv.tmp
+mv tests/golden/paper_metrics.csv.tmp tests/golden/paper_metrics.csv
+echo "wrote tests/golden/paper_metrics.csv ($(($(wc -l < tests/golden/paper_metrics.csv) - 1)) rows)"

@@ -1,0 +1,140 @@
+// Determinism: the same binary, scenario and seed give byte-identical files, whatever the number
+// of worker threads; and the paper scenarios' metrics stay inside their golden bands.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "test_helpers.hpp"
+#include "y6sim/study.hpp"
+
+namespace y6sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// All files under `dir`, relative path -> content.
+std::map<std::string, std::string> readTree(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = readFile(e.path());
+  }
+  return out;
+}
+
+int runBinary(const std::string& args) {
+  const std::string cmd = std::string(Y6SIM_BINARY) + " " + args + " > /dev/null 2>&1";
+  return std::system(cmd.c_str());
+}
+
+TEST(Determinism, CompareIsByteIdenticalTwiceAndAcrossWorkerCounts) {
+  const fs::path work = fs::temp_directory_path() / ("y6sim_determinism_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  const std::string scenario = test::sourcePath("tests/data/scenarios/ok_base.yaml");
+  const std::string common = "compare " + scenario +
+                             " --controllers pid_fcu,pid_pos,ann_pd --seeds 1-3 --set wind.turbulence=dryden --out ";
+  ASSERT_EQ(runBinary(common + (work / "a").string() + " --jobs 1"), 0);
+  ASSERT_EQ(runBinary(common + (work / "b").string() + " --jobs 2"), 0);
+  ASSERT_EQ(runBinary(common + (work / "c").string() + " --jobs 2"), 0);
+  const auto a = readTree(work / "a"), b = readTree(work / "b"), c = readTree(work / "c");
+  EXPECT_EQ(a.size(), 2u + 9u);  // compare.csv, tables.md and one JSON per run
+  EXPECT_GT(a.at("compare.csv").size(), 1000u);
+  for (const auto& [name, content] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    EXPECT_TRUE(content == b.at(name)) << name << " differs between --jobs 1 and --jobs 2";
+    EXPECT_TRUE(content == c.at(name)) << name << " differs between two identical runs";
+  }
+  // The time series of `run` too.
+  ASSERT_EQ(runBinary("run " + scenario + " --controller ann_pd --seed 2 --out " + (work / "r1").string()), 0);
+  ASSERT_EQ(runBinary("run " + scenario + " --controller ann_pd --seed 2 --out " + (work / "r2").string()), 0);
+  EXPECT_TRUE(readTree(work / "r1") == readTree(work / "r2"));
+  fs::remove_all(work);
+}
+
+TEST(Determinism, SameSeedSameWindForEveryController) {
+  // Common random numbers: the wind each controller meets depends on the seed only.
+  const Scenario sc = loadScenario(test::sourcePath("scenarios/zigzag.yaml"));
+  std::vector<std::vector<double>> winds;
+  for (const char* c : {"pid_fcu", "ann_pd"}) {
+    SimulationSetup s = setupFor(sc, c, 7);
+    s.duration_s = 10.0;
+    const RunResult r = runSimulation(s);
+    const int wy = r.series.column("wind_y");
+    ASSERT_GE(wy, 0);
+    std::vector<double> w;
+    for (const auto& row : r.series.rows) w.push_back(row[wy]);
+    winds.push_back(w);
+  }
+  ASSERT_EQ(winds[0].size(), winds[1].size());
+  EXPECT_EQ(winds[0], winds[1]);
+}
+
+/// Golden metrics: tests/golden/paper_metrics.csv, rows scenario,controller,seed,segment,metric,
+/// value,band, regenerated on purpose by scripts/regenerate_golden.sh. A band absorbs the
+/// last-bit differences between compilers and libm versions, not model changes.
+TEST(Golden, PaperScenarioMetricsStayInTheirBands) {
+  std::ifstream in(test::sourcePath("tests/golden/paper_metrics.csv"));
+  ASSERT_TRUE(in) << "missing tests/golden/paper_metrics.csv (run scripts/regenerate_golden.sh)";
+  std::string line;
+  std::getline(in, line);
+  struct Row {
+    std::string segment, metric;
+    double value, band;
+  };
+  std::map<std::tuple<std::string, std::string, std::uint64_t>, std::vector<Row>> expected;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string scenario, controller, seed, segment, metric, value, band;
+    std::getline(ss, scenario, ',');
+    std::getline(ss, controller, ',');
+    std::getline(ss, seed, ',');
+    std::getline(ss, segment, ',');
+    std::getline(ss, metric, ',');
+    std::getline(ss, value, ',');
+    std::getline(ss, band, ',');
+    expected[{scenario, controller, std::stoull(seed)}].push_back({segment, metric, std::stod(value), std::stod(band)});
+  }
+  ASSERT_GE(expected.size(), 12u);
+  std::map<std::string, std::unique_ptr<Scenario>> scenarios;
+  std::vector<BatchJob> jobs;
+  for (const auto& [key, rows] : expected) {
+    const std::string& name = std::get<0>(key);
+    if (!scenarios.count(name)) {
+      scenarios[name] = std::make_unique<Scenario>(loadScenario(test::sourcePath("scenarios/" + name + ".yaml")));
+    }
+    jobs.push_back({scenarios[name].get(), std::get<1>(key), std::get<2>(key), ""});
+  }
+  const std::vector<RunRecord> records = runBatch(jobs, 0);
+  std::size_t checked = 0;
+  for (const auto& r : records) {
+    EXPECT_EQ(r.status, RunStatus::kCompleted) << r.scenario << " " << r.controller << " seed " << r.seed;
+    for (const auto& row : expected.at({r.scenario, r.controller, r.seed})) {
+      const auto seg = std::find_if(r.metrics.begin(), r.metrics.end(),
+                                    [&](const SegmentMetrics& s) { return s.segment == row.segment; });
+      ASSERT_NE(seg, r.metrics.end()) << row.segment;
+      const double got = metricValue(seg->m, row.metric);
+      EXPECT_LE(std::abs(got - row.value), row.band)
+          << r.scenario << " / " << r.controller << " / seed " << r.seed << " / " << row.segment << ": " << row.metric
+          << " = " << got << ", golden " << row.value << " +/- " << row.band;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100u);
+}
+
+}  // namespace
+}  // namespace y6sim
