@@ -91,9 +91,17 @@ int runSweep(const BatchOptions& o) {
   progress.finish();
   const std::string base = o.out + "/sweep_" + scenarios.front()->name;
   writeFileAtomic(base + ".csv", tidyCsv(records, sweep.key_path));
+  // Measured compute time per position-controller update: wall-clock, so not deterministic,
+  // kept out of the CSV above (which is byte-identical run to run).
+  std::string timing = "scenario,controller,seed," + sweep.key_path + ",controller_ms_per_update\n";
+  for (const auto& r : records) {
+    timing += r.scenario + "," + r.controller + "," + std::to_string(r.seed) + "," + r.sweep_value + "," +
+              formatNumber(r.controller_ms_per_update, 4) + "\n";
+  }
+  writeFileAtomic(base + "_timing.csv", timing);
   const std::string table = sweepTableMarkdown(records, sweep.key_path);
   writeFileAtomic(base + ".md", table);
-  std::cout << table << "wrote " << base << ".csv and " << base << ".md\n";
+  std::cout << table << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
   return 0;
 }
 
