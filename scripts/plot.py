@@ -221,7 +221,7 @@ def run_title(scenario, runs):
 def fig5_trajectory_3d(runs, scenario, out_dir):
     name = "fig5_trajectory_3d"
     fig = new_figure(name)
-    ax = fig.add_subplot(projection="3d")
+    ax = fig.add_axes((0.02, 0.05, 0.93, 0.85), projection="3d")
     ref = runs[0].vec("p_ref")
     ax.plot(ref[:, 0], ref[:, 1], ref[:, 2], **REF_STYLE)
     for r in runs:
@@ -233,7 +233,7 @@ def fig5_trajectory_3d(runs, scenario, out_dir):
     # zig-zag; the box is not to scale (a 125 m x 10 m flight drawn to scale is a line).
     z_mid, z_half = 0.5 * (lo[2] + hi[2]), max(0.5 * (hi[2] - lo[2]), 1.0)
     ax.set_zlim(z_mid - z_half, z_mid + z_half)
-    ax.set_box_aspect((3.0, 1.3, 0.7))
+    ax.set_box_aspect((3.0, 1.3, 0.7), zoom=1.2)
     for seg_name, pt in segment_points(runs[0], segments_of(runs)):
         ax.scatter(*pt, color="black", s=18, depthshade=False)
         ax.text(pt[0], pt[1], pt[2] + 0.25 * z_half, seg_name, fontsize=8, color="0.25")
@@ -244,7 +244,6 @@ def fig5_trajectory_3d(runs, scenario, out_dir):
     fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=4, frameon=False)
     fig.suptitle(f"Fig. 5: trajectory tracking in 3D, {run_title(scenario, runs)}\n"
                  "(axes not to scale; dots: segment starts)")
-    fig.subplots_adjust(left=0.0, right=0.95, bottom=0.06, top=0.90)
     return save(fig, out_dir, name)
 
 
@@ -406,41 +405,60 @@ def environment(runs, scenario, out_dir):
 # ----------------------------------------------------------------------------- Table I
 
 def read_sweep(path):
-    """The sweep as {neurons: {"contour": [..], "euclidean": [..], "ms": [..]}} (per-seed lists
-    for errors; ms from the CSV metric controller_ms_per_update if present, else from the .md
-    table beside or given)."""
+    """The sweep as {N2: {"contour": [..], "euclidean": [..], "ms": [..]}}, per-seed lists.
+    Errors from the tidy CSV; the time per update from the timing CSV beside it
+    (`<base>_timing.csv`, column controller_ms_per_update), else from a metric of that name in
+    the tidy CSV, else from the .md table (one mean per N2)."""
     base, ext = os.path.splitext(path)
-    csv_path = path if ext == ".csv" else base + ".csv"
-    md_path = path if ext == ".md" else base + ".md"
+    if base.endswith("_timing"):
+        base = base[: -len("_timing")]
+    csv_path, md_path, timing_path = base + ".csv", base + ".md", base + "_timing.csv"
     rows = {}
+
+    def row_of(n):
+        return rows.setdefault(n, {"contour": [], "euclidean": [], "ms": []})
+
+    def swept_column(fieldnames, known):
+        key = [c for c in fieldnames if c not in known]
+        if len(key) != 1:
+            raise ValueError(f"expected one swept column, got {key}")
+        return key[0]
+
     if os.path.exists(csv_path):
         with open(csv_path, newline="") as f:
             reader = csv.DictReader(f)
-            key = [c for c in reader.fieldnames
-                   if c not in ("scenario", "controller", "seed", "status", "segment", "metric",
-                                "value")]
-            if len(key) != 1:
-                raise ValueError(f"{csv_path}: expected one swept column, got {key}")
+            key = swept_column(reader.fieldnames, ("scenario", "controller", "seed", "status",
+                                                   "segment", "metric", "value"))
             for row in reader:
                 if row["segment"] != "whole" or row["status"] != "completed":
                     continue
-                n = int(float(row[key[0]]))
-                d = rows.setdefault(n, {"contour": [], "euclidean": [], "ms": []})
-                metric = row["metric"]
-                if metric in ("contour", "euclidean"):
-                    d[metric].append(float(row["value"]))
-                elif metric == "controller_ms_per_update":
+                d = row_of(int(float(row[key])))
+                if row["metric"] in ("contour", "euclidean"):
+                    d[row["metric"]].append(float(row["value"]))
+                elif row["metric"] == "controller_ms_per_update":
                     d["ms"].append(float(row["value"]))
-    if os.path.exists(md_path) and not any(d["ms"] for d in rows.values()):
+    if os.path.exists(timing_path):
+        with open(timing_path, newline="") as f:
+            reader = csv.DictReader(f)
+            key = swept_column(reader.fieldnames, ("scenario", "controller", "seed",
+                                                   "controller_ms_per_update"))
+            timed = {}
+            for row in reader:
+                timed.setdefault(int(float(row[key])), []).append(
+                    float(row["controller_ms_per_update"]))
+            for n, ms in timed.items():
+                row_of(n)["ms"] = ms
+    if os.path.exists(md_path):
         for n, cells in parse_sweep_md(md_path).items():
-            d = rows.setdefault(n, {"contour": [], "euclidean": [], "ms": []})
-            if cells.get("ms") is not None:
+            d = row_of(n)
+            if not d["ms"] and cells.get("ms") is not None:
                 d["ms"] = [cells["ms"]]
             for m in ("contour", "euclidean"):
                 if not d[m] and cells.get(m) is not None:
                     d[m] = [cells[m]]
     if not rows:
-        raise ValueError(f"{path}: no sweep data (looked for {csv_path} and {md_path})")
+        raise ValueError(f"{path}: no sweep data (looked for {csv_path}, {timing_path} and "
+                         f"{md_path})")
     return dict(sorted(rows.items()))
 
 
@@ -492,8 +510,10 @@ def table1_neurons(sweep_path, out_dir):
             continue
         mean = np.array([np.mean(v) for v in vals])
         std = np.array([np.std(v, ddof=1) if len(v) > 1 else 0.0 for v in vals])
+        seeds = min(len(v) for v in vals)
+        spread = f"mean ± std over {seeds} seeds" if seeds > 1 else "one value per N$_2$"
         ax_e.errorbar(n, mean, yerr=std, color=colour, marker=marker, capsize=3,
-                      label=f"{text} (mean ± std over {min(len(v) for v in vals)} seed(s))")
+                      label=f"{text} ({spread})")
     ax_e.set_yscale("log")
     ax_e.set_ylabel("tracking error (m, log)")
     ax_e.set_title("error against hidden neurons N$_2$")

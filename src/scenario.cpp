@@ -178,8 +178,9 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     for (const auto& item : list) {
       const std::string n = item.IsScalar() ? item.Scalar() : "";
       const auto& known = controllerNames();
-      if (std::find(known.begin(), known.end(), n) == known.end()) {
-        root.failAt(item, "controllers", "unknown controller (expected pid_fcu, pid_pos or ann_pd)", describeNode(item));
+      if (std::find(known.begin(), known.end(), n) == known.end() && n != "open_loop") {
+        root.failAt(item, "controllers", "unknown controller (expected pid_fcu, pid_pos, ann_pd or open_loop)",
+                    describeNode(item));
       }
       sc.controllers.push_back(n);
     }
@@ -212,6 +213,17 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     mm.finish();
   }
   sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
+  if (root.has("open_loop")) {
+    ConfigMap ol = root.map("open_loop");
+    const std::string csv = ol.string("commands_csv");
+    const fs::path p = fs::path(ol.fileOf(ol.keyPath("commands_csv"))).parent_path() / csv;
+    if (!fs::exists(p)) ol.fail("commands_csv", "file not found", "'" + csv + "' (" + p.string() + ")");
+    sc.open_loop = std::make_shared<RotorCommandSchedule>(RotorCommandSchedule::fromCsv(p.string()));
+    ol.finish();
+  }
+  if (std::find(sc.controllers.begin(), sc.controllers.end(), "open_loop") != sc.controllers.end() && !sc.open_loop) {
+    root.fail("controllers", "open_loop needs an open_loop: block with commands_csv");
+  }
   root.finish();
   return sc;
 }
@@ -251,7 +263,14 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
 
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed) {
   SimulationSetup s = scenario.setup;
-  s.controller = controllerConfig(scenario.gains, controller);
+  if (controller == "open_loop") {
+    if (!scenario.open_loop) {
+      throw std::invalid_argument("scenario " + scenario.name + " has no open_loop: block (commands_csv)");
+    }
+    s.open_loop = scenario.open_loop;
+  } else {
+    s.controller = controllerConfig(scenario.gains, controller);
+  }
   s.seed = seed;
   return s;
 }

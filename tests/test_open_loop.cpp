@@ -1,7 +1,10 @@
 // The open_loop controller: rotor commands played from a CSV through the truth model.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_helpers.hpp"
+#include "y6sim/scenario.hpp"
 #include "y6sim/simulation.hpp"
 
 namespace y6sim {
@@ -63,6 +66,37 @@ TEST(OpenLoop, MalformedCsvIsRejectedWithLine) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()), repeated + ":3: time must increase, got 0.000000");
   }
+}
+
+}  // namespace
+}  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(OpenLoop, ScenarioWithRotorsOffEndsCrashedNotInAProgramError) {
+  // Given a scenario whose open_loop CSV turns the rotors off at 5 m (Omega_min 100 rad/s stays)
+  const Scenario sc = loadScenario(test::sourcePath("tests/data/open_loop/falls.yaml"));
+  ASSERT_TRUE(sc.open_loop);
+  const RunResult r = runSimulation(setupFor(sc, "open_loop", 1));
+  // Then the run is a result with status crashed, at about the free-fall time sqrt(2 h / g)
+  EXPECT_EQ(r.status, RunStatus::kCrashed);
+  EXPECT_NE(r.message.find("altitude below 0"), std::string::npos) << r.message;
+  EXPECT_GT(r.end_time_s, std::sqrt(2.0 * 5.0 / 9.81));
+  EXPECT_LT(r.end_time_s, 2.0);
+}
+
+TEST(OpenLoop, RollingOverEndsDiverged) {
+  // Given hover, then arm A slowed and arm C sped up: a steady roll torque that flips the vehicle
+  const Scenario base = loadScenario(test::sourcePath("tests/data/open_loop/falls.yaml"));
+  SimulationSetup s = setupFor(base, "open_loop", 1);
+  s.trajectory = makeHover(Eigen::Vector3d(0, 0, 100), 10.0);
+  s.open_loop = std::make_shared<RotorCommandSchedule>(
+      RotorCommandSchedule::fromCsv(test::sourcePath("tests/data/open_loop/roll_flip.csv")));
+  const RunResult r = runSimulation(s);
+  EXPECT_EQ(r.status, RunStatus::kDiverged);
+  EXPECT_NE(r.message.find("beyond 90 deg"), std::string::npos) << r.message;
+  EXPECT_LT(r.end_time_s, 3.0);
 }
 
 }  // namespace

@@ -42,6 +42,9 @@ struct Scenario {
   /// Metrics use the truth from this time on (s): the vehicle starts in trim hover without wind
   /// compensation, and the first seconds of settling into the wind are not part of the study.
   double metrics_start_s = 0.0;
+  /// `open_loop: {commands_csv: FILE}`: rotor commands for the `open_loop` controller (absent:
+  /// that controller is not available in this scenario).
+  std::shared_ptr<const RotorCommandSchedule> open_loop;
 };
 
 /// Loads, merges and validates a scenario file (ConfigError on any problem).
@@ -54,7 +57,9 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc);
 /// Validates a file meant for `include:` (vehicle, gains and environment blocks, no trajectory).
 void validateFragment(const std::string& path);
 
-/// The simulation setup of one controller and seed of a scenario.
+/// The simulation setup of one controller and seed of a scenario. `controller` is one of
+/// controllerNames() or `open_loop` (which needs the scenario's `open_loop:` block);
+/// std::invalid_argument otherwise.
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
 
 /// The merged YAML tree of a file and its includes, with the origin of each key (exposed for

@@ -51,7 +51,7 @@ int runCompare(const BatchOptions& o) {
   for (const auto& f : o.scenarios) scenarios.push_back(std::make_unique<Scenario>(loadScenario(f, overrides)));
   for (const auto& sc : scenarios) {
     for (const auto& c : controllersFor(o, *sc)) {
-      controllerConfig(sc->gains, c);  // unknown names fail before any flight
+      setupFor(*sc, c, 0);  // unknown names fail before any flight
       for (const auto seed : seedsFor(o, *sc)) jobs.push_back({sc.get(), c, seed, ""});
     }
   }
@@ -82,7 +82,7 @@ int runSweep(const BatchOptions& o) {
     scenarios.push_back(std::make_unique<Scenario>(loadScenario(o.scenarios.front(), ov)));
     const Scenario& sc = *scenarios.back();
     for (const auto& c : controllersFor(o, sc)) {
-      controllerConfig(sc.gains, c);
+      setupFor(sc, c, 0);
       for (const auto seed : seedsFor(o, sc)) jobs.push_back({&sc, c, seed, v});
     }
   }

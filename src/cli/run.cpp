@@ -27,7 +27,7 @@ int runRun(const RunOptions& o) {
   if (!o.integrator.empty()) overrides.push_back({"integrator.method", o.integrator});
   const Scenario sc = loadScenario(o.scenario, overrides);
   const std::string controller = o.controller.empty() ? sc.controllers.front() : o.controller;
-  controllerConfig(sc.gains, controller);  // rejects an unknown name before flying
+  setupFor(sc, controller, 0);  // rejects an unknown name before flying
   const std::uint64_t seed = o.seed.value_or(sc.seed);
 
   RunResult run;

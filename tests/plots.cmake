@@ -1,0 +1,18 @@
+# Smoke test of the figure and report scripts (scripts/plot.py, scripts/report.py): short flights
+# of tests/data/plot_smoke.yaml with every controller, a two-value sweep, the figures and the
+# report, checked by tests/test_plots.py. Needs Debian's interpreter, which has matplotlib
+# (python3-matplotlib, installed by scripts/install_deps.sh); the default python3 may not.
+# Included from the top-level CMakeLists.txt after the test block.
+if(Y6SIM_BUILD_TESTS)
+  find_program(Y6SIM_PLOT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(Y6SIM_PLOT_PYTHON)
+    add_test(NAME PlotsSmoke
+             COMMAND ${Y6SIM_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_plots.py
+                     --y6sim $<TARGET_FILE:y6sim>
+                     --source ${CMAKE_CURRENT_SOURCE_DIR}
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/plots_smoke)
+    set_tests_properties(PlotsSmoke PROPERTIES TIMEOUT 120 LABELS plots)
+  else()
+    message(WARNING "/usr/bin/python3 not found: the PlotsSmoke test is not registered")
+  endif()
+endif()
