@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "test_helpers.hpp"
 #include "y6sim/estimator.hpp"
 #include "y6sim/gps.hpp"
 
@@ -317,37 +318,22 @@ TEST(EstimatorConfig, DefaultsFollowTheGps) {
   EXPECT_DOUBLE_EQ(t.gps_std_h_m, 0.03);
 }
 
-struct BadEstimator {
-  const char* yaml;
-  const char* key;
-  const char* location;
-  const char* what;
-};
-
-class EstimatorConfigRejects : public ::testing::TestWithParam<BadEstimator> {};
+class EstimatorConfigRejects : public ::testing::TestWithParam<test::BadBlock> {};
 
 TEST_P(EstimatorConfigRejects, WithKeyAndLine) {
-  try {
-    loadEstimatorText(GetParam().yaml);
-    FAIL() << "accepted:\n" << GetParam().yaml;
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    EXPECT_THAT(msg, HasSubstr(GetParam().key));
-    EXPECT_THAT(msg, HasSubstr(GetParam().location));
-    EXPECT_THAT(msg, HasSubstr(GetParam().what));
-  }
+  test::expectRejected([](const char* yaml) { loadEstimatorText(yaml); }, GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(
     EstimatorConfig, EstimatorConfigRejects,
     ::testing::Values(
-        BadEstimator{"estimator:\n  mode: kalman\n  acel_noise_std_m_s2: 0.1\n", "estimator.acel_noise_std_m_s2",
+        test::BadBlock{"estimator:\n  mode: kalman\n  acel_noise_std_m_s2: 0.1\n", "estimator.acel_noise_std_m_s2",
                      "est.yaml:3:", "unknown key"},
-        BadEstimator{"estimator:\n  gyro_noise_std_rad_s: -0.1\n", "estimator.gyro_noise_std_rad_s", "est.yaml:2:",
+        test::BadBlock{"estimator:\n  gyro_noise_std_rad_s: -0.1\n", "estimator.gyro_noise_std_rad_s", "est.yaml:2:",
                      "must not be negative"},
-        BadEstimator{"estimator:\n  mode: ekf\n", "estimator.mode", "est.yaml:2:", "must be one of kalman, truth"},
-        BadEstimator{"estimator:\n  gps_std_v_m: 0\n", "estimator.gps_std_v_m", "est.yaml:2:", "must be positive"},
-        BadEstimator{"estimator:\n  history_s: 0.15\n", "estimator.history_s", "est.yaml:2:",
+        test::BadBlock{"estimator:\n  mode: ekf\n", "estimator.mode", "est.yaml:2:", "must be one of kalman, truth"},
+        test::BadBlock{"estimator:\n  gps_std_v_m: 0\n", "estimator.gps_std_v_m", "est.yaml:2:", "must be positive"},
+        test::BadBlock{"estimator:\n  history_s: 0.15\n", "estimator.history_s", "est.yaml:2:",
                      "must cover the GPS latency"}));
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "test_helpers.hpp"
 #include "y6sim/gps.hpp"
 
 namespace y6sim {
@@ -163,36 +164,21 @@ TEST(GpsConfig, PresetsAndOverrides) {
   EXPECT_EQ(*ideal.seed, 3u);
 }
 
-struct BadGps {
-  const char* yaml;
-  const char* key;
-  const char* location;
-  const char* what;
-};
-
-class GpsConfigRejects : public ::testing::TestWithParam<BadGps> {};
+class GpsConfigRejects : public ::testing::TestWithParam<test::BadBlock> {};
 
 TEST_P(GpsConfigRejects, WithKeyAndLine) {
-  try {
-    loadGpsText(GetParam().yaml);
-    FAIL() << "accepted:\n" << GetParam().yaml;
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    EXPECT_THAT(msg, HasSubstr(GetParam().key));
-    EXPECT_THAT(msg, HasSubstr(GetParam().location));
-    EXPECT_THAT(msg, HasSubstr(GetParam().what));
-  }
+  test::expectRejected([](const char* yaml) { loadGpsText(yaml); }, GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(
     GpsConfig, GpsConfigRejects,
-    ::testing::Values(BadGps{"gps:\n  preset: rtk\n  noise_std_m: 0.1\n", "gps.noise_std_m", "gps.yaml:3:", "unknown key"},
-                      BadGps{"gps:\n  preset: rtk\n  noise_std_h_m: -0.02\n", "gps.noise_std_h_m", "gps.yaml:3:",
+    ::testing::Values(test::BadBlock{"gps:\n  preset: rtk\n  noise_std_m: 0.1\n", "gps.noise_std_m", "gps.yaml:3:", "unknown key"},
+                      test::BadBlock{"gps:\n  preset: rtk\n  noise_std_h_m: -0.02\n", "gps.noise_std_h_m", "gps.yaml:3:",
                              "must not be negative"},
-                      BadGps{"gps:\n  preset: dgps\n", "gps.preset", "gps.yaml:2:", "must be one of rtk, ideal"},
-                      BadGps{"gps:\n  rate_hz: 0\n", "gps.rate_hz", "gps.yaml:2:", "must be positive"},
-                      BadGps{"gps:\n  dropouts: [[5, 3]]\n", "gps.dropouts[0]", "gps.yaml:2:", "end_s must be after"},
-                      BadGps{"gps:\n  dropouts:\n    - [1, 2, 3]\n", "gps.dropouts[0]", "gps.yaml:3:", "pair"}));
+                      test::BadBlock{"gps:\n  preset: dgps\n", "gps.preset", "gps.yaml:2:", "must be one of rtk, ideal"},
+                      test::BadBlock{"gps:\n  rate_hz: 0\n", "gps.rate_hz", "gps.yaml:2:", "must be positive"},
+                      test::BadBlock{"gps:\n  dropouts: [[5, 3]]\n", "gps.dropouts[0]", "gps.yaml:2:", "end_s must be after"},
+                      test::BadBlock{"gps:\n  dropouts:\n    - [1, 2, 3]\n", "gps.dropouts[0]", "gps.yaml:3:", "pair"}));
 
 }  // namespace
 }  // namespace y6sim

@@ -1,13 +1,41 @@
 // Shared helpers of the test binary: paths into the source tree and the default vehicle.
 #pragma once
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <ostream>
 #include <string>
 
+#include "y6sim/config.hpp"
 #include "y6sim/vehicle.hpp"
 
 namespace y6sim::test {
 
 inline std::string sourcePath(const std::string& relative) { return std::string(Y6SIM_SOURCE_DIR) + "/" + relative; }
+
+/// A malformed YAML block and the parts its ConfigError message must contain.
+struct BadBlock {
+  const char* yaml;
+  const char* key;       ///< dotted key expected in the message
+  const char* location;  ///< "file:line:" expected in the message
+  const char* what;      ///< part of the explanation
+};
+inline void PrintTo(const BadBlock& b, std::ostream* os) { *os << b.key; }
+
+/// Asserts that `load(yaml)` throws a ConfigError naming the key, the location and the rule.
+template <class Load>
+void expectRejected(Load load, const BadBlock& b) {
+  try {
+    load(b.yaml);
+    ADD_FAILURE() << "accepted:\n" << b.yaml;
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_THAT(msg, ::testing::HasSubstr(b.key));
+    EXPECT_THAT(msg, ::testing::HasSubstr(b.location));
+    EXPECT_THAT(msg, ::testing::HasSubstr(b.what));
+  }
+}
 
 inline VehicleParams defaultVehicle() { return loadVehicleFile(sourcePath("scenarios/vehicles/y6_default.yaml")); }
 

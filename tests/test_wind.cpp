@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "test_helpers.hpp"
 #include "y6sim/wind.hpp"
 
 namespace y6sim {
@@ -431,44 +432,29 @@ TEST(WindConfig, EmptyBlockIsCalm) {
   EXPECT_FALSE(p.seed.has_value());
 }
 
-struct BadWind {
-  const char* yaml;
-  const char* key;       ///< dotted key expected in the message
-  const char* location;  ///< "file:line:" expected in the message
-  const char* what;      ///< part of the explanation
-};
-
-class WindConfigRejects : public ::testing::TestWithParam<BadWind> {};
+class WindConfigRejects : public ::testing::TestWithParam<test::BadBlock> {};
 
 TEST_P(WindConfigRejects, WithKeyAndLine) {
-  try {
-    loadWindText(GetParam().yaml);
-    FAIL() << "accepted:\n" << GetParam().yaml;
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    EXPECT_THAT(msg, HasSubstr(GetParam().key));
-    EXPECT_THAT(msg, HasSubstr(GetParam().location));
-    EXPECT_THAT(msg, HasSubstr(GetParam().what));
-  }
+  test::expectRejected([](const char* yaml) { loadWindText(yaml); }, GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(
     WindConfig, WindConfigRejects,
     ::testing::Values(
-        BadWind{"wind:\n  speed_m_s: 5\n  directon_from_deg: 90\n", "wind.directon_from_deg", "wind.yaml:3:", "unknown key"},
-        BadWind{"wind:\n  speed_m_s: -5\n", "wind.speed_m_s", "wind.yaml:2:", "must not be negative"},
-        BadWind{"wind:\n  turbulence: dryden\n  turbulence_sigma_m_s: [1, -0.5, 0.3]\n", "wind.turbulence_sigma_m_s",
+        test::BadBlock{"wind:\n  speed_m_s: 5\n  directon_from_deg: 90\n", "wind.directon_from_deg", "wind.yaml:3:", "unknown key"},
+        test::BadBlock{"wind:\n  speed_m_s: -5\n", "wind.speed_m_s", "wind.yaml:2:", "must not be negative"},
+        test::BadBlock{"wind:\n  turbulence: dryden\n  turbulence_sigma_m_s: [1, -0.5, 0.3]\n", "wind.turbulence_sigma_m_s",
                 "wind.yaml:3:", "negative"},
-        BadWind{"wind:\n  turbulence: dryden\n  turbulence_rate_hz: 0\n", "wind.turbulence_rate_hz", "wind.yaml:3:",
+        test::BadBlock{"wind:\n  turbulence: dryden\n  turbulence_rate_hz: 0\n", "wind.turbulence_rate_hz", "wind.yaml:3:",
                 "must be positive"},
-        BadWind{"wind:\n  turbulence: von_karman\n", "wind.turbulence", "wind.yaml:2:", "must be one of none, dryden"},
-        BadWind{"wind:\n  speed_m_s: 5\n  turbulence_w20_m_s: 5\n", "wind.turbulence_w20_m_s", "wind.yaml:3:",
+        test::BadBlock{"wind:\n  turbulence: von_karman\n", "wind.turbulence", "wind.yaml:2:", "must be one of none, dryden"},
+        test::BadBlock{"wind:\n  speed_m_s: 5\n  turbulence_w20_m_s: 5\n", "wind.turbulence_w20_m_s", "wind.yaml:3:",
                 "only used with turbulence: dryden"},
-        BadWind{"wind:\n  gusts:\n    - amplitude_m_s: 3\n      start_s: 1\n      duration_s: -2\n",
+        test::BadBlock{"wind:\n  gusts:\n    - amplitude_m_s: 3\n      start_s: 1\n      duration_s: -2\n",
                 "wind.gusts[0].duration_s", "wind.yaml:5:", "must be positive"},
-        BadWind{"wind:\n  gusts:\n    - {amplitude_m_s: 3, start_s: 1, duration_s: 2, length_m: 10}\n",
+        test::BadBlock{"wind:\n  gusts:\n    - {amplitude_m_s: 3, start_s: 1, duration_s: 2, length_m: 10}\n",
                 "wind.gusts[0].length_m", "wind.yaml:3:", "exactly one of"},
-        BadWind{"wind:\n  profile: log\n  roughness_length_m: 20\n", "wind.roughness_length_m", "wind.yaml:3:",
+        test::BadBlock{"wind:\n  profile: log\n  roughness_length_m: 20\n", "wind.roughness_length_m", "wind.yaml:3:",
                 "below reference_height_m"}));
 
 }  // namespace
