@@ -57,6 +57,8 @@ if(Y6SIM_BUILD_TESTS)
   gtest_discover_tests(y6sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endif()
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/plots.cmake)
+
 if(Y6SIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB Y6SIM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -522,17 +522,23 @@ def table1_neurons(sweep_path, out_dir):
     paper_ms = np.array(PAPER_TABLE1["time_ms"])
     ax_t.plot(PAPER_TABLE1["neurons"], paper_ms, "ks--", label="paper: one ANN loop, Odroid XU4")
     ax_r.plot(PAPER_TABLE1["neurons"], paper_ms / paper_ms[0], "ks--", label="paper")
-    ms = np.array([np.mean(data[k]["ms"]) if data[k]["ms"] else math.nan for k in data])
+    # Wall-clock timing has outliers (other processes, parallel sweep jobs): the median over
+    # seeds, with bars from the smallest to the largest.
+    ms = np.array([np.median(data[k]["ms"]) if data[k]["ms"] else math.nan for k in data])
     if np.isfinite(ms).any():
-        ax_t.plot(n, ms, "o-", color="#d62728",
-                  label="ours: one position-controller update, this machine")
+        lo = np.array([min(data[k]["ms"]) if data[k]["ms"] else math.nan for k in data])
+        hi = np.array([max(data[k]["ms"]) if data[k]["ms"] else math.nan for k in data])
+        seeds = min(len(data[k]["ms"]) for k in data if data[k]["ms"])
+        spread = f"median, min-max over {seeds} seeds" if seeds > 1 else "one value per N$_2$"
+        ax_t.errorbar(n, ms, yerr=[ms - lo, hi - ms], fmt="o-", color="#d62728", capsize=3,
+                      label=f"ours: one position-controller update,\nthis machine ({spread})")
         first = ms[np.isfinite(ms)][0]
         ax_r.plot(n, ms / first, "o-", color="#d62728",
-                  label=f"ours (relative to N$_2$ = {int(n[np.isfinite(ms)][0])})")
+                  label=f"ours, median (relative to N$_2$ = {int(n[np.isfinite(ms)][0])})")
     ax_t.set_yscale("log")
     ax_t.set_ylabel("time per update (ms, log)")
     ax_t.set_title("compute time against hidden neurons N$_2$")
-    ax_t.legend(loc="best")
+    ax_t.legend(loc="upper left")
     ax_r.set_yscale("log")
     ax_r.set_ylabel("time / time at smallest N$_2$ (log)")
     ax_r.set_title("growth of the compute time")

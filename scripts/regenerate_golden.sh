@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates tests/golden/paper_metrics.csv on purpose (after a deliberate model or controller
 # change): the paper scenarios, every controller, seeds 1-2, selected metrics per segment, each
-# with its tolerance band (2 % of the value plus 0.005 in the metric's unit).
+# with its tolerance band (0.1 % of the value plus 0.0005 in the metric's unit): wide enough for
+# last-bit differences between compilers and libm versions, narrow enough to catch a model change.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${BUILD_DIR:-build}/y6sim
@@ -16,7 +17,7 @@ trap 'rm -rf "$tmp"' EXIT
     awk -F, 'NR > 1 && ($6 == "contour" || $6 == "euclidean" || $6 == "mae" || $6 == "std" ||
                         $6 == "max_speed" || $6 == "max_accel" || $6 == "max_tilt_deg") && $7 != "nan" {
       v = $7 + 0; a = v < 0 ? -v : v;
-      printf "%s,%s,%s,%s,%s,%s,%.6g\n", $1, $2, $3, $5, $6, $7, 0.02 * a + 0.005 }' "$f"
+      printf "%s,%s,%s,%s,%s,%s,%.6g\n", $1, $2, $3, $5, $6, $7, 0.001 * a + 0.0005 }' "$f"
   done
 } > tests/golden/paper_metrics.csv.tmp
 mv tests/golden/paper_metrics.csv.tmp tests/golden/paper_metrics.csv

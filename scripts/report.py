@@ -27,11 +27,14 @@ import glob
 import math
 import os
 import re
+import statistics
 import sys
 import tempfile
 from collections import defaultdict
 
+sys.dont_write_bytecode = True  # importing plot.py must not leave __pycache__ in scripts/
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import numpy as np  # noqa: E402
 import plot  # noqa: E402  (the sweep reader and the paper's Table I live there)
 
 CONTROLLERS = ("pid_fcu", "pid_pos", "ann_pd")
@@ -138,7 +141,8 @@ def read_compare(path):
                 continue
             v = float(row["value"])
             if math.isfinite(v):
-                values[(row["scenario"], row["controller"], row["segment"], row["metric"])].append(v)
+                key = (row["scenario"], row["controller"], row["segment"], row["metric"])
+                values[key].append(v)
     counts = {}
     for key, seeds in runs.items():
         statuses = defaultdict(int)
@@ -305,13 +309,14 @@ def reading_sweep(sweep_paths):
                        f"mean), paper {fmt(p_lo)}-{fmt(p_hi)} m ({fmt(100 * p_spread)} %): ours "
                        f"varies {'less' if spread < p_spread else 'more'} with N2 than the "
                        f"paper's; our level is {fmt(mid / p_mid)} times the paper's.")
-        ms = {n: sum(d["ms"]) / len(d["ms"]) for n, d in data.items() if d["ms"]}
+        # Median over seeds: wall-clock timing has outliers.
+        ms = {n: statistics.median(d["ms"]) for n, d in data.items() if d["ms"]}
         if len(ms) >= 2:
             n0, n1 = min(ms), max(ms)
             paper_ms = dict(zip(paper["neurons"], paper["time_ms"]))
             growth = ms[n1] / ms[n0]
-            text = (f"- Time per update grows {fmt(growth)}-fold from N2 = {n0} to {n1} "
-                    f"({fmt(ms[n0])} to {fmt(ms[n1])} ms on this machine)")
+            text = (f"- Time per update (median over seeds) grows {fmt(growth)}-fold from N2 = "
+                    f"{n0} to {n1} ({fmt(ms[n0])} to {fmt(ms[n1])} ms on this machine)")
             if n0 in paper_ms and n1 in paper_ms:
                 p_growth = paper_ms[n1] / paper_ms[n0]
                 text += (f"; the paper's {fmt(p_growth)}-fold ({fmt(paper_ms[n0])} to "
@@ -334,7 +339,6 @@ def reading_series(series_dir):
         return [f"- Time series not read: {e}."]
     if not runs:
         return []
-    import numpy as np
     out = []
     segs = plot.segments_of(runs)
     seg = {name: (t0, t1) for name, t0, t1 in segs}
@@ -512,9 +516,12 @@ def build_report(results, scen_dir, series_dir, out_path):
                 md += [f"- {text} ({len(items)}): {'; '.join(items) if items else 'none'}."]
             md += [""]
         if bad:
-            md += ["Runs that did not complete (excluded from the means): " + "; ".join(
-                f"{s}/{c}: {v[1] - v[0]} of {v[1]} ({', '.join(f'{k} {n}' for k, n in v[2].items() if k != 'completed')})"
-                for (s, c), v in sorted(bad.items())) + ".", ""]
+            parts = []
+            for (scen, ctrl), (done, total, statuses) in sorted(bad.items()):
+                why = ", ".join(f"{k} {n}" for k, n in statuses.items() if k != "completed")
+                parts.append(f"{scen}/{ctrl}: {total - done} of {total} ({why})")
+            md += ["Runs that did not complete (excluded from the means): " + "; ".join(parts)
+                   + ".", ""]
         else:
             md += ["Every run in compare.csv completed.", ""]
         if improvements:
@@ -536,10 +543,9 @@ def build_report(results, scen_dir, series_dir, out_path):
             if len(means) >= 2:
                 o = ordering(means, False)
                 o_p = ordering({c: paper[c] for c in means}, False)
+                same = "the paper's order" if o == o_p else "not the paper's order"
                 alt.append(f"- {table['title']}, \"Euc. error\" read as `{other}` instead of "
-                           f"`{metric}`: {order_text(o, means)} m, "
-                           f"{'the paper' + chr(39) + 's order' if o == o_p else 'not the paper' + chr(39) + 's order'}"
-                           f" ({order_text(o_p)}).")
+                           f"`{metric}`: {order_text(o, means)} m, {same} ({order_text(o_p)}).")
         if alt:
             md += ["### The other error definition", ""] + alt + [""]
         maxdev = reading_max_deviation(values, counts)

@@ -268,7 +268,7 @@ std::vector<ConfigMap> ConfigMap::mapList(const std::string& key, std::size_t mi
   const YAML::Node v = required(key);
   if (!v.IsSequence()) failAt(v, key, "expected a list of maps", describeNode(v));
   if (v.size() < min_size) {
-    failAt(v, key, "expected at least " + std::to_string(min_size) + " items", describeNode(v));
+    failAt(v, key, "expected at least " + std::to_string(min_size) + (min_size == 1 ? " item" : " items"), describeNode(v));
   }
   std::vector<ConfigMap> out;
   for (std::size_t i = 0; i < v.size(); ++i) {

@@ -106,6 +106,11 @@ class CvodeIntegrator final : public Integrator {
   static int rhsThunk(double t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<CvodeIntegrator*>(user);
     self->rhs_(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    // A non-finite derivative cannot be cured by a smaller step: stop at once (CV_RHSFUNC_FAIL).
+    const double* d = N_VGetArrayPointer(ydot);
+    for (int i = 0; i < self->n_; ++i) {
+      if (!std::isfinite(d[i])) return -1;
+    }
     return 0;
   }
 

@@ -57,7 +57,8 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
   }
   // (2) Thrust: shift the collective so every arm fits.
   const double base_wanted = desired.thrust_N / 3.0;
-  const double base = std::clamp(base_wanted, arm_min_N_ - delta.minCoeff(), arm_max_N_ - delta.maxCoeff());
+  // After scaling, rounding can leave the interval empty by an ulp: min/max, not std::clamp.
+  const double base = std::min(std::max(base_wanted, arm_min_N_ - delta.minCoeff()), arm_max_N_ - delta.maxCoeff());
   out.thrust_saturated = std::abs(base - base_wanted) > 1e-12 * std::max(1.0, std::abs(base_wanted));
   const Eigen::Vector3d arm = Eigen::Vector3d::Constant(base) + delta;
 

@@ -31,7 +31,8 @@ RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
     while (std::getline(ss, cell, ',')) {
       char* end = nullptr;
       const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || !std::isfinite(x)) {
+      while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
+      if (end == cell.c_str() || *end != '\0' || !std::isfinite(x)) {
         throw ConfigError(path + ":" + std::to_string(line_no) + ": expected a finite number, got '" + cell + "'");
       }
       v.push_back(x);

@@ -182,6 +182,9 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
         root.failAt(item, "controllers", "unknown controller (expected pid_fcu, pid_pos, ann_pd or open_loop)",
                     describeNode(item));
       }
+      if (std::find(sc.controllers.begin(), sc.controllers.end(), n) != sc.controllers.end()) {
+        root.failAt(item, "controllers", "controller listed twice", describeNode(item));
+      }
       sc.controllers.push_back(n);
     }
   } else {
@@ -201,18 +204,19 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     sc.setup.trajectory = loadTrajectory(t);
   }
   loadEnvironmentBlocks(root, trajectoryAltitude(*sc.setup.trajectory), sc);
+  sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
+  const double flown_s = sc.setup.duration_s > 0.0 ? sc.setup.duration_s : sc.setup.trajectory->duration_s();
   {
     ConfigMap mm = root.mapOrEmpty("metrics");
     sc.metrics_rate_hz = mm.inRange("sample_rate_hz", 1.0, sc.setup.rates.inner_hz, sc.metrics_rate_hz);
     sc.metrics_start_s = mm.nonNegative("start_s", 0.0);
-    if (sc.metrics_start_s >= sc.setup.trajectory->duration_s()) {
+    if (sc.metrics_start_s >= flown_s) {
       std::ostringstream what;
-      what << "must be before the end of the trajectory (" << sc.setup.trajectory->duration_s() << " s)";
+      what << "must be before the end of the flight (" << flown_s << " s)";
       mm.fail("start_s", what.str(), describeNode(mm.node("start_s")));
     }
     mm.finish();
   }
-  sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
   if (root.has("open_loop")) {
     ConfigMap ol = root.map("open_loop");
     const std::string csv = ol.string("commands_csv");
@@ -253,10 +257,12 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
     ConfigMap i = root.mapOrEmpty("integrator");
     IntegratorOptions& io = sc.setup.integrator;
     io.method = i.choice("method", {"cvode", "rk4"}, "cvode") == "rk4" ? IntegratorMethod::kRk4 : IntegratorMethod::kCvode;
-    io.rel_tol = i.inRange("rel_tol", 1e-14, 1e-2, 1e-6);
-    io.abs_tol = i.inRange("abs_tol", 1e-16, 1e-2, 1e-8);
-    io.rk4_step_s = i.inRange("rk4_step_s", 1e-6, 1.0 / sc.setup.rates.inner_hz, 1e-3);
-    io.max_steps = i.integer("max_steps", 10, 100000000, 100000);
+    const IntegratorOptions defaults;
+    io.rel_tol = i.inRange("rel_tol", 1e-14, 1e-2, defaults.rel_tol);
+    io.abs_tol = i.inRange("abs_tol", 1e-16, 1e-2, defaults.abs_tol);
+    // RK4 is stable for h |lambda| < 2.8; the fastest mode is the 12.5 ms motor lag.
+    io.rk4_step_s = i.inRange("rk4_step_s", 1e-6, std::min(1.0 / sc.setup.rates.inner_hz, 0.01), defaults.rk4_step_s);
+    io.max_steps = i.integer("max_steps", 10, 100000000, static_cast<int>(defaults.max_steps));
     i.finish();
   }
 }

@@ -116,7 +116,11 @@ RunResult runSimulation(const SimulationSetup& s) {
   std::vector<double> internals;
   const long n_ticks = std::lround(duration * s.rates.inner_hz);
   const long log_every = logging ? std::max(1L, std::lround(s.rates.inner_hz / s.rates.log_hz)) : 0;
+  for (auto* v : {&r.p_W, &r.p_ref_W, &r.v_W}) v->reserve(static_cast<std::size_t>(n_ticks) + 1);
+  r.t_s.reserve(static_cast<std::size_t>(n_ticks) + 1);
+  r.tilt_deg.reserve(static_cast<std::size_t>(n_ticks) + 1);
   long next_pos = 0;  // index j of the next position update, at j * dt_pos
+  double last_pos_t = 0.0;
   AttitudeThrustSetpoint sp;
   sp.thrust_N = vp.mass_kg * vp.gravity_m_s2;
   sp.q_sp_WB = quaternionOf(x);
@@ -182,8 +186,11 @@ RunResult runSimulation(const SimulationSetup& s) {
       in.v_ref_W = ref.v_W;
       in.a_ref_W = ref.a_W;
       in.yaw_ref_rad = ref.yaw_rad;
+      // The real interval since the last update: 30 Hz on 250 Hz ticks alternates 36/32/32 ms.
+      const double dt = next_pos == 0 ? dt_pos : t - last_pos_t;
+      last_pos_t = t;
       const auto t0 = std::chrono::steady_clock::now();
-      sp = controller->update(in, dt_pos);
+      sp = controller->update(in, dt);
       r.controller_wall_ns +=
           std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
       ++r.position_updates;

@@ -135,6 +135,7 @@ std::vector<std::uint64_t> parseSeeds(const std::string& text) {
     if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
       throw std::invalid_argument("seeds: expected N, A-B or a comma list, got '" + text + "'");
     }
+    if (s.size() > 18) throw std::invalid_argument("seeds: number too large in '" + text + "'");
     return static_cast<std::uint64_t>(std::stoull(s));
   };
   while (std::getline(ss, part, ',')) {

@@ -470,20 +470,6 @@ class SequenceBuilder {
 
 const std::vector<std::string> kElementKinds{"hover", "line", "polyline", "zigzag", "circle"};
 
-/// The items of a list of maps, each read strictly with the path `<key>[i]`.
-std::vector<ConfigMap> mapList(ConfigMap& m, const std::string& key, std::size_t min_size) {
-  const YAML::Node list = m.node(key);
-  if (!list.IsSequence()) m.failAt(list, key, "expected a list of maps", describeNode(list));
-  if (list.size() < min_size) {
-    m.failAt(list, key, "expected at least " + std::to_string(min_size) + " element(s)", describeNode(list));
-  }
-  std::vector<ConfigMap> out;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    out.emplace_back(list[i], m.file(), m.keyPath(key) + "[" + std::to_string(i) + "]");
-  }
-  return out;
-}
-
 /// A list of [x, y, z] points.
 std::vector<Eigen::Vector3d> points(ConfigMap& m, const std::string& key, std::size_t min_size) {
   const YAML::Node list = m.node(key);
@@ -599,7 +585,7 @@ std::unique_ptr<Trajectory> build(const std::vector<TrajectoryElement>& elements
     const ConfigMap& at = *maps.at(e.element());
     if (!e.key().empty() && at.has(e.key())) at.fail(e.key(), e.reason(), e.got());
     // An absent key (e.g. a start point left to the previous element) is reported at its map.
-    throw ConfigError(formatConfigError(at.file(), at.mark(), e.key().empty() ? at.path() : at.keyPath(e.key()),
+    throw ConfigError(formatConfigError(at.fileOf(at.path()), at.mark(), e.key().empty() ? at.path() : at.keyPath(e.key()),
                                         e.reason(), e.got()));
   }
 }
@@ -633,7 +619,7 @@ std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m) {
     return build({e}, accel, {&m});
   }
   const double accel = m.positive("accel_limit_m_s2", kDefaultAccelLimit_m_s2);
-  std::vector<ConfigMap> items = mapList(m, "elements", 1);
+  std::vector<ConfigMap> items = m.mapList("elements", 1);
   m.finish();
   std::vector<TrajectoryElement> elements;
   std::vector<ConfigMap*> maps;

@@ -307,10 +307,7 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
   const double v = turbulenceAirspeed(p);
 
   if (m.has("gusts")) {
-    const YAML::Node list = m.node("gusts");
-    if (!list.IsSequence()) m.failAt(list, "gusts", "expected a list of gust maps", describeNode(list));
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      ConfigMap g(list[i], m.file(), m.keyPath("gusts") + "[" + std::to_string(i) + "]");
+    for (ConfigMap& g : m.mapList("gusts")) {
       WindGust gust;
       gust.amplitude_m_s = g.nonNegative("amplitude_m_s");
       gust.direction_from_deg = g.number("direction_from_deg", p.direction_from_deg);

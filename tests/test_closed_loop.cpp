@@ -197,3 +197,37 @@ TEST(ClosedLoop, AllControllersFinishA30sCircleInDrydenWindWithRtkGps) {
 
 }  // namespace
 }  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(ClosedLoop, YawStepClosesAtTheYawGain) {
+  // Given hover with heading 0, when the reference heading steps to 10 deg at t = 1 s
+  SimulationSetup s = idealSetup("pid_pos");
+  s.rates.log_hz = 250.0;
+  s.trajectory = makeFunctionTrajectory(
+      [](double t) {
+        ReferenceSample ref;
+        ref.p_W = Eigen::Vector3d(0, 0, 10);
+        ref.yaw_rad = t >= 1.0 ? 10.0 * M_PI / 180.0 : 0.0;
+        return ref;
+      },
+      6.0);
+  const RunResult r = runSimulation(s);
+  ASSERT_EQ(r.status, RunStatus::kCompleted);
+  const int yaw = r.series.column("yaw_deg");
+  double t63 = -1.0;
+  for (const auto& row : r.series.rows) {
+    if (t63 < 0.0 && row[yaw] >= 6.32) t63 = row[0] - 1.0;
+  }
+  // Then the heading reaches 63 % in 1 / MC_YAW_P = 0.36 s plus the lag of the slow yaw rate
+  // loop (rate P 0.2 normalised on a 0.337 N m yaw authority): measured 0.59 s. With the yaw
+  // gain applied at only yaw_w = 0.43 of MC_YAW_P (PX4's compensation missing) it took 0.99 s.
+  std::printf("yaw step: 63 %% after %.2f s, final %.2f deg\n", t63, r.series.rows.back()[yaw]);
+  EXPECT_GT(t63, 0.2);
+  EXPECT_LT(t63, 0.8);
+  EXPECT_NEAR(r.series.rows.back()[yaw], 10.0, 0.5);
+}
+
+}  // namespace
+}  // namespace y6sim

@@ -50,6 +50,8 @@ TEST(Integrator, DropFromRestMatchesFreeFall) {
   StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 100));
   x.segment<6>(sx::kRotor).setZero();
   IntegratorOptions o;
+  o.rel_tol = 1e-8;  // z is 100 m: rtol 1e-8 allows 1e-6 m per step
+  o.abs_tol = 1e-9;
   // When it falls for 2 s under CVODE, stopped at 250 Hz ticks
   const StateVector end = fly(p, x, o, 2.0, 0.004, [](double) { return RotorArray::Zero().eval(); });
   // Then z = z0 - g t^2 / 2 within 1e-6 m, and v_z = -g t

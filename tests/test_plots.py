@@ -83,7 +83,8 @@ def run(cmd, cwd=None, expect_ok=True):
     if expect_ok and proc.returncode != 0:
         sys.stderr.write(proc.stdout + proc.stderr)
         raise SystemExit(f"command failed ({proc.returncode}): {' '.join(cmd)}")
-    print(f"[{time.time() - t0:5.1f} s] {' '.join(os.path.basename(c) if i == 0 else c for i, c in enumerate(cmd))}")
+    shown = [os.path.basename(cmd[0])] + list(cmd[1:])
+    print(f"[{time.time() - t0:5.1f} s] {' '.join(shown)}")
     return proc
 
 
@@ -150,7 +151,8 @@ def main():
     # Then: every figure is there, at its size, not blank, showing what it must.
     for fig in EXPECTED:
         check_figure(c, os.path.join(figures, fig), fig)
-    leftovers = glob.glob(os.path.join(figures, ".*tmp")) + glob.glob(os.path.join(figures, "*.tmp"))
+    leftovers = (glob.glob(os.path.join(figures, ".*tmp"))
+                 + glob.glob(os.path.join(figures, "*.tmp")))
     c.check(not leftovers, f"no temporary files left in figures/, found {leftovers}")
 
     # The sweep's .md alone is enough for Table I (time per update parsed from the table).

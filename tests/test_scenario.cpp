@@ -44,14 +44,29 @@ TEST(Scenario, CommandLineOverridesApplyLastAndAreChecked) {
 }
 
 TEST(Scenario, ErrorsInAnIncludedFileNameThatFile) {
-  // The paper scenarios include the gains file; a bad gain in an override file names the
-  // including scenario, while the included file's own keys keep their file.
+  // A bad key in the including scenario names the scenario...
   const std::string path = dataPath("bad_gain_negative.yaml");
   try {
     loadScenario(path);
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(path + ":", 0), 0u) << e.what();
+  }
+  // ...and a bad gust or trajectory element inside an included fragment names the fragment,
+  // at the fragment's own line.
+  const std::string fragment = dataPath("fragments/bad_gust.yaml");
+  try {
+    loadScenario(dataPath("includes_bad_fragment.yaml"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), fragment + ":7:19: wind.gusts[0].duration_s: must be positive, got '-2'");
+  }
+  const std::string traj = dataPath("fragments/bad_trajectory.yaml");
+  try {
+    loadScenario(dataPath("includes_bad_trajectory.yaml"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), traj + ":10:18: trajectory.elements[1].speed_m_s: must be positive, got '0'");
   }
 }
 
@@ -99,14 +114,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_ann_neurons_zero.yaml", "10:21: ann_pd.ann.hidden_neurons: must be in [1, 5000], got '0'"},
         BadScenario{"bad_duplicate_key.yaml", "8:1: seed: duplicate key"},
         BadScenario{"bad_duration_negative.yaml", "8:13: duration_s: must be positive, got '-1'"},
-        BadScenario{"bad_empty_trajectory.yaml", "15:13: trajectory.elements: expected at least 1 element(s), got a list of 0"},
+        BadScenario{"bad_empty_trajectory.yaml", "15:13: trajectory.elements: expected at least 1 item, got a list of 0"},
         BadScenario{"bad_estimator_key.yaml", "10:3: estimator.accel_noise: unknown key"},
         BadScenario{"bad_fcu_typo.yaml", "9:3: pid_fcu.MPC_XY_VEL_MAXX: unknown key"},
         BadScenario{"bad_gain_negative.yaml", "9:10: pid_pos.kp_xy: must not be negative, got '-2.0'"},
         BadScenario{"bad_gps_preset.yaml", "12:11: gps.preset: must be one of rtk, ideal, got 'galileo'"},
         BadScenario{"bad_integrator_method.yaml", "9:11: integrator.method: must be one of cvode, rk4, got 'euler'"},
         BadScenario{"bad_list_type.yaml", "17:16: trajectory.elements[0].point_m: expected a list of 3 numbers, got '5.0'"},
-        BadScenario{"bad_metrics_start.yaml", "9:12: metrics.start_s: must be before the end of the trajectory (5.08333 s), got '100'"},
+        BadScenario{"bad_metrics_start.yaml", "9:12: metrics.start_s: must be before the end of the flight (5.08333 s), got '100'"},
         BadScenario{"bad_missing_include.yaml", "4:5: include: file not found, got '../../../scenarios/controllers/no_such_gains.yaml' (tests/data/scenarios/../../../scenarios/controllers/no_such_gains.yaml)"},
         BadScenario{"bad_missing_trajectory.yaml", "13:1: trajectry: unknown key (did you mean 'trajectory'?)"},
         BadScenario{"bad_negative_seed.yaml", "7:7: seed: expected a non-negative integer seed, got '-4'"},

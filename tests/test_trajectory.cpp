@@ -436,7 +436,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "      duration_s: 2\n      colour: red\n",
                       "7:7: trajectory.elements[0].colour: unknown key"},
         BadTrajectory{"NoElements", "trajectory:\n  kind: sequence\n  elements: []\n",
-                      "3:13: trajectory.elements: expected at least 1 element(s), got a list of 0"},
+                      "3:13: trajectory.elements: expected at least 1 item, got a list of 0"},
         BadTrajectory{"ElementNotAMap",
                       "trajectory:\n  kind: sequence\n  elements:\n    - {kind: hover, point_m: [0, 0, 1], "
                       "duration_s: 1}\n    - 5\n",

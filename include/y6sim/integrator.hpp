@@ -29,8 +29,8 @@ enum class IntegratorMethod { kCvode, kRk4 };
 
 struct IntegratorOptions {
   IntegratorMethod method = IntegratorMethod::kCvode;
-  double rel_tol = 1e-8;      ///< CVODE relative tolerance (-)
-  double abs_tol = 1e-9;      ///< CVODE absolute tolerance, all components (state units)
+  double rel_tol = 1e-6;      ///< CVODE relative tolerance (-)
+  double abs_tol = 1e-8;      ///< CVODE absolute tolerance, all components (state units)
   long max_steps = 100000;    ///< CVODE internal steps allowed per advance call
   /// CVODE first step after each reset (s); 0 lets CVODE estimate it, which costs about three
   /// RHS evaluations per reset. The closed loop uses 1/20 of the inner-loop tick.

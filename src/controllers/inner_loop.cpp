@@ -52,7 +52,11 @@ Eigen::Vector3d attitudeRateSetpoint(const Eigen::Quaterniond& q_WB, const Eigen
                                                              std::sin(yaw_w * std::asin(mz)));
   // Rotation from the current to the desired attitude, as a body-frame error vector.
   const Eigen::Quaterniond qe = canonical(q_WB.inverse() * qd);
-  Eigen::Vector3d rate_sp = (2.0 * qe.vec()).cwiseProduct(p.attitude_p);
+  // PX4 divides the yaw gain by the yaw weight, since the weight already scaled the yaw part of
+  // the error: the yaw error then closes at MC_YAW_P, not at yaw_w * MC_YAW_P.
+  Eigen::Vector3d gain = p.attitude_p;
+  if (yaw_w > 1e-4) gain[2] /= yaw_w;
+  Eigen::Vector3d rate_sp = (2.0 * qe.vec()).cwiseProduct(gain);
   for (int i = 0; i < 3; ++i) rate_sp[i] = std::clamp(rate_sp[i], -p.rate_max_rad_s[i], p.rate_max_rad_s[i]);
   return rate_sp;
 }
