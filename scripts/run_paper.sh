@@ -15,7 +15,7 @@ mkdir -p results
 "$y6sim" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
   --seeds "$seeds" --out results
 "$y6sim" sweep scenarios/circle_5m.yaml --set ann_pd.ann.hidden_neurons=3,9,20,50,100,500 \
-  --controllers ann_pd --seeds 1-5 --out results
+  --controllers ann_pd --seeds 1-5 --jobs 1 --out results   # one worker: the time column is measured
 for c in pid_fcu pid_pos ann_pd; do
   for s in zigzag_line circle; do
     "$y6sim" run "scenarios/$s.yaml" --controller "$c" --seed 1 --out results/series > /dev/null

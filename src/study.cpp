@@ -230,6 +230,14 @@ const std::vector<PaperTable>& paperTables() {
   return tables;
 }
 
+/// Median (a run preempted by the OS inflates a mean of wall times).
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 std::string cell(const SampleStats& s) {
   if (s.n == 0) return "-";
   std::string out = formatNumber(s.mean, 4);
@@ -322,8 +330,9 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
   o << "### Sweep of `" << sweep_key << "` on scenario `" << scenario << "`"
     << (table1 ? " (the paper's Table I)" : "") << "\n\n";
   o << "Cells: mean ± std [95 % interval] over seeds of the whole flight. Error columns: `contour` (mean distance "
-       "to the reference path) and `euclidean` (mean |p - p_ref(t)|). Time: measured wall time per position-"
-       "controller update on this machine (not deterministic; the paper timed one ANN loop on an Odroid XU4).\n\n";
+       "to the reference path) and `euclidean` (mean |p - p_ref(t)|). Time: median over seeds of the measured "
+       "wall time per position-controller update on this machine (not deterministic; the paper timed one ANN loop "
+       "on an Odroid XU4).\n\n";
   o << "| " << sweep_key << " | controller | contour (m) | euclidean (m) | time per update (ms) |";
   if (table1) o << " paper time (ms) | paper error (m) |";
   o << "\n|---|---|---|---|---|" << (table1 ? "---|---|" : "") << "\n";
@@ -335,7 +344,7 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
       }
       o << "| " << v << " | " << c << " | " << cell(sampleStats(valuesOf(records, scenario, c, "contour", v, true)))
         << " | " << cell(sampleStats(valuesOf(records, scenario, c, "euclidean", v, true))) << " | "
-        << formatNumber(sampleStats(times).mean, 3) << " |";
+        << formatNumber(median(times), 3) << " |";
       if (table1) {
         const auto it = paper1.find(v);
         if (it != paper1.end() && c == "ann_pd") {
