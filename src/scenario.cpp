@@ -1,12 +1,14 @@
 #include "y6sim/scenario.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
 
 #include "y6sim/estimator.hpp"
 #include "y6sim/gps.hpp"
+#include "y6sim/output.hpp"
 #include "y6sim/trajectory.hpp"
 #include "y6sim/wind.hpp"
 
@@ -251,7 +253,19 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
     rates.inner_hz = r.inRange("inner_hz", 50.0, 10000.0, rates.inner_hz);
     rates.position_hz = r.inRange("position_hz", 1.0, rates.inner_hz, rates.position_hz);
     rates.log_hz = r.inRange("log_hz", 0.0, rates.inner_hz, rates.log_hz);
+    if (rates.log_hz > 0.0) {
+      const double ratio = rates.inner_hz / rates.log_hz;
+      if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+        r.fail("log_hz", "must divide inner_hz (" + formatNumber(rates.inner_hz) + " Hz) evenly",
+               formatNumber(rates.log_hz));
+      }
+    }
     r.finish();
+  }
+  if (sc.setup.gps.rate_hz > sc.setup.rates.inner_hz) {
+    ConfigMap g = root.mapOrEmpty("gps");
+    g.fail("rate_hz", "must not exceed rates.inner_hz (fixes are polled at inner-loop ticks)",
+           formatNumber(sc.setup.gps.rate_hz));
   }
   {
     ConfigMap i = root.mapOrEmpty("integrator");

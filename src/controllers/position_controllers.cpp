@@ -225,6 +225,9 @@ GainsSet loadGains(ConfigMap& root) {
     ConfigMap m = root.map("ann_pd");
     if (m.has("pd")) {
       ConfigMap pd = m.map("pd");
+      for (const char* k : {"ki_xy", "ki_z", "integral_limit_xy_m_s2", "integral_limit_z_m_s2"}) {
+        if (pd.has(k)) pd.fail(k, "ann_pd's PD has no integral term (the ANN takes its place)");
+      }
       g.ann_pd.pd = loadPidPos(pd, g.pid_pos);
     }
     if (m.has("ann")) {
