@@ -231,3 +231,43 @@ TEST(ClosedLoop, YawStepClosesAtTheYawGain) {
 
 }  // namespace
 }  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(AccelerationMapping, LevelDemandGivesLevelHoverThrust) {
+  ControllerContext ctx{2.2, 9.80665, 2.0, 46.5};
+  const AttitudeThrustSetpoint sp = accelerationToAttitude(Eigen::Vector3d::Zero(), 0.3, ctx, {50.0 * M_PI / 180.0});
+  EXPECT_NEAR(sp.thrust_N, 2.2 * 9.80665, 1e-12);
+  EXPECT_LT((sp.q_sp_WB * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_NEAR(sp.q_sp_WB.toRotationMatrix().eulerAngles(2, 1, 0)[0], 0.3, 1e-9);
+  EXPECT_LT(sp.a_produced_W.norm(), 1e-12);
+}
+
+TEST(AccelerationMapping, TiltLimitKeepsTheVerticalAndTheDirection) {
+  // Given 20 m/s^2 along +y: beyond the 50 deg tilt limit (tan 50 deg * g = 11.7 m/s^2)
+  ControllerContext ctx{2.2, 9.80665, 2.0, 46.5};
+  const AttitudeThrustSetpoint sp = accelerationToAttitude(Eigen::Vector3d(0, 20, 0), 0.0, ctx, {50.0 * M_PI / 180.0});
+  EXPECT_TRUE(sp.tilt_limited);
+  const Eigen::Vector3d z_B = sp.q_sp_WB * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(std::acos(z_B.z()), 50.0 * M_PI / 180.0, 1e-9);
+  EXPECT_NEAR(sp.a_produced_W.z(), 0.0, 1e-9);                          // altitude held
+  EXPECT_NEAR(sp.a_produced_W.y(), 9.80665 * std::tan(50.0 * M_PI / 180.0), 1e-9);
+  EXPECT_NEAR(sp.a_produced_W.x(), 0.0, 1e-12);
+}
+
+TEST(AccelerationMapping, ThrustLimitGivesVerticalPriority) {
+  // Given a climb of 8 m/s^2 with 10 m/s^2 sideways: the direction normalize(10, 0, g) tilts
+  // 45.6 deg, so T wanted = m (g + 8) / cos 45.6 deg = 56 N, over a 40 N limit
+  ControllerContext ctx{2.2, 9.80665, 2.0, 40.0};
+  const AttitudeThrustSetpoint sp = accelerationToAttitude(Eigen::Vector3d(10, 0, 8), 0.0, ctx, {50.0 * M_PI / 180.0});
+  EXPECT_TRUE(sp.thrust_limited);
+  EXPECT_NEAR(sp.thrust_N, 40.0, 1e-9);
+  // Then the vertical demand is met in full and the horizontal part shrinks
+  EXPECT_NEAR(sp.a_produced_W.z(), 8.0, 1e-9);
+  EXPECT_NEAR(sp.a_produced_W.x(), std::sqrt(40.0 * 40.0 - std::pow(2.2 * 17.80665, 2)) / 2.2, 1e-9);
+  EXPECT_LT(sp.a_produced_W.x(), 10.0);
+}
+
+}  // namespace
+}  // namespace y6sim

@@ -22,8 +22,21 @@ AttitudeThrustSetpoint accelerationToAttitude(const Eigen::Vector3d& a_des_W, do
   }
   // Collective: hold the vertical demand with the (possibly limited) direction.
   const double wanted = ctx.mass_kg * (ctx.gravity_m_s2 + a_des_W.z()) / z_B.dot(z_W);
-  sp.thrust_N = std::clamp(wanted, ctx.thrust_min_N, ctx.thrust_max_N);
-  sp.thrust_limited = sp.thrust_N != wanted;
+  if (wanted > ctx.thrust_max_N) {
+    // Vertical priority, as PX4: keep the vertical thrust (up to the limit) and give the
+    // horizontal part what is left, so a saturated turn loses speed, not altitude.
+    const double t_z = std::min(ctx.mass_kg * (ctx.gravity_m_s2 + a_des_W.z()), ctx.thrust_max_N);
+    const double t_xy_max = std::sqrt(std::max(0.0, ctx.thrust_max_N * ctx.thrust_max_N - t_z * t_z));
+    const double t_xy = std::min(t_z * z_B.head<2>().norm() / z_B.z(), t_xy_max);
+    const Eigen::Vector2d horiz = z_B.head<2>().norm() > 0.0 ? z_B.head<2>().normalized() : Eigen::Vector2d::Zero();
+    const Eigen::Vector3d thrust_W(t_xy * horiz.x(), t_xy * horiz.y(), t_z);
+    sp.thrust_N = thrust_W.norm();
+    z_B = thrust_W / sp.thrust_N;
+    sp.thrust_limited = true;
+  } else {
+    sp.thrust_N = std::max(wanted, ctx.thrust_min_N);
+    sp.thrust_limited = sp.thrust_N != wanted;
+  }
   sp.a_produced_W = sp.thrust_N / ctx.mass_kg * z_B - ctx.gravity_m_s2 * z_W;
 
   // Attitude with body z along z_B and heading yaw: x_C is the heading direction in the

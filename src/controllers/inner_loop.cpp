@@ -61,17 +61,8 @@ Eigen::Vector3d attitudeRateSetpoint(const Eigen::Quaterniond& q_WB, const Eigen
   return rate_sp;
 }
 
-InnerLoop::InnerLoop(const InnerLoopParams& params, const Mixer& mixer) : params_(params), mixer_(mixer) {}
-
-void InnerLoop::reset() {
-  integral_.setZero();
-  prev_rate_.setZero();
-  rate_dot_.setZero();
-  has_prev_ = false;
-  rate_sp_.setZero();
-  u_.setZero();
-  out_ = MixerOutput{};
-}
+InnerLoop::InnerLoop(const InnerLoopParams& params, const Mixer& mixer)
+    : params_(params), mixer_(mixer), rate_dot_(params.d_term_cutoff_hz) {}
 
 const MixerOutput& InnerLoop::update(const Eigen::Quaterniond& q_sp_WB, double thrust_N, const Eigen::Quaterniond& q_WB,
                                      const Eigen::Vector3d& omega_B, double dt) {
@@ -79,25 +70,21 @@ const MixerOutput& InnerLoop::update(const Eigen::Quaterniond& q_sp_WB, double t
   const Eigen::Vector3d e = rate_sp_ - omega_B;
 
   // D term on the measured rate (no kick from setpoint changes), differenced and low-passed.
-  if (has_prev_ && dt > 0.0) {
-    const double rc = 1.0 / (2.0 * M_PI * params_.d_term_cutoff_hz);
-    const double a = dt / (dt + rc);
-    rate_dot_ += a * ((omega_B - prev_rate_) / dt - rate_dot_);
-  }
-  prev_rate_ = omega_B;
-  has_prev_ = true;
+  const Eigen::Vector3d& rate_dot = rate_dot_.update(omega_B, dt);
 
-  u_ = params_.rate_p.cwiseProduct(e) + integral_ - params_.rate_d.cwiseProduct(rate_dot_);
-  for (int i = 0; i < 3; ++i) u_[i] = std::clamp(u_[i], -1.0, 1.0);
+  const Eigen::Vector3d u_raw = params_.rate_p.cwiseProduct(e) + integral_ - params_.rate_d.cwiseProduct(rate_dot);
+  for (int i = 0; i < 3; ++i) u_[i] = std::clamp(u_raw[i], -1.0, 1.0);
 
-  // Integral: PX4 reduces the gain for large errors (i_factor) and freezes the axis while the
-  // mixer saturated it in the direction the increment would push.
-  const bool sat[3] = {out_.roll_pitch_saturated, out_.roll_pitch_saturated, out_.yaw_saturated};
+  // Integral: PX4 reduces the gain for large errors (i_factor) and freezes the axis while it is
+  // saturated (the mixer clipped it, or the output hit +-1) in the direction the increment
+  // would push.
+  const bool mixer_sat[3] = {out_.roll_pitch_saturated, out_.roll_pitch_saturated, out_.yaw_saturated};
   for (int i = 0; i < 3; ++i) {
+    const bool sat = mixer_sat[i] || std::abs(u_raw[i]) > 1.0;
     const double big = e[i] / (400.0 * M_PI / 180.0);
     const double i_factor = std::max(0.0, 1.0 - big * big);
     const double inc = i_factor * params_.rate_i[i] * e[i] * dt;
-    if (sat[i] && inc * u_[i] > 0.0) continue;
+    if (sat && inc * u_[i] > 0.0) continue;
     integral_[i] = std::clamp(integral_[i] + inc, -params_.integral_limit[i], params_.integral_limit[i]);
   }
 

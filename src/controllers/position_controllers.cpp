@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "y6sim/controllers/derivative_filter.hpp"
 #include "y6sim/controllers/pid.hpp"
 
 namespace y6sim {
@@ -14,7 +15,7 @@ constexpr double kDegToRad = M_PI / 180.0;
 // pid_fcu ----------------------------------------------------------------------------------
 class PidFcu final : public Controller {
  public:
-  PidFcu(const PidFcuConfig& c, const ControllerContext& ctx) : c_(c), ctx_(ctx) {
+  PidFcu(const PidFcuConfig& c, const ControllerContext& ctx) : c_(c), ctx_(ctx), vel_dot_(c.MPC_VELD_LP) {
     kp_ << c.MPC_XY_P, c.MPC_XY_P, c.MPC_Z_P;
     kv_ << c.MPC_XY_VEL_P_ACC, c.MPC_XY_VEL_P_ACC, c.MPC_Z_VEL_P_ACC;
     ki_ << c.MPC_XY_VEL_I_ACC, c.MPC_XY_VEL_I_ACC, c.MPC_Z_VEL_I_ACC;
@@ -31,16 +32,11 @@ class PidFcu final : public Controller {
     v_sp_.z() = std::clamp(v_sp_.z(), -c_.MPC_Z_VEL_MAX_DN, c_.MPC_Z_VEL_MAX_UP);
 
     // Velocity derivative: differenced estimate, first-order low-pass at MPC_VELD_LP.
-    if (has_prev_ && dt > 0.0) {
-      const double rc = 1.0 / (2.0 * M_PI * c_.MPC_VELD_LP);
-      vel_dot_ += dt / (dt + rc) * ((in.v_W - prev_v_) / dt - vel_dot_);
-    }
-    prev_v_ = in.v_W;
-    has_prev_ = true;
+    const Eigen::Vector3d& vel_dot = vel_dot_.update(in.v_W, dt);
 
     // Velocity PID -> acceleration setpoint, then the shared mapping.
     Eigen::Vector3d vel_err = v_sp_ - in.v_W;
-    const Eigen::Vector3d a_sp = kv_.cwiseProduct(vel_err) + vel_int_ - kd_.cwiseProduct(vel_dot_);
+    const Eigen::Vector3d a_sp = kv_.cwiseProduct(vel_err) + vel_int_ - kd_.cwiseProduct(vel_dot);
     const AttitudeThrustSetpoint sp = accelerationToAttitude(a_sp, in.yaw_ref_rad, ctx_, limits_);
 
     // PX4 anti-windup. Vertical: no integration that pushes further into the thrust limit.
@@ -74,9 +70,7 @@ class PidFcu final : public Controller {
   // States
   Eigen::Vector3d v_sp_ = Eigen::Vector3d::Zero();     ///< velocity setpoint (m/s)
   Eigen::Vector3d vel_int_ = Eigen::Vector3d::Zero();  ///< velocity integral (m/s^2)
-  Eigen::Vector3d vel_dot_ = Eigen::Vector3d::Zero();  ///< filtered dv/dt (m/s^2)
-  Eigen::Vector3d prev_v_ = Eigen::Vector3d::Zero();
-  bool has_prev_ = false;
+  DerivativeFilter<3> vel_dot_;                        ///< filtered dv/dt (m/s^2)
 };
 
 PidGains axisGains(const PidPosConfig& c, int axis, bool with_integral) {

@@ -5,8 +5,9 @@
 // acceleration a_des (m/s^2). `accelerationToAttitude` turns a_des into the attitude and
 // collective thrust setpoint of the shared inner loop, as PX4 does (in ENU here): thrust
 // direction z_B,des = normalize(a_x, a_y, g) with its tilt from vertical limited, collective
-// thrust T = m (g + a_z) / (z_B,des . z_W) clamped to the thrust range, heading from the yaw
-// setpoint. It also reports the acceleration that setpoint really produces, which pid_fcu's
+// thrust T = m (g + a_z) / (z_B,des . z_W); above the thrust limit the vertical part is kept
+// (up to the limit) and the horizontal part gets what is left (PX4's vertical priority);
+// below the minimum it is raised to it; heading from the yaw setpoint. It also reports the acceleration that setpoint really produces, which pid_fcu's
 // anti-windup needs. Error convention: e = p_ref - p, de/dt = v_ref - v.
 #pragma once
 

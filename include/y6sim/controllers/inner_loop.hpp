@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "y6sim/config.hpp"
+#include "y6sim/controllers/derivative_filter.hpp"
 #include "y6sim/mixer.hpp"
 
 namespace y6sim {
@@ -45,11 +46,8 @@ class InnerLoop final {
   const MixerOutput& update(const Eigen::Quaterniond& q_sp_WB, double thrust_N, const Eigen::Quaterniond& q_WB,
                             const Eigen::Vector3d& omega_B, double dt);
 
-  void reset();
-
   const Eigen::Vector3d& rateSetpoint() const { return rate_sp_; }     ///< last rate setpoint (rad/s)
   const Eigen::Vector3d& torqueNormalised() const { return u_; }       ///< last rate-loop output ([-1, 1])
-  const Eigen::Vector3d& rateIntegral() const { return integral_; }    ///< integral term (normalised)
   const MixerOutput& mixerOutput() const { return out_; }
 
  private:
@@ -57,9 +55,7 @@ class InnerLoop final {
   const Mixer& mixer_;
   // States
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();    ///< rate integral (normalised torque)
-  Eigen::Vector3d prev_rate_ = Eigen::Vector3d::Zero();   ///< omega_B of the previous step (rad/s)
-  Eigen::Vector3d rate_dot_ = Eigen::Vector3d::Zero();    ///< filtered angular acceleration (rad/s^2)
-  bool has_prev_ = false;
+  DerivativeFilter<3> rate_dot_;                          ///< filtered angular acceleration (rad/s^2)
   Eigen::Vector3d rate_sp_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d u_ = Eigen::Vector3d::Zero();
   MixerOutput out_;
