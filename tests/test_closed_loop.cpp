@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "test_helpers.hpp"
+#include "y6sim/scenario.hpp"
 #include "y6sim/simulation.hpp"
 
 namespace y6sim {
@@ -176,22 +177,21 @@ TEST(ClosedLoop, MixerSaturationKeepsRollPitchAuthorityAtFullThrust) {
 }
 
 TEST(ClosedLoop, AllControllersFinishA30sCircleInDrydenWindWithRtkGps) {
+  // The paper's environment (5 m/s crosswind, Dryden for W20 = 5 m/s, RTK GPS, Kalman estimator)
+  // from its scenario file, on a 30 s circle of 2 m at 1 m/s.
+  const Scenario sc = loadScenario(test::sourcePath("scenarios/circle.yaml"));
   for (const std::string name : {"pid_fcu", "pid_pos", "ann_pd"}) {
-    SimulationSetup s = idealSetup(name);
-    s.gps = gpsPreset("rtk");
-    s.estimator = estimatorDefaults(s.gps);
-    s.wind.speed_m_s = 5.0;
-    s.wind.direction_from_deg = 90.0;
-    s.wind.turbulence = true;
-    s.wind.w20_m_s = 5.0;
-    s.wind.turbulence_altitude_m = 10.0;
-    s.seed = 3;
+    SimulationSetup s = setupFor(sc, name, 3);
+    s.rates.log_hz = 0.0;
     s.trajectory = makeCircle(Eigen::Vector3d(0, 0, 10), 2.0, 1.0, 30.0 / (4.0 * M_PI), 0.0);
     const RunResult r = runSimulation(s);
     EXPECT_EQ(r.status, RunStatus::kCompleted) << name << ": " << r.message;
     EXPECT_NEAR(r.end_time_s, 30.0, 1e-9) << name;
     std::printf("%s: circle in wind, RMS error %.3f m, max tilt %.1f deg\n", name.c_str(), rmsError(r), r.max_tilt_deg);
-    EXPECT_LT(rmsError(r), 1.5) << name;
+    // Measured RMS: pid_fcu 1.13 m (position setpoints only: it trails), pid_pos 0.36 m,
+    // ann_pd 0.20 m; bounds about 25 % above.
+    const double bound = name == "pid_fcu" ? 1.4 : (name == "pid_pos" ? 0.45 : 0.25);
+    EXPECT_LT(rmsError(r), bound) << name;
   }
 }
 
