@@ -287,7 +287,7 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
   const std::string turbulence = m.choice("turbulence", {"none", "dryden"}, "none");
   p.turbulence = turbulence == "dryden";
   rejectUnless(m, p.turbulence,
-               {"turbulence_w20_m_s", "turbulence_sigma_m_s", "turbulence_length_m", "turbulence_altitude",
+               {"turbulence_w20_m_s", "turbulence_sigma_m_s", "turbulence_length_m", "turbulence_altitude_m",
                 "turbulence_rate_hz"},
                "turbulence: dryden");
   if (m.has("turbulence_w20_m_s") && m.has("turbulence_sigma_m_s")) {
@@ -297,12 +297,12 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
   if (m.has("turbulence_sigma_m_s")) p.sigma_m_s = nonNegativeVec3(m, "turbulence_sigma_m_s", false);
   if (m.has("turbulence_length_m")) p.length_m = nonNegativeVec3(m, "turbulence_length_m", true);
   // V also converts gust lengths to durations, so it is accepted without turbulence.
-  if (m.has("turbulence_airspeed")) p.turbulence_airspeed_m_s = m.positive("turbulence_airspeed");
-  if (!(default_turbulence_altitude_m > 0.0) && !m.has("turbulence_altitude") && p.turbulence) {
-    m.fail("turbulence_altitude", "is needed: the default (trajectory altitude " +
+  if (m.has("turbulence_airspeed_m_s")) p.turbulence_airspeed_m_s = m.positive("turbulence_airspeed_m_s");
+  if (!(default_turbulence_altitude_m > 0.0) && !m.has("turbulence_altitude_m") && p.turbulence) {
+    m.fail("turbulence_altitude_m", "is needed: the default (trajectory altitude " +
                                       num(default_turbulence_altitude_m) + " m) is not positive");
   }
-  p.turbulence_altitude_m = m.positive("turbulence_altitude", p.turbulence ? default_turbulence_altitude_m : 10.0);
+  p.turbulence_altitude_m = m.positive("turbulence_altitude_m", p.turbulence ? default_turbulence_altitude_m : 10.0);
   p.turbulence_rate_hz = m.positive("turbulence_rate_hz", 100.0);
   const double v = turbulenceAirspeed(p);
 

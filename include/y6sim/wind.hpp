@@ -163,7 +163,7 @@ class Wind final {
 };
 
 /// Reads the `wind:` block (the map passed in), validates it and calls `finish()`.
-/// `default_turbulence_altitude_m` (the trajectory altitude) is h when `turbulence_altitude`
+/// `default_turbulence_altitude_m` (the trajectory altitude) is h when `turbulence_altitude_m`
 /// is absent.
 WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m);
 
