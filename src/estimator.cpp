@@ -11,12 +11,6 @@ namespace {
 constexpr double kTimeSlack_s = 1e-9;
 constexpr double kMinGpsStd_m = 1e-3;  // floor of the assumed GPS std (an ideal GPS has 0)
 
-std::string num(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
 }  // namespace
 
 EstimatorParams estimatorDefaults(const GpsParams& gps) {
@@ -124,8 +118,8 @@ void Estimator::predict(const EstimatorInput& truth) {
   if (!initialized_) throw std::logic_error("Estimator::predict before initialize");
   const double dt = truth.t_s - t_s_;
   if (!(dt > 0.0)) {
-    throw std::invalid_argument("Estimator::predict: time " + num(truth.t_s) + " s is not after the last tick " +
-                                num(t_s_) + " s");
+    throw std::invalid_argument("Estimator::predict: time " + numberText(truth.t_s) + " s is not after the last tick " +
+                                numberText(t_s_) + " s");
   }
   const SensorSample s = sampleSensors(rng_, params_, truth);
   const Eigen::Vector3d a_W = truth.q_WB.normalized() * s.f_B - gravity_m_s2_ * Eigen::Vector3d::UnitZ();
@@ -223,7 +217,7 @@ EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps) {
   p.history_s = m.positive("history_s", p.history_s);
   const double needed = gps.latency_s + 1.0 / gps.rate_hz;
   if (p.history_s < needed) {
-    m.fail("history_s", "must cover the GPS latency plus one fix interval (" + num(needed) + " s)", num(p.history_s));
+    m.fail("history_s", "must cover the GPS latency plus one fix interval (" + numberText(needed) + " s)", numberText(p.history_s));
   }
   if (m.has("seed")) p.seed = m.seed("seed", 0);
   m.finish();

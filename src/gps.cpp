@@ -9,12 +9,6 @@ namespace {
 
 constexpr double kTimeSlack_s = 1e-9;
 
-std::string num(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
 }  // namespace
 
 GpsParams gpsPreset(const std::string& name) {
@@ -42,8 +36,8 @@ void Gps::recordTruth(double t_s, const Eigen::Vector3d& p_W) {
   if (!history_.empty()) {
     TruthSample& last = history_.back();
     if (t_s < last.t_s) {
-      throw std::invalid_argument("Gps::recordTruth: time " + num(t_s) + " s precedes the last sample at " +
-                                  num(last.t_s) + " s");
+      throw std::invalid_argument("Gps::recordTruth: time " + numberText(t_s) + " s precedes the last sample at " +
+                                  numberText(last.t_s) + " s");
     }
     if (t_s == last.t_s) {
       last.p_W = p_W;
@@ -129,7 +123,7 @@ GpsParams loadGps(ConfigMap& m) {
         }
       }
       if (!(d.end_s > d.start_s)) {
-        m.failAt(item, key, "end_s must be after start_s", "[" + num(d.start_s) + ", " + num(d.end_s) + "]");
+        m.failAt(item, key, "end_s must be after start_s", "[" + numberText(d.start_s) + ", " + numberText(d.end_s) + "]");
       }
       p.dropouts.push_back(d);
     }

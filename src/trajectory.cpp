@@ -11,13 +11,7 @@ namespace {
 constexpr double kJoinTolerance_m = 1e-6;  // largest gap accepted between consecutive elements
 constexpr double kJumpTolerance_m_s = 1e-9;  // smaller velocity differences are not corners
 
-std::string fmt(double x) {
-  std::ostringstream out;
-  out.precision(6);
-  out << x;
-  return out.str();
-}
-
+std::string fmt(double x) { return numberText(x); }
 std::string fmt(const Eigen::Vector3d& p) { return "[" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) + "]"; }
 
 const char* kindName(const TrajectoryElement& e) {

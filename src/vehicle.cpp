@@ -28,26 +28,18 @@ double yawBalancedThrustLimit(const VehicleParams& p) {
   return 6.0 * p.lower_efficiency * p.k_f * p.omega_max_rad_s * p.omega_max_rad_s;
 }
 
-namespace {
-std::string num(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-}  // namespace
-
 VehicleParams loadVehicle(ConfigMap& m) {
   VehicleParams p;
   p.mass_kg = m.positive("mass_kg");
   p.inertia_kg_m2 = m.vec3("inertia_kg_m2");
   for (int i = 0; i < 3; ++i) {
-    if (!(p.inertia_kg_m2[i] > 0.0)) m.fail("inertia_kg_m2", "every principal inertia must be positive", num(p.inertia_kg_m2[i]));
+    if (!(p.inertia_kg_m2[i] > 0.0)) m.fail("inertia_kg_m2", "every principal inertia must be positive", numberText(p.inertia_kg_m2[i]));
   }
   // Principal moments of a rigid body obey the triangle inequality.
   const Eigen::Vector3d& I = p.inertia_kg_m2;
   if (I[0] + I[1] < I[2] || I[1] + I[2] < I[0] || I[0] + I[2] < I[1]) {
     m.fail("inertia_kg_m2", "violates the triangle inequality of principal moments",
-           "[" + num(I[0]) + ", " + num(I[1]) + ", " + num(I[2]) + "]");
+           "[" + numberText(I[0]) + ", " + numberText(I[1]) + ", " + numberText(I[2]) + "]");
   }
   p.arm_length_m = m.positive("arm_length_m");
   p.gravity_m_s2 = m.positive("gravity_m_s2", 9.80665);
@@ -56,7 +48,7 @@ VehicleParams loadVehicle(ConfigMap& m) {
   {
     ConfigMap c = m.map("coaxial");
     p.lower_efficiency = c.positive("lower_efficiency");
-    if (p.lower_efficiency > 1.0) c.fail("lower_efficiency", "must be in (0, 1]", num(p.lower_efficiency));
+    if (p.lower_efficiency > 1.0) c.fail("lower_efficiency", "must be in (0, 1]", numberText(p.lower_efficiency));
     c.finish();
   }
   {
@@ -66,8 +58,8 @@ VehicleParams loadVehicle(ConfigMap& m) {
     p.omega_min_rad_s = mo.nonNegative("omega_min_rad_s");
     p.omega_max_rad_s = mo.positive("omega_max_rad_s");
     if (p.omega_max_rad_s <= p.omega_min_rad_s) {
-      mo.fail("omega_max_rad_s", "must exceed omega_min_rad_s (" + num(p.omega_min_rad_s) + ")",
-              num(p.omega_max_rad_s));
+      mo.fail("omega_max_rad_s", "must exceed omega_min_rad_s (" + numberText(p.omega_min_rad_s) + ")",
+              numberText(p.omega_max_rad_s));
     }
     mo.finish();
   }
@@ -85,20 +77,20 @@ VehicleParams loadVehicle(ConfigMap& m) {
   const double weight = p.mass_kg * p.gravity_m_s2;
   const double t_max = yawBalancedThrustLimit(p);
   if (t_max <= weight) {
-    m.fail("motor", "vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = " + num(t_max) +
-                        " N is not above the weight " + num(weight) + " N",
-           "omega_max_rad_s " + num(p.omega_max_rad_s));
+    m.fail("motor", "vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = " + numberText(t_max) +
+                        " N is not above the weight " + numberText(weight) + " N",
+           "omega_max_rad_s " + numberText(p.omega_max_rad_s));
   }
   const double needed = weight / std::cos(M_PI / 4.0);
   if (t_max < needed) {
-    m.fail("motor", "yaw-balanced thrust limit " + num(t_max) + " N cannot hold 45 deg tilt (needs " +
-                        num(needed) + " N)",
-           "omega_max_rad_s " + num(p.omega_max_rad_s));
+    m.fail("motor", "yaw-balanced thrust limit " + numberText(t_max) + " N cannot hold 45 deg tilt (needs " +
+                        numberText(needed) + " N)",
+           "omega_max_rad_s " + numberText(p.omega_max_rad_s));
   }
   const double hover_top = std::sqrt(weight / (6.0 * p.k_f));
   if (hover_top <= p.omega_min_rad_s) {
-    m.fail("motor", "omega_min_rad_s is not below the hover speed of the top rotors (" + num(hover_top) + " rad/s)",
-           num(p.omega_min_rad_s));
+    m.fail("motor", "omega_min_rad_s is not below the hover speed of the top rotors (" + numberText(hover_top) + " rad/s)",
+           numberText(p.omega_min_rad_s));
   }
   return p;
 }

@@ -15,12 +15,6 @@ constexpr double kDegToRad = M_PI / 180.0;
 // Query times may lag the held interval by this much (floating-point noise of t = k dt sums).
 constexpr double kTimeSlack_s = 1e-9;
 
-std::string num(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
 /// I_n(Theta) = int_0^Theta exp(-2 th) th^n dth for n = 0, 1, 2, without cancellation:
 /// I_n = n!/2^(n+1) P(n+1, X) with X = 2 Theta, where the regularised incomplete gamma is summed
 /// as the Poisson tail exp(-X) sum_{k>n} X^k/k! for small X (every term positive) and as
@@ -104,8 +98,8 @@ double turbulenceAirspeed(const WindParams& p) {
 DrydenFilter::DrydenFilter(Order order, double sigma_m_s, double length_m, double airspeed_m_s, double dt_s)
     : dt_(dt_s) {
   if (!(sigma_m_s >= 0.0) || !(length_m > 0.0) || !(airspeed_m_s > 0.0) || !(dt_s > 0.0)) {
-    throw std::invalid_argument("DrydenFilter: need sigma >= 0, L > 0, V > 0, dt > 0, got sigma " + num(sigma_m_s) +
-                                ", L " + num(length_m) + ", V " + num(airspeed_m_s) + ", dt " + num(dt_s));
+    throw std::invalid_argument("DrydenFilter: need sigma >= 0, L > 0, V > 0, dt > 0, got sigma " + numberText(sigma_m_s) +
+                                ", L " + numberText(length_m) + ", V " + numberText(airspeed_m_s) + ", dt " + numberText(dt_s));
   }
   const double s2 = sigma_m_s * sigma_m_s;
   // Theta = dt / T with the filter time constant T = L / V.
@@ -199,8 +193,8 @@ void Wind::advanceTo(double t_s) {
   const double rate = params_.turbulence_rate_hz;
   const double t_k = static_cast<double>(k_) / rate;
   if (t_s < t_k - kTimeSlack_s) {
-    throw std::invalid_argument("Wind: query at t = " + num(t_s) + " s precedes the held turbulence sample at t = " +
-                                num(t_k) + " s (query times must not decrease)");
+    throw std::invalid_argument("Wind: query at t = " + numberText(t_s) + " s precedes the held turbulence sample at t = " +
+                                numberText(t_k) + " s (query times must not decrease)");
   }
   // t_{k+1} = (k+1)/rate is computed by one division so that it equals a loop time j/f_loop
   // whenever the two are the same real number.
@@ -258,7 +252,7 @@ Eigen::Vector3d nonNegativeVec3(ConfigMap& m, const std::string& key, bool stric
   for (int i = 0; i < 3; ++i) {
     if (strictly_positive ? !(v[i] > 0.0) : v[i] < 0.0) {
       m.fail(key, strictly_positive ? "every entry must be positive" : "no entry may be negative",
-             "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]");
+             "[" + numberText(v[0]) + ", " + numberText(v[1]) + ", " + numberText(v[2]) + "]");
     }
   }
   return v;
@@ -280,8 +274,8 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
   p.power_exponent = m.inRange("power_exponent", 0.0, 1.0, 1.0 / 7.0);
   p.roughness_length_m = m.positive("roughness_length_m", 0.03);
   if (p.profile == WindProfile::kLog && p.roughness_length_m >= p.reference_height_m) {
-    m.fail("roughness_length_m", "must be below reference_height_m (" + num(p.reference_height_m) + " m)",
-           num(p.roughness_length_m));
+    m.fail("roughness_length_m", "must be below reference_height_m (" + numberText(p.reference_height_m) + " m)",
+           numberText(p.roughness_length_m));
   }
 
   const std::string turbulence = m.choice("turbulence", {"none", "dryden"}, "none");
@@ -300,7 +294,7 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
   if (m.has("turbulence_airspeed_m_s")) p.turbulence_airspeed_m_s = m.positive("turbulence_airspeed_m_s");
   if (!(default_turbulence_altitude_m > 0.0) && !m.has("turbulence_altitude_m") && p.turbulence) {
     m.fail("turbulence_altitude_m", "is needed: the default (trajectory altitude " +
-                                      num(default_turbulence_altitude_m) + " m) is not positive");
+                                      numberText(default_turbulence_altitude_m) + " m) is not positive");
   }
   p.turbulence_altitude_m = m.positive("turbulence_altitude_m", p.turbulence ? default_turbulence_altitude_m : 10.0);
   p.turbulence_rate_hz = m.positive("turbulence_rate_hz", 100.0);

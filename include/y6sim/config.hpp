@@ -32,6 +32,9 @@ class ConfigError : public std::runtime_error {
 std::string formatConfigError(const std::string& file, const YAML::Mark& mark, const std::string& key,
                               const std::string& what, const std::string& got = {});
 
+/// A number as error messages show it (6 significant digits, as std::ostream does).
+std::string numberText(double x);
+
 /// Renders a scalar or a short flow form of a node for "got X" in messages.
 std::string describeNode(const YAML::Node& node);
 

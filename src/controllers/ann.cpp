@@ -12,12 +12,6 @@ namespace y6sim {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
 double signOf(double x) { return static_cast<double>((x > 0.0) - (x < 0.0)); }
 
 [[noreturn]] void invalid(const std::string& what) { throw std::invalid_argument("AnnParams: " + what); }
@@ -32,36 +26,36 @@ std::array<double, 2> hiddenPair(const AnnParams& p, int i) {
 }  // namespace
 
 void validateAnnParams(const AnnParams& p) {
-  if (p.hidden_neurons < 1 || p.hidden_neurons > 5000) invalid("hidden_neurons must be in [1, 5000], got " + num(p.hidden_neurons));
+  if (p.hidden_neurons < 1 || p.hidden_neurons > 5000) invalid("hidden_neurons must be in [1, 5000], got " + numberText(p.hidden_neurons));
   const std::size_t nv = p.hidden_weights.size();
   if (nv > 1 && nv != static_cast<std::size_t>(p.hidden_neurons)) {
-    invalid("hidden_weights must hold 0, 1 or hidden_neurons (" + num(p.hidden_neurons) + ") pairs, got " + num(static_cast<double>(nv)));
+    invalid("hidden_weights must hold 0, 1 or hidden_neurons (" + numberText(p.hidden_neurons) + ") pairs, got " + numberText(static_cast<double>(nv)));
   }
   for (const auto& v : p.hidden_weights) {
     if (!std::isfinite(v[0]) || !std::isfinite(v[1])) invalid("hidden_weights must be finite");
     if (p.adaptive_hidden.enabled && (std::abs(v[0]) > p.adaptive_hidden.bound || std::abs(v[1]) > p.adaptive_hidden.bound)) {
-      invalid("hidden_weights must lie within adaptive_hidden.bound " + num(p.adaptive_hidden.bound));
+      invalid("hidden_weights must lie within adaptive_hidden.bound " + numberText(p.adaptive_hidden.bound));
     }
   }
-  if (!(p.weight_bound > 0.0) || !std::isfinite(p.weight_bound)) invalid("weight_bound must be positive, got " + num(p.weight_bound));
+  if (!(p.weight_bound > 0.0) || !std::isfinite(p.weight_bound)) invalid("weight_bound must be positive, got " + numberText(p.weight_bound));
   const AnnInitialWeights& iw = p.initial_weights;
   if (iw.mode == AnnInitialWeights::Mode::Uniform && !(iw.max >= 0.0 && iw.max <= p.weight_bound)) {
-    invalid("initial_weights.max must be in [0, weight_bound], got " + num(iw.max));
+    invalid("initial_weights.max must be in [0, weight_bound], got " + numberText(iw.max));
   }
   if (iw.mode == AnnInitialWeights::Mode::Constant && !(std::abs(iw.value) <= p.weight_bound)) {
-    invalid("initial_weights.value must be within +-weight_bound, got " + num(iw.value));
+    invalid("initial_weights.value must be within +-weight_bound, got " + numberText(iw.value));
   }
-  if (!(p.alpha_max > 0.0) || !std::isfinite(p.alpha_max)) invalid("alpha_max must be positive, got " + num(p.alpha_max));
-  if (!(p.alpha0 >= 0.0 && p.alpha0 <= p.alpha_max)) invalid("alpha0 must be in [0, alpha_max], got " + num(p.alpha0));
-  if (!(p.gamma >= 0.0) || !std::isfinite(p.gamma)) invalid("gamma must be >= 0, got " + num(p.gamma));
-  if (!(p.nu >= 0.0) || !std::isfinite(p.nu)) invalid("nu must be >= 0, got " + num(p.nu));
-  if (!(p.e_scale_m > 0.0) || !std::isfinite(p.e_scale_m)) invalid("e_scale_m must be positive, got " + num(p.e_scale_m));
-  if (!(p.de_scale_m_s > 0.0) || !std::isfinite(p.de_scale_m_s)) invalid("de_scale_m_s must be positive, got " + num(p.de_scale_m_s));
-  if (!(p.eps > 0.0) || !std::isfinite(p.eps)) invalid("eps must be positive, got " + num(p.eps));
+  if (!(p.alpha_max > 0.0) || !std::isfinite(p.alpha_max)) invalid("alpha_max must be positive, got " + numberText(p.alpha_max));
+  if (!(p.alpha0 >= 0.0 && p.alpha0 <= p.alpha_max)) invalid("alpha0 must be in [0, alpha_max], got " + numberText(p.alpha0));
+  if (!(p.gamma >= 0.0) || !std::isfinite(p.gamma)) invalid("gamma must be >= 0, got " + numberText(p.gamma));
+  if (!(p.nu >= 0.0) || !std::isfinite(p.nu)) invalid("nu must be >= 0, got " + numberText(p.nu));
+  if (!(p.e_scale_m > 0.0) || !std::isfinite(p.e_scale_m)) invalid("e_scale_m must be positive, got " + numberText(p.e_scale_m));
+  if (!(p.de_scale_m_s > 0.0) || !std::isfinite(p.de_scale_m_s)) invalid("de_scale_m_s must be positive, got " + numberText(p.de_scale_m_s));
+  if (!(p.eps > 0.0) || !std::isfinite(p.eps)) invalid("eps must be positive, got " + numberText(p.eps));
   const AnnAdaptiveHidden& a = p.adaptive_hidden;
-  if (!(a.alpha_v >= 0.0) || !std::isfinite(a.alpha_v)) invalid("adaptive_hidden.alpha_v must be >= 0, got " + num(a.alpha_v));
-  if (!(a.bound > 0.0) || !std::isfinite(a.bound)) invalid("adaptive_hidden.bound must be positive, got " + num(a.bound));
-  if (!(a.eps > 0.0) || !std::isfinite(a.eps)) invalid("adaptive_hidden.eps must be positive, got " + num(a.eps));
+  if (!(a.alpha_v >= 0.0) || !std::isfinite(a.alpha_v)) invalid("adaptive_hidden.alpha_v must be >= 0, got " + numberText(a.alpha_v));
+  if (!(a.bound > 0.0) || !std::isfinite(a.bound)) invalid("adaptive_hidden.bound must be positive, got " + numberText(a.bound));
+  if (!(a.eps > 0.0) || !std::isfinite(a.eps)) invalid("adaptive_hidden.eps must be positive, got " + numberText(a.eps));
 }
 
 AnnParams loadAnnParams(ConfigMap& m) {
@@ -98,7 +92,7 @@ AnnParams loadAnnParams(ConfigMap& m) {
   p.gamma = m.nonNegative("gamma", p.gamma);
   p.nu = m.nonNegative("nu", p.nu);
   p.alpha_max = m.positive("alpha_max", p.alpha_max);
-  if (p.alpha0 > p.alpha_max) m.fail("alpha0", "must not exceed alpha_max (" + num(p.alpha_max) + ")", num(p.alpha0));
+  if (p.alpha0 > p.alpha_max) m.fail("alpha0", "must not exceed alpha_max (" + numberText(p.alpha_max) + ")", numberText(p.alpha0));
   p.weight_bound = m.positive("weight_bound", p.weight_bound);
   p.e_scale_m = m.positive("e_scale_m", p.e_scale_m);
   p.de_scale_m_s = m.positive("de_scale_m_s", p.de_scale_m_s);
@@ -108,26 +102,26 @@ AnnParams loadAnnParams(ConfigMap& m) {
   if (m.has("initial_weights")) {
     ConfigMap iw = m.map("initial_weights");
     const std::string mode = iw.choice("mode", {"uniform", "constant"}, "uniform");
-    const std::string bound = "weight_bound (" + num(p.weight_bound) + ")";
+    const std::string bound = "weight_bound (" + numberText(p.weight_bound) + ")";
     if (mode == "uniform") {
       p.initial_weights.mode = AnnInitialWeights::Mode::Uniform;
       p.initial_weights.max = iw.nonNegative("max", p.initial_weights.max);
-      if (p.initial_weights.max > p.weight_bound) iw.fail("max", "must not exceed " + bound, num(p.initial_weights.max));
+      if (p.initial_weights.max > p.weight_bound) iw.fail("max", "must not exceed " + bound, numberText(p.initial_weights.max));
       p.initial_weights.seed = iw.seed("seed", p.initial_weights.seed);
       if (iw.has("value")) iw.fail("value", "only used with mode constant");
     } else {
       p.initial_weights.mode = AnnInitialWeights::Mode::Constant;
       p.initial_weights.value = iw.number("value");
       if (std::abs(p.initial_weights.value) > p.weight_bound) {
-        iw.fail("value", "must be within +-" + bound, num(p.initial_weights.value));
+        iw.fail("value", "must be within +-" + bound, numberText(p.initial_weights.value));
       }
       if (iw.has("max")) iw.fail("max", "only used with mode uniform");
       if (iw.has("seed")) iw.fail("seed", "only used with mode uniform");
     }
     iw.finish();
   } else if (p.initial_weights.max > p.weight_bound) {
-    m.fail("weight_bound", "must be at least the default initial_weights.max (" + num(p.initial_weights.max) + ")",
-           num(p.weight_bound));
+    m.fail("weight_bound", "must be at least the default initial_weights.max (" + numberText(p.initial_weights.max) + ")",
+           numberText(p.weight_bound));
   }
 
   if (m.has("adaptive_hidden")) {
@@ -141,8 +135,8 @@ AnnParams loadAnnParams(ConfigMap& m) {
     if (p.adaptive_hidden.enabled) {
       for (const auto& v : p.hidden_weights) {
         if (std::abs(v[0]) > p.adaptive_hidden.bound || std::abs(v[1]) > p.adaptive_hidden.bound) {
-          m.fail("hidden_weights", "must lie within adaptive_hidden.bound (" + num(p.adaptive_hidden.bound) + ")",
-                 "[" + num(v[0]) + ", " + num(v[1]) + "]");
+          m.fail("hidden_weights", "must lie within adaptive_hidden.bound (" + numberText(p.adaptive_hidden.bound) + ")",
+                 "[" + numberText(v[0]) + ", " + numberText(v[1]) + "]");
         }
       }
     }
