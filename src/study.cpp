@@ -77,8 +77,15 @@ std::string metricsJson(const RunRecord& r) {
   return o.str();
 }
 
+std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records) {
+  records.erase(std::remove_if(records.begin(), records.end(), [](const RunRecord& r) { return r.scenario.empty(); }),
+                records.end());
+  return records;
+}
+
 std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned workers,
-                                const std::function<void(std::size_t, const RunRecord&)>& on_done) {
+                                const std::function<void(std::size_t, const RunRecord&)>& on_done,
+                                const std::atomic<bool>* stop) {
   if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
   workers = std::min<unsigned>(workers, std::max<std::size_t>(1, jobs.size()));
   std::vector<RunRecord> out(jobs.size());
@@ -87,6 +94,7 @@ std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned work
   std::exception_ptr failure;
   auto work = [&]() {
     while (true) {
+      if (stop && stop->load()) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= jobs.size()) return;
       try {

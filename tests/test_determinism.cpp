@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "test_helpers.hpp"
@@ -134,6 +135,41 @@ TEST(Golden, PaperScenarioMetricsStayInTheirBands) {
     }
   }
   EXPECT_GT(checked, 100u);
+}
+
+}  // namespace
+}  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(Interrupt, CompareKeepsEveryFinishedRunAndWritesTheirTables) {
+  // Given a batch far longer than 3 s (600 runs), when it receives SIGINT after 3 s
+  const fs::path work = fs::temp_directory_path() / ("y6sim_interrupt_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  fs::create_directories(work);
+  const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " +
+                          test::sourcePath("scenarios/zigzag_line.yaml") + " --seeds 1-200 --out " +
+                          (work / "out").string() + " > /dev/null 2>&1 & p=$!; sleep 3; kill -INT $p; wait $p; " +
+                          "echo $? > " + (work / "rc").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Then it exits with 130, and the aggregate CSV holds exactly the runs whose JSON was written
+  EXPECT_EQ(readFile(work / "rc"), "130\n");
+  std::size_t jsons = 0;
+  for (const auto& e : fs::recursive_directory_iterator(work / "out" / "runs")) {
+    if (e.path().extension() == ".json") ++jsons;
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "left a temporary file: " << e.path();
+  }
+  EXPECT_GT(jsons, 0u);
+  EXPECT_LT(jsons, 600u);
+  std::ifstream csv(work / "out" / "compare.csv");
+  std::string line;
+  std::set<std::string> runs;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) runs.insert(line.substr(0, line.find(',', line.find(',', line.find(',') + 1) + 1)));
+  EXPECT_EQ(runs.size(), jsons);
+  EXPECT_TRUE(fs::exists(work / "out" / "tables.md"));
+  fs::remove_all(work);
 }
 
 }  // namespace

@@ -51,9 +51,15 @@ struct BatchJob {
 };
 
 /// Runs the jobs on `workers` threads (0: all cores). `on_done(index, record)` is called (under
-/// a lock) as each finishes. Records come back in job order.
+/// a lock) as each finishes. Records come back in job order. When `stop` becomes true, no new
+/// job starts; running ones finish, and the records of jobs never started have an empty
+/// `scenario` (see `finishedOnly`).
 std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned workers,
-                                const std::function<void(std::size_t, const RunRecord&)>& on_done = {});
+                                const std::function<void(std::size_t, const RunRecord&)>& on_done = {},
+                                const std::atomic<bool>* stop = nullptr);
+
+/// The records of jobs that ran, in job order.
+std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records);
 
 /// Tidy CSV: scenario,controller,seed,[sweep_value,]status,segment,metric,value.
 std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key = "");

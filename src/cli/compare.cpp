@@ -1,5 +1,6 @@
 // `y6sim compare SCENARIO...` and `y6sim sweep SCENARIO --set KEY=V1,V2,...`: batches of
 // flights over controllers and seeds (and values), with tidy CSV and Markdown tables.
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,37 @@
 
 namespace y6sim::cli {
 namespace {
+
+// Set by SIGINT/SIGTERM: the batch starts no new run, finishes the running ones and writes the
+// aggregate files of the finished runs. Lock-free atomics are async-signal-safe.
+std::atomic<bool> g_interrupted{false};
+extern "C" void onInterrupt(int) { g_interrupted.store(true); }
+
+/// Installs the handler for the lifetime of a batch and restores the previous one after.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_interrupted.store(false);
+    old_int_ = std::signal(SIGINT, onInterrupt);
+    old_term_ = std::signal(SIGTERM, onInterrupt);
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  void (*old_int_)(int) = SIG_DFL;
+  void (*old_term_)(int) = SIG_DFL;
+};
+
+/// Exit code and message of a batch that was interrupted (130, as a shell reports SIGINT).
+int reportInterrupted(std::size_t done, std::size_t total) {
+  std::cerr << "interrupted: " << done << " of " << total << " runs finished; their files are written\n";
+  return 130;
+}
 
 struct BatchOptions {
   std::vector<std::string> scenarios;
@@ -56,7 +88,9 @@ int runCompare(const BatchOptions& o) {
     }
   }
   Progress progress(jobs.size());
-  const std::vector<RunRecord> records = runBatch(jobs, o.jobs, perRunWriter(o.out, progress));
+  InterruptGuard guard;
+  const std::vector<RunRecord> records =
+      finishedOnly(runBatch(jobs, o.jobs, perRunWriter(o.out, progress), &g_interrupted));
   progress.finish();
   writeFileAtomic(o.out + "/compare.csv", tidyCsv(records));
   writeFileAtomic(o.out + "/tables.md", paperTablesMarkdown(records));
@@ -65,7 +99,7 @@ int runCompare(const BatchOptions& o) {
   for (const auto& r : records) failed += r.status == RunStatus::kCompleted ? 0 : 1;
   std::cout << records.size() << " runs (" << failed << " not completed); wrote " << o.out << "/compare.csv, "
             << o.out << "/tables.md and " << o.out << "/runs/\n";
-  return 0;
+  return records.size() < jobs.size() ? reportInterrupted(records.size(), jobs.size()) : 0;
 }
 
 int runSweep(const BatchOptions& o) {
@@ -87,7 +121,9 @@ int runSweep(const BatchOptions& o) {
     }
   }
   Progress progress(jobs.size());
-  const std::vector<RunRecord> records = runBatch(jobs, o.jobs, perRunWriter(o.out, progress));
+  InterruptGuard guard;
+  const std::vector<RunRecord> records =
+      finishedOnly(runBatch(jobs, o.jobs, perRunWriter(o.out, progress), &g_interrupted));
   progress.finish();
   const std::string base = o.out + "/sweep_" + scenarios.front()->name;
   writeFileAtomic(base + ".csv", tidyCsv(records, sweep.key_path));
@@ -102,7 +138,7 @@ int runSweep(const BatchOptions& o) {
   const std::string table = sweepTableMarkdown(records, sweep.key_path);
   writeFileAtomic(base + ".md", table);
   std::cout << table << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
-  return 0;
+  return records.size() < jobs.size() ? reportInterrupted(records.size(), jobs.size()) : 0;
 }
 
 void addBatchOptions(CLI::App* sub, BatchOptions& o) {
