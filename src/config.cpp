@@ -248,6 +248,28 @@ Eigen::Vector3d ConfigMap::vec3(const std::string& key, const Eigen::Vector3d& f
   return has(key) ? vec3(key) : fallback;
 }
 
+namespace {
+std::string vec3Text(const Eigen::Vector3d& v) {
+  return "[" + numberText(v[0]) + ", " + numberText(v[1]) + ", " + numberText(v[2]) + "]";
+}
+}  // namespace
+
+Eigen::Vector3d ConfigMap::vec3NonNegative(const std::string& key) {
+  const Eigen::Vector3d v = vec3(key);
+  if ((v.array() < 0.0).any()) fail(key, "no entry may be negative", vec3Text(v));
+  return v;
+}
+
+Eigen::Vector3d ConfigMap::vec3NonNegative(const std::string& key, const Eigen::Vector3d& fallback) {
+  return has(key) ? vec3NonNegative(key) : fallback;
+}
+
+Eigen::Vector3d ConfigMap::vec3Positive(const std::string& key) {
+  const Eigen::Vector3d v = vec3(key);
+  if (!(v.array() > 0.0).all()) fail(key, "every entry must be positive", vec3Text(v));
+  return v;
+}
+
 ConfigMap ConfigMap::map(const std::string& key) { return ConfigMap(required(key), file_, keyPath(key), origins_); }
 
 ConfigMap ConfigMap::mapOrEmpty(const std::string& key) {

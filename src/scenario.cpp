@@ -270,7 +270,7 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
   {
     ConfigMap i = root.mapOrEmpty("integrator");
     IntegratorOptions& io = sc.setup.integrator;
-    io.method = i.choice("method", {"cvode", "rk4"}, "cvode") == "rk4" ? IntegratorMethod::kRk4 : IntegratorMethod::kCvode;
+    io.method = parseIntegratorMethod(i.choice("method", {"cvode", "rk4"}, "cvode"));
     const IntegratorOptions defaults;
     io.rel_tol = i.inRange("rel_tol", 1e-14, 1e-2, defaults.rel_tol);
     io.abs_tol = i.inRange("abs_tol", 1e-16, 1e-2, defaults.abs_tol);

@@ -1,4 +1,5 @@
 #include "y6sim/simulation.hpp"
+#include "y6sim/units.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -34,7 +35,7 @@ Eigen::Vector3d eulerZyxDeg(const Eigen::Quaterniond& q) {
   const double roll = std::atan2(R(2, 1), R(2, 2));
   const double pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0));
   const double yaw = std::atan2(R(1, 0), R(0, 0));
-  return Eigen::Vector3d(roll, pitch, yaw) * 180.0 / M_PI;
+  return Eigen::Vector3d(roll, pitch, yaw) * kRadToDeg;
 }
 
 std::vector<std::string> seriesColumns(const Controller& c) {
@@ -147,7 +148,7 @@ RunResult runSimulation(const SimulationSetup& s) {
     r.p_ref_W.push_back(ref.p_W);
     r.v_W.push_back(x.segment<3>(sx::kV));
     const Eigen::Vector3d z_B = quaternionOf(x).normalized() * Eigen::Vector3d::UnitZ();
-    const double tilt_deg = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / M_PI;
+    const double tilt_deg = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * kRadToDeg;
     r.max_tilt_deg = std::max(r.max_tilt_deg, tilt_deg);
     r.tilt_deg.push_back(tilt_deg);
     r.end_time_s = t;

@@ -1,4 +1,5 @@
 #include "y6sim/trajectory.hpp"
+#include "y6sim/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -492,14 +493,13 @@ std::optional<Eigen::Vector3d> optionalVec3(ConfigMap& m, const std::string& key
   return m.vec3(key);
 }
 
-double deg2rad(double deg) { return deg * M_PI / 180.0; }
 
 /// Reads one element's keys from `m` (the element map, or the trajectory map itself for a
 /// single-element trajectory). In a sequence start points may be omitted.
 TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_sequence) {
   TrajectoryElement e;
   e.name = m.string("name", "");
-  if (m.has("yaw_deg")) e.yaw_rad = deg2rad(m.number("yaw_deg"));
+  if (m.has("yaw_deg")) e.yaw_rad = kDegToRad * m.number("yaw_deg");
   if (m.has("accel_limit_m_s2")) e.accel_limit_m_s2 = m.positive("accel_limit_m_s2");
   auto startPoint = [&](const std::string& key) {
     return in_sequence ? optionalVec3(m, key) : std::optional<Eigen::Vector3d>(m.vec3(key));
@@ -563,7 +563,7 @@ TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_seq
     s.radius_m = m.positive("radius_m");
     s.speed_m_s = m.positive("speed_m_s");
     s.turns = m.positive("turns");
-    s.start_angle_rad = deg2rad(m.number("start_angle_deg", 0.0));
+    s.start_angle_rad = kDegToRad * m.number("start_angle_deg", 0.0);
     s.clockwise = m.choice("direction", {"ccw", "cw"}, "ccw") == "cw";
     e.spec = s;
   }

@@ -1,4 +1,5 @@
 #include "y6sim/wind.hpp"
+#include "y6sim/units.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -11,7 +12,6 @@ namespace {
 
 constexpr double kFt = 0.3048;           // metres per foot
 constexpr double kTwentyFeet_m = 6.096;  // W20 is the wind speed at 20 ft
-constexpr double kDegToRad = M_PI / 180.0;
 // Query times may lag the held interval by this much (floating-point noise of t = k dt sums).
 constexpr double kTimeSlack_s = 1e-9;
 
@@ -247,17 +247,6 @@ void rejectUnless(ConfigMap& m, bool allowed, const std::vector<std::string>& ke
   }
 }
 
-Eigen::Vector3d nonNegativeVec3(ConfigMap& m, const std::string& key, bool strictly_positive) {
-  const Eigen::Vector3d v = m.vec3(key);
-  for (int i = 0; i < 3; ++i) {
-    if (strictly_positive ? !(v[i] > 0.0) : v[i] < 0.0) {
-      m.fail(key, strictly_positive ? "every entry must be positive" : "no entry may be negative",
-             "[" + numberText(v[0]) + ", " + numberText(v[1]) + ", " + numberText(v[2]) + "]");
-    }
-  }
-  return v;
-}
-
 }  // namespace
 
 WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
@@ -288,8 +277,8 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
     m.fail("turbulence_sigma_m_s", "give either turbulence_w20_m_s or turbulence_sigma_m_s, not both");
   }
   if (m.has("turbulence_w20_m_s")) p.w20_m_s = m.nonNegative("turbulence_w20_m_s");
-  if (m.has("turbulence_sigma_m_s")) p.sigma_m_s = nonNegativeVec3(m, "turbulence_sigma_m_s", false);
-  if (m.has("turbulence_length_m")) p.length_m = nonNegativeVec3(m, "turbulence_length_m", true);
+  if (m.has("turbulence_sigma_m_s")) p.sigma_m_s = m.vec3NonNegative("turbulence_sigma_m_s");
+  if (m.has("turbulence_length_m")) p.length_m = m.vec3Positive("turbulence_length_m");
   // V also converts gust lengths to durations, so it is accepted without turbulence.
   if (m.has("turbulence_airspeed_m_s")) p.turbulence_airspeed_m_s = m.positive("turbulence_airspeed_m_s");
   if (!(default_turbulence_altitude_m > 0.0) && !m.has("turbulence_altitude_m") && p.turbulence) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "test_helpers.hpp"
 #include "y6sim/controllers/ann.hpp"
 
 namespace y6sim {
@@ -391,9 +392,7 @@ TEST(AnnAdaptiveHidden, WithEqualWeightsItReproducesThePapersLaw) {
 // ---------------------------------------------------------------- YAML loader
 
 AnnParams loadFromText(const std::string& text) {
-  ConfigMap root(YAML::Load(text), "fake.yaml", "");
-  ConfigMap m = root.map("ann");
-  return loadAnnParams(m);
+  return test::loadBlockText(text, "fake.yaml", "ann", [](ConfigMap& m) { return loadAnnParams(m); });
 }
 
 TEST(AnnLoader, EmptyBlockGivesTheDesignDefaults) {

@@ -298,9 +298,7 @@ TEST(Estimator, FixesOlderThanTheHistoryAreIgnored) {
 // Loader
 
 EstimatorParams loadEstimatorText(const std::string& text, const GpsParams& gps = gpsPreset("rtk")) {
-  ConfigMap root(YAML::Load(text), "est.yaml", "");
-  ConfigMap m = root.map("estimator");
-  return loadEstimator(m, gps);
+  return test::loadBlockText(text, "est.yaml", "estimator", [&](ConfigMap& m) { return loadEstimator(m, gps); });
 }
 
 TEST(EstimatorConfig, DefaultsFollowTheGps) {

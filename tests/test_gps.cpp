@@ -140,9 +140,7 @@ TEST(Gps, SlowPollingReturnsOnlyTheNewestFix) {
 // Loader
 
 GpsParams loadGpsText(const std::string& text) {
-  ConfigMap root(YAML::Load(text), "gps.yaml", "");
-  ConfigMap m = root.map("gps");
-  return loadGps(m);
+  return test::loadBlockText(text, "gps.yaml", "gps", [](ConfigMap& m) { return loadGps(m); });
 }
 
 TEST(GpsConfig, PresetsAndOverrides) {

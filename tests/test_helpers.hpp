@@ -14,6 +14,17 @@ namespace y6sim::test {
 
 inline std::string sourcePath(const std::string& relative) { return std::string(Y6SIM_SOURCE_DIR) + "/" + relative; }
 
+/// Reads the block `key` of a YAML text with `load(ConfigMap&)`, as if from `file`, and checks
+/// that the text holds nothing else.
+template <class Load>
+auto loadBlockText(const std::string& text, const std::string& file, const std::string& key, Load load) {
+  ConfigMap root(YAML::Load(text), file, "");
+  ConfigMap m = root.map(key);
+  auto result = load(m);
+  root.finish();
+  return result;
+}
+
 /// A malformed YAML block and the parts its ConfigError message must contain.
 struct BadBlock {
   const char* yaml;

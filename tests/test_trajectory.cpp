@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "test_helpers.hpp"
 #include "y6sim/trajectory.hpp"
 
 namespace y6sim {
@@ -20,11 +21,7 @@ namespace {
 constexpr double kDt_s = 1e-3;  // sampling step of the kinematic checks
 
 std::unique_ptr<Trajectory> loadFromText(const std::string& text) {
-  ConfigMap root(YAML::Load(text), "traj.yaml", "");
-  ConfigMap m = root.map("trajectory");
-  std::unique_ptr<Trajectory> t = loadTrajectory(m);
-  root.finish();
-  return t;
+  return test::loadBlockText(text, "traj.yaml", "trajectory", [](ConfigMap& m) { return loadTrajectory(m); });
 }
 
 std::string zigzagLineYaml(double accel_limit_m_s2) {

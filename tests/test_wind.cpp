@@ -398,9 +398,7 @@ TEST(Wind, PowerAndLogProfilesGiveTheReferenceSpeedAtTheReferenceHeight) {
 // Loader
 
 WindParams loadWindText(const std::string& text, double altitude = 10.0) {
-  ConfigMap root(YAML::Load(text), "wind.yaml", "");
-  ConfigMap m = root.map("wind");
-  return loadWind(m, altitude);
+  return test::loadBlockText(text, "wind.yaml", "wind", [&](ConfigMap& m) { return loadWind(m, altitude); });
 }
 
 TEST(WindConfig, PaperCrosswindBlockLoads) {

@@ -78,6 +78,10 @@ class ConfigMap {
   /// A sequence of exactly three finite numbers.
   Eigen::Vector3d vec3(const std::string& key);
   Eigen::Vector3d vec3(const std::string& key, const Eigen::Vector3d& fallback);
+  /// Three numbers, each >= 0 (or each > 0 for the `Positive` form).
+  Eigen::Vector3d vec3NonNegative(const std::string& key);
+  Eigen::Vector3d vec3NonNegative(const std::string& key, const Eigen::Vector3d& fallback);
+  Eigen::Vector3d vec3Positive(const std::string& key);
   /// A sequence of finite numbers (any length >= min_size).
   std::vector<double> numbers(const std::string& key, std::size_t min_size = 0);
 

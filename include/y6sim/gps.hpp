@@ -75,8 +75,6 @@ class Gps final {
 
   /// Linearly interpolated true position at t from the recorded history (m).
   Eigen::Vector3d truthAt(double t_s) const;
-  /// Arrival time of the next epoch (s).
-  double nextEpochTime_s() const { return epochTime(next_k_); }
   const GpsParams& params() const { return params_; }
 
  private:

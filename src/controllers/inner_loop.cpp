@@ -1,4 +1,5 @@
 #include "y6sim/controllers/inner_loop.hpp"
+#include "y6sim/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,21 +8,17 @@ namespace y6sim {
 
 InnerLoopParams loadInnerLoop(ConfigMap& m) {
   InnerLoopParams p;
-  auto vec = [&](const std::string& key, Eigen::Vector3d& v, double scale = 1.0) {
-    if (!m.has(key)) return;
-    v = m.vec3(key) * scale;
-    for (int i = 0; i < 3; ++i) {
-      if (v[i] < 0.0) m.fail(key, "gains and limits must not be negative", std::to_string(v[i] / scale));
-    }
-  };
-  vec("attitude_p", p.attitude_p);
-  vec("rate_p", p.rate_p);
-  vec("rate_i", p.rate_i);
-  vec("rate_d", p.rate_d);
-  vec("rate_max_deg_s", p.rate_max_rad_s, M_PI / 180.0);
-  vec("integral_limit", p.integral_limit);
+  p.attitude_p = m.vec3NonNegative("attitude_p", p.attitude_p);
+  p.rate_p = m.vec3NonNegative("rate_p", p.rate_p);
+  p.rate_i = m.vec3NonNegative("rate_i", p.rate_i);
+  p.rate_d = m.vec3NonNegative("rate_d", p.rate_d);
+  if (m.has("rate_max_deg_s")) p.rate_max_rad_s = m.vec3NonNegative("rate_max_deg_s") * kDegToRad;
+  p.integral_limit = m.vec3NonNegative("integral_limit", p.integral_limit);
   p.d_term_cutoff_hz = m.positive("d_term_cutoff_hz", p.d_term_cutoff_hz);
-  if (!(p.attitude_p[0] > 0.0)) m.fail("attitude_p", "roll gain must be positive", std::to_string(p.attitude_p[0]));
+  if (!(p.attitude_p[0] > 0.0 && p.attitude_p[1] > 0.0)) {
+    m.fail("attitude_p", "roll and pitch gains must be positive", numberText(p.attitude_p[0]) + ", " +
+                                                                      numberText(p.attitude_p[1]));
+  }
   m.finish();
   return p;
 }
@@ -81,7 +78,7 @@ const MixerOutput& InnerLoop::update(const Eigen::Quaterniond& q_sp_WB, double t
   const bool mixer_sat[3] = {out_.roll_pitch_saturated, out_.roll_pitch_saturated, out_.yaw_saturated};
   for (int i = 0; i < 3; ++i) {
     const bool sat = mixer_sat[i] || std::abs(u_raw[i]) > 1.0;
-    const double big = e[i] / (400.0 * M_PI / 180.0);
+    const double big = e[i] / (400.0 * kDegToRad);
     const double i_factor = std::max(0.0, 1.0 - big * big);
     const double inc = i_factor * params_.rate_i[i] * e[i] * dt;
     if (sat && inc * u_[i] > 0.0) continue;

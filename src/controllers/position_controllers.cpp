@@ -6,11 +6,11 @@
 
 #include "y6sim/controllers/derivative_filter.hpp"
 #include "y6sim/controllers/pid.hpp"
+#include "y6sim/units.hpp"
 
 namespace y6sim {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 
 // pid_fcu ----------------------------------------------------------------------------------
 class PidFcu final : public Controller {

@@ -16,6 +16,7 @@
 #include "y6sim/config.hpp"
 #include "y6sim/controllers/derivative_filter.hpp"
 #include "y6sim/mixer.hpp"
+#include "y6sim/units.hpp"
 
 namespace y6sim {
 
@@ -26,7 +27,7 @@ struct InnerLoopParams {
   Eigen::Vector3d rate_i = Eigen::Vector3d(0.2, 0.2, 0.1);       ///< MC_*RATE_I (normalised torque per rad)
   Eigen::Vector3d rate_d = Eigen::Vector3d(0.003, 0.003, 0.0);   ///< MC_*RATE_D (normalised torque per rad/s^2)
   // Limits
-  Eigen::Vector3d rate_max_rad_s = Eigen::Vector3d(220.0, 220.0, 200.0) * M_PI / 180.0;  ///< MC_*RATE_MAX (rad/s)
+  Eigen::Vector3d rate_max_rad_s = Eigen::Vector3d(220.0, 220.0, 200.0) * kDegToRad;  ///< MC_*RATE_MAX (rad/s)
   Eigen::Vector3d integral_limit = Eigen::Vector3d(0.3, 0.3, 0.3);  ///< MC_*_INT_LIM (normalised)
   double d_term_cutoff_hz = 30.0;  ///< low-pass on the differentiated rate for the D term (Hz)
 };
