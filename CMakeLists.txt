@@ -26,9 +26,13 @@ if(Y6SIM_SANITIZE)
   target_link_options(y6sim_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-file(GLOB Y6SIM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-                                               ${CMAKE_CURRENT_SOURCE_DIR}/src/controllers/*.cpp)
-list(REMOVE_ITEM Y6SIM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+# The library's layers, bottom to top (docs/architecture.md); cli/ is the executable's.
+set(Y6SIM_LAYERS model environment sensing config control scenario study)
+set(Y6SIM_CORE_SOURCES)
+foreach(layer IN LISTS Y6SIM_LAYERS)
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/*.cpp)
+  list(APPEND Y6SIM_CORE_SOURCES ${layer_sources})
+endforeach()
 file(GLOB Y6SIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 
 add_library(y6sim_core STATIC ${Y6SIM_CORE_SOURCES})

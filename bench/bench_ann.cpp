@@ -7,8 +7,8 @@
 #include <array>
 #include <cstddef>
 
-#include "y6sim/controllers/ann.hpp"
-#include "y6sim/random.hpp"
+#include "y6sim/control/ann.hpp"
+#include "y6sim/model/random.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "y6sim/scenario.hpp"
-#include "y6sim/simulation.hpp"
+#include "y6sim/scenario/scenario.hpp"
+#include "y6sim/study/simulation.hpp"
 
 namespace y6sim {
 namespace {

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "test_helpers.hpp"
-#include "y6sim/controllers/ann.hpp"
+#include "y6sim/control/ann.hpp"
 
 namespace y6sim {
 namespace {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "test_helpers.hpp"
-#include "y6sim/scenario.hpp"
-#include "y6sim/simulation.hpp"
+#include "y6sim/scenario/scenario.hpp"
+#include "y6sim/study/simulation.hpp"
 
 namespace y6sim {
 namespace {

@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "test_helpers.hpp"
-#include "y6sim/study.hpp"
+#include "y6sim/study/batch.hpp"
 
 namespace y6sim {
 namespace {

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "test_helpers.hpp"
-#include "y6sim/dynamics.hpp"
-#include "y6sim/mixer.hpp"
-#include "y6sim/random.hpp"
+#include "y6sim/model/dynamics.hpp"
+#include "y6sim/model/mixer.hpp"
+#include "y6sim/model/random.hpp"
 
 namespace y6sim {
 namespace {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "test_helpers.hpp"
-#include "y6sim/estimator.hpp"
-#include "y6sim/gps.hpp"
+#include "y6sim/sensing/estimator.hpp"
+#include "y6sim/sensing/gps.hpp"
 
 namespace y6sim {
 namespace {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "test_helpers.hpp"
-#include "y6sim/gps.hpp"
+#include "y6sim/sensing/gps.hpp"
 
 namespace y6sim {
 namespace {

@@ -7,8 +7,8 @@
 #include <ostream>
 #include <string>
 
-#include "y6sim/config.hpp"
-#include "y6sim/vehicle.hpp"
+#include "y6sim/config/config.hpp"
+#include "y6sim/model/vehicle.hpp"
 
 namespace y6sim::test {
 

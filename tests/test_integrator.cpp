@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "test_helpers.hpp"
-#include "y6sim/dynamics.hpp"
-#include "y6sim/integrator.hpp"
-#include "y6sim/mixer.hpp"
+#include "y6sim/model/dynamics.hpp"
+#include "y6sim/model/integrator.hpp"
+#include "y6sim/model/mixer.hpp"
 
 namespace y6sim {
 namespace {

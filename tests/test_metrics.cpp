@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "y6sim/metrics.hpp"
+#include "y6sim/study/metrics.hpp"
 
 namespace y6sim {
 namespace {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "test_helpers.hpp"
-#include "y6sim/mixer.hpp"
-#include "y6sim/random.hpp"
+#include "y6sim/model/mixer.hpp"
+#include "y6sim/model/random.hpp"
 
 namespace y6sim {
 namespace {

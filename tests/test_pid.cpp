@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "y6sim/controllers/pid.hpp"
+#include "y6sim/control/pid.hpp"
 
 namespace y6sim {
 namespace {

@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "test_helpers.hpp"
-#include "y6sim/output.hpp"
-#include "y6sim/scenario.hpp"
-#include "y6sim/study.hpp"
+#include "y6sim/study/output.hpp"
+#include "y6sim/scenario/scenario.hpp"
+#include "y6sim/study/batch.hpp"
 
 namespace y6sim {
 namespace {

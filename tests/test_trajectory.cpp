@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "test_helpers.hpp"
-#include "y6sim/trajectory.hpp"
+#include "y6sim/scenario/trajectory.hpp"
 
 namespace y6sim {
 namespace {

@@ -18,7 +18,7 @@
 #include <string>
 
 #include "test_helpers.hpp"
-#include "y6sim/simulation.hpp"
+#include "y6sim/study/simulation.hpp"
 
 namespace y6sim {
 namespace {

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "test_helpers.hpp"
-#include "y6sim/vehicle.hpp"
+#include "y6sim/model/vehicle.hpp"
 
 namespace y6sim {
 namespace {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "test_helpers.hpp"
-#include "y6sim/wind.hpp"
+#include "y6sim/environment/wind.hpp"
 
 namespace y6sim {
 namespace {

@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "y6sim/output.hpp"
-#include "y6sim/study.hpp"
+#include "y6sim/study/output.hpp"
+#include "y6sim/study/batch.hpp"
 
 namespace y6sim::cli {
 namespace {

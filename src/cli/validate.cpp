@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "y6sim/scenario.hpp"
+#include "y6sim/scenario/scenario.hpp"
 
 namespace y6sim::cli {
 namespace {

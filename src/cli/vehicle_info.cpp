@@ -4,8 +4,8 @@
 #include <string>
 
 #include "cli/commands.hpp"
-#include "y6sim/mixer.hpp"
-#include "y6sim/vehicle.hpp"
+#include "y6sim/model/mixer.hpp"
+#include "y6sim/model/vehicle.hpp"
 
 namespace y6sim::cli {
 namespace {

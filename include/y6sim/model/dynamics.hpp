@@ -1,0 +1,79 @@
+// Truth model of the Y6: the 19-state Newton-Euler right-hand side as a pure function.
+//
+// State x (19): p_W (3, m), v_W (3, m/s), q_WB (4, Hamilton, w first), omega_B (3, rad/s),
+// rotor speeds Omega_1..6 (6, rad/s). Inputs: commanded rotor speeds (rad/s, held between
+// inner-loop ticks) and the wind velocity wind_W (m/s). The model (design.md section 3):
+//   m dv_W/dt = R_WB (T z_B) - m g z_W + F_drag_W            (paper eq. 4-5, written in W)
+//   I domega_B/dt = tau_B - omega_B x I omega_B               (Euler's equation)
+//   dq/dt = 0.5 q * (0, omega_B)
+//   dOmega_i/dt = (clamp(Omega_cmd_i) - Omega_i) / tau_up|down  (first-order motor lag)
+// with F_i = eta_i K_F Omega_i^2, tau_i = s_i eta_i K_tau Omega_i^2 (eq. 6) summed into T and
+// tau_B as in eq. (1)-(2), rotor drag -lambda (sum Omega_i) v_rel_perp and body drag
+// -0.5 rho C_d A |v_rel| v_rel, v_rel = v_W - wind_W. Rotor gyroscopic and inflow effects are
+// not modelled (docs/models.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "y6sim/model/vehicle.hpp"
+
+namespace y6sim {
+
+/// Offsets of the state components in the flat 19-vector.
+namespace sx {
+constexpr int kP = 0;       ///< p_W (m)
+constexpr int kV = 3;       ///< v_W (m/s)
+constexpr int kQ = 6;       ///< q_WB (w, x, y, z)
+constexpr int kOmega = 10;  ///< omega_B (rad/s)
+constexpr int kRotor = 13;  ///< Omega_1..6 (rad/s)
+constexpr int kSize = 19;
+}  // namespace sx
+
+using StateVector = Eigen::Matrix<double, sx::kSize, 1>;
+
+/// Gain k (1/s) of the quaternion norm-restoring term -k (|q|^2 - 1) q in dq/dt. The unit
+/// sphere then attracts at rate 2k; 10/s keeps the norm within ~1e-10 of 1 at tight tolerances
+/// while staying far from stiff at the integrator's millisecond steps.
+constexpr double kQuaternionNormGain = 10.0;
+
+/// Collective thrust along z_B (N) and body torque (N m).
+struct Wrench {
+  double thrust_N = 0.0;
+  Eigen::Vector3d torque_B = Eigen::Vector3d::Zero();
+};
+
+/// Eq. (1)-(2) for per-rotor thrusts F_i (N): T = sum F_i, tau_x = sum y_i F_i,
+/// tau_y = -sum x_i F_i, tau_z = (K_tau / K_F) sum s_i F_i.
+Wrench wrenchFromRotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& force_N);
+
+/// Per-rotor thrusts F_i = eta_i K_F Omega_i^2 (N).
+RotorArray rotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& omega_rad_s);
+
+/// dx/dt of the truth model. `x` and `xdot` point to 19 doubles. The quaternion need not be
+/// exactly unit: the rotation is taken from q / |q|.
+void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
+                     const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot);
+
+/// Aerodynamic drag force in W (N) for air-relative velocity v_rel_W, body axis z_B (unit, in W)
+/// and summed rotor speed (rad/s).
+Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
+                          double rotor_speed_sum_rad_s);
+
+/// A hover state at position p_W: level, at rest, rotors at trim speed, heading yaw (rad).
+StateVector hoverState(const VehicleParams& p, const Eigen::Vector3d& p_W, double yaw_rad = 0.0);
+
+/// Views into a flat state.
+inline Eigen::Quaterniond quaternionOf(const StateVector& x) {
+  return Eigen::Quaterniond(x[sx::kQ], x[sx::kQ + 1], x[sx::kQ + 2], x[sx::kQ + 3]);
+}
+inline void setQuaternion(StateVector& x, const Eigen::Quaterniond& q) {
+  x[sx::kQ] = q.w();
+  x[sx::kQ + 1] = q.x();
+  x[sx::kQ + 2] = q.y();
+  x[sx::kQ + 3] = q.z();
+}
+/// Rescales q_WB to unit norm (called by the simulation loop at every tick).
+void normalizeQuaternion(StateVector& x);
+
+}  // namespace y6sim

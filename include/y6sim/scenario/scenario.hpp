@@ -1,0 +1,73 @@
+// Scenario files: everything one study needs, read strictly from YAML with includes.
+//
+// A scenario is a YAML map with the blocks `vehicle`, `inner_loop`, `pid_fcu`, `pid_pos`,
+// `ann_pd`, `wind`, `gps`, `estimator`, `trajectory`, `rates`, `integrator`, `metrics` and the
+// keys `name`, `description`, `controllers`, `seed`, `duration_s`. `include:` lists files
+// (paths relative to the including file) whose maps are merged first, in order; the scenario's
+// own keys then override them key by key (maps merge recursively, anything else replaces), so a
+// scenario can include the default vehicle and change only its mass. Errors name the file each
+// key came from. `--set key.path=value` overrides (the sweep command) apply last.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "y6sim/config/config.hpp"
+#include "y6sim/control/position_controllers.hpp"
+#include "y6sim/study/simulation.hpp"
+
+namespace y6sim {
+
+/// One `key.path=value` override; the value is parsed as YAML (a number, a string, [a, b]...).
+struct ConfigOverride {
+  std::string key_path;
+  std::string value;
+};
+
+/// Parses "key.path=value" (std::invalid_argument when there is no '=' or the key is empty).
+ConfigOverride parseOverride(const std::string& text);
+
+struct Scenario {
+  std::string file;                      ///< the scenario file
+  std::string name;                      ///< `name:` (default: file stem)
+  std::string description;
+  std::vector<std::string> controllers;  ///< default controller set of compare
+  std::uint64_t seed = 1;                ///< default seed
+  GainsSet gains;                        ///< inner loop and every position controller
+  SimulationSetup setup;                 ///< everything but the controller (setup.controller: pid_pos)
+  double metrics_rate_hz = 50.0;         ///< metric sampling rate (Hz)
+  /// Metrics use the truth from this time on (s): the vehicle starts in trim hover without wind
+  /// compensation, and the first seconds of settling into the wind are not part of the study.
+  double metrics_start_s = 0.0;
+  /// `open_loop: {commands_csv: FILE}`: rotor commands for the `open_loop` controller (absent:
+  /// that controller is not available in this scenario).
+  std::shared_ptr<const RotorCommandSchedule> open_loop;
+};
+
+/// Loads, merges and validates a scenario file (ConfigError on any problem).
+Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+
+/// Reads the wind, gps, estimator, rates and integrator blocks into `sc.setup` (scenario and
+/// fragment files share it); `altitude` is the default turbulence altitude (m).
+void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc);
+
+/// Validates a file meant for `include:` (vehicle, gains and environment blocks, no trajectory).
+void validateFragment(const std::string& path);
+
+/// The simulation setup of one controller and seed of a scenario. `controller` is one of
+/// controllerNames() or `open_loop` (which needs the scenario's `open_loop:` block);
+/// std::invalid_argument otherwise.
+SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
+
+/// The merged YAML tree of a file and its includes, with the origin of each key (exposed for
+/// `validate` and tests).
+struct MergedYaml {
+  YAML::Node root;
+  std::shared_ptr<ConfigOrigins> origins;
+};
+MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+
+}  // namespace y6sim

@@ -1,0 +1,84 @@
+// Batches of runs: one scenario x controller x seed per job, run by a worker pool, with metrics,
+// per-run files, tidy CSV and the paper's tables.
+//
+// Jobs are numbered in a fixed order (scenario, then controller, then seed) and every output is
+// assembled in that order after the runs, so files are byte-identical whatever the number of
+// workers. Each run is independent (its own controller, noise streams and integrator). Each
+// finished run writes its own metrics JSON at once (atomically), so an interrupted batch keeps
+// every finished run.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "y6sim/study/metrics.hpp"
+#include "y6sim/scenario/scenario.hpp"
+#include "y6sim/study/simulation.hpp"
+
+namespace y6sim {
+
+struct RunRecord {
+  std::string scenario;
+  std::string controller;
+  std::uint64_t seed = 0;
+  std::string sweep_value;  ///< value of the swept key ("" outside sweeps)
+  RunStatus status = RunStatus::kCompleted;
+  std::string message;
+  double end_time_s = 0.0;
+  std::vector<SegmentMetrics> metrics;  ///< "whole" first, then each segment
+  std::vector<TrajectorySegment> segments;  ///< the trajectory's named elements and their times
+  double metrics_start_s = 0.0;             ///< metrics use the truth from this time on (s)
+  double controller_ms_per_update = 0.0;  ///< measured wall time per position update (not deterministic)
+  double wall_s = 0.0;                    ///< wall time of the run (not deterministic)
+  IntegratorStats integrator_stats;
+};
+
+/// Runs one flight and computes its metrics; `result` (optional) receives the full run.
+RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
+                        RunResult* result = nullptr, bool keep_series = false);
+
+/// Metrics JSON of one run (deterministic: no wall times).
+std::string metricsJson(const RunRecord& r);
+
+struct BatchJob {
+  const Scenario* scenario = nullptr;
+  std::string controller;
+  std::uint64_t seed = 0;
+  std::string sweep_value;
+};
+
+/// Runs the jobs on `workers` threads (0: all cores). `on_done(index, record)` is called (under
+/// a lock) as each finishes. Records come back in job order. When `stop` becomes true, no new
+/// job starts; running ones finish, and the records of jobs never started have an empty
+/// `scenario` (see `finishedOnly`).
+std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned workers,
+                                const std::function<void(std::size_t, const RunRecord&)>& on_done = {},
+                                const std::atomic<bool>* stop = nullptr);
+
+/// The records of jobs that ran, in job order.
+std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records);
+
+/// Tidy CSV: scenario,controller,seed,[sweep_value,]status,segment,metric,value.
+std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key = "");
+
+/// Markdown tables laid out as the paper's Tables II and III for the scenarios present, with
+/// mean, std and 95 % interval over seeds and the paper's numbers beside ours.
+std::string paperTablesMarkdown(const std::vector<RunRecord>& records);
+
+/// Markdown table of a sweep (Table I layout when the key is the ANN's neuron count).
+std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::string& sweep_key);
+
+/// "1-20", "1,3,5" or "7" -> seeds.
+std::vector<std::uint64_t> parseSeeds(const std::string& text);
+
+/// Summary statistics over seeds.
+struct SampleStats {
+  double mean = 0.0, std = 0.0, ci95 = 0.0;  ///< ci95: half-width of the t-interval of the mean
+  std::size_t n = 0;
+};
+SampleStats sampleStats(const std::vector<double>& values);
+
+}  // namespace y6sim

@@ -1,0 +1,68 @@
+#include "y6sim/control/open_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "y6sim/config/config.hpp"
+
+namespace y6sim {
+
+RotorCommandSchedule::RotorCommandSchedule(std::vector<double> t_s, std::vector<RotorArray> omega_rad_s)
+    : t_(std::move(t_s)), omega_(std::move(omega_rad_s)) {
+  if (t_.empty() || t_.size() != omega_.size()) throw ConfigError("rotor command schedule: no rows");
+}
+
+RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<double> t;
+  std::vector<RotorArray> w;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<double> v;
+    while (std::getline(ss, cell, ',')) {
+      char* end = nullptr;
+      const double x = std::strtod(cell.c_str(), &end);
+      while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
+      if (end == cell.c_str() || *end != '\0' || !std::isfinite(x)) {
+        throw ConfigError(path + ":" + std::to_string(line_no) + ": expected a finite number, got '" + cell + "'");
+      }
+      v.push_back(x);
+    }
+    if (v.size() != 7) {
+      throw ConfigError(path + ":" + std::to_string(line_no) + ": expected 7 columns (t, Omega_1..6), got " +
+                        std::to_string(v.size()));
+    }
+    if (!t.empty() && v[0] <= t.back()) {
+      throw ConfigError(path + ":" + std::to_string(line_no) + ": time must increase, got " + std::to_string(v[0]));
+    }
+    RotorArray r;
+    for (int i = 0; i < kNumRotors; ++i) {
+      if (v[1 + i] < 0.0) {
+        throw ConfigError(path + ":" + std::to_string(line_no) + ": rotor speed must not be negative, got " +
+                          std::to_string(v[1 + i]));
+      }
+      r[i] = v[1 + i];
+    }
+    t.push_back(v[0]);
+    w.push_back(r);
+  }
+  if (t.empty()) throw ConfigError(path + ": no command rows");
+  return RotorCommandSchedule(std::move(t), std::move(w));
+}
+
+const RotorArray& RotorCommandSchedule::at(double t_s) const {
+  const auto it = std::upper_bound(t_.begin(), t_.end(), t_s + 1e-12);
+  const std::size_t i = it == t_.begin() ? 0 : static_cast<std::size_t>(it - t_.begin()) - 1;
+  return omega_[i];
+}
+
+}  // namespace y6sim

@@ -1,0 +1,91 @@
+#include "y6sim/model/dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace y6sim {
+
+Wrench wrenchFromRotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& force_N) {
+  Wrench w;
+  const double torque_per_thrust = p.k_tau / p.k_f;  // tau_i / F_i for every rotor (m)
+  for (int i = 0; i < kNumRotors; ++i) {
+    w.thrust_N += force_N[i];
+    w.torque_B.x() += g.position_B[i].y() * force_N[i];
+    w.torque_B.y() -= g.position_B[i].x() * force_N[i];
+    w.torque_B.z() += g.spin[i] * torque_per_thrust * force_N[i];
+  }
+  return w;
+}
+
+RotorArray rotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& omega_rad_s) {
+  return (p.k_f * g.efficiency.array() * omega_rad_s.array().square()).matrix();
+}
+
+Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
+                          double rotor_speed_sum_rad_s) {
+  // Rotor (induced) drag acts on the air-relative velocity in the rotor plane only.
+  const Eigen::Vector3d v_perp = v_rel_W - v_rel_W.dot(z_B_W) * z_B_W;
+  const Eigen::Vector3d rotor = -p.rotor_drag * std::abs(rotor_speed_sum_rad_s) * v_perp;
+  const Eigen::Vector3d body = -0.5 * p.air_density_kg_m3 * p.body_cd_area_m2 * v_rel_W.norm() * v_rel_W;
+  return rotor + body;
+}
+
+void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
+                     const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot) {
+  const double qw = x[sx::kQ], qx = x[sx::kQ + 1], qy = x[sx::kQ + 2], qz = x[sx::kQ + 3];
+  const double wx = x[sx::kOmega], wy = x[sx::kOmega + 1], wz = x[sx::kOmega + 2];
+
+  // Rotor forces and the wrench of eq. (1)-(2).
+  RotorArray omega;
+  for (int i = 0; i < kNumRotors; ++i) omega[i] = x[sx::kRotor + i];
+  const RotorArray force = rotorForces(p, g, omega);
+  const Wrench w = wrenchFromRotorForces(p, g, force);
+
+  // Body z axis in W: third column of R_WB for q / |q|.
+  const double inv_n2 = 1.0 / (qw * qw + qx * qx + qy * qy + qz * qz);
+  const Eigen::Vector3d z_B(2.0 * (qx * qz + qw * qy) * inv_n2, 2.0 * (qy * qz - qw * qx) * inv_n2,
+                            1.0 - 2.0 * (qx * qx + qy * qy) * inv_n2);
+
+  // Translation: thrust along z_B, gravity, drag against the air-relative velocity.
+  const Eigen::Vector3d v_W(x[sx::kV], x[sx::kV + 1], x[sx::kV + 2]);
+  const Eigen::Vector3d drag = dragForce(p, v_W - wind_W, z_B, omega.sum());
+  const Eigen::Vector3d a_W = (w.thrust_N * z_B + drag) / p.mass_kg - Eigen::Vector3d(0.0, 0.0, p.gravity_m_s2);
+  for (int i = 0; i < 3; ++i) {
+    xdot[sx::kP + i] = x[sx::kV + i];
+    xdot[sx::kV + i] = a_W[i];
+  }
+
+  // Attitude kinematics: dq/dt = 0.5 q * (0, omega_B), plus a norm-restoring term
+  // -k (|q|^2 - 1) q that vanishes on the unit sphere and makes it attracting, so integration
+  // error cannot accumulate into a non-unit quaternion between re-normalisations.
+  const double restore = -kQuaternionNormGain * (1.0 / inv_n2 - 1.0);
+  xdot[sx::kQ] = 0.5 * (-qx * wx - qy * wy - qz * wz) + restore * qw;
+  xdot[sx::kQ + 1] = 0.5 * (qw * wx + qy * wz - qz * wy) + restore * qx;
+  xdot[sx::kQ + 2] = 0.5 * (qw * wy - qx * wz + qz * wx) + restore * qy;
+  xdot[sx::kQ + 3] = 0.5 * (qw * wz + qx * wy - qy * wx) + restore * qz;
+
+  // Euler's equation with a diagonal inertia: I domega = tau - omega x I omega.
+  const Eigen::Vector3d& I = p.inertia_kg_m2;
+  xdot[sx::kOmega] = (w.torque_B.x() - (wy * I.z() * wz - wz * I.y() * wy)) / I.x();
+  xdot[sx::kOmega + 1] = (w.torque_B.y() - (wz * I.x() * wx - wx * I.z() * wz)) / I.y();
+  xdot[sx::kOmega + 2] = (w.torque_B.z() - (wx * I.y() * wy - wy * I.x() * wx)) / I.z();
+
+  // Motors: first-order lag toward the clamped command, faster spinning up than down.
+  for (int i = 0; i < kNumRotors; ++i) {
+    const double target = std::clamp(omega_cmd_rad_s[i], p.omega_min_rad_s, p.omega_max_rad_s);
+    const double err = target - omega[i];
+    xdot[sx::kRotor + i] = err / (err > 0.0 ? p.tau_up_s : p.tau_down_s);
+  }
+}
+
+StateVector hoverState(const VehicleParams& p, const Eigen::Vector3d& p_W, double yaw_rad) {
+  StateVector x = StateVector::Zero();
+  x.segment<3>(sx::kP) = p_W;
+  setQuaternion(x, Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ())));
+  x.segment<kNumRotors>(sx::kRotor) = trimRotorSpeeds(p);
+  return x;
+}
+
+void normalizeQuaternion(StateVector& x) { x.segment<4>(sx::kQ).normalize(); }
+
+}  // namespace y6sim

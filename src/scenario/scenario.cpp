@@ -1,0 +1,298 @@
+#include "y6sim/scenario/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "y6sim/sensing/estimator.hpp"
+#include "y6sim/sensing/gps.hpp"
+#include "y6sim/study/output.hpp"
+#include "y6sim/scenario/trajectory.hpp"
+#include "y6sim/environment/wind.hpp"
+
+namespace y6sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Records `file` as the origin of every key path under `node` (prefix `path`).
+void recordOrigins(const YAML::Node& node, const std::string& path, const std::string& file, ConfigOrigins& o) {
+  if (!path.empty()) o[path] = file;
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string k = kv.first.Scalar();
+      recordOrigins(kv.second, path.empty() ? k : path + "." + k, file, o);
+    }
+  }
+}
+
+/// Merges `base` (from an include) under `top` (the including file): keys of `top` win, maps
+/// merge recursively. `top` is modified in place so that its marks survive; keys only in `base`
+/// are linked in by reference (with their own marks).
+void mergeUnder(YAML::Node top, const YAML::Node& base, const std::string& path, const ConfigOrigins& base_origins,
+                ConfigOrigins& origins) {
+  for (const auto& kv : base) {
+    const std::string k = kv.first.Scalar();
+    const std::string p = path.empty() ? k : path + "." + k;
+    const YAML::Node& const_top = top;
+    YAML::Node mine = const_top[k];
+    if (!mine) {
+      top[k] = kv.second;
+      for (auto it = base_origins.lower_bound(p); it != base_origins.end(); ++it) {
+        if (it->first != p && it->first.compare(0, p.size() + 1, p + ".") != 0) break;
+        origins[it->first] = it->second;
+      }
+    } else if (mine.IsMap() && kv.second.IsMap()) {
+      mergeUnder(mine, kv.second, p, base_origins, origins);
+    }
+  }
+}
+
+MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stack) {
+  const std::string canonical = fs::weakly_canonical(fs::path(path)).string();
+  if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
+    throw ConfigError(path + ": include: circular include of " + canonical);
+  }
+  stack.push_back(canonical);
+  MergedYaml out;
+  out.root = loadYamlFile(path);
+  if (out.root.IsNull()) out.root = YAML::Node(YAML::NodeType::Map);
+  out.origins = std::make_shared<ConfigOrigins>();
+  if (!out.root.IsMap()) {
+    throw ConfigError(formatConfigError(path, out.root.Mark(), "(top level)", "expected a map of keys",
+                                        describeNode(out.root)));
+  }
+  recordOrigins(out.root, "", path, *out.origins);
+  const YAML::Node& const_root = out.root;
+  const YAML::Node includes = const_root["include"];
+  if (includes) {
+    std::vector<YAML::Node> items;
+    if (includes.IsScalar()) {
+      items.push_back(includes);
+    } else if (includes.IsSequence()) {
+      for (const auto& item : includes) items.push_back(item);
+    } else {
+      throw ConfigError(formatConfigError(path, includes.Mark(), "include", "expected a file name or a list of them",
+                                          describeNode(includes)));
+    }
+    out.root.remove("include");
+    // Later includes override earlier ones; the including file overrides all.
+    for (auto it = items.rbegin(); it != items.rend(); ++it) {
+      if (!it->IsScalar()) {
+        throw ConfigError(formatConfigError(path, it->Mark(), "include", "expected a file name", describeNode(*it)));
+      }
+      const fs::path inc = fs::path(path).parent_path() / it->Scalar();
+      if (!fs::exists(inc)) {
+        throw ConfigError(formatConfigError(path, it->Mark(), "include", "file not found",
+                                            "'" + it->Scalar() + "' (" + inc.string() + ")"));
+      }
+      const MergedYaml sub = loadRecursive(inc.string(), stack);
+      mergeUnder(out.root, sub.root, "", *sub.origins, *out.origins);
+    }
+  }
+  stack.pop_back();
+  return out;
+}
+
+void applyOverride(MergedYaml& m, const ConfigOverride& o) {
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError("--set " + o.key_path + ": cannot parse value '" + o.value + "': " + e.msg);
+  }
+  // Walk the dotted path, creating maps as needed (unknown keys are caught by the strict reader).
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = o.key_path.find('.', start);
+    parts.push_back(o.key_path.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  YAML::Node node;
+  node.reset(m.root);
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const YAML::Node& cnode = node;
+    if (!cnode[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node child = node[parts[i]];
+    if (!child.IsMap()) throw ConfigError("--set " + o.key_path + ": '" + parts[i] + "' is not a map");
+    node.reset(child);  // rebind the handle (operator= would overwrite the node's content)
+  }
+  node[parts.back()] = value;
+  (*m.origins)[o.key_path] = "--set " + o.key_path;
+}
+
+/// Reads the default altitude of the trajectory for the turbulence (its first point).
+double trajectoryAltitude(const Trajectory& t) { return t.sample(0.0).p_W.z(); }
+
+}  // namespace
+
+void validateFragment(const std::string& path) {
+  const MergedYaml merged = loadMergedYaml(path);
+  ConfigMap root(merged.root, path, "", merged.origins);
+  if (root.has("vehicle")) {
+    ConfigMap v = root.map("vehicle");
+    loadVehicle(v);
+  }
+  loadGains(root);
+  Scenario scratch;
+  // Without a trajectory the turbulence altitude defaults to a nominal 10 m.
+  loadEnvironmentBlocks(root, 10.0, scratch);
+  if (root.has("metrics")) {
+    ConfigMap mm = root.map("metrics");
+    mm.inRange("sample_rate_hz", 1.0, scratch.setup.rates.inner_hz, 50.0);
+    mm.nonNegative("start_s", 0.0);
+    mm.finish();
+  }
+  root.finish();
+}
+
+ConfigOverride parseOverride(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument("expected KEY=VALUE (a dotted key path), got '" + text + "'");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+  std::vector<std::string> stack;
+  MergedYaml m = loadRecursive(path, stack);
+  for (const auto& o : overrides) applyOverride(m, o);
+  return m;
+}
+
+Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+  MergedYaml merged = loadMergedYaml(path, overrides);
+  ConfigMap root(merged.root, path, "", merged.origins);
+  Scenario sc;
+  sc.file = path;
+  sc.name = root.string("name", fs::path(path).stem().string());
+  sc.description = root.string("description", "");
+  sc.seed = root.seed("seed", 1);
+
+  if (root.has("controllers")) {
+    const YAML::Node list = root.node("controllers");
+    if (!list.IsSequence() || list.size() == 0) root.fail("controllers", "expected a non-empty list of controller names", describeNode(list));
+    for (const auto& item : list) {
+      const std::string n = item.IsScalar() ? item.Scalar() : "";
+      const auto& known = controllerNames();
+      if (std::find(known.begin(), known.end(), n) == known.end() && n != "open_loop") {
+        root.failAt(item, "controllers", "unknown controller (expected pid_fcu, pid_pos, ann_pd or open_loop)",
+                    describeNode(item));
+      }
+      if (std::find(sc.controllers.begin(), sc.controllers.end(), n) != sc.controllers.end()) {
+        root.failAt(item, "controllers", "controller listed twice", describeNode(item));
+      }
+      sc.controllers.push_back(n);
+    }
+  } else {
+    sc.controllers = controllerNames();
+  }
+
+  {
+    ConfigMap v = root.map("vehicle");
+    sc.setup.vehicle = loadVehicle(v);
+  }
+  sc.gains = loadGains(root);
+  sc.setup.inner_loop = sc.gains.inner_loop;
+  sc.setup.controller = sc.gains.pid_pos;
+
+  {
+    ConfigMap t = root.map("trajectory");
+    sc.setup.trajectory = loadTrajectory(t);
+  }
+  loadEnvironmentBlocks(root, trajectoryAltitude(*sc.setup.trajectory), sc);
+  sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
+  const double flown_s = sc.setup.duration_s > 0.0 ? sc.setup.duration_s : sc.setup.trajectory->duration_s();
+  {
+    ConfigMap mm = root.mapOrEmpty("metrics");
+    sc.metrics_rate_hz = mm.inRange("sample_rate_hz", 1.0, sc.setup.rates.inner_hz, sc.metrics_rate_hz);
+    sc.metrics_start_s = mm.nonNegative("start_s", 0.0);
+    if (sc.metrics_start_s >= flown_s) {
+      std::ostringstream what;
+      what << "must be before the end of the flight (" << flown_s << " s)";
+      mm.fail("start_s", what.str(), describeNode(mm.node("start_s")));
+    }
+    mm.finish();
+  }
+  if (root.has("open_loop")) {
+    ConfigMap ol = root.map("open_loop");
+    const std::string csv = ol.string("commands_csv");
+    const fs::path p = fs::path(ol.fileOf(ol.keyPath("commands_csv"))).parent_path() / csv;
+    if (!fs::exists(p)) ol.fail("commands_csv", "file not found", "'" + csv + "' (" + p.string() + ")");
+    sc.open_loop = std::make_shared<RotorCommandSchedule>(RotorCommandSchedule::fromCsv(p.string()));
+    ol.finish();
+  }
+  if (std::find(sc.controllers.begin(), sc.controllers.end(), "open_loop") != sc.controllers.end() && !sc.open_loop) {
+    root.fail("controllers", "open_loop needs an open_loop: block with commands_csv");
+  }
+  root.finish();
+  return sc;
+}
+
+void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
+  {
+    ConfigMap w = root.mapOrEmpty("wind");
+    sc.setup.wind = loadWind(w, altitude);
+  }
+  {
+    ConfigMap g = root.mapOrEmpty("gps");
+    sc.setup.gps = loadGps(g);
+  }
+  {
+    ConfigMap e = root.mapOrEmpty("estimator");
+    sc.setup.estimator = loadEstimator(e, sc.setup.gps);
+  }
+  {
+    ConfigMap r = root.mapOrEmpty("rates");
+    SimulationRates& rates = sc.setup.rates;
+    rates.inner_hz = r.inRange("inner_hz", 50.0, 10000.0, rates.inner_hz);
+    rates.position_hz = r.inRange("position_hz", 1.0, rates.inner_hz, rates.position_hz);
+    rates.log_hz = r.inRange("log_hz", 0.0, rates.inner_hz, rates.log_hz);
+    if (rates.log_hz > 0.0) {
+      const double ratio = rates.inner_hz / rates.log_hz;
+      if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+        r.fail("log_hz", "must divide inner_hz (" + formatNumber(rates.inner_hz) + " Hz) evenly",
+               formatNumber(rates.log_hz));
+      }
+    }
+    r.finish();
+  }
+  if (sc.setup.gps.rate_hz > sc.setup.rates.inner_hz) {
+    ConfigMap g = root.mapOrEmpty("gps");
+    g.fail("rate_hz", "must not exceed rates.inner_hz (fixes are polled at inner-loop ticks)",
+           formatNumber(sc.setup.gps.rate_hz));
+  }
+  {
+    ConfigMap i = root.mapOrEmpty("integrator");
+    IntegratorOptions& io = sc.setup.integrator;
+    io.method = parseIntegratorMethod(i.choice("method", {"cvode", "rk4"}, "cvode"));
+    const IntegratorOptions defaults;
+    io.rel_tol = i.inRange("rel_tol", 1e-14, 1e-2, defaults.rel_tol);
+    io.abs_tol = i.inRange("abs_tol", 1e-16, 1e-2, defaults.abs_tol);
+    // RK4 is stable for h |lambda| < 2.8; the fastest mode is the 12.5 ms motor lag.
+    io.rk4_step_s = i.inRange("rk4_step_s", 1e-6, std::min(1.0 / sc.setup.rates.inner_hz, 0.01), defaults.rk4_step_s);
+    io.max_steps = i.integer("max_steps", 10, 100000000, static_cast<int>(defaults.max_steps));
+    i.finish();
+  }
+}
+
+SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed) {
+  SimulationSetup s = scenario.setup;
+  if (controller == "open_loop") {
+    if (!scenario.open_loop) {
+      throw std::invalid_argument("scenario " + scenario.name + " has no open_loop: block (commands_csv)");
+    }
+    s.open_loop = scenario.open_loop;
+  } else {
+    s.controller = controllerConfig(scenario.gains, controller);
+  }
+  s.seed = seed;
+  return s;
+}
+
+}  // namespace y6sim

@@ -1,0 +1,136 @@
+#include "y6sim/sensing/gps.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace y6sim {
+namespace {
+
+constexpr double kTimeSlack_s = 1e-9;
+
+}  // namespace
+
+GpsParams gpsPreset(const std::string& name) {
+  GpsParams p;  // the defaults are rtk
+  if (name == "rtk") return p;
+  if (name == "ideal") {
+    p.noise_std_h_m = p.noise_std_v_m = 0.0;
+    p.bias_std_h_m = p.bias_std_v_m = 0.0;
+    return p;
+  }
+  throw std::invalid_argument("unknown GPS preset '" + name + "' (expected rtk or ideal)");
+}
+
+Gps::Gps(const GpsParams& params, std::uint64_t seed) : params_(params), rng_(seed), history_(256) {
+  if (!(params_.rate_hz > 0.0) || !(params_.latency_s >= 0.0) || !(params_.bias_tau_s > 0.0)) {
+    throw std::invalid_argument("Gps: need rate_hz > 0, latency_s >= 0, bias_tau_s > 0");
+  }
+  phi_ = std::exp(-1.0 / (params_.rate_hz * params_.bias_tau_s));
+  bias_std_ = Eigen::Vector3d(params_.bias_std_h_m, params_.bias_std_h_m, params_.bias_std_v_m);
+  noise_std_ = Eigen::Vector3d(params_.noise_std_h_m, params_.noise_std_h_m, params_.noise_std_v_m);
+  for (int i = 0; i < 3; ++i) bias_[i] = bias_std_[i] * rng_.normal();  // b_0 from the stationary law
+}
+
+void Gps::recordTruth(double t_s, const Eigen::Vector3d& p_W) {
+  if (!history_.empty()) {
+    TruthSample& last = history_.back();
+    if (t_s < last.t_s) {
+      throw std::invalid_argument("Gps::recordTruth: time " + numberText(t_s) + " s precedes the last sample at " +
+                                  numberText(last.t_s) + " s");
+    }
+    if (t_s == last.t_s) {
+      last.p_W = p_W;
+      return;
+    }
+  }
+  history_.push_back({t_s, p_W});
+  // Keep one sample at or before the oldest time still needed: the next epoch's measurement time.
+  const double needed = epochTime(next_k_) - params_.latency_s;
+  while (history_.size() >= 2 && history_[1].t_s <= needed) history_.pop_front();
+}
+
+Eigen::Vector3d Gps::truthAt(double t_s) const {
+  if (history_.empty()) throw std::logic_error("Gps: no truth recorded before the first fix");
+  if (t_s <= history_.front().t_s) return history_.front().p_W;
+  if (t_s >= history_.back().t_s) return history_.back().p_W;
+  // Binary search for the last sample at or before t.
+  std::size_t lo = 0, hi = history_.size() - 1;
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    (history_[mid].t_s <= t_s ? lo : hi) = mid;
+  }
+  const TruthSample& a = history_[lo];
+  const TruthSample& b = history_[hi];
+  const double s = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return (1.0 - s) * a.p_W + s * b.p_W;
+}
+
+bool Gps::droppedAt(double t_s) const {
+  for (const GpsDropout& d : params_.dropouts) {
+    if (t_s >= d.start_s && t_s < d.end_s) return true;
+  }
+  return false;
+}
+
+std::optional<GpsFix> Gps::poll(double t_s) {
+  std::optional<GpsFix> out;
+  while (epochTime(next_k_) <= t_s + kTimeSlack_s) {
+    const double t_k = epochTime(next_k_);
+    if (next_k_ > 0) {
+      const double drive = std::sqrt(1.0 - phi_ * phi_);
+      for (int i = 0; i < 3; ++i) bias_[i] = phi_ * bias_[i] + bias_std_[i] * drive * rng_.normal();
+    }
+    Eigen::Vector3d white;
+    for (int i = 0; i < 3; ++i) white[i] = noise_std_[i] * rng_.normal();
+    ++next_k_;
+    if (droppedAt(t_k)) continue;
+    GpsFix fix;
+    fix.arrival_time_s = t_k;
+    fix.measurement_time_s = t_k - params_.latency_s;
+    fix.bias_W = bias_;
+    fix.error_W = bias_ + white;
+    fix.p_W = truthAt(fix.measurement_time_s) + fix.error_W;
+    out = fix;
+  }
+  return out;
+}
+
+GpsParams loadGps(ConfigMap& m) {
+  const std::string preset = m.choice("preset", {"rtk", "ideal"}, "rtk");
+  GpsParams p = gpsPreset(preset);
+  p.rate_hz = m.positive("rate_hz", p.rate_hz);
+  p.latency_s = m.nonNegative("latency_s", p.latency_s);
+  p.noise_std_h_m = m.nonNegative("noise_std_h_m", p.noise_std_h_m);
+  p.noise_std_v_m = m.nonNegative("noise_std_v_m", p.noise_std_v_m);
+  p.bias_std_h_m = m.nonNegative("bias_std_h_m", p.bias_std_h_m);
+  p.bias_std_v_m = m.nonNegative("bias_std_v_m", p.bias_std_v_m);
+  p.bias_tau_s = m.positive("bias_tau_s", p.bias_tau_s);
+  if (m.has("dropouts")) {
+    const YAML::Node list = m.node("dropouts");
+    if (!list.IsSequence()) m.failAt(list, "dropouts", "expected a list of [start_s, end_s] pairs", describeNode(list));
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node item = list[i];
+      const std::string key = "dropouts[" + std::to_string(i) + "]";
+      if (!item.IsSequence() || item.size() != 2) {
+        m.failAt(item, key, "expected a pair [start_s, end_s]", describeNode(item));
+      }
+      GpsDropout d;
+      double* ends[2] = {&d.start_s, &d.end_s};
+      for (int j = 0; j < 2; ++j) {
+        if (!item[j].IsScalar() || !YAML::convert<double>::decode(item[j], *ends[j]) || !std::isfinite(*ends[j])) {
+          m.failAt(item[j], key, "expected finite numbers", describeNode(item[j]));
+        }
+      }
+      if (!(d.end_s > d.start_s)) {
+        m.failAt(item, key, "end_s must be after start_s", "[" + numberText(d.start_s) + ", " + numberText(d.end_s) + "]");
+      }
+      p.dropouts.push_back(d);
+    }
+  }
+  if (m.has("seed")) p.seed = m.seed("seed", 0);
+  m.finish();
+  return p;
+}
+
+}  // namespace y6sim

@@ -1,0 +1,370 @@
+#include "y6sim/study/batch.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "y6sim/study/output.hpp"
+
+namespace y6sim {
+
+RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
+                        RunResult* result, bool keep_series) {
+  SimulationSetup setup = setupFor(scenario, controller, seed);
+  if (!keep_series) setup.rates.log_hz = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult run = runSimulation(setup);
+  RunRecord r;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.scenario = scenario.name;
+  r.controller = controller;
+  r.seed = seed;
+  r.status = run.status;
+  r.message = run.message;
+  r.end_time_s = run.end_time_s;
+  r.integrator_stats = run.integrator_stats;
+  r.controller_ms_per_update = run.position_updates > 0 ? run.controller_wall_ns * 1e-6 / run.position_updates : 0.0;
+
+  const Trajectory& traj = *setup.trajectory;
+  std::vector<MetricSegment> segments;
+  for (const auto& s : traj.segments()) segments.push_back({s.name, s.t_start_s, s.t_end_s});
+  // Metrics from metrics_start_s on (the settling into the wind at the start is excluded).
+  const auto first = static_cast<std::size_t>(
+      std::lower_bound(run.t_s.begin(), run.t_s.end(), scenario.metrics_start_s - 1e-9) - run.t_s.begin());
+  auto tail = [first](const auto& v) { return std::vector<typename std::decay_t<decltype(v)>::value_type>(
+                                            v.begin() + static_cast<std::ptrdiff_t>(std::min(first, v.size())), v.end()); };
+  const std::vector<double> t_s = tail(run.t_s), tilt = tail(run.tilt_deg);
+  const std::vector<Eigen::Vector3d> p = tail(run.p_W), p_ref = tail(run.p_ref_W), v = tail(run.v_W);
+  const FlightSamples flight{t_s, p, p_ref, v, tilt};
+  r.metrics = computeMetrics(flight, segments, traj.pathPolyline(0.05), scenario.metrics_rate_hz);
+  r.segments = traj.segments();
+  r.metrics_start_s = scenario.metrics_start_s;
+  if (result) *result = std::move(run);
+  return r;
+}
+
+std::string metricsJson(const RunRecord& r) {
+  std::ostringstream o;
+  o << "{\n  \"scenario\": " << jsonString(r.scenario) << ",\n  \"controller\": " << jsonString(r.controller)
+    << ",\n  \"seed\": " << r.seed << ",\n";
+  if (!r.sweep_value.empty()) o << "  \"sweep_value\": " << jsonString(r.sweep_value) << ",\n";
+  o << "  \"status\": " << jsonString(toString(r.status)) << ",\n  \"message\": " << jsonString(r.message)
+    << ",\n  \"end_time_s\": " << formatNumber(r.end_time_s) << ",\n  \"integrator\": {\"steps\": "
+    << r.integrator_stats.steps << ", \"rhs_evals\": " << r.integrator_stats.rhs_evals << ", \"resets\": "
+    << r.integrator_stats.resets << "},\n  \"metrics_start_s\": " << formatNumber(r.metrics_start_s)
+    << ",\n  \"trajectory_segments\": [";
+  for (std::size_t i = 0; i < r.segments.size(); ++i) {
+    o << (i ? ", " : "") << "{\"name\": " << jsonString(r.segments[i].name) << ", \"t_start_s\": "
+      << formatNumber(r.segments[i].t_start_s) << ", \"t_end_s\": " << formatNumber(r.segments[i].t_end_s) << "}";
+  }
+  o << "],\n  \"segments\": [\n";
+  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
+    const SegmentMetrics& s = r.metrics[i];
+    o << "    {\"segment\": " << jsonString(s.segment);
+    for (const auto& d : metricDefinitions()) {
+      const double v = metricValue(s.m, d.name);
+      o << ", " << jsonString(d.name) << ": " << (std::isfinite(v) ? formatNumber(v) : "null");
+    }
+    o << "}" << (i + 1 < r.metrics.size() ? "," : "") << "\n";
+  }
+  o << "  ]\n}\n";
+  return o.str();
+}
+
+std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records) {
+  records.erase(std::remove_if(records.begin(), records.end(), [](const RunRecord& r) { return r.scenario.empty(); }),
+                records.end());
+  return records;
+}
+
+std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned workers,
+                                const std::function<void(std::size_t, const RunRecord&)>& on_done,
+                                const std::atomic<bool>* stop) {
+  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
+  workers = std::min<unsigned>(workers, std::max<std::size_t>(1, jobs.size()));
+  std::vector<RunRecord> out(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex done_mutex;
+  std::exception_ptr failure;
+  auto work = [&]() {
+    while (true) {
+      if (stop && stop->load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= jobs.size()) return;
+      try {
+        RunRecord r = runAndMeasure(*jobs[i].scenario, jobs[i].controller, jobs[i].seed);
+        r.sweep_value = jobs[i].sweep_value;
+        std::lock_guard<std::mutex> lock(done_mutex);
+        out[i] = std::move(r);
+        if (on_done) on_done(i, out[i]);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(done_mutex);
+        if (!failure) failure = std::current_exception();
+        next = jobs.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key) {
+  std::string out = "scenario,controller,seed,";
+  if (!sweep_key.empty()) out += sweep_key + ",";
+  out += "status,segment,metric,value\n";
+  for (const auto& r : records) {
+    for (const auto& s : r.metrics) {
+      for (const auto& d : metricDefinitions()) {
+        out += r.scenario + "," + r.controller + "," + std::to_string(r.seed) + ",";
+        if (!sweep_key.empty()) out += r.sweep_value + ",";
+        out += std::string(toString(r.status)) + "," + s.segment + "," + d.name + "," +
+               formatNumber(metricValue(s.m, d.name)) + "\n";
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint64_t> parseSeeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  std::stringstream ss(text);
+  std::string part;
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
+      throw std::invalid_argument("seeds: expected N, A-B or a comma list, got '" + text + "'");
+    }
+    if (s.size() > 18) throw std::invalid_argument("seeds: number too large in '" + text + "'");
+    return static_cast<std::uint64_t>(std::stoull(s));
+  };
+  while (std::getline(ss, part, ',')) {
+    const std::size_t dash = part.find('-');
+    if (dash == std::string::npos) {
+      seeds.push_back(number(part));
+    } else {
+      const std::uint64_t a = number(part.substr(0, dash)), b = number(part.substr(dash + 1));
+      if (b < a || b - a > 100000) throw std::invalid_argument("seeds: bad range '" + part + "'");
+      for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
+    }
+  }
+  if (seeds.empty()) throw std::invalid_argument("seeds: none given");
+  return seeds;
+}
+
+SampleStats sampleStats(const std::vector<double>& values) {
+  SampleStats st;
+  std::vector<double> v;
+  for (double x : values) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  st.n = v.size();
+  if (v.empty()) {
+    st.mean = st.std = st.ci95 = std::nan("");
+    return st;
+  }
+  for (double x : v) st.mean += x;
+  st.mean /= static_cast<double>(v.size());
+  if (v.size() < 2) {
+    st.std = st.ci95 = std::nan("");
+    return st;
+  }
+  double ss = 0.0;
+  for (double x : v) ss += (x - st.mean) * (x - st.mean);
+  st.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  // Two-sided 95 % Student t quantiles for 1..30 degrees of freedom, then the normal value.
+  static const double t975[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  const std::size_t dof = v.size() - 1;
+  const double t = dof <= 30 ? t975[dof - 1] : 1.960;
+  st.ci95 = t * st.std / std::sqrt(static_cast<double>(v.size()));
+  return st;
+}
+
+namespace {
+
+struct PaperColumn {
+  std::string title;   ///< column heading
+  std::string metric;  ///< our metric
+  std::string note;    ///< definition for the legend
+};
+
+struct PaperRow {
+  std::string controller;
+  std::vector<double> values;  ///< one per column
+};
+
+struct PaperTable {
+  std::string title;
+  std::string scenario;  ///< our scenario name
+  std::string label;     ///< the paper's row label
+  std::vector<PaperColumn> columns;
+  std::vector<PaperRow> paper;
+};
+
+// The paper's numbers (Tables II and III), printed beside ours. Column mapping: design.md
+// section 8 and docs/metrics.md.
+const std::vector<PaperTable>& paperTables() {
+  static const std::vector<PaperColumn> table2{
+      {"Euc. error (m)", "contour", "paper: 'Euclidean error'; ours: contour = mean distance to the reference path"},
+      {"MAE (m)", "mae", "mean over t of |e_x| + |e_y| + |e_z|, e = p - p_ref(t)"},
+      {"sigma (m)", "std", "standard deviation over t of |e(t)|"},
+      {"time-based Euc. (m)", "euclidean", "ours only: mean over t of |p - p_ref(t)| (no paper value)"}};
+  static const std::vector<PaperColumn> table3{
+      {"MAE (m)", "mae", "mean over t of |e_x| + |e_y| + |e_z|"},
+      {"Max. speed (m/s)", "max_speed", "max over t of |v|"},
+      {"Max. acceleration (m/s^2)", "max_accel", "max over t of |dv/dt|"},
+      {"Euc. error (m)", "contour", "ours only: mean distance to the reference path"}};
+  const double nan = std::nan("");
+  static const std::vector<PaperTable> tables{
+      {"Table II (zig-zag)", "zigzag", "Zig-zag", table2,
+       {{"pid_fcu", {1.331, 5.378, 2.178, nan}}, {"pid_pos", {1.022, 4.942, 1.834, nan}},
+        {"ann_pd", {0.861, 4.550, 1.721, nan}}}},
+      {"Table II (circle)", "circle", "Circle", table2,
+       {{"pid_fcu", {1.147, 1.776, 0.396, nan}}, {"pid_pos", {1.042, 1.617, 0.542, nan}},
+        {"ann_pd", {0.511, 0.757, 0.299, nan}}}},
+      {"Table III (zig-zag + straight line)", "zigzag_line", "Zig-zag + line", table3,
+       {{"pid_fcu", {3.749, 17.8, 5.222, nan}}, {"pid_pos", {3.429, 20.0, 5.373, nan}},
+        {"ann_pd", {1.356, 18.3, 8.065, nan}}}}};
+  return tables;
+}
+
+/// Median (a run preempted by the OS inflates a mean of wall times).
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string cell(const SampleStats& s) {
+  if (s.n == 0) return "-";
+  std::string out = formatNumber(s.mean, 4);
+  if (s.n > 1) out += " ± " + formatNumber(s.std, 2) + " [" + formatNumber(s.mean - s.ci95, 4) + ", " +
+                      formatNumber(s.mean + s.ci95, 4) + "]";
+  return out;
+}
+
+std::vector<double> valuesOf(const std::vector<RunRecord>& records, const std::string& scenario,
+                             const std::string& controller, const std::string& metric, const std::string& sweep = "",
+                             bool match_sweep = false) {
+  std::vector<double> v;
+  for (const auto& r : records) {
+    if (r.scenario != scenario || r.controller != controller) continue;
+    if (match_sweep && r.sweep_value != sweep) continue;
+    if (r.metrics.empty() || r.status != RunStatus::kCompleted) continue;
+    v.push_back(metricValue(r.metrics.front().m, metric));
+  }
+  return v;
+}
+
+std::size_t countRuns(const std::vector<RunRecord>& records, const std::string& scenario, const std::string& controller,
+                      RunStatus status) {
+  return static_cast<std::size_t>(std::count_if(records.begin(), records.end(), [&](const RunRecord& r) {
+    return r.scenario == scenario && r.controller == controller && r.status == status;
+  }));
+}
+
+}  // namespace
+
+std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
+  std::set<std::string> scenarios;
+  std::vector<std::string> controllers;
+  for (const auto& r : records) {
+    scenarios.insert(r.scenario);
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+      controllers.push_back(r.controller);
+    }
+  }
+  std::ostringstream o;
+  o << "Cells: mean ± standard deviation [95 % interval of the mean] over seeds, whole flight, completed runs "
+       "only; 'paper' is the published value. pid_fcu receives position setpoints only; pid_pos and ann_pd also "
+       "see the reference velocity through de/dt = v_ref - v.\n\n";
+  for (const auto& t : paperTables()) {
+    if (!scenarios.count(t.scenario)) continue;
+    o << "### " << t.title << " — scenario `" << t.scenario << "`\n\n| Controller | runs |";
+    for (const auto& c : t.columns) o << " " << c.title << " | paper |";
+    o << "\n|---|---|";
+    for (std::size_t i = 0; i < t.columns.size(); ++i) o << "---|---|";
+    o << "\n";
+    for (const auto& ctrl : controllers) {
+      const std::size_t done = countRuns(records, t.scenario, ctrl, RunStatus::kCompleted);
+      std::size_t total = 0;
+      for (const auto& r : records) total += (r.scenario == t.scenario && r.controller == ctrl) ? 1 : 0;
+      o << "| " << ctrl << " | " << done << "/" << total << " |";
+      const PaperRow* paper = nullptr;
+      for (const auto& pr : t.paper) {
+        if (pr.controller == ctrl) paper = &pr;
+      }
+      for (std::size_t i = 0; i < t.columns.size(); ++i) {
+        const double pv = paper ? paper->values[i] : std::nan("");
+        o << " " << cell(sampleStats(valuesOf(records, t.scenario, ctrl, t.columns[i].metric))) << " | "
+          << (std::isfinite(pv) ? formatNumber(pv, 4) : "-") << " |";
+      }
+      o << "\n";
+    }
+    o << "\nColumns:";
+    for (const auto& c : t.columns) o << "\n- " << c.title << " (`" << c.metric << "`): " << c.note;
+    o << "\n\n";
+  }
+  return o.str();
+}
+
+std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::string& sweep_key) {
+  std::vector<std::string> values, controllers;
+  std::string scenario;
+  for (const auto& r : records) {
+    if (std::find(values.begin(), values.end(), r.sweep_value) == values.end()) values.push_back(r.sweep_value);
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+      controllers.push_back(r.controller);
+    }
+    scenario = r.scenario;
+  }
+  const bool table1 = sweep_key == "ann_pd.ann.hidden_neurons";
+  // Table I of the paper: circle of 5 m at 1 m/s, computation time (ms) and error (m) per N2.
+  const std::map<std::string, std::pair<double, double>> paper1{{"3", {0.092, 1.55}},   {"9", {0.127, 1.52}},
+                                                                 {"20", {0.143, 1.56}},  {"50", {0.245, 1.55}},
+                                                                 {"100", {0.427, 1.58}}, {"500", {2.57, 1.69}}};
+  std::ostringstream o;
+  o << "### Sweep of `" << sweep_key << "` on scenario `" << scenario << "`"
+    << (table1 ? " (the paper's Table I)" : "") << "\n\n";
+  o << "Cells: mean ± std [95 % interval] over seeds of the whole flight. Error columns: `contour` (mean distance "
+       "to the reference path) and `euclidean` (mean |p - p_ref(t)|). Time: median over seeds of the measured "
+       "wall time per position-controller update on this machine (not deterministic; the paper timed one ANN loop "
+       "on an Odroid XU4).\n\n";
+  o << "| " << sweep_key << " | controller | contour (m) | euclidean (m) | time per update (ms) |";
+  if (table1) o << " paper time (ms) | paper error (m) |";
+  o << "\n|---|---|---|---|---|" << (table1 ? "---|---|" : "") << "\n";
+  for (const auto& v : values) {
+    for (const auto& c : controllers) {
+      std::vector<double> times;
+      for (const auto& r : records) {
+        if (r.sweep_value == v && r.controller == c) times.push_back(r.controller_ms_per_update);
+      }
+      o << "| " << v << " | " << c << " | " << cell(sampleStats(valuesOf(records, scenario, c, "contour", v, true)))
+        << " | " << cell(sampleStats(valuesOf(records, scenario, c, "euclidean", v, true))) << " | "
+        << formatNumber(median(times), 3) << " |";
+      if (table1) {
+        const auto it = paper1.find(v);
+        if (it != paper1.end() && c == "ann_pd") {
+          o << " " << formatNumber(it->second.first, 3) << " | " << formatNumber(it->second.second, 3) << " |";
+        } else {
+          o << " - | - |";
+        }
+      }
+      o << "\n";
+    }
+  }
+  return o.str();
+}
+
+}  // namespace y6sim

@@ -1,0 +1,321 @@
+#include "y6sim/study/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+namespace y6sim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Squared distance from p to the segment [a, b]; a degenerate segment is the point a.
+double squaredDistanceToSegment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d d = b - a;
+  const double length_sq = d.squaredNorm();
+  const double s = length_sq > 0.0 ? std::clamp((p - a).dot(d) / length_sq, 0.0, 1.0) : 0.0;
+  return (a + s * d - p).squaredNorm();
+}
+
+/// Squared distance from p to the axis-aligned box [lo, hi] (0 inside).
+double squaredDistanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const Eigen::Vector3d outside = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+  return outside.squaredNorm();
+}
+
+/// The truth samples interpolated onto the fixed-rate grid, over the whole run.
+struct Grid {
+  double t_first_s = 0.0, t_last_s = 0.0;  ///< span of the used input samples (s)
+  std::vector<double> t_s;                 ///< grid times t_0 + j / rate (s)
+  std::vector<Eigen::Vector3d> e_W;        ///< p - p_ref (m)
+  std::vector<double> contour_m;           ///< distance to the path (m), NaN without a path
+  std::vector<double> speed_m_s, accel_m_s2, tilt_deg;
+};
+
+/// Number of leading samples whose time and values are all finite.
+std::size_t finitePrefix(const FlightSamples& f) {
+  const std::size_t n = f.t_s.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(f.t_s[i]) || !f.p_W[i].allFinite() || !f.p_ref_W[i].allFinite() || !f.v_W[i].allFinite() ||
+        !std::isfinite(f.tilt_deg[i]))
+      return i;
+  }
+  return n;
+}
+
+void validateShape(const FlightSamples& f, const std::vector<MetricSegment>& segments, double sample_rate_hz) {
+  if (!std::isfinite(sample_rate_hz) || sample_rate_hz <= 0.0) {
+    std::ostringstream m;
+    m << "computeMetrics: sample_rate_hz must be finite and > 0, got " << sample_rate_hz;
+    throw std::invalid_argument(m.str());
+  }
+  const std::size_t n = f.t_s.size();
+  const std::pair<const char*, std::size_t> sizes[] = {
+      {"p_W", f.p_W.size()}, {"p_ref_W", f.p_ref_W.size()}, {"v_W", f.v_W.size()}, {"tilt_deg", f.tilt_deg.size()}};
+  for (const auto& [name, size] : sizes) {
+    if (size != n) {
+      std::ostringstream m;
+      m << "computeMetrics: " << name << " has " << size << " samples but t_s has " << n
+        << "; all sample vectors must have the same length";
+      throw std::invalid_argument(m.str());
+    }
+  }
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const MetricSegment& s = segments[k];
+    if (!(s.t_end_s >= s.t_start_s)) {
+      std::ostringstream m;
+      m << "computeMetrics: segment " << k << " '" << s.name << "' ends at " << s.t_end_s
+        << " s before it starts at " << s.t_start_s << " s";
+      throw std::invalid_argument(m.str());
+    }
+  }
+}
+
+void validateTimes(const FlightSamples& f, std::size_t n_used) {
+  for (std::size_t i = 1; i < n_used; ++i) {
+    if (f.t_s[i] < f.t_s[i - 1]) {
+      std::ostringstream m;
+      m << "computeMetrics: t_s[" << i << "] = " << f.t_s[i] << " s is less than t_s[" << i - 1
+        << "] = " << f.t_s[i - 1] << " s; sample times must not decrease";
+      throw std::invalid_argument(m.str());
+    }
+  }
+}
+
+Grid resample(const FlightSamples& f, std::size_t n, const std::vector<Eigen::Vector3d>& path_polyline,
+              double rate_hz) {
+  Grid g;
+  if (n == 0) return g;
+  g.t_first_s = f.t_s.front();
+  g.t_last_s = f.t_s[n - 1];
+  // The 1e-9 of a grid step keeps the last sample when the span is a whole number of steps.
+  const std::size_t n_grid =
+      static_cast<std::size_t>(std::floor((g.t_last_s - g.t_first_s) * rate_hz + 1e-9)) + 1;
+
+  std::vector<Eigen::Vector3d> p_W(n_grid), v_W(n_grid);
+  g.t_s.resize(n_grid);
+  g.e_W.resize(n_grid);
+  g.speed_m_s.resize(n_grid);
+  g.tilt_deg.resize(n_grid);
+  std::size_t i = 0;  // input interval [t_i, t_{i+1}) holding the grid time; times increase with j
+  for (std::size_t j = 0; j < n_grid; ++j) {
+    const double t = g.t_first_s + static_cast<double>(j) / rate_hz;
+    const double t_query = std::min(t, g.t_last_s);
+    while (i + 1 < n && f.t_s[i + 1] <= t_query) ++i;
+    // Repeated times are skipped by the loop above, so the interval has a positive length.
+    const double w = i + 1 < n ? std::clamp((t_query - f.t_s[i]) / (f.t_s[i + 1] - f.t_s[i]), 0.0, 1.0) : 0.0;
+    const std::size_t i1 = i + 1 < n ? i + 1 : i;
+    auto lerp = [w](const auto& a, const auto& b) -> std::decay_t<decltype(a)> { return (1.0 - w) * a + w * b; };
+    g.t_s[j] = t;
+    p_W[j] = lerp(f.p_W[i], f.p_W[i1]);
+    g.e_W[j] = p_W[j] - lerp(f.p_ref_W[i], f.p_ref_W[i1]);
+    v_W[j] = lerp(f.v_W[i], f.v_W[i1]);
+    g.speed_m_s[j] = v_W[j].norm();
+    g.tilt_deg[j] = lerp(f.tilt_deg[i], f.tilt_deg[i1]);
+  }
+
+  // Contour: distance of the interpolated truth position to the whole path.
+  g.contour_m.assign(n_grid, kNaN);
+  if (!path_polyline.empty()) {
+    const PolylineDistance distance(path_polyline);
+    for (std::size_t j = 0; j < n_grid; ++j) g.contour_m[j] = distance(p_W[j]);
+  }
+
+  // Acceleration: central difference of the grid velocity over 2 / rate, the mean of dv/dt over
+  // [t - h, t + h]; one-sided over h at the two ends. NaN with a single grid point.
+  g.accel_m_s2.assign(n_grid, kNaN);
+  if (n_grid >= 2) {
+    for (std::size_t j = 0; j < n_grid; ++j) {
+      const std::size_t lo = j == 0 ? 0 : j - 1;
+      const std::size_t hi = j + 1 < n_grid ? j + 1 : j;
+      g.accel_m_s2[j] = (v_W[hi] - v_W[lo]).norm() * rate_hz / static_cast<double>(hi - lo);
+    }
+  }
+  return g;
+}
+
+Metrics emptyMetrics(double duration_s) {
+  Metrics m;
+  m.euclidean_m = m.rmse_m = m.mae_m = m.std_m = kNaN;
+  m.contour_m = m.max_deviation_m = kNaN;
+  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tilt_deg = kNaN;
+  m.duration_s = duration_s;
+  m.samples = 0;
+  return m;
+}
+
+/// Metrics over the grid points [j0, j1).
+Metrics metricsOver(const Grid& g, std::size_t j0, std::size_t j1, double duration_s) {
+  if (j1 <= j0) return emptyMetrics(duration_s);
+  const double count = static_cast<double>(j1 - j0);
+  double sum_norm = 0.0, sum_sq = 0.0, sum_l1 = 0.0, sum_contour = 0.0;
+  Metrics m;
+  m.max_deviation_m = -kInf;
+  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tilt_deg = -kInf;
+  for (std::size_t j = j0; j < j1; ++j) {
+    const Eigen::Vector3d& e = g.e_W[j];
+    sum_norm += e.norm();
+    sum_sq += e.squaredNorm();
+    sum_l1 += e.lpNorm<1>();
+    sum_contour += g.contour_m[j];
+    m.max_deviation_m = std::max(m.max_deviation_m, g.contour_m[j]);
+    m.max_speed_m_s = std::max(m.max_speed_m_s, g.speed_m_s[j]);
+    m.max_accel_m_s2 = std::max(m.max_accel_m_s2, g.accel_m_s2[j]);
+    m.max_tilt_deg = std::max(m.max_tilt_deg, g.tilt_deg[j]);
+  }
+  m.euclidean_m = sum_norm / count;
+  m.rmse_m = std::sqrt(sum_sq / count);
+  m.mae_m = sum_l1 / count;
+  // Population standard deviation, two-pass so that a constant error gives exactly 0.
+  double sum_dev_sq = 0.0;
+  for (std::size_t j = j0; j < j1; ++j) {
+    const double d = g.e_W[j].norm() - m.euclidean_m;
+    sum_dev_sq += d * d;
+  }
+  m.std_m = std::sqrt(sum_dev_sq / count);
+  m.contour_m = sum_contour / count;
+  // std::max keeps its first argument against NaN: restore NaN where there is no path/accel.
+  if (std::isnan(m.contour_m)) m.max_deviation_m = kNaN;
+  if (std::isnan(g.accel_m_s2[j0])) m.max_accel_m_s2 = kNaN;
+  m.duration_s = duration_s;
+  m.samples = j1 - j0;
+  return m;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// PolylineDistance
+
+PolylineDistance::PolylineDistance(std::vector<Eigen::Vector3d> polyline_W) : points_W_(std::move(polyline_W)) {
+  if (points_W_.empty()) throw std::invalid_argument("PolylineDistance: the polyline has no points");
+  for (std::size_t i = 0; i < points_W_.size(); ++i) {
+    if (!points_W_[i].allFinite()) {
+      std::ostringstream m;
+      m << "PolylineDistance: point " << i << " = (" << points_W_[i].transpose() << ") is not finite";
+      throw std::invalid_argument(m.str());
+    }
+  }
+  if (points_W_.size() == 1) points_W_.push_back(points_W_.front());  // one degenerate segment
+  nodes_.reserve(2 * points_W_.size() / 4 + 1);
+  build(0, points_W_.size() - 1);
+}
+
+int PolylineDistance::build(std::size_t first, std::size_t last) {
+  constexpr std::size_t kLeafSegments = 8;
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.push_back(Node{});
+  Eigen::Vector3d lo = points_W_[first], hi = points_W_[first];
+  for (std::size_t k = first + 1; k <= last; ++k) {
+    lo = lo.cwiseMin(points_W_[k]);
+    hi = hi.cwiseMax(points_W_[k]);
+  }
+  int left = -1, right = -1;
+  if (last - first > kLeafSegments) {
+    const std::size_t mid = first + (last - first) / 2;
+    left = build(first, mid);
+    right = build(mid, last);
+  }
+  Node& node = nodes_[index];  // taken after the recursion, which may reallocate nodes_
+  node.lo = lo;
+  node.hi = hi;
+  node.first = first;
+  node.last = last;
+  node.left = left;
+  node.right = right;
+  return index;
+}
+
+double PolylineDistance::operator()(const Eigen::Vector3d& p_W) const {
+  if (!p_W.allFinite()) return kNaN;
+  double best_sq = kInf;
+  std::vector<int> stack;
+  stack.reserve(64);
+  stack.push_back(0);
+  while (!stack.empty()) {
+    const Node& node = nodes_[stack.back()];
+    stack.pop_back();
+    // Every point of the node's segments lies in its box: a box no nearer than the best distance
+    // cannot hold a nearer point, so skipping it keeps the minimum exact.
+    if (squaredDistanceToBox(p_W, node.lo, node.hi) >= best_sq) continue;
+    if (node.left < 0) {
+      for (std::size_t k = node.first; k < node.last; ++k)
+        best_sq = std::min(best_sq, squaredDistanceToSegment(p_W, points_W_[k], points_W_[k + 1]));
+      continue;
+    }
+    // Visit the nearer child first (pushed last) so that the bound tightens early.
+    const Node& l = nodes_[node.left];
+    const Node& r = nodes_[node.right];
+    const bool left_nearer = squaredDistanceToBox(p_W, l.lo, l.hi) <= squaredDistanceToBox(p_W, r.lo, r.hi);
+    stack.push_back(left_nearer ? node.right : node.left);
+    stack.push_back(left_nearer ? node.left : node.right);
+  }
+  return std::sqrt(best_sq);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Metrics
+
+std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const std::vector<MetricSegment>& segments,
+                                           const std::vector<Eigen::Vector3d>& path_polyline,
+                                           double sample_rate_hz) {
+  validateShape(flight, segments, sample_rate_hz);
+  const std::size_t n_used = finitePrefix(flight);
+  validateTimes(flight, n_used);
+  const Grid g = resample(flight, n_used, path_polyline, sample_rate_hz);
+
+  std::vector<SegmentMetrics> out;
+  out.reserve(segments.size() + 1);
+  const double whole_duration = n_used > 0 ? g.t_last_s - g.t_first_s : 0.0;
+  out.push_back({"whole", metricsOver(g, 0, g.t_s.size(), whole_duration)});
+  for (const MetricSegment& s : segments) {
+    const auto j0 = std::lower_bound(g.t_s.begin(), g.t_s.end(), s.t_start_s) - g.t_s.begin();
+    const auto j1 = std::lower_bound(g.t_s.begin(), g.t_s.end(), s.t_end_s) - g.t_s.begin();
+    const double duration =
+        n_used > 0 ? std::max(0.0, std::min(s.t_end_s, g.t_last_s) - std::max(s.t_start_s, g.t_first_s)) : 0.0;
+    out.push_back({s.name, metricsOver(g, static_cast<std::size_t>(j0), static_cast<std::size_t>(j1), duration)});
+  }
+  return out;
+}
+
+const std::vector<MetricDefinition>& metricDefinitions() {
+  static const std::vector<MetricDefinition> defs = {
+      {"euclidean", "m", "mean over t of |p - p_ref|_2 (time-indexed)"},
+      {"rmse", "m", "sqrt of the mean over t of |p - p_ref|_2^2 (time-indexed)"},
+      {"mae", "m", "mean over t of |e_x| + |e_y| + |e_z|, e = p - p_ref (time-indexed)"},
+      {"std", "m", "population standard deviation over t of |p - p_ref|_2"},
+      {"contour", "m", "mean over t of the distance from p to the nearest point of the whole reference path"},
+      {"max_deviation", "m", "maximum over t of the distance from p to the whole reference path"},
+      {"max_speed", "m/s", "maximum over t of |v|"},
+      {"max_accel", "m/s^2", "maximum over t of |dv/dt|, central difference of v over 2 / sample rate"},
+      {"max_tilt_deg", "deg", "maximum over t of the angle between z_B and z_W"},
+      {"duration", "s", "flown time inside the segment"},
+      {"samples", "", "number of fixed-rate samples in the segment"},
+  };
+  return defs;
+}
+
+double metricValue(const Metrics& m, const std::string& name) {
+  if (name == "euclidean") return m.euclidean_m;
+  if (name == "rmse") return m.rmse_m;
+  if (name == "mae") return m.mae_m;
+  if (name == "std") return m.std_m;
+  if (name == "contour") return m.contour_m;
+  if (name == "max_deviation") return m.max_deviation_m;
+  if (name == "max_speed") return m.max_speed_m_s;
+  if (name == "max_accel") return m.max_accel_m_s2;
+  if (name == "max_tilt_deg") return m.max_tilt_deg;
+  if (name == "duration") return m.duration_s;
+  if (name == "samples") return static_cast<double>(m.samples);
+  std::ostringstream msg;
+  msg << "metricValue: unknown metric '" << name << "', expected one of";
+  for (const MetricDefinition& d : metricDefinitions()) msg << ' ' << d.name;
+  throw std::invalid_argument(msg.str());
+}
+
+}  // namespace y6sim
