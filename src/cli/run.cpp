@@ -15,7 +15,7 @@ namespace {
 struct RunOptions {
   std::string scenario;
   std::string controller;               ///< empty: the scenario's first controller
-  std::optional<std::uint64_t> seed;    ///< absent: the scenario's seed
+  std::string seed;                     ///< empty: the scenario's seed
   std::string out = "results/runs";
   std::string integrator;               ///< empty: the scenario's
   std::vector<std::string> sets;
@@ -28,11 +28,12 @@ int runRun(const RunOptions& o) {
   const Scenario sc = loadScenario(o.scenario, overrides);
   const std::string controller = o.controller.empty() ? sc.controllers.front() : o.controller;
   setupFor(sc, controller, 0);  // rejects an unknown name before flying
-  const std::uint64_t seed = o.seed.value_or(sc.seed);
+  const std::uint64_t seed = o.seed.empty() ? sc.seed : parseSeed(o.seed);
+  const OutputLock lock(o.out);
 
   RunResult run;
   const RunRecord r = runAndMeasure(sc, controller, seed, &run, true);
-  const std::string stem = o.out + "/" + sc.name + "/" + controller + "_seed" + std::to_string(seed);
+  const std::string stem = outputPath(o.out, {sc.name, controller + "_seed" + std::to_string(seed)});
   writeFileAtomic(stem + ".csv", timeSeriesCsv(run.series));
   writeFileAtomic(stem + ".json", metricsJson(r));
 

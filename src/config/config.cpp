@@ -1,7 +1,14 @@
 #include "y6sim/config/config.hpp"
 
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -11,7 +18,8 @@ std::string formatConfigError(const std::string& file, const YAML::Mark& mark, c
                               const std::string& what, const std::string& got) {
   std::ostringstream out;
   out << file;
-  if (!mark.is_null()) out << ':' << mark.line + 1 << ':' << mark.column + 1;
+  // A `--set KEY=VALUE` origin has no lines of its own (its value was parsed on its own).
+  if (!mark.is_null() && file.rfind("--set ", 0) != 0) out << ':' << mark.line + 1 << ':' << mark.column + 1;
   out << ": ";
   if (!key.empty()) out << key << ": ";
   out << what;
@@ -27,21 +35,211 @@ std::string numberText(double x) {
 
 std::string describeNode(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : "'" + node.Scalar() + "'";
   if (node.IsSequence()) return "a list of " + std::to_string(node.size());
   if (node.IsMap()) return "a map";
   return "?";
 }
 
-YAML::Node loadYamlFile(const std::string& path) {
+bool isValidUtf8(const std::string& text) {
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t len = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      len = 2, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + len > n) return false;
+    for (std::size_t k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(text[i + k]);
+      if ((cc & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    const std::uint32_t min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += len;
+  }
+  return true;
+}
+
+std::string fileNameComponentProblem(const std::string& name) {
+  if (name.empty()) return "must not be empty (it names output files)";
+  if (name.size() > 255) return "must be at most 255 bytes (it names output files), got " + std::to_string(name.size());
+  if (!isValidUtf8(name)) return "must be valid UTF-8";
+  if (name == "." || name == "..") return "must not be '.' or '..' (it names output files)";
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '/') return "must not contain '/' (it names output files)";
+    if (c == ',') return "must not contain a comma (it is a CSV field)";
+    if (c < 0x20 || c == 0x7F) return "must not contain control characters";
+  }
+  return "";
+}
+
+namespace {
+
+/// Checks a YAML text event by event before any node is built: one document, plain scalar keys,
+/// no duplicate key, bounded nesting, and a bounded node count once aliases are expanded (an
+/// alias inside its own anchor, or aliases of aliases, would otherwise recurse or blow up in
+/// every reader that walks the tree).
+class YamlScan final : public YAML::EventHandler {
+ public:
+  explicit YamlScan(std::string file) : file_(std::move(file)) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) {
+      throw ConfigError(formatConfigError(file_, mark, "", "only one YAML document per file (a second one starts here)"));
+    }
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, "~", false); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string& value) override {
+    leaf(mark, anchor, value, true);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    const std::string path = childPath(mark, nullptr, nullptr);
+    if (anchor >= anchor_nodes_.size() || anchor_nodes_[anchor] == 0) {
+      throw ConfigError(formatConfigError(file_, mark, path, "alias refers to a node that contains it (a recursive alias)"));
+    }
+    aliases_ = true;
+    count(mark, path, anchor_nodes_[anchor]);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(mark, anchor, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(mark, anchor, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    std::string path;
+    YAML::anchor_t anchor = 0;
+    std::size_t nodes_before = 0;  ///< node count when the collection opened
+    std::size_t items = 0;         ///< sequence items, or map keys and values
+    std::string key;               ///< the key whose value comes next (maps)
+    std::set<std::string> keys;
+  };
+
+  /// The path of the node about to be read, after handling it as a key when it is one. Returns
+  /// with `*is_key` true when the node was a map key.
+  std::string childPath(const YAML::Mark& mark, const std::string* scalar, bool* is_key) {
+    if (stack_.empty()) return "";
+    Frame& f = stack_.back();
+    const std::size_t item = f.items++;
+    if (!f.map) return f.path + "[" + std::to_string(item) + "]";
+    if (item % 2 == 1) return f.path.empty() ? f.key : f.path + "." + f.key;
+    // A key: it must be a plain name, and appear once.
+    const std::string where = f.path.empty() ? "(top level)" : f.path;
+    if (!scalar) throw ConfigError(formatConfigError(file_, mark, where, "a key must be a plain name (not empty, a list, a map or an alias)"));
+    f.key = *scalar;
+    const std::string path = f.path.empty() ? f.key : f.path + "." + f.key;
+    if (!f.keys.insert(f.key).second) throw ConfigError(formatConfigError(file_, mark, path, "duplicate key"));
+    if (is_key) *is_key = true;
+    return path;
+  }
+
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string& value, bool scalar) {
+    bool is_key = false;
+    const std::string path = childPath(mark, scalar ? &value : nullptr, &is_key);
+    if (is_key) return;
+    count(mark, path, 1);
+    remember(anchor, 1);
+  }
+
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool map) {
+    Frame f;
+    f.map = map;
+    f.path = childPath(mark, nullptr, nullptr);
+    if (stack_.size() >= kYamlMaxDepth) {
+      throw ConfigError(formatConfigError(file_, mark, f.path,
+                                          "nesting deeper than " + std::to_string(kYamlMaxDepth) + " levels"));
+    }
+    count(mark, f.path, 1);
+    f.anchor = anchor;
+    f.nodes_before = nodes_ - 1;
+    stack_.push_back(std::move(f));
+  }
+
+  void close() {
+    const Frame& f = stack_.back();
+    remember(f.anchor, nodes_ - f.nodes_before);
+    stack_.pop_back();
+  }
+
+  void remember(YAML::anchor_t anchor, std::size_t nodes) {
+    if (anchor == YAML::NullAnchor) return;
+    if (anchor >= anchor_nodes_.size()) anchor_nodes_.resize(anchor + 1, 0);
+    anchor_nodes_[anchor] = nodes;
+  }
+
+  void count(const YAML::Mark& mark, const std::string& path, std::size_t nodes) {
+    nodes_ += nodes;
+    if (nodes_ > kYamlMaxNodes) {
+      const std::string what = aliases_ ? "aliases expand to more than " + std::to_string(kYamlMaxNodes) + " nodes"
+                                        : "more than " + std::to_string(kYamlMaxNodes) + " nodes";
+      throw ConfigError(formatConfigError(file_, mark, path, what));
+    }
+  }
+
+  std::string file_;
+  int documents_ = 0;
+  std::size_t nodes_ = 0;  ///< nodes so far, aliases counted as the nodes they stand for
+  bool aliases_ = false;
+  std::vector<Frame> stack_;
+  std::vector<std::size_t> anchor_nodes_;  ///< by anchor id: node count once complete (0: still open)
+};
+
+}  // namespace
+
+YAML::Node loadYamlText(const std::string& text, const std::string& file) {
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open file");
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    YamlScan scan(file);
+    while (parser.HandleNextDocument(scan)) {
+    }
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(formatConfigError(path, e.mark, "", "YAML syntax error: " + e.msg));
+    throw ConfigError(formatConfigError(file, e.mark, "", "YAML syntax error: " + e.msg));
   }
 }
+
+std::string readRegularFile(const std::string& path, std::size_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError(path + ": cannot open file");
+  if (fs::is_directory(st)) throw ConfigError(path + ": is a directory, not a regular file");
+  if (!fs::is_regular_file(st)) throw ConfigError(path + ": not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw ConfigError(path + ": cannot open file");
+  if (size > max_bytes) {
+    throw ConfigError(path + ": larger than " + std::to_string(max_bytes) + " bytes, got " + std::to_string(size));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size)) throw ConfigError(path + ": cannot read file");
+  return text;
+}
+
+YAML::Node loadYamlFile(const std::string& path) { return loadYamlText(readRegularFile(path, kYamlMaxFileBytes), path); }
 
 ConfigMap::ConfigMap(YAML::Node node, std::string file, std::string path,
                      std::shared_ptr<const ConfigOrigins> origins)
@@ -77,7 +275,28 @@ void ConfigMap::failAt(const YAML::Node& where, const std::string& key, const st
   throw ConfigError(formatConfigError(fileOf(keyPath(key)), where.Mark(), keyPath(key), what, got));
 }
 
+std::string ConfigMap::location(const std::string& key) const {
+  const YAML::Node& n = node_;
+  const YAML::Node v = n[key];
+  const YAML::Mark mark = v ? v.Mark() : node_.Mark();
+  std::string out = fileOf(v ? keyPath(key) : path_);
+  if (!mark.is_null()) out += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+  return out;
+}
+
+void ConfigMap::failConflict(const std::string& key, const std::string& setting, const std::string& what) const {
+  const std::string& origin = fileOf(keyPath(setting));
+  if (has(setting) && origin.rfind("--set ", 0) == 0) {
+    throw ConfigError(formatConfigError(origin, YAML::Mark::null_mark(), keyPath(setting),
+                                        "conflicts with " + keyPath(key) + " (" + location(key) + "), which " + what));
+  }
+  fail(key, what);
+}
+
 namespace {
+/// A scalar written in quotes ('2.0' or "2.0"): yaml-cpp tags it "!", a plain scalar "?".
+bool quoted(const YAML::Node& v) { return v.Tag() == "!"; }
+
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -115,8 +334,38 @@ YAML::Node ConfigMap::required(const std::string& key) {
 
 YAML::Node ConfigMap::node(const std::string& key) { return required(key); }
 
+std::string ConfigMap::decimalDigits(const YAML::Node& v, const std::string& key, const std::string& what) const {
+  if (!v.IsScalar()) failAt(v, key, what, describeNode(v));
+  if (quoted(v)) failAt(v, key, what + ", not a quoted string", describeNode(v));
+  const std::string& s = v.Scalar();
+  const std::size_t sign = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+  const std::string digits = s.substr(sign);
+  if (digits.size() > 1 && digits[0] == '0') {
+    if (digits[1] == 'x' || digits[1] == 'X' || digits[1] == 'o' || digits[1] == 'O') {
+      failAt(v, key, what + " in decimal (hexadecimal and octal forms are not accepted)", describeNode(v));
+    }
+    if (digits.find_first_not_of("0123456789") == std::string::npos) {
+      failAt(v, key, what + " in decimal without a leading zero (a leading zero reads as octal elsewhere)",
+             describeNode(v));
+    }
+  }
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) {
+    failAt(v, key, what, describeNode(v));
+  }
+  return s;
+}
+
+long long ConfigMap::decimalInteger(const YAML::Node& v, const std::string& key, const std::string& what) const {
+  const std::string s = decimalDigits(v, key, what);
+  errno = 0;
+  const long long x = std::strtoll(s.c_str(), nullptr, 10);
+  if (errno == ERANGE) failAt(v, key, what + " of at most 18 digits", describeNode(v));
+  return x;
+}
+
 double ConfigMap::finiteNumber(const YAML::Node& value, const std::string& key) const {
   if (!value.IsScalar()) failAt(value, key, "expected a number", describeNode(value));
+  if (quoted(value)) failAt(value, key, "expected a number, not a quoted string", describeNode(value));
   double x = 0.0;
   // yaml-cpp accepts ".nan"/".inf" as doubles: parse, then reject non-finite values explicitly.
   if (!YAML::convert<double>::decode(value, x)) failAt(value, key, "expected a number", describeNode(value));
@@ -169,8 +418,7 @@ double ConfigMap::inRange(const std::string& key, double lo, double hi, double f
 
 int ConfigMap::integer(const std::string& key, long lo, long hi) {
   const YAML::Node v = required(key);
-  long x = 0;
-  if (!v.IsScalar() || !YAML::convert<long>::decode(v, x)) failAt(v, key, "expected an integer", describeNode(v));
+  const long long x = decimalInteger(v, key, "expected an integer");
   if (x < lo || x > hi) {
     failAt(v, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", describeNode(v));
   }
@@ -184,11 +432,13 @@ int ConfigMap::integer(const std::string& key, long lo, long hi, int fallback) {
 std::uint64_t ConfigMap::seed(const std::string& key, std::uint64_t fallback) {
   if (!has(key)) return fallback;
   const YAML::Node v = required(key);
+  const std::string what = "expected a non-negative integer seed";
+  if (v.IsScalar() && !v.Scalar().empty() && v.Scalar()[0] == '-') failAt(v, key, what, describeNode(v));
   unsigned long long x = 0;
-  if (!v.IsScalar() || v.Scalar().empty() || v.Scalar()[0] == '-' ||
-      !YAML::convert<unsigned long long>::decode(v, x)) {
-    failAt(v, key, "expected a non-negative integer seed", describeNode(v));
-  }
+  const std::string digits = decimalDigits(v, key, what);
+  errno = 0;
+  x = std::strtoull(digits.c_str(), nullptr, 10);
+  if (errno == ERANGE) failAt(v, key, what + " below 2^64", describeNode(v));
   return static_cast<std::uint64_t>(x);
 }
 

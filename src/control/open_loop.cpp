@@ -15,10 +15,14 @@ RotorCommandSchedule::RotorCommandSchedule(std::vector<double> t_s, std::vector<
 }
 
 RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open file");
+  // A regular file of bounded size (a device such as /dev/zero would be one endless line).
+  std::istringstream in(readRegularFile(path, std::size_t{64} << 20));
   std::string line;
-  std::getline(in, line);  // header
+  std::getline(in, line);
+  if (line.empty() || line.find_first_of("0123456789.+-") == 0) {
+    // A first row of numbers would be silently dropped as the header.
+    throw ConfigError(path + ":1: expected a header line (t,omega_1,...,omega_6), got '" + line.substr(0, 60) + "'");
+  }
   std::vector<double> t;
   std::vector<RotorArray> w;
   int line_no = 1;

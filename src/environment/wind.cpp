@@ -240,10 +240,11 @@ Eigen::Vector3d Wind::velocity_W(double t_s, double altitude_m) {
 namespace {
 
 /// Keys that belong to one setting only: giving them otherwise is an error, not a silent no-op.
+/// `when` is "setting_key: value"; a setting changed by `--set` is what the error blames.
 void rejectUnless(ConfigMap& m, bool allowed, const std::vector<std::string>& keys, const std::string& when) {
   if (allowed) return;
   for (const auto& k : keys) {
-    if (m.has(k)) m.fail(k, "is only used with " + when);
+    if (m.has(k)) m.failConflict(k, when.substr(0, when.find(':')), "is only used with " + when);
   }
 }
 

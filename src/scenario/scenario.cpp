@@ -9,6 +9,7 @@
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
 #include "y6sim/study/output.hpp"
+#include "y6sim/study/run_memory.hpp"
 #include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/environment/wind.hpp"
 
@@ -39,7 +40,7 @@ void mergeUnder(YAML::Node top, const YAML::Node& base, const std::string& path,
     const YAML::Node& const_top = top;
     YAML::Node mine = const_top[k];
     if (!mine) {
-      top[k] = kv.second;
+      top.force_insert(kv.first, kv.second);  // the key node too, so that it keeps its own mark
       for (auto it = base_origins.lower_bound(p); it != base_origins.end(); ++it) {
         if (it->first != p && it->first.compare(0, p.size() + 1, p + ".") != 0) break;
         origins[it->first] = it->second;
@@ -84,8 +85,15 @@ MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stac
         throw ConfigError(formatConfigError(path, it->Mark(), "include", "expected a file name", describeNode(*it)));
       }
       const fs::path inc = fs::path(path).parent_path() / it->Scalar();
-      if (!fs::exists(inc)) {
+      std::error_code ec;
+      const fs::file_status st = fs::status(inc, ec);
+      if (!fs::exists(st)) {
         throw ConfigError(formatConfigError(path, it->Mark(), "include", "file not found",
+                                            "'" + it->Scalar() + "' (" + inc.string() + ")"));
+      }
+      if (!fs::is_regular_file(st)) {
+        throw ConfigError(formatConfigError(path, it->Mark(), "include",
+                                            fs::is_directory(st) ? "is a directory, not a regular file" : "not a regular file",
                                             "'" + it->Scalar() + "' (" + inc.string() + ")"));
       }
       const MergedYaml sub = loadRecursive(inc.string(), stack);
@@ -97,12 +105,8 @@ MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stac
 }
 
 void applyOverride(MergedYaml& m, const ConfigOverride& o) {
-  YAML::Node value;
-  try {
-    value = YAML::Load(o.value);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError("--set " + o.key_path + ": cannot parse value '" + o.value + "': " + e.msg);
-  }
+  const std::string origin = "--set " + o.key_path + "=" + o.value;
+  const YAML::Node value = loadYamlText(o.value, origin);
   // Walk the dotted path, creating maps as needed (unknown keys are caught by the strict reader).
   std::vector<std::string> parts;
   std::size_t start = 0;
@@ -118,11 +122,43 @@ void applyOverride(MergedYaml& m, const ConfigOverride& o) {
     const YAML::Node& cnode = node;
     if (!cnode[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
     YAML::Node child = node[parts[i]];
-    if (!child.IsMap()) throw ConfigError("--set " + o.key_path + ": '" + parts[i] + "' is not a map");
+    if (!child.IsMap()) throw ConfigError(origin + ": '" + parts[i] + "' is not a map");
     node.reset(child);  // rebind the handle (operator= would overwrite the node's content)
   }
   node[parts.back()] = value;
-  (*m.origins)[o.key_path] = "--set " + o.key_path;
+  (*m.origins)[o.key_path] = origin;
+}
+
+/// The flight must have a length, stay within kMaxFlight_s and kMaxPathLength_m, and keep every
+/// reference point above the ground (z > 0 m). The reference is checked every 10 ms and at
+/// every element's ends (lines between points are straight, so a corner below ground is found).
+void checkFlight(ConfigMap& root, const Trajectory& traj, double flown_s) {
+  if (!(flown_s > 0.0)) root.fail("trajectory", "the flight must last longer than 0 s", numberText(flown_s) + " s");
+  if (flown_s > kMaxFlight_s) {
+    root.fail(root.has("duration_s") ? "duration_s" : "trajectory",
+              "the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s");
+  }
+  if (traj.pathLength_m() > kMaxPathLength_m) {
+    root.fail("trajectory", "the reference path must be at most " + numberText(kMaxPathLength_m) + " m long",
+              numberText(traj.pathLength_m()) + " m");
+  }
+  const std::vector<TrajectorySegment> segments = traj.segments();
+  std::vector<double> times;
+  for (const auto& seg : segments) times.insert(times.end(), {seg.t_start_s, seg.t_end_s});
+  const double step_s = 0.01;
+  const auto n = static_cast<long>(std::ceil(flown_s / step_s));
+  for (long k = 0; k <= n; ++k) times.push_back(std::min(flown_s, k * step_s));
+  for (const double t : times) {
+    if (t > flown_s) continue;
+    const double z = traj.sample(t).p_W.z();
+    if (z > 0.0) continue;
+    std::string element;
+    for (const auto& seg : segments) {
+      if (t >= seg.t_start_s && t <= seg.t_end_s) element = seg.name;
+    }
+    root.fail("trajectory", "every reference point must be above the ground (z > 0 m)",
+              "z = " + numberText(z) + " m at t = " + numberText(t) + " s" + (element.empty() ? "" : " in '" + element + "'"));
+  }
 }
 
 /// Reads the default altitude of the trajectory for the turbulence (its first point).
@@ -171,6 +207,9 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
   Scenario sc;
   sc.file = path;
   sc.name = root.string("name", fs::path(path).stem().string());
+  if (const std::string problem = fileNameComponentProblem(sc.name); !problem.empty()) {
+    root.fail("name", problem, "'" + sc.name + "'");
+  }
   sc.description = root.string("description", "");
   sc.seed = root.seed("seed", 1);
 
@@ -208,6 +247,7 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
   loadEnvironmentBlocks(root, trajectoryAltitude(*sc.setup.trajectory), sc);
   sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
   const double flown_s = sc.setup.duration_s > 0.0 ? sc.setup.duration_s : sc.setup.trajectory->duration_s();
+  checkFlight(root, *sc.setup.trajectory, flown_s);
   {
     ConfigMap mm = root.mapOrEmpty("metrics");
     sc.metrics_rate_hz = mm.inRange("sample_rate_hz", 1.0, sc.setup.rates.inner_hz, sc.metrics_rate_hz);
@@ -223,7 +263,10 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     ConfigMap ol = root.map("open_loop");
     const std::string csv = ol.string("commands_csv");
     const fs::path p = fs::path(ol.fileOf(ol.keyPath("commands_csv"))).parent_path() / csv;
-    if (!fs::exists(p)) ol.fail("commands_csv", "file not found", "'" + csv + "' (" + p.string() + ")");
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (!fs::exists(st)) ol.fail("commands_csv", "file not found", "'" + csv + "' (" + p.string() + ")");
+    if (!fs::is_regular_file(st)) ol.fail("commands_csv", "not a regular file", "'" + csv + "' (" + p.string() + ")");
     sc.open_loop = std::make_shared<RotorCommandSchedule>(RotorCommandSchedule::fromCsv(p.string()));
     ol.finish();
   }
@@ -231,6 +274,14 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     root.fail("controllers", "open_loop needs an open_loop: block with commands_csv");
   }
   root.finish();
+  const double bytes = predictedRunBytes(sc.setup, flown_s, sc.metrics_rate_hz, sc.setup.trajectory->pathLength_m());
+  if (bytes > static_cast<double>(kMaxRunBytes)) {
+    std::ostringstream what;
+    what << "a run would need about " << std::llround(bytes / (1 << 20)) << " MiB, above the limit of "
+         << (kMaxRunBytes >> 20) << " MiB (flight " << flown_s << " s, rates.inner_hz " << sc.setup.rates.inner_hz
+         << " Hz, rates.log_hz " << sc.setup.rates.log_hz << " Hz, path " << sc.setup.trajectory->pathLength_m() << " m)";
+    throw ConfigError(formatConfigError(path, YAML::Mark::null_mark(), "", what.str()));
+  }
   return sc;
 }
 
@@ -238,6 +289,10 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
   {
     ConfigMap w = root.mapOrEmpty("wind");
     sc.setup.wind = loadWind(w, altitude);
+    if (sc.setup.wind.turbulence_rate_hz > kMaxRate_hz) {
+      w.fail("turbulence_rate_hz", "must be at most " + formatNumber(kMaxRate_hz) + " Hz",
+             formatNumber(sc.setup.wind.turbulence_rate_hz));
+    }
   }
   {
     ConfigMap g = root.mapOrEmpty("gps");
@@ -250,12 +305,16 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
   {
     ConfigMap r = root.mapOrEmpty("rates");
     SimulationRates& rates = sc.setup.rates;
-    rates.inner_hz = r.inRange("inner_hz", 50.0, 10000.0, rates.inner_hz);
+    rates.inner_hz = r.inRange("inner_hz", 50.0, kMaxRate_hz, rates.inner_hz);
     rates.position_hz = r.inRange("position_hz", 1.0, rates.inner_hz, rates.position_hz);
     rates.log_hz = r.inRange("log_hz", 0.0, rates.inner_hz, rates.log_hz);
+    if (rates.log_hz > 0.0 && rates.log_hz < kMinLogRate_hz) {
+      r.fail("log_hz", "must be 0 (no time series) or at least " + formatNumber(kMinLogRate_hz) + " Hz",
+             formatNumber(rates.log_hz));
+    }
     if (rates.log_hz > 0.0) {
       const double ratio = rates.inner_hz / rates.log_hz;
-      if (std::abs(ratio - std::round(ratio)) > 1e-9) {
+      if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
         r.fail("log_hz", "must divide inner_hz (" + formatNumber(rates.inner_hz) + " Hz) evenly",
                formatNumber(rates.log_hz));
       }

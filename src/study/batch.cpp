@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <system_error>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -78,56 +81,140 @@ std::string metricsJson(const RunRecord& r) {
 }
 
 std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records) {
-  records.erase(std::remove_if(records.begin(), records.end(), [](const RunRecord& r) { return r.scenario.empty(); }),
+  records.erase(std::remove_if(records.begin(), records.end(), [](const RunRecord& r) { return !r.finished; }),
                 records.end());
   return records;
 }
 
-std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned workers,
-                                const std::function<void(std::size_t, const RunRecord&)>& on_done,
-                                const std::atomic<bool>* stop) {
-  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
-  workers = std::min<unsigned>(workers, std::max<std::size_t>(1, jobs.size()));
-  std::vector<RunRecord> out(jobs.size());
+namespace {
+
+/// What the workers share. Held by shared_ptr so that workers left behind by an abandoned batch
+/// never touch a dead stack frame.
+struct BatchState {
+  std::vector<BatchJob> jobs;
+  std::function<void(std::size_t, const RunRecord&)> on_done;
+  const std::atomic<bool>* stop = nullptr;
+  std::vector<RunRecord> out;
   std::atomic<std::size_t> next{0};
-  std::mutex done_mutex;
-  std::exception_ptr failure;
-  auto work = [&]() {
-    while (true) {
-      if (stop && stop->load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= jobs.size()) return;
+  std::mutex mutex;               ///< guards out, done, running, abandoned, errors
+  std::condition_variable changed;
+  std::size_t running = 0;        ///< workers still in their loop
+  bool abandoned = false;
+  std::vector<std::string> errors;
+};
+
+void batchWorker(const std::shared_ptr<BatchState>& st) {
+  while (true) {
+    if (st->stop && st->stop->load()) break;
+    const std::size_t i = st->next.fetch_add(1);
+    if (i >= st->jobs.size()) break;
+    const BatchJob& job = st->jobs[i];
+    RunRecord r;
+    try {
+      r = runAndMeasure(*job.scenario, job.controller, job.seed);
+    } catch (const std::exception& e) {
+      r = RunRecord{};
+      r.scenario = job.scenario->name;
+      r.controller = job.controller;
+      r.seed = job.seed;
+      r.status = RunStatus::kFailed;
+      r.message = e.what();
+    }
+    r.sweep_value = job.sweep_value;
+    r.finished = true;
+    std::lock_guard<std::mutex> lock(st->mutex);
+    if (st->abandoned) return;
+    st->out[i] = std::move(r);
+    if (st->on_done) {
       try {
-        RunRecord r = runAndMeasure(*jobs[i].scenario, jobs[i].controller, jobs[i].seed);
-        r.sweep_value = jobs[i].sweep_value;
-        std::lock_guard<std::mutex> lock(done_mutex);
-        out[i] = std::move(r);
-        if (on_done) on_done(i, out[i]);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(done_mutex);
-        if (!failure) failure = std::current_exception();
-        next = jobs.size();
+        st->on_done(i, st->out[i]);
+      } catch (const std::exception& e) {
+        st->errors.push_back(e.what());
       }
     }
-  };
+    st->changed.notify_all();
+  }
+  std::lock_guard<std::mutex> lock(st->mutex);
+  --st->running;
+  st->changed.notify_all();
+}
+
+}  // namespace
+
+std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned workers,
+                                const std::function<void(std::size_t, const RunRecord&)>& on_done,
+                                const std::atomic<bool>* stop, const std::atomic<bool>* abandon,
+                                BatchReport* report) {
+  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
+  workers = static_cast<unsigned>(std::min<std::size_t>(workers, std::max<std::size_t>(1, jobs.size())));
+  auto st = std::make_shared<BatchState>();
+  st->jobs = jobs;
+  st->on_done = on_done;
+  st->stop = stop;
+  st->out.resize(jobs.size());
   std::vector<std::thread> pool;
-  for (unsigned w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  for (unsigned w = 0; w < workers; ++w) {
+    std::lock_guard<std::mutex> lock(st->mutex);
+    try {
+      pool.emplace_back(batchWorker, st);
+      ++st->running;
+    } catch (const std::system_error&) {
+      break;  // the system cannot start more threads: go on with those started
+    }
+  }
+  BatchReport rep;
+  rep.workers_started = static_cast<unsigned>(pool.size());
+  if (pool.empty()) {
+    // Not even one thread: run the jobs on this one.
+    st->running = 1;
+    batchWorker(st);
+    rep.workers_started = 1;
+  }
+  std::vector<RunRecord> out;
+  {
+    std::unique_lock<std::mutex> lock(st->mutex);
+    while (st->running > 0) {
+      if (abandon && abandon->load()) {
+        st->abandoned = true;
+        rep.abandoned = true;
+        break;
+      }
+      st->changed.wait_for(lock, std::chrono::milliseconds(50));
+    }
+    out = st->out;
+    rep.errors = st->errors;
+  }
+  for (auto& t : pool) {
+    if (rep.abandoned) {
+      t.detach();
+    } else {
+      t.join();
+    }
+  }
+  if (report) *report = rep;
   return out;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
 }
 
 std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key) {
   std::string out = "scenario,controller,seed,";
-  if (!sweep_key.empty()) out += sweep_key + ",";
+  if (!sweep_key.empty()) out += csvField(sweep_key) + ",";
   out += "status,segment,metric,value\n";
   for (const auto& r : records) {
     for (const auto& s : r.metrics) {
       for (const auto& d : metricDefinitions()) {
-        out += r.scenario + "," + r.controller + "," + std::to_string(r.seed) + ",";
-        if (!sweep_key.empty()) out += r.sweep_value + ",";
-        out += std::string(toString(r.status)) + "," + s.segment + "," + d.name + "," +
+        out += csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + ",";
+        if (!sweep_key.empty()) out += csvField(r.sweep_value) + ",";
+        out += std::string(toString(r.status)) + "," + csvField(s.segment) + "," + d.name + "," +
                formatNumber(metricValue(s.m, d.name)) + "\n";
       }
     }
@@ -135,25 +222,47 @@ std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sw
   return out;
 }
 
+std::uint64_t parseSeed(const std::string& s) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
+    throw std::invalid_argument("seed: expected a non-negative decimal integer, got '" + s + "'");
+  }
+  if (s.size() > 1 && s[0] == '0') {
+    throw std::invalid_argument("seed: expected a decimal integer without a leading zero, got '" + s + "'");
+  }
+  if (s.size() > 19) throw std::invalid_argument("seed: must be below 10^19, got '" + s + "'");
+  return static_cast<std::uint64_t>(std::stoull(s));
+}
+
 std::vector<std::uint64_t> parseSeeds(const std::string& text) {
   std::vector<std::uint64_t> seeds;
+  std::set<std::uint64_t> seen;
   std::stringstream ss(text);
   std::string part;
   auto number = [&](const std::string& s) {
     if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
       throw std::invalid_argument("seeds: expected N, A-B or a comma list, got '" + text + "'");
     }
-    if (s.size() > 18) throw std::invalid_argument("seeds: number too large in '" + text + "'");
-    return static_cast<std::uint64_t>(std::stoull(s));
+    try {
+      return parseSeed(s);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("seeds: " + std::string(e.what()).substr(6));
+    }
+  };
+  auto add = [&](std::uint64_t s) {
+    if (!seen.insert(s).second) throw std::invalid_argument("seeds: seed " + std::to_string(s) + " is listed twice");
+    if (seeds.size() >= kMaxBatchRuns) {
+      throw std::invalid_argument("seeds: at most " + std::to_string(kMaxBatchRuns) + " seeds in a batch");
+    }
+    seeds.push_back(s);
   };
   while (std::getline(ss, part, ',')) {
     const std::size_t dash = part.find('-');
     if (dash == std::string::npos) {
-      seeds.push_back(number(part));
+      add(number(part));
     } else {
       const std::uint64_t a = number(part.substr(0, dash)), b = number(part.substr(dash + 1));
-      if (b < a || b - a > 100000) throw std::invalid_argument("seeds: bad range '" + part + "'");
-      for (std::uint64_t s = a; s <= b; ++s) seeds.push_back(s);
+      if (b < a || b - a >= kMaxBatchRuns) throw std::invalid_argument("seeds: bad range '" + part + "'");
+      for (std::uint64_t s = a; s <= b; ++s) add(s);
     }
   }
   if (seeds.empty()) throw std::invalid_argument("seeds: none given");

@@ -1,6 +1,11 @@
 #include "y6sim/study/output.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <cmath>
 #include <cstdio>
@@ -9,20 +14,105 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "y6sim/config/config.hpp"
+
 namespace y6sim {
+
+namespace {
+std::string errnoText(int err) { return std::strerror(err); }
+}  // namespace
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
   const std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+  if (p.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(p.parent_path(), ec);
+    if (ec) throw std::runtime_error("cannot create folder " + p.parent_path().string() + ": " + ec.message());
   }
-  std::filesystem::rename(tmp, p);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + errnoText(errno));
+  auto fail = [&](int err) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + errnoText(err));
+  };
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(errno);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL) fail(errno);
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + errnoText(err));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + errnoText(err));
+  }
+}
+
+std::string outputPath(const std::string& out, const std::vector<std::string>& components) {
+  if (out.empty()) throw std::invalid_argument("--out: must not be empty");
+  std::string path = out;
+  for (const auto& c : components) {
+    if (const std::string problem = fileNameComponentProblem(c); !problem.empty()) {
+      throw std::invalid_argument("output name '" + c + "': " + problem);
+    }
+    path += "/" + c;
+  }
+  return path;
+}
+
+OutputLock::OutputLock(const std::string& dir) {
+  if (dir.empty()) throw std::invalid_argument("--out: must not be empty");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create folder " + dir + ": " + ec.message());
+  path_ = dir + "/.y6sim.lock";
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  const std::string mine = std::to_string(::getpid()) + " " + host + "\n";
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      const bool ok = ::write(fd, mine.data(), mine.size()) == static_cast<ssize_t>(mine.size());
+      ::close(fd);
+      if (!ok) {
+        ::unlink(path_.c_str());
+        throw std::runtime_error("cannot write " + path_ + ": " + errnoText(errno));
+      }
+      return;
+    }
+    if (errno != EEXIST) throw std::runtime_error("cannot write " + path_ + ": " + errnoText(errno));
+    std::ifstream in(path_);
+    long pid = 0;
+    std::string their_host;
+    in >> pid >> their_host;
+    const bool stale = in && their_host == host && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+    if (!stale || attempt > 0) {
+      path_.clear();
+      throw std::runtime_error(dir + " is in use by another y6sim (pid " + std::to_string(pid) + " on " +
+                               (their_host.empty() ? "?" : their_host) + ", lock file " + dir +
+                               "/.y6sim.lock): two writers would mix their results; use another --out, or remove "
+                               "the lock file if that process is gone");
+    }
+    ::unlink(path_.c_str());  // stale: its process is gone
+  }
+}
+
+OutputLock::~OutputLock() { release(); }
+
+void OutputLock::release() {
+  if (!path_.empty()) ::unlink(path_.c_str());
+  path_.clear();
 }
 
 std::string formatNumber(double x, int significant_digits) {
@@ -51,7 +141,22 @@ std::string timeSeriesCsv(const TimeSeries& series) {
   return out;
 }
 
-std::string jsonString(const std::string& s) {
+std::string jsonString(const std::string& text) {
+  // Invalid UTF-8 (names are checked at validate, messages may quote any bytes) is replaced
+  // byte by byte by U+FFFD, so the JSON stays valid.
+  std::string s;
+  for (std::size_t i = 0; i < text.size();) {
+    std::size_t len = 1;
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0xF0) len = 4; else if (c >= 0xE0) len = 3; else if (c >= 0xC0) len = 2;
+    if (c >= 0x80 && !(c >= 0xC0 && isValidUtf8(text.substr(i, len)))) {
+      s += "\xEF\xBF\xBD";
+      ++i;
+      continue;
+    }
+    s.append(text, i, len);
+    i += len;
+  }
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
@@ -59,6 +164,7 @@ std::string jsonString(const std::string& s) {
       case '\\': out += "\\\\"; break;
       case '\n': out += "\\n"; break;
       case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];

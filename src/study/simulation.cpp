@@ -17,6 +17,7 @@ const char* toString(RunStatus s) {
     case RunStatus::kCrashed: return "crashed";
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kSolverError: return "solver_error";
+    case RunStatus::kFailed: return "failed";
   }
   return "?";
 }

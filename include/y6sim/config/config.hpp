@@ -38,8 +38,30 @@ std::string numberText(double x);
 /// Renders a scalar or a short flow form of a node for "got X" in messages.
 std::string describeNode(const YAML::Node& node);
 
-/// Loads a YAML file; syntax errors become ConfigError with the parser's line and column.
+/// Limits of every YAML file read (README, "What validate guarantees").
+constexpr std::size_t kYamlMaxFileBytes = 4u << 20;  ///< file size (bytes)
+constexpr std::size_t kYamlMaxDepth = 32;            ///< nesting of maps and lists
+constexpr std::size_t kYamlMaxNodes = 200000;        ///< nodes, each alias counted as the nodes it repeats
+
+/// The bytes of a regular file of at most `max_bytes` (ConfigError naming the path otherwise:
+/// missing, a directory, a device such as /dev/zero, or too large).
+std::string readRegularFile(const std::string& path, std::size_t max_bytes);
+
+/// Parses the YAML text of `file`; syntax errors become ConfigError with the parser's line and
+/// column. Refused, each with its own message: a second document, a key that is not a plain
+/// name, a duplicate key in any map, nesting deeper than kYamlMaxDepth, more than kYamlMaxNodes
+/// nodes after alias expansion, and an alias inside its own anchor.
+YAML::Node loadYamlText(const std::string& text, const std::string& file);
+
+/// readRegularFile + loadYamlText.
 YAML::Node loadYamlFile(const std::string& path);
+
+/// Why `name` cannot be one component of a file name, or "" when it can: it must be valid UTF-8,
+/// 1 to 255 bytes, not "." or "..", with no '/', no control character and no comma.
+std::string fileNameComponentProblem(const std::string& name);
+
+/// Whether `text` is valid UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
+bool isValidUtf8(const std::string& text);
 
 /// Which file each dotted key path came from, when a tree was merged from several files
 /// (scenario includes). A key's file is that of its longest recorded prefix.
@@ -100,6 +122,12 @@ class ConfigMap {
   [[noreturn]] void failAt(const YAML::Node& where, const std::string& key, const std::string& what,
                            const std::string& got = {}) const;
 
+  /// `key` is wrong given the value of `setting` (e.g. a turbulence key without turbulence):
+  /// reported at `key`, unless `setting` came from a `--set`, which is then blamed.
+  [[noreturn]] void failConflict(const std::string& key, const std::string& setting, const std::string& what) const;
+  /// "file:line:col" of a key's value (or of this map when the key is absent).
+  std::string location(const std::string& key) const;
+
   const std::string& file() const { return file_; }
   /// The file that provided the dotted key path `key_path`.
   const std::string& fileOf(const std::string& key_path) const;
@@ -112,6 +140,9 @@ class ConfigMap {
  private:
   YAML::Node required(const std::string& key);
   double finiteNumber(const YAML::Node& value, const std::string& key) const;
+  /// The text of a plain decimal integer scalar (refusing quotes, 0x/0o forms and leading zeros).
+  std::string decimalDigits(const YAML::Node& value, const std::string& key, const std::string& what) const;
+  long long decimalInteger(const YAML::Node& value, const std::string& key, const std::string& what) const;
 
   YAML::Node node_;
   std::string file_;

@@ -21,6 +21,12 @@
 
 namespace y6sim {
 
+/// Upper bounds of what a scenario may ask for (README, "What validate guarantees").
+constexpr double kMaxFlight_s = 7200.0;         ///< flight duration (s)
+constexpr double kMaxPathLength_m = 100000.0;   ///< length of the reference path (m)
+constexpr double kMaxRate_hz = 10000.0;         ///< any rate: inner loop, turbulence, GPS, log, metrics (Hz)
+constexpr double kMinLogRate_hz = 1.0;          ///< a time series is logged at >= 1 Hz (or not at all)
+
 /// One `key.path=value` override; the value is parsed as YAML (a number, a string, [a, b]...).
 struct ConfigOverride {
   std::string key_path;

@@ -21,6 +21,7 @@
 namespace y6sim {
 
 struct RunRecord {
+  bool finished = false;  ///< false: the job never ran (the batch was stopped first)
   std::string scenario;
   std::string controller;
   std::uint64_t seed = 0;
@@ -50,13 +51,25 @@ struct BatchJob {
   std::string sweep_value;
 };
 
-/// Runs the jobs on `workers` threads (0: all cores). `on_done(index, record)` is called (under
-/// a lock) as each finishes. Records come back in job order. When `stop` becomes true, no new
-/// job starts; running ones finish, and the records of jobs never started have an empty
-/// `scenario` (see `finishedOnly`).
+/// How a batch went besides its records.
+struct BatchReport {
+  unsigned workers_started = 0;  ///< fewer than asked when the system could not start more threads
+  bool abandoned = false;        ///< `abandon` was raised: runs still flying were left behind
+  std::vector<std::string> errors;  ///< exceptions of `on_done` (e.g. a per-run file that could not be written)
+};
+
+/// Runs the jobs on `workers` threads (0: all cores; fewer when threads cannot be started).
+/// `on_done(index, record)` is called (under a lock) as each finishes. Records come back in job
+/// order. A job that throws becomes a record with status `failed` and its message; the batch
+/// goes on. When `stop` becomes true, no new job starts and running ones finish; the records of
+/// jobs never started are not `finished` (see `finishedOnly`). When `abandon` becomes true, the
+/// batch returns at once with the records finished so far, leaving the flying runs behind on
+/// detached threads: the caller must then end the process (std::_Exit) without returning to
+/// the owner of the jobs' scenarios.
 std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned workers,
                                 const std::function<void(std::size_t, const RunRecord&)>& on_done = {},
-                                const std::atomic<bool>* stop = nullptr);
+                                const std::atomic<bool>* stop = nullptr, const std::atomic<bool>* abandon = nullptr,
+                                BatchReport* report = nullptr);
 
 /// The records of jobs that ran, in job order.
 std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records);
@@ -71,8 +84,16 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records);
 /// Markdown table of a sweep (Table I layout when the key is the ANN's neuron count).
 std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::string& sweep_key);
 
-/// "1-20", "1,3,5" or "7" -> seeds.
+/// "1-20", "1,3,5" or "7" -> seeds: decimal, no leading zeros, no seed twice, at most
+/// kMaxBatchRuns seeds (std::invalid_argument naming the fault).
+constexpr std::size_t kMaxBatchRuns = 100000;
 std::vector<std::uint64_t> parseSeeds(const std::string& text);
+/// One seed, as `parseSeeds` reads each number ("seed: ..." in messages).
+std::uint64_t parseSeed(const std::string& text);
+
+/// The text of an RFC 4180 CSV field: quoted (and its quotes doubled) when it holds a comma, a
+/// quote or a line break.
+std::string csvField(const std::string& s);
 
 /// Summary statistics over seeds.
 struct SampleStats {

@@ -12,7 +12,29 @@
 
 namespace y6sim {
 
+/// Writes `content` to `path` whole or not at all. On failure the temporary file is removed and
+/// the std::runtime_error says why ("cannot write PATH: No space left on device").
 void writeFileAtomic(const std::string& path, const std::string& content);
+
+/// `out/c1/c2/...`, refusing an empty `out` and any component that is not a plain file-name
+/// component (fileNameComponentProblem), so that no output leaves `out`.
+std::string outputPath(const std::string& out, const std::vector<std::string>& components);
+
+/// `DIR/.y6sim.lock`, holding "PID HOST", for the lifetime of a writer into DIR: a second
+/// concurrent writer is refused (std::runtime_error naming the holder). A lock left by a process
+/// of this host that no longer exists is stale and replaced. Removed by the destructor.
+class OutputLock {
+ public:
+  explicit OutputLock(const std::string& dir);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  /// Removes the lock now (before std::_Exit, which runs no destructor).
+  void release();
+
+ private:
+  std::string path_;
+};
 
 std::string formatNumber(double x, int significant_digits = 10);
 

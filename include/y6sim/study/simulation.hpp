@@ -54,7 +54,8 @@ struct SimulationSetup {
   std::shared_ptr<const RotorCommandSchedule> open_loop;
 };
 
-enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError };
+/// kFailed: the run threw (a program error, not a flight outcome); batches record it and go on.
+enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError, kFailed };
 const char* toString(RunStatus s);
 
 /// Time series: column names and rows of equal length.

@@ -1,0 +1,4 @@
+# A gps fragment with a duplicate key.
+gps:
+  preset: rtk
+  preset: ideal

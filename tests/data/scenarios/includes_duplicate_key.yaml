@@ -1,0 +1,3 @@
+# includes_duplicate_key.yaml: one fault (see tests/test_scenario.cpp).
+include: [ok_base.yaml, fragments/duplicate_key.yaml]
+name: includes_duplicate_key

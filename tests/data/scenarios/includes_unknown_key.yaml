@@ -1,0 +1,3 @@
+# includes_unknown_key.yaml: one fault (see tests/test_scenario.cpp).
+include: [ok_base.yaml, fragments/unknown_key.yaml]
+name: includes_unknown_key
