@@ -135,13 +135,99 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_unknown_top_key.yaml", "8:1: colour: unknown key"},
         BadScenario{"bad_vehicle_override_mass.yaml", "9:12: vehicle.mass_kg: must be positive, got '0'"},
         BadScenario{"bad_wind_negative.yaml", "9:14: wind.speed_m_s: must not be negative, got '-2.0'"},
-        BadScenario{"bad_wind_unknown_key.yaml", "11:3: wind.gustiness: unknown key"}),
+        BadScenario{"bad_wind_unknown_key.yaml", "11:3: wind.gustiness: unknown key"},
+        // Hardening (issue 12): YAML reading.
+        BadScenario{"bad_alias_bomb.yaml", "7:17: lol5[1]: aliases expand to more than 200000 nodes"},
+        BadScenario{"bad_alias_recursive.yaml", "9:11: wind.gusts[0]: alias refers to a node that contains it (a recursive alias)"},
+        BadScenario{"bad_deep_nesting.yaml", "22:45: description[0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0][0]: nesting deeper than 32 levels"},
+        BadScenario{"bad_include_dev_zero.yaml", "5:5: include: not a regular file, got '/dev/zero' (/dev/zero)"},
+        BadScenario{"bad_include_directory.yaml", "5:5: include: is a directory, not a regular file, got 'fragments' (tests/data/scenarios/fragments)"},
+        BadScenario{"bad_key_is_a_list.yaml", "8:1: (top level): a key must be a plain name (not empty, a list, a map or an alias)"},
+        BadScenario{"bad_neurons_octal.yaml", "24:21: ann_pd.ann.hidden_neurons: expected an integer in decimal (hexadecimal and octal forms are not accepted), got '0o17'"},
+        BadScenario{"bad_quoted_number.yaml", "9:14: wind.speed_m_s: expected a number, not a quoted string, got \"2.0\""},
+        BadScenario{"bad_seed_hex.yaml", "7:7: seed: expected a non-negative integer seed in decimal (hexadecimal and octal forms are not accepted), got '0x10'"},
+        BadScenario{"bad_seed_leading_zero.yaml", "7:7: seed: expected a non-negative integer seed in decimal without a leading zero (a leading zero reads as octal elsewhere), got '010'"},
+        BadScenario{"bad_two_documents.yaml", "22:1: only one YAML document per file (a second one starts here)"},
+        // Hardening: values checked at validate.
+        BadScenario{"bad_name_slash.yaml", "5:7: name: must not contain '/' (it names output files), got '../escape'"},
+        BadScenario{"bad_reference_below_ground.yaml", "14:3: trajectory: every reference point must be above the ground (z > 0 m), got z = -1 m at t = 5.6373 s in 'line_1'"},
+        BadScenario{"bad_zero_flight.yaml", "14:3: trajectory: the flight must last longer than 0 s, got 0 s"}),
     [](const ::testing::TestParamInfo<BadScenario>& info) {
       std::string name = info.param.file;
       name = name.substr(4, name.find('.') - 4);
       for (char& c : name) c = (c == '_') ? 'X' : c;
       return name;
     });
+
+/// The message of the ConfigError that `f` throws ("" when it throws none).
+template <class F>
+std::string errorOf(F f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioHardening, IncludedFilesRefuseDuplicateKeysAndKeepTheirLines) {
+  // Given an included fragment with a duplicate key, the fragment is named at its own line
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("includes_duplicate_key.yaml")); }),
+            dataPath("fragments/duplicate_key.yaml") + ":4:3: gps.preset: duplicate key");
+  // and a key merged in from a fragment keeps the fragment's file, line and column.
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("includes_unknown_key.yaml")); }),
+            dataPath("fragments/unknown_key.yaml") + ":4:1: colour: unknown key");
+}
+
+TEST(ScenarioHardening, ErrorsCausedByASetAreBlamedOnTheSet) {
+  // Given the paper's environment (Dryden turbulence keys in its own file), when --set turns the
+  // turbulence off, the --set is blamed, naming the key it conflicts with.
+  const std::string env = test::sourcePath("scenarios/common/paper_environment.yaml");
+  EXPECT_EQ(errorOf([] { loadScenario(test::sourcePath("scenarios/circle.yaml"), {parseOverride("wind.turbulence=none")}); }),
+            "--set wind.turbulence=none: wind.turbulence: conflicts with wind.turbulence_w20_m_s (" + env +
+                ":12:23), which is only used with turbulence: dryden");
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("seed=010")}); }),
+            "--set seed=010: seed: expected a non-negative integer seed in decimal without a leading zero (a leading "
+            "zero reads as octal elsewhere), got '010'");
+  // A --set value is bounded like a file.
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("seed=&a [*a]")}); }),
+            "--set seed=&a [*a]: seed[0]: alias refers to a node that contains it (a recursive alias)");
+}
+
+TEST(ScenarioHardening, UpperBoundsAdmitAnHourAndRefuseWhatWouldNotFit) {
+  const std::string circle = test::sourcePath("scenarios/circle.yaml");
+  // A 3600 s flight at the paper's rates fits.
+  const Scenario hour = loadScenario(circle, {parseOverride("duration_s=3600")});
+  EXPECT_DOUBLE_EQ(hour.setup.duration_s, 3600.0);
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("duration_s=7201")}); }),
+            "--set duration_s=7201: duration_s: the flight must last at most 7200 s, got 7201 s");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("wind.turbulence_rate_hz=1e12")}); }),
+            "--set wind.turbulence_rate_hz=1e12: wind.turbulence_rate_hz: must be at most 10000 Hz, got 1e+12");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("rates.log_hz=0.000001")}); }),
+            "--set rates.log_hz=0.000001: rates.log_hz: must be 0 (no time series) or at least 1 Hz, got 1e-06");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("duration_s=3601"), parseOverride("rates.inner_hz=10000")}); }),
+            circle + ": a run would need about 6146 MiB, above the limit of 1024 MiB (flight 3601 s, rates.inner_hz "
+                     "10000 Hz, rates.log_hz 50 Hz, path 37.6991 m)");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=a,b")}); }),
+            "--set name=a,b: name: must not contain a comma (it is a CSV field), got 'a,b'");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=\"a\xff\"")}); }),
+            "--set name=\"a\xff\": name: must be valid UTF-8, got 'a\xff'");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=''")}); }),
+            "--set name='': name: must not be empty (it names output files), got ''");
+}
+
+TEST(ScenarioHardening, OpenLoopCsvNeedsAHeaderAndARegularFile) {
+  const std::string dir = test::sourcePath("tests/data/open_loop/");
+  EXPECT_EQ(errorOf([&] { loadScenario(dir + "no_header.yaml"); }),
+            dir + "no_header.csv:1: expected a header line (t,omega_1,...,omega_6), got '0,0,0,0,0,0,0'");
+  EXPECT_EQ(errorOf([&] { loadScenario(dir + "csv_directory.yaml"); }),
+            dir + "csv_directory.yaml:9:17: open_loop.commands_csv: not a regular file, got '.' (" + dir + ".)");
+}
+
+TEST(ScenarioHardening, ScenarioFilesMustBeRegularFiles) {
+  EXPECT_EQ(errorOf([] { loadScenario("/dev/zero"); }), "/dev/zero: not a regular file");
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("fragments")); }), dataPath("fragments") + ": is a directory, not a regular file");
+}
 
 }  // namespace
 }  // namespace y6sim

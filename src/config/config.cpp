@@ -95,7 +95,7 @@ namespace {
 /// every reader that walks the tree).
 class YamlScan final : public YAML::EventHandler {
  public:
-  explicit YamlScan(std::string file) : file_(std::move(file)) {}
+  YamlScan(std::string file, std::string root_path) : file_(std::move(file)), root_path_(std::move(root_path)) {}
 
   void OnDocumentStart(const YAML::Mark& mark) override {
     if (++documents_ > 1) {
@@ -138,7 +138,7 @@ class YamlScan final : public YAML::EventHandler {
   /// The path of the node about to be read, after handling it as a key when it is one. Returns
   /// with `*is_key` true when the node was a map key.
   std::string childPath(const YAML::Mark& mark, const std::string* scalar, bool* is_key) {
-    if (stack_.empty()) return "";
+    if (stack_.empty()) return root_path_;
     Frame& f = stack_.back();
     const std::size_t item = f.items++;
     if (!f.map) return f.path + "[" + std::to_string(item) + "]";
@@ -197,6 +197,7 @@ class YamlScan final : public YAML::EventHandler {
   }
 
   std::string file_;
+  std::string root_path_;  ///< key path of the document's root ("" for a file)
   int documents_ = 0;
   std::size_t nodes_ = 0;  ///< nodes so far, aliases counted as the nodes they stand for
   bool aliases_ = false;
@@ -206,11 +207,11 @@ class YamlScan final : public YAML::EventHandler {
 
 }  // namespace
 
-YAML::Node loadYamlText(const std::string& text, const std::string& file) {
+YAML::Node loadYamlText(const std::string& text, const std::string& file, const std::string& root_path) {
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
-    YamlScan scan(file);
+    YamlScan scan(file, root_path);
     while (parser.HandleNextDocument(scan)) {
     }
     return YAML::Load(text);

@@ -106,7 +106,7 @@ MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stac
 
 void applyOverride(MergedYaml& m, const ConfigOverride& o) {
   const std::string origin = "--set " + o.key_path + "=" + o.value;
-  const YAML::Node value = loadYamlText(o.value, origin);
+  const YAML::Node value = loadYamlText(o.value, origin, o.key_path);
   // Walk the dotted path, creating maps as needed (unknown keys are caught by the strict reader).
   std::vector<std::string> parts;
   std::size_t start = 0;

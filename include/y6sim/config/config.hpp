@@ -50,8 +50,9 @@ std::string readRegularFile(const std::string& path, std::size_t max_bytes);
 /// Parses the YAML text of `file`; syntax errors become ConfigError with the parser's line and
 /// column. Refused, each with its own message: a second document, a key that is not a plain
 /// name, a duplicate key in any map, nesting deeper than kYamlMaxDepth, more than kYamlMaxNodes
-/// nodes after alias expansion, and an alias inside its own anchor.
-YAML::Node loadYamlText(const std::string& text, const std::string& file);
+/// nodes after alias expansion, and an alias inside its own anchor. `root_path` is the key path
+/// that messages give the document's root (a `--set` value's key).
+YAML::Node loadYamlText(const std::string& text, const std::string& file, const std::string& root_path = "");
 
 /// readRegularFile + loadYamlText.
 YAML::Node loadYamlFile(const std::string& path);

@@ -1,0 +1,218 @@
+// Hardening of the command line and the batches (issue 12): refusals with their exact message
+// and exit code, batches that keep every finished run, escaped CSV and JSON fields.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "test_helpers.hpp"
+#include "y6sim/study/batch.hpp"
+#include "y6sim/study/output.hpp"
+
+namespace y6sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh folder for one test.
+fs::path workDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("y6sim_hardening_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct CliResult {
+  int exit_code = -1;
+  std::string err;  ///< stderr
+};
+
+/// Runs the y6sim binary through `sh -c` with `args` (and `prefix` shell commands before it).
+CliResult runCli(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = "sh -c '" + prefix + std::string(Y6SIM_BINARY) + " " + args + " > /dev/null 2> " + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = readFile(err);
+  return r;
+}
+
+const std::string kBase = test::sourcePath("tests/data/scenarios/ok_base.yaml");
+
+TEST(CliHardening, ValidateAppliesSetOverridesAsRunDoes) {
+  const fs::path dir = workDir("validate_set");
+  // Given a scenario that is valid on its own, when validate gets a --set that breaks it
+  const CliResult r = runCli("validate " + kBase + " --set rates.log_hz=0.000001", dir);
+  // Then it is refused, blaming the --set.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "--set rates.log_hz=0.000001: rates.log_hz: must be 0 (no time series) or at least 1 Hz, got 1e-06\n");
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, SeedsAreDecimalAndUnique) {
+  const fs::path dir = workDir("seeds");
+  const std::string out = " --out " + (dir / "out").string();
+  CliResult r = runCli("run " + kBase + " --seed -1" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: seed: expected a non-negative decimal integer, got '-1'\n");
+  r = runCli("run " + kBase + " --seed 010" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: seed: expected a decimal integer without a leading zero, got '010'\n");
+  r = runCli("compare " + kBase + " --seeds 3,3,3" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: seeds: seed 3 is listed twice\n");
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, BatchesRefuseDuplicatesAndOutputsOutsideOut) {
+  const fs::path dir = workDir("duplicates");
+  const std::string out = " --out " + (dir / "out").string();
+  CliResult r = runCli("compare " + kBase + " " + kBase + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: scenarios: scenario name: 'base' is listed twice\n");
+  r = runCli("compare " + kBase + " --controllers pid_pos,ann_pd,pid_pos" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --controllers: 'pid_pos' is listed twice\n");
+  r = runCli("sweep " + kBase + " --set name=a,a" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --set name: value: 'a' is listed twice\n");
+  r = runCli("sweep " + kBase + " --set name=..,b" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --set name: value '..' must not be '.' or '..' (it names output files)\n");
+  r = runCli("compare " + kBase + " --out \"\"", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --out: must not be empty\n");
+  r = runCli("compare " + kBase + " --set name=../../escape" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --set name=../../escape: name: must not contain '/' (it names output files), got '../../escape'\n");
+  EXPECT_FALSE(fs::exists(dir / "escape"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, ASecondWriterIntoTheSameOutIsRefusedAndAStaleLockIsReplaced) {
+  const fs::path dir = workDir("lock");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  // Given a lock held by a live process (this test)
+  std::ofstream(out / ".y6sim.lock") << ::getpid() << " " << host << "\n";
+  CliResult r = runCli("compare " + kBase + " --controllers pid_pos --out " + out.string(), dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: " + out.string() + " is in use by another y6sim (pid " + std::to_string(::getpid()) + " on " +
+                       host + ", lock file " + out.string() +
+                       "/.y6sim.lock): two writers would mix their results; use another --out, or remove the lock "
+                       "file if that process is gone\n");
+  // Given a lock left by a process that is gone (a pid above the kernel's pid_max)
+  std::ofstream(out / ".y6sim.lock") << 99999999 << " " << host << "\n";
+  r = runCli("compare " + kBase + " --controllers pid_pos --out " + out.string(), dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "compare.csv"));
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));  // released at the end
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, AFailedWriteRemovesItsTemporaryFileAndSaysWhy) {
+  const fs::path dir = workDir("full");
+  // Given a file-size limit far below one metrics JSON (the shell ignores SIGXFSZ, so the write
+  // fails with EFBIG as on a full disk), when compare writes its files
+  const CliResult r = runCli("compare " + kBase + " --controllers pid_pos --out " + (dir / "out").string(), dir,
+                             "trap \"\" XFSZ; ulimit -f 1; ");
+  // Then it exits 1 naming each file and the reason, and leaves no temporary file behind.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("error: cannot write " + (dir / "out/runs/base/pid_pos_seed4.json").string() + ": File too large"),
+            std::string::npos)
+      << r.err;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out")) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  }
+  // The small aggregate files still fit under the limit and are written.
+  EXPECT_TRUE(fs::exists(dir / "out" / "tables.md"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
+  const fs::path dir = workDir("second_sigint");
+  const fs::path out = dir / "out";
+  // Given a compare of hour-long flights (minutes of compute each), when it gets SIGINT twice
+  const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " + kBase +
+                          " --set duration_s=3600 --controllers pid_pos,ann_pd --jobs 2 --out " + out.string() +
+                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; sleep 2; kill -INT $p; sleep 1; " +
+                          "kill -INT $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Then it exits 130 without waiting for the flights, with the (empty) aggregate files written
+  // and its lock released.
+  EXPECT_EQ(readFile(dir / "rc"), "130\n");
+  EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n");
+  EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n");
+  EXPECT_TRUE(fs::exists(out / "tables.md"));
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  fs::remove_all(dir);
+}
+
+TEST(BatchHardening, AFailingRunIsARunStatusAndTheBatchGoesOn) {
+  // Given a batch whose second job cannot be set up (an unknown controller throws)
+  const Scenario sc = loadScenario(kBase, {parseOverride("duration_s=1")});
+  const std::vector<BatchJob> jobs{{&sc, "pid_pos", 1, ""}, {&sc, "no_such_controller", 1, ""}, {&sc, "ann_pd", 1, ""}};
+  BatchReport report;
+  const std::vector<RunRecord> records = finishedOnly(runBatch(jobs, 2, {}, nullptr, nullptr, &report));
+  // Then every job has a record, the failing one with status failed and its reason.
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[0].status, RunStatus::kCompleted);
+  EXPECT_EQ(records[1].status, RunStatus::kFailed);
+  EXPECT_EQ(std::string(toString(records[1].status)), "failed");
+  EXPECT_NE(records[1].message.find("no_such_controller"), std::string::npos) << records[1].message;
+  EXPECT_EQ(records[2].status, RunStatus::kCompleted);
+  EXPECT_EQ(report.workers_started, 2u);
+  EXPECT_FALSE(report.abandoned);
+}
+
+TEST(BatchHardening, AnAbandonedBatchReturnsAtOnceWithTheFinishedRuns) {
+  // Given a batch of one flight, abandoned before it can end (the scenario outlives the test:
+  // the abandoned worker keeps flying on its detached thread)
+  static const Scenario* sc = new Scenario(loadScenario(kBase, {parseOverride("duration_s=20")}));
+  const std::vector<BatchJob> jobs{{sc, "pid_pos", 1, ""}};
+  std::atomic<bool> abandon{true};
+  std::atomic<int> done{0};
+  BatchReport report;
+  const std::vector<RunRecord> records = finishedOnly(
+      runBatch(jobs, 1, [&done](std::size_t, const RunRecord&) { ++done; }, nullptr, &abandon, &report));
+  // Then it returns without waiting for the flight, and that flight reports nothing later.
+  EXPECT_TRUE(report.abandoned);
+  EXPECT_TRUE(records.empty());
+  EXPECT_EQ(done.load(), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // let the worker end before the process does
+  EXPECT_EQ(done.load(), 0);
+}
+
+TEST(Escaping, CsvFieldsFollowRfc4180AndJsonStringsStayValid) {
+  EXPECT_EQ(csvField("plain"), "plain");
+  EXPECT_EQ(csvField("a,b"), "\"a,b\"");
+  EXPECT_EQ(csvField("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(csvField("two\nlines"), "\"two\nlines\"");
+  EXPECT_EQ(jsonString("a\"b\\c\n\r\t\x01"), "\"a\\\"b\\\\c\\n\\r\\t\\u0001\"");
+  // Invalid UTF-8 becomes U+FFFD; valid multi-byte characters pass.
+  EXPECT_EQ(jsonString("a\xff" "b"), "\"a\xEF\xBF\xBD" "b\"");
+  EXPECT_EQ(jsonString("\xC3\xA9t\xC3\xA9"), "\"\xC3\xA9t\xC3\xA9\"");
+  EXPECT_TRUE(isValidUtf8("\xC3\xA9"));
+  EXPECT_FALSE(isValidUtf8("\xC0\xAF"));      // overlong '/'
+  EXPECT_FALSE(isValidUtf8("\xED\xA0\x80"));  // surrogate
+}
+
+}  // namespace
+}  // namespace y6sim
