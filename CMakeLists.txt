@@ -11,6 +11,7 @@ endif()
 option(Y6SIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(Y6SIM_BUILD_TESTS "Build the test binary" ON)
 option(Y6SIM_BUILD_BENCH "Build the benchmarks" ON)
+option(Y6SIM_FUZZ "Build the libFuzzer target tests/fuzz (clang only; ASan/UBSan on)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED)
@@ -22,6 +23,15 @@ add_library(y6sim_warnings INTERFACE)
 target_compile_options(y6sim_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(Y6SIM_SANITIZE)
   target_compile_options(y6sim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                  -fno-sanitize-recover=undefined)
+  target_link_options(y6sim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(Y6SIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "Y6SIM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage instrumentation of the library too, so the fuzzer sees into the loaders.
+  target_compile_options(y6sim_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                                                   -fno-sanitize-recover=undefined)
   target_link_options(y6sim_warnings INTERFACE -fsanitize=address,undefined)
 endif()
@@ -62,6 +72,11 @@ if(Y6SIM_BUILD_TESTS)
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/plots.cmake)
+
+if(Y6SIM_FUZZ)
+  enable_testing()
+  include(${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/fuzz.cmake)
+endif()
 
 if(Y6SIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -19,22 +19,7 @@ int runValidate(const ValidateOptions& o) {
   for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
   for (const auto& f : o.files) {
     try {
-      // A file with any scenario-level key is a scenario; otherwise it is a fragment meant for
-      // include (vehicle, gains or environment blocks), validated by the same readers.
-      const MergedYaml merged = loadMergedYaml(f, overrides);
-      const YAML::Node& root = merged.root;
-      bool scenario = false;
-      for (const char* key : {"trajectory", "name", "description", "controllers", "seed", "duration_s"}) {
-        scenario = scenario || static_cast<bool>(root[key]);
-      }
-      if (scenario) {
-        const Scenario sc = loadScenario(f, overrides);
-        std::cout << f << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s)\n";
-      } else {
-        if (!overrides.empty()) throw std::invalid_argument(f + ": --set applies to scenarios, not include fragments");
-        validateFragment(f);
-        std::cout << f << ": ok (include fragment)\n";
-      }
+      std::cout << validateFile(f, overrides) << '\n';
     } catch (const std::exception& e) {
       std::cerr << e.what() << '\n';
       ++failures;

@@ -186,6 +186,24 @@ void validateFragment(const std::string& path) {
   root.finish();
 }
 
+std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+  const MergedYaml merged = loadMergedYaml(path, overrides);
+  const YAML::Node& root = merged.root;
+  bool scenario = false;
+  for (const char* key : {"trajectory", "name", "description", "controllers", "seed", "duration_s"}) {
+    scenario = scenario || static_cast<bool>(root[key]);
+  }
+  if (scenario) {
+    const Scenario sc = loadScenario(path, overrides);
+    std::ostringstream ok;
+    ok << path << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s)";
+    return ok.str();
+  }
+  if (!overrides.empty()) throw std::invalid_argument(path + ": --set applies to scenarios, not include fragments");
+  validateFragment(path);
+  return path + ": ok (include fragment)";
+}
+
 ConfigOverride parseOverride(const std::string& text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {

@@ -63,6 +63,11 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc);
 /// Validates a file meant for `include:` (vehicle, gains and environment blocks, no trajectory).
 void validateFragment(const std::string& path);
 
+/// What `y6sim validate` checks: a file with any scenario-level key is a scenario, loaded as
+/// `run` would load it (with `overrides`); any other is an include fragment. Returns the "ok"
+/// line; throws ConfigError (or std::invalid_argument for a bad override) otherwise.
+std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+
 /// The simulation setup of one controller and seed of a scenario. `controller` is one of
 /// controllerNames() or `open_loop` (which needs the scenario's `open_loop:` block);
 /// std::invalid_argument otherwise.

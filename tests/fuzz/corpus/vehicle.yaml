@@ -1,0 +1,24 @@
+# Default Y6 (coaxial hexacopter), design.md section 3.
+# Mass, geometry and inertia: the paper authors' public Y6 Gazebo model; rotor constants: the
+# RotorS motor model. Units are in the key names or stated per line.
+vehicle:
+  mass_kg: 2.2
+  inertia_kg_m2: [0.018, 0.025, 0.033]   # principal moments Ixx, Iyy, Izz
+  arm_length_m: 0.28                     # l: centre to rotor axis
+  gravity_m_s2: 9.80665
+  k_f: 8.54858e-6                        # K_F, N/(rad/s)^2
+  k_tau: 1.367773e-7                     # K_tau = 0.016 K_F, N m/(rad/s)^2
+  coaxial:
+    lower_efficiency: 0.75               # eta of bottom rotors (published losses 25-35 %)
+  motor:
+    tau_up_s: 0.0125                     # first-order lag spinning up
+    tau_down_s: 0.025                    # first-order lag spinning down
+    omega_min_rad_s: 100
+    omega_max_rad_s: 1100
+  drag:
+    # lambda, N per (m/s) per (rad/s) of summed rotor speed. The authors' Y6 file has ten times
+    # this; with it rotor drag alone caps the speed at 45 deg tilt near 7.7 m/s, so the paper's
+    # 15-20 m/s flights would be impossible.
+    rotor_drag: 8.06428e-5
+    body_cd_area_m2: 0.06                # C_d A: about 20 m/s at 45 deg tilt
+    air_density_kg_m3: 1.225
