@@ -165,6 +165,34 @@ TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
   fs::remove_all(dir);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define Y6SIM_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define Y6SIM_ASAN 1
+#endif
+#endif
+
+TEST(CliHardening, ThreadsThatCannotStartLeaveFewerWorkers) {
+#ifdef Y6SIM_ASAN
+  GTEST_SKIP() << "ASan reserves more address space than the limit this test sets";
+#endif
+  const fs::path dir = workDir("threads");
+  // Given 1.5 GB of address space, too little for 300 thread stacks of 8 MB, when compare asks
+  // for 300 workers
+  const CliResult r = runCli("compare " + kBase + " --set duration_s=0.1 --controllers pid_pos --seeds 1-300 --jobs 300 --out " +
+                                 (dir / "out").string(),
+                             dir, "ulimit -s 8192; ulimit -v 1500000; ");
+  // Then the batch goes on with the workers it could start, and every run is written.
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("warning: started ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(" of 300 worker threads\n"), std::string::npos) << r.err;
+  std::size_t jsons = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "out" / "runs")) jsons += e.path().extension() == ".json";
+  EXPECT_EQ(jsons, 300u);
+  fs::remove_all(dir);
+}
+
 TEST(BatchHardening, AFailingRunIsARunStatusAndTheBatchGoesOn) {
   // Given a batch whose second job cannot be set up (an unknown controller throws)
   const Scenario sc = loadScenario(kBase, {parseOverride("duration_s=1")});
