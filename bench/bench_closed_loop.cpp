@@ -11,9 +11,8 @@
 namespace y6sim {
 namespace {
 
-void BM_ClosedLoop60s(benchmark::State& state) {
+void BM_ClosedLoop60s(benchmark::State& state, const std::string& name) {
   const std::string root = Y6SIM_SOURCE_DIR;
-  const std::string name = controllerNames()[static_cast<std::size_t>(state.range(0))];
   // The paper's circle scenario (paper environment: 5 m/s crosswind, Dryden, RTK GPS, Kalman
   // estimator, CVODE rtol 1e-6), flown for 60 s without time-series logging.
   const Scenario sc = loadScenario(root + "/scenarios/circle.yaml", {{"duration_s", "60"}});
@@ -27,9 +26,15 @@ void BM_ClosedLoop60s(benchmark::State& state) {
   }
   state.counters["realtime_factor"] =
       benchmark::Counter(end * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(name);
 }
-BENCHMARK(BM_ClosedLoop60s)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+// One benchmark per registered controller that flies a reference.
+const bool kRegistered = [] {
+  for (const auto& name : referenceControllerNames()) {
+    benchmark::RegisterBenchmark(("BM_ClosedLoop60s/" + name).c_str(), BM_ClosedLoop60s, name)
+        ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
 
 }  // namespace
 }  // namespace y6sim

@@ -1,7 +1,10 @@
-// Closed loop: the three controllers on the shared inner loop flying the truth model.
+// Closed loop: every registered controller that flies a reference, on the stages of the shared
+// cascade below its level, flying the truth model.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <optional>
 
 #include "test_helpers.hpp"
 #include "y6sim/scenario/scenario.hpp"
@@ -10,12 +13,12 @@
 namespace y6sim {
 namespace {
 
-SimulationSetup idealSetup(const std::string& controller) {
+SimulationSetup idealSetup(const std::string& controller, const std::vector<ConfigOverride>& overrides = {}) {
   SimulationSetup s;
   s.vehicle = test::defaultVehicle();
-  const GainsSet gains = loadGainsFile(test::sourcePath("scenarios/controllers/paper_gains.yaml"));
-  s.inner_loop = gains.inner_loop;
-  s.controller = controllerConfig(gains, controller);
+  const ControllerSet set = test::paperControllers(overrides);
+  s.inner_loop = set.inner_loop;
+  s.controller = set.get(controller);
   s.gps = gpsPreset("ideal");
   s.estimator.mode = EstimatorMode::kTruth;
   s.estimator.gyro_noise_std_rad_s = 0.0;
@@ -45,10 +48,12 @@ struct StepBound {
 // margin: pid_fcu 4.48 s / 0.48 m; pid_pos 5.87 s / 0.67 m (k_i 1.0 1/s^3, the integral wound up
 // during the step and capped at 1.5 m/s^2; with the starting point k_i 0.3 it was 15.5 s / 0.81 m);
 // ann_pd 2.98 s / 0.02 m.
-StepBound stepBound(const std::string& c) {
-  if (c == "pid_fcu") return {6.0, 0.6};
-  if (c == "pid_pos") return {7.5, 0.85};
-  return {4.5, 0.2};
+std::optional<StepBound> stepBound(const std::string& c) {
+  static const std::map<std::string, StepBound> bounds{
+      {"pid_fcu", {6.0, 0.6}}, {"pid_pos", {7.5, 0.85}}, {"ann_pd", {4.5, 0.2}}};
+  const auto it = bounds.find(c);
+  if (it == bounds.end()) return std::nullopt;
+  return it->second;
 }
 
 class ClosedLoopEach : public ::testing::TestWithParam<std::string> {};
@@ -83,12 +88,14 @@ TEST_P(ClosedLoopEach, SettlesA5mLateralStep) {
   RecordProperty("overshoot_m", std::to_string(overshoot));
   std::printf("%s: 5 m step settles (10 cm) in %.2f s, overshoot %.3f m, max tilt %.1f deg\n",
               GetParam().c_str(), settle - 1.0, overshoot, r.max_tilt_deg);
-  EXPECT_LT(settle - 1.0, stepBound(GetParam()).settle_s);
-  EXPECT_LT(overshoot, stepBound(GetParam()).overshoot_m);
+  const std::optional<StepBound> bound = stepBound(GetParam());
+  ASSERT_TRUE(bound) << GetParam() << " has no stated step bounds: measure them and add them to stepBound()";
+  EXPECT_LT(settle - 1.0, bound->settle_s);
+  EXPECT_LT(overshoot, bound->overshoot_m);
   EXPECT_LE(r.max_tilt_deg, 50.0 + 1.0);  // the tilt limit, plus the inner loop's transient
 }
 
-INSTANTIATE_TEST_SUITE_P(Controllers, ClosedLoopEach, ::testing::Values("pid_fcu", "pid_pos", "ann_pd"),
+INSTANTIATE_TEST_SUITE_P(Controllers, ClosedLoopEach, ::testing::ValuesIn(referenceControllerNames()),
                          [](const auto& info) { return info.param; });
 
 }  // namespace
@@ -99,10 +106,7 @@ namespace {
 
 TEST(ClosedLoop, PidFcuRespectsHorizontalSpeedLimit) {
   // Given MPC_XY_VEL_MAX = 6 m/s and a 60 m leg flown at 10 m/s by the reference
-  SimulationSetup s = idealSetup("pid_fcu");
-  auto fcu = std::get<PidFcuConfig>(s.controller);
-  fcu.MPC_XY_VEL_MAX = 6.0;
-  s.controller = fcu;
+  SimulationSetup s = idealSetup("pid_fcu", {{"pid_fcu.MPC_XY_VEL_MAX", "6"}});
   s.trajectory = makeFunctionTrajectory(
       [](double t) {
         ReferenceSample ref;
@@ -125,8 +129,7 @@ TEST(ClosedLoop, InnerLoopReachesCommanded30DegRoll) {
   // Given hover, when the inner loop is asked for 30 deg of roll at hover thrust
   const VehicleParams p = test::defaultVehicle();
   const Mixer mixer(p);
-  const GainsSet gains = loadGainsFile(test::sourcePath("scenarios/controllers/paper_gains.yaml"));
-  InnerLoop inner(gains.inner_loop, mixer);
+  InnerLoop inner(test::paperControllers().inner_loop, mixer);
   const RotorGeometry g = makeGeometry(p);
   StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 50));
   RotorArray cmd = trimRotorSpeeds(p);
@@ -235,8 +238,18 @@ TEST(ClosedLoop, YawStepClosesAtTheYawGain) {
 namespace y6sim {
 namespace {
 
+/// The mapping's figures: 2.2 kg, standard g, thrust in [2, 46.5] N.
+ControllerContext mappingContext() {
+  ControllerContext ctx;
+  ctx.mass_kg = 2.2;
+  ctx.gravity_m_s2 = 9.80665;
+  ctx.thrust_min_N = 2.0;
+  ctx.thrust_max_N = 46.5;
+  return ctx;
+}
+
 TEST(AccelerationMapping, LevelDemandGivesLevelHoverThrust) {
-  ControllerContext ctx{2.2, 9.80665, 2.0, 46.5};
+  const ControllerContext ctx = mappingContext();
   const AttitudeThrustSetpoint sp = accelerationToAttitude(Eigen::Vector3d::Zero(), 0.3, ctx, {50.0 * M_PI / 180.0});
   EXPECT_NEAR(sp.thrust_N, 2.2 * 9.80665, 1e-12);
   EXPECT_LT((sp.q_sp_WB * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
@@ -246,7 +259,7 @@ TEST(AccelerationMapping, LevelDemandGivesLevelHoverThrust) {
 
 TEST(AccelerationMapping, TiltLimitKeepsTheVerticalAndTheDirection) {
   // Given 20 m/s^2 along +y: beyond the 50 deg tilt limit (tan 50 deg * g = 11.7 m/s^2)
-  ControllerContext ctx{2.2, 9.80665, 2.0, 46.5};
+  const ControllerContext ctx = mappingContext();
   const AttitudeThrustSetpoint sp = accelerationToAttitude(Eigen::Vector3d(0, 20, 0), 0.0, ctx, {50.0 * M_PI / 180.0});
   EXPECT_TRUE(sp.tilt_limited);
   const Eigen::Vector3d z_B = sp.q_sp_WB * Eigen::Vector3d::UnitZ();
@@ -259,7 +272,8 @@ TEST(AccelerationMapping, TiltLimitKeepsTheVerticalAndTheDirection) {
 TEST(AccelerationMapping, ThrustLimitGivesVerticalPriority) {
   // Given a climb of 8 m/s^2 with 10 m/s^2 sideways: the direction normalize(10, 0, g) tilts
   // 45.6 deg, so T wanted = m (g + 8) / cos 45.6 deg = 56 N, over a 40 N limit
-  ControllerContext ctx{2.2, 9.80665, 2.0, 40.0};
+  ControllerContext ctx = mappingContext();
+  ctx.thrust_max_N = 40.0;
   const AttitudeThrustSetpoint sp = accelerationToAttitude(Eigen::Vector3d(10, 0, 8), 0.0, ctx, {50.0 * M_PI / 180.0});
   EXPECT_TRUE(sp.thrust_limited);
   EXPECT_NEAR(sp.thrust_N, 40.0, 1e-9);

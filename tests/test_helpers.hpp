@@ -8,7 +8,9 @@
 #include <string>
 
 #include "y6sim/config/config.hpp"
+#include "y6sim/control/registry.hpp"
 #include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/scenario.hpp"
 
 namespace y6sim::test {
 
@@ -46,6 +48,17 @@ void expectRejected(Load load, const BadBlock& b) {
     EXPECT_THAT(msg, ::testing::HasSubstr(b.location));
     EXPECT_THAT(msg, ::testing::HasSubstr(b.what));
   }
+}
+
+/// The inner loop and every controller with the paper's gains file, after `overrides`
+/// (e.g. {{"pid_fcu.MPC_XY_VEL_MAX", "6"}}).
+inline ControllerSet paperControllers(const std::vector<ConfigOverride>& overrides = {}) {
+  const std::string path = sourcePath("scenarios/controllers/paper_gains.yaml");
+  const MergedYaml merged = loadMergedYaml(path, overrides);
+  ConfigMap root(merged.root, path, "", merged.origins);
+  ControllerSet set = loadControllerSet(root);
+  root.finish();
+  return set;
 }
 
 inline VehicleParams defaultVehicle() { return loadVehicleFile(sourcePath("scenarios/vehicles/y6_default.yaml")); }

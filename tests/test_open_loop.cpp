@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "test_helpers.hpp"
+#include "y6sim/control/open_loop.hpp"
 #include "y6sim/scenario/scenario.hpp"
 #include "y6sim/study/simulation.hpp"
 
@@ -13,11 +14,10 @@ namespace {
 SimulationSetup openLoopSetup(std::shared_ptr<const RotorCommandSchedule> schedule, double duration) {
   SimulationSetup s;
   s.vehicle = test::defaultVehicle();
-  s.controller = PidPosConfig{};
+  s.controller = openLoopDefinition(std::move(schedule));
   s.estimator.mode = EstimatorMode::kTruth;
   s.rates.log_hz = 0.0;
   s.trajectory = makeHover(Eigen::Vector3d(0, 0, 20), duration);
-  s.open_loop = std::move(schedule);
   return s;
 }
 
@@ -77,7 +77,7 @@ namespace {
 TEST(OpenLoop, ScenarioWithRotorsOffEndsCrashedNotInAProgramError) {
   // Given a scenario whose open_loop CSV turns the rotors off at 5 m (Omega_min 100 rad/s stays)
   const Scenario sc = loadScenario(test::sourcePath("tests/data/open_loop/falls.yaml"));
-  ASSERT_TRUE(sc.open_loop);
+  ASSERT_TRUE(sc.controller_set.find("open_loop"));
   const RunResult r = runSimulation(setupFor(sc, "open_loop", 1));
   // Then the run is a result with status crashed, at about the free-fall time sqrt(2 h / g)
   EXPECT_EQ(r.status, RunStatus::kCrashed);
@@ -91,8 +91,8 @@ TEST(OpenLoop, RollingOverEndsDiverged) {
   const Scenario base = loadScenario(test::sourcePath("tests/data/open_loop/falls.yaml"));
   SimulationSetup s = setupFor(base, "open_loop", 1);
   s.trajectory = makeHover(Eigen::Vector3d(0, 0, 100), 10.0);
-  s.open_loop = std::make_shared<RotorCommandSchedule>(
-      RotorCommandSchedule::fromCsv(test::sourcePath("tests/data/open_loop/roll_flip.csv")));
+  s.controller = openLoopDefinition(std::make_shared<RotorCommandSchedule>(
+      RotorCommandSchedule::fromCsv(test::sourcePath("tests/data/open_loop/roll_flip.csv"))));
   const RunResult r = runSimulation(s);
   EXPECT_EQ(r.status, RunStatus::kDiverged);
   EXPECT_NE(r.message.find("beyond 90 deg"), std::string::npos) << r.message;

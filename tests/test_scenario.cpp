@@ -31,8 +31,18 @@ TEST(Scenario, CommandLineOverridesApplyLastAndAreChecked) {
   const Scenario sc =
       loadScenario(dataPath("ok_base.yaml"), {parseOverride("vehicle.mass_kg=2.5"), parseOverride("pid_pos.kp_xy=3")});
   EXPECT_DOUBLE_EQ(sc.setup.vehicle.mass_kg, 2.5);
-  EXPECT_DOUBLE_EQ(sc.gains.pid_pos.kp.x(), 3.0);
-  EXPECT_DOUBLE_EQ(sc.gains.ann_pd.pd.kp.x(), 3.0);  // ann_pd shares pid_pos's k_p
+  // With the vehicle 1 m behind the reference in x and at rest, the first step's P term is k_p.
+  ControllerInput in;
+  in.p_ref_W = Eigen::Vector3d(1.0, 0.0, 0.0);
+  ControllerContext ctx;
+  ctx.mass_kg = 2.5;
+  ctx.gravity_m_s2 = 9.80665;
+  EXPECT_DOUBLE_EQ(sc.controller_set.get("pid_pos").make(ctx)->update(in, 0.03).a_des_W.x(), 3.0);
+  auto ann = sc.controller_set.get("ann_pd").make(ctx);  // ann_pd shares pid_pos's k_p
+  ann->update(in, 0.03);
+  std::vector<double> internals;
+  ann->internals(internals);
+  EXPECT_DOUBLE_EQ(internals.at(0), 3.0) << ann->internalNames().at(0);
   try {
     loadScenario(dataPath("ok_base.yaml"), {parseOverride("pid_pos.kp_xyz=3")});
     FAIL();

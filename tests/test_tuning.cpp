@@ -1,4 +1,4 @@
-// The tuning set (design.md section 6, tuning protocol): the only flights the gains in
+// The tuning set (docs/controllers.md, "Tuning protocol"): the only flights the gains in
 // scenarios/controllers/paper_gains.yaml were tuned on, never the paper scenarios.
 //
 // Five flights per controller, at 10 m altitude: hover for 20 s; a 5 m step on x, on y and on z
@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "test_helpers.hpp"
@@ -48,9 +49,9 @@ double settleBand_m(Conditions c) { return c == Conditions::kIdeal ? 0.10 : 0.30
 SimulationSetup tuningSetup(const TuningCase& c) {
   SimulationSetup s;
   s.vehicle = test::defaultVehicle();
-  const GainsSet gains = loadGainsFile(test::sourcePath("scenarios/controllers/paper_gains.yaml"));
-  s.inner_loop = gains.inner_loop;
-  s.controller = controllerConfig(gains, c.controller);
+  const ControllerSet set = test::paperControllers();
+  s.inner_loop = set.inner_loop;
+  s.controller = set.get(c.controller);
   s.integrator.rel_tol = 1e-6;
   s.integrator.abs_tol = 1e-8;
   s.rates.log_hz = 0.0;
@@ -128,25 +129,38 @@ struct TuningBounds {
 // Stated bounds: the figures measured with the tuned gains (docs/controllers.md, "Final figures"),
 // listed in the comments, plus a margin of about 25 % (at least 0.05 m on an overshoot and 0.02 m
 // on an RMS). Ideal hover starts in trim and stays there to well under a millimetre.
-TuningBounds bounds(const TuningCase& c) {
+std::optional<TuningBounds> statedBounds(const TuningCase& c) {
   const bool ideal = c.conditions == Conditions::kIdeal;
   if (c.controller == "pid_fcu") {
     // ideal: x 4.48 s / 0.484 m, y 4.47 s / 0.488 m, z 4.39 s / 0.000 m (climb at MPC_Z_VEL_MAX_UP), eight 0.774 m
     // wind:  hover 0.256 m, x 4.99 s / 0.479 m, y 2.66 s / 0.002 m, z 5.64 s / 0.001 m, eight 0.839 m
-    if (ideal) return {0.01, {{{5.6, 0.60}, {5.6, 0.60}, {5.5, 0.05}}}, 0.97};
-    return {0.32, {{{6.2, 0.60}, {3.3, 0.05}, {7.0, 0.05}}}, 1.05};
+    if (ideal) return TuningBounds{0.01, {{{5.6, 0.60}, {5.6, 0.60}, {5.5, 0.05}}}, 0.97};
+    return TuningBounds{0.32, {{{6.2, 0.60}, {3.3, 0.05}, {7.0, 0.05}}}, 1.05};
   }
   if (c.controller == "pid_pos") {
     // ideal: x 5.87 s / 0.666 m, y 5.86 s / 0.665 m, z 4.64 s / 0.369 m, eight 0.077 m
     // wind:  hover 0.197 m, x 5.38 s / 0.711 m, y 2.56 s / 0.099 m, z 3.39 s / 0.314 m, eight 0.208 m
-    if (ideal) return {0.01, {{{7.3, 0.83}, {7.3, 0.83}, {5.8, 0.46}}}, 0.10};
-    return {0.25, {{{6.7, 0.89}, {3.2, 0.15}, {4.3, 0.39}}}, 0.26};
+    if (ideal) return TuningBounds{0.01, {{{7.3, 0.83}, {7.3, 0.83}, {5.8, 0.46}}}, 0.10};
+    return TuningBounds{0.25, {{{6.7, 0.89}, {3.2, 0.15}, {4.3, 0.39}}}, 0.26};
   }
-  // ann_pd
-  // ideal: x 2.98 s / 0.020 m, y 2.95 s / 0.019 m, z 1.74 s / 0.100 m, eight 0.028 m
-  // wind:  hover 0.212 m, x 3.86 s / 0.099 m, y 4.95 s / 0.037 m, z 4.14 s / 0.049 m, eight 0.183 m
-  if (ideal) return {0.01, {{{3.7, 0.07}, {3.7, 0.07}, {2.2, 0.15}}}, 0.05};
-  return {0.27, {{{4.8, 0.15}, {6.2, 0.09}, {5.2, 0.10}}}, 0.23};
+  if (c.controller == "ann_pd") {
+    // ideal: x 2.98 s / 0.020 m, y 2.95 s / 0.019 m, z 1.74 s / 0.100 m, eight 0.028 m
+    // wind:  hover 0.212 m, x 3.86 s / 0.099 m, y 4.95 s / 0.037 m, z 4.14 s / 0.049 m, eight 0.183 m
+    if (ideal) return TuningBounds{0.01, {{{3.7, 0.07}, {3.7, 0.07}, {2.2, 0.15}}}, 0.05};
+    return TuningBounds{0.27, {{{4.8, 0.15}, {6.2, 0.09}, {5.2, 0.10}}}, 0.23};
+  }
+  return std::nullopt;
+}
+
+/// The stated bounds of a case; a controller without any fails the test loudly.
+TuningBounds bounds(const TuningCase& c) {
+  const std::optional<TuningBounds> b = statedBounds(c);
+  if (!b) {
+    ADD_FAILURE() << c.controller << " has no stated tuning bounds: measure them on the tuning set and add them "
+                                     "to statedBounds() in tests/test_tuning.cpp";
+    return TuningBounds{0.0, {}, 0.0};  // every comparison below then fails too
+  }
+  return *b;
 }
 
 class TuningSet : public ::testing::TestWithParam<TuningCase> {};
@@ -209,7 +223,8 @@ TEST_P(TuningSet, SlowFigureEightTracksWithinStatedRms) {
   // And ann_pd's learning rate, which only grows (nu = 0), stays well inside alpha_max: below a
   // tenth of it after 60 s (measured 0.72 m/s^3 on y in wind, alpha_max 10 m/s^3)
   if (GetParam().controller != "ann_pd") return;
-  const double alpha_max = std::get<AnnPdConfig>(s.controller).ann.alpha_max;
+  const double alpha_max =
+      YAML::LoadFile(test::sourcePath("scenarios/controllers/paper_gains.yaml"))["ann_pd"]["ann"]["alpha_max"].as<double>();
   ASSERT_FALSE(r.series.rows.empty());
   for (const char* name : {"alpha_x", "alpha_y", "alpha_z"}) {
     const int col = r.series.column(name);
@@ -221,13 +236,16 @@ TEST_P(TuningSet, SlowFigureEightTracksWithinStatedRms) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Tuning, TuningSet,
-                         ::testing::Values(TuningCase{"pid_fcu", Conditions::kIdeal},
-                                           TuningCase{"pid_fcu", Conditions::kWindRtk},
-                                           TuningCase{"pid_pos", Conditions::kIdeal},
-                                           TuningCase{"pid_pos", Conditions::kWindRtk},
-                                           TuningCase{"ann_pd", Conditions::kIdeal},
-                                           TuningCase{"ann_pd", Conditions::kWindRtk}),
+/// Every registered controller that flies a reference, in both conditions.
+std::vector<TuningCase> tuningCases() {
+  std::vector<TuningCase> cases;
+  for (const auto& name : referenceControllerNames()) {
+    for (const Conditions c : {Conditions::kIdeal, Conditions::kWindRtk}) cases.push_back({name, c});
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Tuning, TuningSet, ::testing::ValuesIn(tuningCases()),
                          [](const auto& info) { return caseName(info.param); });
 
 }  // namespace

@@ -60,7 +60,7 @@ void setupRun(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* sub = app.add_subcommand("run", "Fly one scenario with one controller and seed");
   sub->add_option("scenario", opt->scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
-  sub->add_option("--controller", opt->controller, "pid_fcu, pid_pos or ann_pd (default: the scenario's first)");
+  sub->add_option("--controller", opt->controller, "one of the registered controllers: " + controllerNameList() + " (default: the scenario's first)");
   sub->add_option("--seed", opt->seed, "seed of wind and sensor noise (default: the scenario's)");
   sub->add_option("--out", opt->out, "output folder")->capture_default_str();
   sub->add_option("--integrator", opt->integrator, "cvode or rk4 (default: the scenario's)")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace y6sim {
 
@@ -11,7 +12,7 @@ AttitudeThrustSetpoint accelerationToAttitude(const Eigen::Vector3d& a_des_W, do
   sp.a_des_W = a_des_W;
   const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
   // Thrust direction as PX4 generates it: standard gravity assumed in the vertical, so the
-  // tilt depends on the horizontal demand only (design.md section 6).
+  // tilt depends on the horizontal demand only (docs/controllers.md, "The shared mapping").
   Eigen::Vector3d z_B = Eigen::Vector3d(a_des_W.x(), a_des_W.y(), ctx.gravity_m_s2).normalized();
   // Tilt limit: rotate z_B toward z_W in its vertical plane until the angle fits.
   const double tilt = std::acos(std::clamp(z_B.dot(z_W), -1.0, 1.0));
@@ -39,9 +40,14 @@ AttitudeThrustSetpoint accelerationToAttitude(const Eigen::Vector3d& a_des_W, do
   }
   sp.a_produced_W = sp.thrust_N / ctx.mass_kg * z_B - ctx.gravity_m_s2 * z_W;
 
-  // Attitude with body z along z_B and heading yaw: x_C is the heading direction in the
-  // horizontal plane, y_B = z_B x x_C normalised, x_B = y_B x z_B (PX4's bodyzToAttitude).
-  const Eigen::Vector3d x_C(std::cos(yaw_sp_rad), std::sin(yaw_sp_rad), 0.0);
+  sp.q_sp_WB = attitudeFromBodyZ(z_B, yaw_sp_rad);
+  return sp;
+}
+
+Eigen::Quaterniond attitudeFromBodyZ(const Eigen::Vector3d& z_B, double yaw_rad) {
+  // x_C is the heading direction in the horizontal plane, y_B = z_B x x_C normalised,
+  // x_B = y_B x z_B (PX4's bodyzToAttitude).
+  const Eigen::Vector3d x_C(std::cos(yaw_rad), std::sin(yaw_rad), 0.0);
   Eigen::Vector3d y_B = z_B.cross(x_C);
   if (y_B.norm() < 1e-6) y_B = Eigen::Vector3d::UnitY();  // z_B horizontal along the heading: unreachable with tilt < 90 deg
   y_B.normalize();
@@ -50,8 +56,45 @@ AttitudeThrustSetpoint accelerationToAttitude(const Eigen::Vector3d& a_des_W, do
   R.col(0) = x_B;
   R.col(1) = y_B;
   R.col(2) = z_B;
-  sp.q_sp_WB = Eigen::Quaterniond(R).normalized();
-  return sp;
+  return Eigen::Quaterniond(R).normalized();
+}
+
+namespace {
+constexpr std::pair<ControlLevel, const char*> kLevels[] = {{ControlLevel::kAcceleration, "acceleration"},
+                                                            {ControlLevel::kAttitudeThrust, "attitude_thrust"},
+                                                            {ControlLevel::kRatesThrust, "rates_thrust"},
+                                                            {ControlLevel::kThrustTorques, "thrust_torques"},
+                                                            {ControlLevel::kRotorSpeeds, "rotor_speeds"}};
+constexpr std::pair<ControlRate, const char*> kRates[] = {{ControlRate::kPosition, "position"},
+                                                          {ControlRate::kInner, "inner"}};
+}  // namespace
+
+const char* toString(ControlLevel level) {
+  for (const auto& [l, name] : kLevels) {
+    if (l == level) return name;
+  }
+  return "?";
+}
+
+const char* toString(ControlRate rate) {
+  for (const auto& [r, name] : kRates) {
+    if (r == rate) return name;
+  }
+  return "?";
+}
+
+std::optional<ControlLevel> parseControlLevel(const std::string& text) {
+  for (const auto& [l, name] : kLevels) {
+    if (text == name) return l;
+  }
+  return std::nullopt;
+}
+
+std::optional<ControlRate> parseControlRate(const std::string& text) {
+  for (const auto& [r, name] : kRates) {
+    if (text == name) return r;
+  }
+  return std::nullopt;
 }
 
 }  // namespace y6sim

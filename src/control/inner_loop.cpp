@@ -1,4 +1,5 @@
 #include "y6sim/control/inner_loop.hpp"
+#include "y6sim/config/config.hpp"
 #include "y6sim/model/units.hpp"
 
 #include <algorithm>
@@ -63,7 +64,12 @@ InnerLoop::InnerLoop(const InnerLoopParams& params, const Mixer& mixer)
 
 const MixerOutput& InnerLoop::update(const Eigen::Quaterniond& q_sp_WB, double thrust_N, const Eigen::Quaterniond& q_WB,
                                      const Eigen::Vector3d& omega_B, double dt) {
-  rate_sp_ = attitudeRateSetpoint(q_WB, q_sp_WB, params_);
+  return updateFromRates(attitudeRateSetpoint(q_WB, q_sp_WB, params_), thrust_N, omega_B, dt);
+}
+
+const MixerOutput& InnerLoop::updateFromRates(const Eigen::Vector3d& rate_sp_B, double thrust_N,
+                                              const Eigen::Vector3d& omega_B, double dt) {
+  rate_sp_ = rate_sp_B;
   const Eigen::Vector3d e = rate_sp_ - omega_B;
 
   // D term on the measured rate (no kick from setpoint changes), differenced and low-passed.
@@ -85,9 +91,13 @@ const MixerOutput& InnerLoop::update(const Eigen::Quaterniond& q_sp_WB, double t
     integral_[i] = std::clamp(integral_[i] + inc, -params_.integral_limit[i], params_.integral_limit[i]);
   }
 
+  return mix(thrust_N, u_.cwiseProduct(mixer_.maxTorque()));
+}
+
+const MixerOutput& InnerLoop::mix(double thrust_N, const Eigen::Vector3d& torque_B) {
   Wrench w;
   w.thrust_N = thrust_N;
-  w.torque_B = u_.cwiseProduct(mixer_.maxTorque());
+  w.torque_B = torque_B;
   out_ = mixer_.allocate(w);
   return out_;
 }

@@ -137,7 +137,7 @@ void validateFragment(const std::string& path) {
     ConfigMap v = root.map("vehicle");
     loadVehicle(v);
   }
-  loadGains(root);
+  loadControllerSet(root);
   Scenario scratch;
   // Without a trajectory the turbulence altitude defaults to a nominal 10 m.
   loadEnvironmentBlocks(root, 10.0, scratch);
@@ -174,32 +174,31 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
   sc.description = root.string("description", "");
   sc.seed = root.seed("seed", 1);
 
+  {
+    ConfigMap v = root.map("vehicle");
+    sc.setup.vehicle = loadVehicle(v);
+  }
+  sc.controller_set = loadControllerSet(root);
+  sc.setup.inner_loop = sc.controller_set.inner_loop;
   if (root.has("controllers")) {
     const YAML::Node list = root.node("controllers");
     if (!list.IsSequence() || list.size() == 0) root.fail("controllers", "expected a non-empty list of controller names", describeNode(list));
     for (const auto& item : list) {
       const std::string n = item.IsScalar() ? item.Scalar() : "";
-      const auto& known = controllerNames();
-      if (std::find(known.begin(), known.end(), n) == known.end() && n != "open_loop") {
-        root.failAt(item, "controllers", "unknown controller (expected pid_fcu, pid_pos, ann_pd or open_loop)",
-                    describeNode(item));
+      if (!findController(n)) {
+        root.failAt(item, "controllers", "unknown controller (expected " + controllerNameList() + ")", describeNode(item));
       }
       if (std::find(sc.controllers.begin(), sc.controllers.end(), n) != sc.controllers.end()) {
         root.failAt(item, "controllers", "controller listed twice", describeNode(item));
       }
       sc.controllers.push_back(n);
     }
+    for (const auto& n : sc.controllers) {
+      if (!sc.controller_set.find(n)) root.fail("controllers", n + " needs " + findController(n)->needs);
+    }
   } else {
-    sc.controllers = controllerNames();
+    sc.controllers = referenceControllerNames();
   }
-
-  {
-    ConfigMap v = root.map("vehicle");
-    sc.setup.vehicle = loadVehicle(v);
-  }
-  sc.gains = loadGains(root);
-  sc.setup.inner_loop = sc.gains.inner_loop;
-  sc.setup.controller = sc.gains.pid_pos;
 
   {
     ConfigMap t = root.map("trajectory");
@@ -218,17 +217,6 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
       mm.fail("start_s", what.str(), describeNode(mm.node("start_s")));
     }
     mm.finish();
-  }
-  if (root.has("open_loop")) {
-    ConfigMap ol = root.map("open_loop");
-    const std::string csv = ol.string("commands_csv");
-    const fs::path p = fs::path(ol.fileOf(ol.keyPath("commands_csv"))).parent_path() / csv;
-    if (!fs::exists(p)) ol.fail("commands_csv", "file not found", "'" + csv + "' (" + p.string() + ")");
-    sc.open_loop = std::make_shared<RotorCommandSchedule>(RotorCommandSchedule::fromCsv(p.string()));
-    ol.finish();
-  }
-  if (std::find(sc.controllers.begin(), sc.controllers.end(), "open_loop") != sc.controllers.end() && !sc.open_loop) {
-    root.fail("controllers", "open_loop needs an open_loop: block with commands_csv");
   }
   root.finish();
   return sc;
@@ -252,6 +240,12 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
     SimulationRates& rates = sc.setup.rates;
     rates.inner_hz = r.inRange("inner_hz", 50.0, 10000.0, rates.inner_hz);
     rates.position_hz = r.inRange("position_hz", 1.0, rates.inner_hz, rates.position_hz);
+    // The closed loop counts whole inner ticks: a controller's j-th update is at the first tick
+    // k with k * position_hz >= j * inner_hz, in integers (study/simulation.hpp).
+    for (const char* key : {"inner_hz", "position_hz"}) {
+      const double hz = std::string(key) == "inner_hz" ? rates.inner_hz : rates.position_hz;
+      if (hz != std::round(hz)) r.fail(key, "must be a whole number of Hz (the schedule counts whole inner ticks)", numberText(hz));
+    }
     rates.log_hz = r.inRange("log_hz", 0.0, rates.inner_hz, rates.log_hz);
     if (rates.log_hz > 0.0) {
       const double ratio = rates.inner_hz / rates.log_hz;
@@ -283,14 +277,7 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
 
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed) {
   SimulationSetup s = scenario.setup;
-  if (controller == "open_loop") {
-    if (!scenario.open_loop) {
-      throw std::invalid_argument("scenario " + scenario.name + " has no open_loop: block (commands_csv)");
-    }
-    s.open_loop = scenario.open_loop;
-  } else {
-    s.controller = controllerConfig(scenario.gains, controller);
-  }
+  s.controller = scenario.controller_set.get(controller);
   s.seed = seed;
   return s;
 }

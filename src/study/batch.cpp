@@ -29,7 +29,7 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.message = run.message;
   r.end_time_s = run.end_time_s;
   r.integrator_stats = run.integrator_stats;
-  r.controller_ms_per_update = run.position_updates > 0 ? run.controller_wall_ns * 1e-6 / run.position_updates : 0.0;
+  r.controller_ms_per_update = run.controller_updates > 0 ? run.controller_wall_ns * 1e-6 / run.controller_updates : 0.0;
 
   const Trajectory& traj = *setup.trajectory;
   std::vector<MetricSegment> segments;

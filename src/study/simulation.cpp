@@ -3,7 +3,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
+#include <stdexcept>
 
 #include "y6sim/control/inner_loop.hpp"
 #include "y6sim/model/mixer.hpp"
@@ -38,211 +40,320 @@ Eigen::Vector3d eulerZyxDeg(const Eigen::Quaterniond& q) {
   return Eigen::Vector3d(roll, pitch, yaw) * kRadToDeg;
 }
 
-std::vector<std::string> seriesColumns(const Controller& c) {
-  std::vector<std::string> cols{"t"};
-  auto add3 = [&](const std::string& base) {
-    for (const char* a : {"_x", "_y", "_z"}) cols.push_back(base + a);
+/// A rate in whole Hz (the tick clock counts whole inner ticks).
+long wholeHz(double hz, const char* what) {
+  const long n = std::lround(hz);
+  if (!(hz > 0.0) || std::abs(hz - static_cast<double>(n)) > 1e-9 * hz) {
+    std::ostringstream m;
+    m << "runSimulation: " << what << " must be a whole number of Hz, got " << hz;
+    throw std::invalid_argument(m.str());
+  }
+  return n;
+}
+
+ControllerContext contextFor(const SimulationSetup& s, const Mixer& mixer) {
+  const VehicleParams& vp = s.vehicle;
+  ControllerContext ctx;
+  ctx.mass_kg = vp.mass_kg;
+  ctx.gravity_m_s2 = vp.gravity_m_s2;
+  ctx.inertia_kg_m2 = vp.inertia_kg_m2;
+  ctx.geometry = mixer.geometry();
+  ctx.k_f = vp.k_f;
+  ctx.k_tau = vp.k_tau;
+  ctx.thrust_min_N = 0.1 * vp.mass_kg * vp.gravity_m_s2;
+  ctx.thrust_max_N = yawBalancedThrustLimit(vp);
+  ctx.torque_max_N_m = mixer.maxTorque();
+  ctx.inner_hz = s.rates.inner_hz;
+  ctx.position_hz = s.rates.position_hz;
+  return ctx;
+}
+
+/// The closed loop of one run, cut into the steps of the file comment of simulation.hpp.
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const SimulationSetup& s);
+  RunResult run();
+
+ private:
+  /// One column of the time series: its name and the value it reads from the loop's state.
+  struct Column {
+    std::string name;
+    std::function<double(const ClosedLoop&)> value;
   };
-  add3("p");
-  add3("p_ref");
-  add3("v");
-  add3("v_ref");
-  for (const char* a : {"roll_deg", "pitch_deg", "yaw_deg"}) cols.emplace_back(a);
-  add3("omega");
-  for (int i = 1; i <= kNumRotors; ++i) cols.push_back("rotor_" + std::to_string(i));
-  add3("wind");
-  add3("gps");
-  add3("gps_err");
-  add3("est_p");
-  add3("est_v");
-  add3("a_des");
-  cols.emplace_back("thrust_sp");
-  for (const auto& n : c.internalNames()) cols.push_back(n);
+  static std::vector<Column> seriesColumns(const Controller& c);
+
+  void sense();
+  bool endReached();
+  void controllerStep();
+  void innerStep();
+  void logRow();
+  bool integrate();
+  EstimatorInput truthInput() const;
+
+  const SimulationSetup& s_;
+  const VehicleParams& vp_;
+  const RotorGeometry geometry_;
+  const Mixer mixer_;
+  const Trajectory& traj_;
+  const ControllerContext ctx_;
+  std::unique_ptr<Controller> controller_;
+  InnerLoop inner_;
+  Wind wind_;
+  Gps gps_;
+  Estimator estimator_;
+  std::unique_ptr<Integrator> integrator_;
+  // Clock
+  const long inner_hz_, position_hz_;
+  const double dt_in_;          ///< inner tick (s)
+  const long n_ticks_;          ///< ticks of the flight: t_end = n_ticks / inner_hz
+  const long log_every_;        ///< ticks per time-series row; 0: no time series
+  long k_ = 0;                  ///< current tick
+  double t_ = 0.0;              ///< k / inner_hz (s)
+  long next_update_ = 0;        ///< index j of the next position-rate update
+  double last_update_t_ = 0.0;  ///< time of the previous controller update (s)
+  // State
+  StateVector x_;
+  RotorArray cmd_;                 ///< rotor speed commands held over the tick (rad/s)
+  Eigen::Vector3d wind_W_;         ///< wind held over the tick (m/s)
+  ReferenceSample ref_;
+  ControllerOutput out_;           ///< the controller's held setpoint
+  AttitudeThrustSetpoint mapped_;  ///< acceleration level: the shared mapping's result
+  Eigen::Vector3d last_fix_ = Eigen::Vector3d::Constant(std::nan(""));
+  Eigen::Vector3d last_fix_error_ = Eigen::Vector3d::Constant(std::nan(""));
+  double tilt_deg_ = 0.0;
+  std::vector<Column> columns_;
+  std::vector<double> internals_;
+  RunResult r_;
+};
+
+ClosedLoop::ClosedLoop(const SimulationSetup& s)
+    : s_(s),
+      vp_(s.vehicle),
+      geometry_(makeGeometry(s.vehicle)),
+      mixer_(s.vehicle),
+      traj_(*s.trajectory),
+      ctx_(contextFor(s, mixer_)),
+      controller_(s.controller.make(ctx_)),
+      inner_(s.inner_loop, mixer_),
+      // Each noise model has its own stream: the block's `seed` if given, else derived from the
+      // scenario seed, so the same seed gives every controller the same wind and sensor noise.
+      wind_(s.wind, s.wind.seed.value_or(deriveSeed(s.seed, "wind"))),
+      gps_(s.gps, s.gps.seed.value_or(deriveSeed(s.seed, "gps"))),
+      estimator_(s.estimator, s.vehicle.gravity_m_s2, s.estimator.seed.value_or(deriveSeed(s.seed, "estimator"))),
+      inner_hz_(wholeHz(s.rates.inner_hz, "rates.inner_hz")),
+      position_hz_(wholeHz(s.rates.position_hz, "rates.position_hz")),
+      dt_in_(1.0 / s.rates.inner_hz),
+      n_ticks_(std::lround((s.duration_s >= 0.0 ? s.duration_s : s.trajectory->duration_s()) * s.rates.inner_hz)),
+      log_every_(s.rates.log_hz > 0.0 ? std::max(1L, std::lround(s.rates.inner_hz / s.rates.log_hz)) : 0) {
+  const ReferenceSample ref0 = traj_.sample(0.0);
+  x_ = hoverState(vp_, ref0.p_W, ref0.yaw_rad);
+  cmd_ = trimRotorSpeeds(vp_);
+  wind_W_ = wind_.velocity_W(0.0, ref0.p_W.z());
+  out_.thrust_N = vp_.mass_kg * vp_.gravity_m_s2;
+  out_.q_sp_WB = quaternionOf(x_);
+  mapped_.thrust_N = out_.thrust_N;
+  mapped_.q_sp_WB = out_.q_sp_WB;
+
+  IntegratorOptions io = s.integrator;
+  if (io.initial_step_s <= 0.0) io.initial_step_s = dt_in_ / 20.0;
+  integrator_ = makeIntegrator(io, sx::kSize, [this](double, const double* xs, double* xdot) {
+    stateDerivative(vp_, geometry_, xs, cmd_, wind_W_, xdot);
+  });
+  estimator_.initialize(truthInput());
+  if (log_every_ > 0) {
+    columns_ = seriesColumns(*controller_);
+    for (const auto& c : columns_) r_.series.columns.push_back(c.name);
+  }
+  for (auto* v : {&r_.p_W, &r_.p_ref_W, &r_.v_W}) v->reserve(static_cast<std::size_t>(n_ticks_) + 1);
+  r_.t_s.reserve(static_cast<std::size_t>(n_ticks_) + 1);
+  r_.tilt_deg.reserve(static_cast<std::size_t>(n_ticks_) + 1);
+}
+
+RunResult ClosedLoop::run() {
+  for (k_ = 0; k_ <= n_ticks_; ++k_) {
+    t_ = static_cast<double>(k_) * dt_in_;
+    ref_ = traj_.sample(t_);
+    sense();
+    if (endReached()) break;
+    controllerStep();
+    innerStep();
+    if (log_every_ > 0 && k_ % log_every_ == 0) logRow();
+    if (k_ == n_ticks_ || !integrate()) break;
+  }
+  r_.integrator_stats = integrator_->stats();
+  return std::move(r_);
+}
+
+/// The truth as the sensors see it: state and specific force (the accelerometer's input).
+EstimatorInput ClosedLoop::truthInput() const {
+  EstimatorInput in;
+  in.t_s = t_;
+  in.p_W = x_.segment<3>(sx::kP);
+  in.v_W = x_.segment<3>(sx::kV);
+  in.q_WB = quaternionOf(x_).normalized();
+  in.omega_B = x_.segment<3>(sx::kOmega);
+  StateVector xdot;
+  stateDerivative(vp_, geometry_, x_.data(), cmd_, wind_W_, xdot.data());
+  const Eigen::Vector3d a_W = xdot.segment<3>(sx::kV);
+  in.specific_force_B = in.q_WB.inverse() * (a_W + Eigen::Vector3d(0, 0, vp_.gravity_m_s2));
+  return in;
+}
+
+void ClosedLoop::sense() {
+  gps_.recordTruth(t_, x_.segment<3>(sx::kP));
+  if (k_ > 0) estimator_.predict(truthInput());
+  if (auto fix = gps_.poll(t_)) {
+    estimator_.correct(*fix);
+    last_fix_ = fix->p_W;
+    last_fix_error_ = fix->error_W;
+  }
+}
+
+bool ClosedLoop::endReached() {
+  // Truth for the metrics.
+  r_.t_s.push_back(t_);
+  r_.p_W.push_back(x_.segment<3>(sx::kP));
+  r_.p_ref_W.push_back(ref_.p_W);
+  r_.v_W.push_back(x_.segment<3>(sx::kV));
+  const Eigen::Vector3d z_B = quaternionOf(x_).normalized() * Eigen::Vector3d::UnitZ();
+  tilt_deg_ = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * kRadToDeg;
+  r_.max_tilt_deg = std::max(r_.max_tilt_deg, tilt_deg_);
+  r_.tilt_deg.push_back(tilt_deg_);
+  r_.end_time_s = t_;
+
+  std::ostringstream m;
+  if (!x_.allFinite()) {
+    r_.status = RunStatus::kDiverged;
+    m << "state is not finite";
+  } else if (x_[sx::kP + 2] < 0.0) {
+    r_.status = RunStatus::kCrashed;
+    m << "altitude below 0 at t = " << t_ << " s";
+  } else if (tilt_deg_ > 90.0) {
+    r_.status = RunStatus::kDiverged;
+    m << "tilt " << tilt_deg_ << " deg beyond 90 deg at t = " << t_ << " s";
+  } else {
+    return false;
+  }
+  r_.message = m.str();
+  return true;
+}
+
+void ClosedLoop::controllerStep() {
+  double dt = dt_in_;
+  if (s_.controller.rate == ControlRate::kPosition) {
+    if (k_ * position_hz_ < next_update_ * inner_hz_) return;
+    // The real interval since the last update: 30 Hz on 250 Hz ticks alternates 36/32/32 ms.
+    dt = next_update_ == 0 ? 1.0 / s_.rates.position_hz : t_ - last_update_t_;
+    ++next_update_;
+  }
+  last_update_t_ = t_;
+  const EstimatedState& est = estimator_.state();
+  ControllerInput in;
+  in.t_s = t_;
+  in.p_W = est.p_W;
+  in.v_W = est.v_W;
+  in.q_WB = est.q_WB;
+  in.omega_B = est.omega_B;
+  in.p_ref_W = ref_.p_W;
+  in.v_ref_W = ref_.v_W;
+  in.a_ref_W = ref_.a_W;
+  in.yaw_ref_rad = ref_.yaw_rad;
+  const auto t0 = std::chrono::steady_clock::now();
+  out_ = controller_->update(in, dt);
+  if (s_.controller.level == ControlLevel::kAcceleration) {
+    mapped_ = accelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, controller_->mappingLimits());
+    controller_->mapped(mapped_);
+  }
+  r_.controller_wall_ns += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  ++r_.controller_updates;
+}
+
+void ClosedLoop::innerStep() {
+  const EstimatedState& est = estimator_.state();
+  switch (s_.controller.level) {
+    case ControlLevel::kAcceleration:
+      cmd_ = inner_.update(mapped_.q_sp_WB, mapped_.thrust_N, est.q_WB, est.omega_B, dt_in_).omega_cmd_rad_s;
+      break;
+    case ControlLevel::kAttitudeThrust:
+      cmd_ = inner_.update(out_.q_sp_WB, out_.thrust_N, est.q_WB, est.omega_B, dt_in_).omega_cmd_rad_s;
+      break;
+    case ControlLevel::kRatesThrust:
+      cmd_ = inner_.updateFromRates(out_.rate_sp_B, out_.thrust_N, est.omega_B, dt_in_).omega_cmd_rad_s;
+      break;
+    case ControlLevel::kThrustTorques:
+      cmd_ = inner_.mix(out_.thrust_N, out_.torque_B).omega_cmd_rad_s;
+      break;
+    case ControlLevel::kRotorSpeeds:
+      cmd_ = out_.omega_cmd_rad_s;
+      break;
+  }
+}
+
+std::vector<ClosedLoop::Column> ClosedLoop::seriesColumns(const Controller& c) {
+  std::vector<Column> cols{{"t", [](const ClosedLoop& l) { return l.t_; }}};
+  // Three columns name_x, name_y, name_z reading the components of one vector.
+  auto add3 = [&cols](const std::string& name, std::function<Eigen::Vector3d(const ClosedLoop&)> get) {
+    const char* axes[] = {"_x", "_y", "_z"};
+    for (int i = 0; i < 3; ++i) cols.push_back({name + axes[i], [get, i](const ClosedLoop& l) { return get(l)[i]; }});
+  };
+  add3("p", [](const ClosedLoop& l) { return Eigen::Vector3d(l.x_.segment<3>(sx::kP)); });
+  add3("p_ref", [](const ClosedLoop& l) { return l.ref_.p_W; });
+  add3("v", [](const ClosedLoop& l) { return Eigen::Vector3d(l.x_.segment<3>(sx::kV)); });
+  add3("v_ref", [](const ClosedLoop& l) { return l.ref_.v_W; });
+  const char* euler[] = {"roll_deg", "pitch_deg", "yaw_deg"};
+  for (int i = 0; i < 3; ++i) {
+    cols.push_back({euler[i], [i](const ClosedLoop& l) { return eulerZyxDeg(quaternionOf(l.x_).normalized())[i]; }});
+  }
+  add3("omega", [](const ClosedLoop& l) { return Eigen::Vector3d(l.x_.segment<3>(sx::kOmega)); });
+  for (int i = 0; i < kNumRotors; ++i) {
+    cols.push_back({"rotor_" + std::to_string(i + 1), [i](const ClosedLoop& l) { return l.x_[sx::kRotor + i]; }});
+  }
+  add3("wind", [](const ClosedLoop& l) { return l.wind_W_; });
+  add3("gps", [](const ClosedLoop& l) { return l.last_fix_; });
+  add3("gps_err", [](const ClosedLoop& l) { return l.last_fix_error_; });
+  add3("est_p", [](const ClosedLoop& l) { return l.estimator_.state().p_W; });
+  add3("est_v", [](const ClosedLoop& l) { return l.estimator_.state().v_W; });
+  add3("a_des", [](const ClosedLoop& l) { return l.out_.a_des_W; });
+  cols.push_back({"thrust_sp", [](const ClosedLoop& l) {
+                    return l.s_.controller.level == ControlLevel::kAcceleration ? l.mapped_.thrust_N : l.out_.thrust_N;
+                  }});
+  const std::vector<std::string> names = c.internalNames();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    cols.push_back({names[i], [i](const ClosedLoop& l) { return l.internals_[i]; }});
+  }
   return cols;
+}
+
+void ClosedLoop::logRow() {
+  controller_->internals(internals_);
+  std::vector<double> row;
+  row.reserve(columns_.size());
+  for (const auto& c : columns_) row.push_back(c.value(*this));
+  r_.series.rows.push_back(std::move(row));
+}
+
+/// Physics to the next tick with commands and wind held; false when the integrator failed.
+bool ClosedLoop::integrate() {
+  wind_W_ = wind_.velocity_W(t_, x_[sx::kP + 2]);
+  normalizeQuaternion(x_);
+  try {
+    integrator_->reset(t_, x_.data());
+    integrator_->advanceTo(t_ + dt_in_);
+  } catch (const IntegratorError& e) {
+    r_.status = RunStatus::kSolverError;
+    r_.message = e.what();
+    return false;
+  }
+  std::copy(integrator_->state(), integrator_->state() + sx::kSize, x_.data());
+  return true;
 }
 
 }  // namespace
 
-RunResult runSimulation(const SimulationSetup& s) {
-  RunResult r;
-  const VehicleParams& vp = s.vehicle;
-  const RotorGeometry geometry = makeGeometry(vp);
-  const Mixer mixer(vp);
-  const Trajectory& traj = *s.trajectory;
-  const double duration = s.duration_s >= 0.0 ? s.duration_s : traj.duration_s();
-  const double dt_in = 1.0 / s.rates.inner_hz;
-  const double dt_pos = 1.0 / s.rates.position_hz;
-
-  ControllerContext ctx;
-  ctx.mass_kg = vp.mass_kg;
-  ctx.gravity_m_s2 = vp.gravity_m_s2;
-  ctx.thrust_min_N = 0.1 * vp.mass_kg * vp.gravity_m_s2;
-  ctx.thrust_max_N = yawBalancedThrustLimit(vp);
-  std::unique_ptr<Controller> controller = makeController(s.controller, ctx);
-  InnerLoop inner(s.inner_loop, mixer);
-  // Each noise model has its own stream: the block's `seed` if given, else derived from the
-  // scenario seed, so the same seed gives every controller the same wind and sensor noise.
-  Wind wind(s.wind, s.wind.seed.value_or(deriveSeed(s.seed, "wind")));
-  Gps gps(s.gps, s.gps.seed.value_or(deriveSeed(s.seed, "gps")));
-  Estimator estimator(s.estimator, vp.gravity_m_s2, s.estimator.seed.value_or(deriveSeed(s.seed, "estimator")));
-
-  const ReferenceSample ref0 = traj.sample(0.0);
-  StateVector x = hoverState(vp, ref0.p_W, ref0.yaw_rad);
-  RotorArray cmd = trimRotorSpeeds(vp);
-  Eigen::Vector3d wind_W = wind.velocity_W(0.0, ref0.p_W.z());
-
-  IntegratorOptions io = s.integrator;
-  if (io.initial_step_s <= 0.0) io.initial_step_s = dt_in / 20.0;
-  auto integrator = makeIntegrator(io, sx::kSize, [&](double, const double* xs, double* xdot) {
-    stateDerivative(vp, geometry, xs, cmd, wind_W, xdot);
-  });
-
-  auto truthInput = [&](double t) {
-    EstimatorInput in;
-    in.t_s = t;
-    in.p_W = x.segment<3>(sx::kP);
-    in.v_W = x.segment<3>(sx::kV);
-    in.q_WB = quaternionOf(x).normalized();
-    in.omega_B = x.segment<3>(sx::kOmega);
-    StateVector xdot;
-    stateDerivative(vp, geometry, x.data(), cmd, wind_W, xdot.data());
-    const Eigen::Vector3d a_W = xdot.segment<3>(sx::kV);
-    in.specific_force_B = in.q_WB.inverse() * (a_W + Eigen::Vector3d(0, 0, vp.gravity_m_s2));
-    return in;
-  };
-  estimator.initialize(truthInput(0.0));
-
-  const bool logging = s.rates.log_hz > 0.0;
-  if (logging) r.series.columns = seriesColumns(*controller);
-  std::vector<double> internals;
-  const long n_ticks = std::lround(duration * s.rates.inner_hz);
-  const long log_every = logging ? std::max(1L, std::lround(s.rates.inner_hz / s.rates.log_hz)) : 0;
-  for (auto* v : {&r.p_W, &r.p_ref_W, &r.v_W}) v->reserve(static_cast<std::size_t>(n_ticks) + 1);
-  r.t_s.reserve(static_cast<std::size_t>(n_ticks) + 1);
-  r.tilt_deg.reserve(static_cast<std::size_t>(n_ticks) + 1);
-  long next_pos = 0;  // index j of the next position update, at j * dt_pos
-  double last_pos_t = 0.0;
-  AttitudeThrustSetpoint sp;
-  sp.thrust_N = vp.mass_kg * vp.gravity_m_s2;
-  sp.q_sp_WB = quaternionOf(x);
-  Eigen::Vector3d last_fix = Eigen::Vector3d::Constant(std::nan(""));
-  Eigen::Vector3d last_fix_error = last_fix;
-
-  for (long k = 0; k <= n_ticks; ++k) {
-    const double t = k * dt_in;
-    const ReferenceSample ref = traj.sample(t);
-
-    // Sensing.
-    gps.recordTruth(t, x.segment<3>(sx::kP));
-    if (k > 0) estimator.predict(truthInput(t));
-    if (auto fix = gps.poll(t)) {
-      estimator.correct(*fix);
-      last_fix = fix->p_W;
-      last_fix_error = fix->error_W;
-    }
-    const EstimatedState& est = estimator.state();
-
-    // Record truth for the metrics.
-    r.t_s.push_back(t);
-    r.p_W.push_back(x.segment<3>(sx::kP));
-    r.p_ref_W.push_back(ref.p_W);
-    r.v_W.push_back(x.segment<3>(sx::kV));
-    const Eigen::Vector3d z_B = quaternionOf(x).normalized() * Eigen::Vector3d::UnitZ();
-    const double tilt_deg = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * kRadToDeg;
-    r.max_tilt_deg = std::max(r.max_tilt_deg, tilt_deg);
-    r.tilt_deg.push_back(tilt_deg);
-    r.end_time_s = t;
-
-    // End conditions.
-    if (!x.allFinite()) {
-      r.status = RunStatus::kDiverged;
-      r.message = "state is not finite";
-      break;
-    }
-    if (x[sx::kP + 2] < 0.0) {
-      r.status = RunStatus::kCrashed;
-      std::ostringstream m;
-      m << "altitude below 0 at t = " << t << " s";
-      r.message = m.str();
-      break;
-    }
-    if (tilt_deg > 90.0) {
-      r.status = RunStatus::kDiverged;
-      std::ostringstream m;
-      m << "tilt " << tilt_deg << " deg beyond 90 deg at t = " << t << " s";
-      r.message = m.str();
-      break;
-    }
-
-    if (s.open_loop) {
-      cmd = s.open_loop->at(t);
-    } else if (t + 1e-9 >= next_pos * dt_pos) {
-      // Position controller at its own rate, on the estimate.
-      PositionControllerInput in;
-      in.t_s = t;
-      in.p_W = est.p_W;
-      in.v_W = est.v_W;
-      in.q_WB = est.q_WB;
-      in.p_ref_W = ref.p_W;
-      in.v_ref_W = ref.v_W;
-      in.a_ref_W = ref.a_W;
-      in.yaw_ref_rad = ref.yaw_rad;
-      // The real interval since the last update: 30 Hz on 250 Hz ticks alternates 36/32/32 ms.
-      const double dt = next_pos == 0 ? dt_pos : t - last_pos_t;
-      last_pos_t = t;
-      const auto t0 = std::chrono::steady_clock::now();
-      sp = controller->update(in, dt);
-      r.controller_wall_ns +=
-          std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-      ++r.position_updates;
-      ++next_pos;
-    }
-
-    // Inner loop on the measured attitude and rates.
-    if (!s.open_loop) cmd = inner.update(sp.q_sp_WB, sp.thrust_N, est.q_WB, est.omega_B, dt_in).omega_cmd_rad_s;
-
-    if (logging && k % log_every == 0) {
-      std::vector<double> row;
-      row.reserve(r.series.columns.size());
-      row.push_back(t);
-      auto put = [&](const auto& v) {
-        for (int i = 0; i < v.size(); ++i) row.push_back(v[i]);
-      };
-      put(x.segment<3>(sx::kP));
-      put(ref.p_W);
-      put(x.segment<3>(sx::kV));
-      put(ref.v_W);
-      put(eulerZyxDeg(quaternionOf(x).normalized()));
-      put(x.segment<3>(sx::kOmega));
-      put(x.segment<6>(sx::kRotor));
-      put(wind_W);
-      put(last_fix);
-      put(last_fix_error);
-      put(est.p_W);
-      put(est.v_W);
-      put(sp.a_des_W);
-      row.push_back(sp.thrust_N);
-      controller->internals(internals);
-      row.insert(row.end(), internals.begin(), internals.end());
-      r.series.rows.push_back(std::move(row));
-    }
-    if (k == n_ticks) break;
-
-    // Physics to the next tick with commands and wind held.
-    wind_W = wind.velocity_W(t, x[sx::kP + 2]);
-    normalizeQuaternion(x);
-    try {
-      integrator->reset(t, x.data());
-      integrator->advanceTo(t + dt_in);
-    } catch (const IntegratorError& e) {
-      r.status = RunStatus::kSolverError;
-      r.message = e.what();
-      break;
-    }
-    std::copy(integrator->state(), integrator->state() + sx::kSize, x.data());
-  }
-  r.integrator_stats = integrator->stats();
-  return r;
+RunResult runSimulation(const SimulationSetup& setup) {
+  if (!setup.controller.make) throw std::invalid_argument("runSimulation: no controller in the setup");
+  ClosedLoop loop(setup);
+  return loop.run();
 }
 
 }  // namespace y6sim

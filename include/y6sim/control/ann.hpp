@@ -32,9 +32,9 @@
 #include <string_view>
 #include <vector>
 
-#include "y6sim/config/config.hpp"
-
 namespace y6sim {
+
+class ConfigMap;  // y6sim/config/config.hpp
 
 /// How the output weights w_i start.
 struct AnnInitialWeights {

@@ -1,41 +1,87 @@
-// The position-controller interface and the one shared acceleration-to-attitude mapping.
+// The controller interface: what every controller reads, what it returns, at which level of the
+// shared cascade, and the one shared acceleration-to-attitude mapping.
 //
-// Every position controller (pid_fcu, pid_pos, ann_pd) runs at the position rate (30 Hz by
-// default), reads the estimated state and the reference, and produces a desired world
-// acceleration a_des (m/s^2). `accelerationToAttitude` turns a_des into the attitude and
-// collective thrust setpoint of the shared inner loop, as PX4 does (in ENU here): thrust
-// direction z_B,des = normalize(a_x, a_y, g) with its tilt from vertical limited, collective
-// thrust T = m (g + a_z) / (z_B,des . z_W); above the thrust limit the vertical part is kept
-// (up to the limit) and the horizontal part gets what is left (PX4's vertical priority);
-// below the minimum it is raised to it; heading from the yaw setpoint. It also reports the acceleration that setpoint really produces, which pid_fcu's
-// anti-windup needs. Error convention: e = p_ref - p, de/dt = v_ref - v.
+// A controller runs at its declared rate (`position`: rates.position_hz, 30 Hz by default, the
+// paper's position-estimator rate; `inner`: rates.inner_hz, every tick of the 250 Hz inner loop)
+// and returns a setpoint at its declared level. The closed loop runs only the stages of the shared
+// cascade below that level (docs/controllers.md, "Levels"):
+//
+//   acceleration     a_des (world, m/s^2) -> shared mapping -> attitude + thrust
+//   attitude_thrust  q_sp, T (N)          -> attitude P (tilt priority) -> body rates + thrust
+//   rates_thrust     omega_sp (rad/s), T  -> rate PID (normalised torque) -> thrust + torques
+//   thrust_torques   T (N), tau_B (N m)   -> mixer -> rotor speed commands
+//   rotor_speeds     Omega_cmd (rad/s)    -> motors (the open_loop playback)
+//
+// `accelerationToAttitude` is the shared mapping, as PX4 does it (in ENU here): thrust direction
+// z_B,des = normalize(a_x, a_y, g) with its tilt from vertical limited, collective thrust
+// T = m (g + a_z) / (z_B,des . z_W); above the thrust limit the vertical part is kept (up to the
+// limit) and the horizontal part gets what is left (PX4's vertical priority); below the minimum it
+// is raised to it; heading from the yaw setpoint. It also reports the acceleration that setpoint
+// really produces, which anti-windup schemes need: the loop hands it back through `mapped()`.
+// Error convention of every controller: e = p_ref - p, de/dt = v_ref - v.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "y6sim/model/vehicle.hpp"
+
 namespace y6sim {
 
-/// What a position controller reads each step.
-struct PositionControllerInput {
-  double t_s = 0.0;                                    ///< time (s)
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();       ///< estimated position (m)
-  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();       ///< estimated velocity (m/s)
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< estimated attitude
-  Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();   ///< reference position (m)
-  Eigen::Vector3d v_ref_W = Eigen::Vector3d::Zero();   ///< reference velocity (m/s)
-  Eigen::Vector3d a_ref_W = Eigen::Vector3d::Zero();   ///< reference acceleration (m/s^2)
-  double yaw_ref_rad = 0.0;                            ///< reference heading (rad)
+/// Where a controller's output enters the shared cascade (see the file comment).
+enum class ControlLevel { kAcceleration, kAttitudeThrust, kRatesThrust, kThrustTorques, kRotorSpeeds };
+/// When a controller runs: at rates.position_hz or at every inner tick (rates.inner_hz).
+enum class ControlRate { kPosition, kInner };
+
+const char* toString(ControlLevel level);  ///< "acceleration", "attitude_thrust", ...
+const char* toString(ControlRate rate);    ///< "position" or "inner"
+/// The level named `text`, or nothing (the YAML names of toString).
+std::optional<ControlLevel> parseControlLevel(const std::string& text);
+std::optional<ControlRate> parseControlRate(const std::string& text);
+
+/// What a controller reads each step: the estimate, the attitude and body rates the inner loop
+/// sees, and the reference.
+struct ControllerInput {
+  double t_s = 0.0;                                              ///< time (s)
+  // Estimate
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();                 ///< estimated position (m)
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();                 ///< estimated velocity (m/s)
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();      ///< measured attitude (inner loop's)
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();             ///< measured body rates (rad/s)
+  // Reference
+  Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();             ///< reference position (m)
+  Eigen::Vector3d v_ref_W = Eigen::Vector3d::Zero();             ///< reference velocity (m/s)
+  Eigen::Vector3d a_ref_W = Eigen::Vector3d::Zero();             ///< reference acceleration (m/s^2)
+  double yaw_ref_rad = 0.0;                                      ///< reference heading (rad)
+};
+
+/// A controller's setpoint. Only the fields of its level are read (the rest may stay as they are).
+struct ControllerOutput {
+  Eigen::Vector3d a_des_W = Eigen::Vector3d::Constant(std::nan(""));  ///< acceleration (m/s^2); NaN: none
+  Eigen::Quaterniond q_sp_WB = Eigen::Quaterniond::Identity();   ///< attitude_thrust: desired attitude
+  Eigen::Vector3d rate_sp_B = Eigen::Vector3d::Zero();           ///< rates_thrust: body rates (rad/s)
+  Eigen::Vector3d torque_B = Eigen::Vector3d::Zero();            ///< thrust_torques: body torques (N m)
+  double thrust_N = 0.0;                                         ///< collective thrust (N), every level but acceleration
+  RotorArray omega_cmd_rad_s = RotorArray::Zero();               ///< rotor_speeds: commands (rad/s)
 };
 
 /// Nominal vehicle figures a controller may use (what an autopilot would be configured with).
 struct ControllerContext {
-  double mass_kg = 0.0;        ///< nominal mass (kg)
-  double gravity_m_s2 = 0.0;   ///< g (m/s^2)
-  double thrust_min_N = 0.0;   ///< lowest collective thrust commanded (N)
-  double thrust_max_N = 0.0;   ///< highest collective thrust commanded (N): the yaw-balanced limit
+  double mass_kg = 0.0;                                          ///< nominal mass (kg)
+  double gravity_m_s2 = 0.0;                                     ///< g (m/s^2)
+  Eigen::Vector3d inertia_kg_m2 = Eigen::Vector3d::Zero();       ///< principal inertia (kg m^2)
+  RotorGeometry geometry;                                        ///< rotor positions, spins, efficiencies
+  double k_f = 0.0;                                              ///< thrust coefficient K_F (N/(rad/s)^2)
+  double k_tau = 0.0;                                            ///< reaction-torque coefficient (N m/(rad/s)^2)
+  double thrust_min_N = 0.0;                                     ///< lowest collective thrust commanded (N)
+  double thrust_max_N = 0.0;                                     ///< highest collective (N): the yaw-balanced limit
+  Eigen::Vector3d torque_max_N_m = Eigen::Vector3d::Zero();      ///< mixer's largest torque per axis at hover (N m)
+  double inner_hz = 0.0;                                         ///< inner-loop rate (Hz)
+  double position_hz = 0.0;                                      ///< position-loop rate (Hz)
 };
 
 /// Limits of the acceleration-to-attitude mapping.
@@ -43,7 +89,7 @@ struct AttitudeMappingLimits {
   double tilt_max_rad = 0.0;  ///< largest angle between z_B,des and z_W (rad)
 };
 
-/// Setpoint for the inner loop, and what it really produces.
+/// The mapping's result: the inner loop's attitude and thrust, and what they really produce.
 struct AttitudeThrustSetpoint {
   Eigen::Quaterniond q_sp_WB = Eigen::Quaterniond::Identity();  ///< desired attitude
   double thrust_N = 0.0;                                         ///< collective thrust (N)
@@ -57,13 +103,19 @@ struct AttitudeThrustSetpoint {
 AttitudeThrustSetpoint accelerationToAttitude(const Eigen::Vector3d& a_des_W, double yaw_sp_rad,
                                               const ControllerContext& ctx, const AttitudeMappingLimits& limits);
 
+/// The attitude with body z along `z_B_W` (unit) and heading `yaw_rad` (PX4's bodyzToAttitude).
+Eigen::Quaterniond attitudeFromBodyZ(const Eigen::Vector3d& z_B_W, double yaw_rad);
+
 class Controller {
  public:
   virtual ~Controller() = default;
-  /// One position-controller step of length dt (s). Must not throw.
-  virtual AttitudeThrustSetpoint update(const PositionControllerInput& in, double dt) = 0;
-  /// Name as in the YAML (`pid_fcu`, `pid_pos`, `ann_pd`, ...).
-  virtual std::string name() const = 0;
+  /// One step of length dt (s) since the previous one. Must not throw.
+  virtual ControllerOutput update(const ControllerInput& in, double dt) = 0;
+  /// Acceleration level only: the tilt limit of the shared mapping for this controller.
+  virtual AttitudeMappingLimits mappingLimits() const { return {}; }
+  /// Acceleration level only: the shared mapping's result for the output of this step, handed
+  /// back at once (before the next update), for anti-windup. Must not throw.
+  virtual void mapped(const AttitudeThrustSetpoint& /*sp*/) {}
   /// Names of the internal signals logged each step (e.g. u_pd_x, u_ann_x, alpha_x).
   virtual std::vector<std::string> internalNames() const { return {}; }
   /// Current values of those signals, in the same order.

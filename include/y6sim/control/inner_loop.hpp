@@ -13,12 +13,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "y6sim/config/config.hpp"
 #include "y6sim/control/derivative_filter.hpp"
 #include "y6sim/model/mixer.hpp"
 #include "y6sim/model/units.hpp"
 
 namespace y6sim {
+
+class ConfigMap;  // y6sim/config/config.hpp
 
 struct InnerLoopParams {
   // Gains
@@ -43,9 +44,14 @@ class InnerLoop final {
  public:
   InnerLoop(const InnerLoopParams& params, const Mixer& mixer);
 
-  /// One inner step of dt (s): rotor speed commands for the given setpoint and measurement.
+  /// One inner step of dt (s) from an attitude setpoint: attitude P, rate PID, mixer.
   const MixerOutput& update(const Eigen::Quaterniond& q_sp_WB, double thrust_N, const Eigen::Quaterniond& q_WB,
                             const Eigen::Vector3d& omega_B, double dt);
+  /// One inner step from a body-rate setpoint (rad/s): rate PID, mixer.
+  const MixerOutput& updateFromRates(const Eigen::Vector3d& rate_sp_B, double thrust_N, const Eigen::Vector3d& omega_B,
+                                     double dt);
+  /// The mixer alone: collective thrust (N) and body torques (N m) to rotor speed commands.
+  const MixerOutput& mix(double thrust_N, const Eigen::Vector3d& torque_B);
 
   const Eigen::Vector3d& rateSetpoint() const { return rate_sp_; }     ///< last rate setpoint (rad/s)
   const Eigen::Vector3d& torqueNormalised() const { return u_; }       ///< last rate-loop output ([-1, 1])

@@ -6,9 +6,11 @@
 // t_row <= t (zero-order hold, as the inner loop's commands are held).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "y6sim/control/registry.hpp"
 #include "y6sim/model/vehicle.hpp"
 
 namespace y6sim {
@@ -27,5 +29,8 @@ class RotorCommandSchedule final {
   std::vector<double> t_;
   std::vector<RotorArray> omega_;
 };
+
+/// The open_loop controller playing `schedule` (rotor_speeds level, every inner tick).
+ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedule> schedule);
 
 }  // namespace y6sim

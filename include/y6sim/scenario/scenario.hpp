@@ -1,8 +1,10 @@
 // Scenario files: everything one study needs, read strictly from YAML with includes.
 //
-// A scenario is a YAML map with the blocks `vehicle`, `inner_loop`, `pid_fcu`, `pid_pos`,
-// `ann_pd`, `wind`, `gps`, `estimator`, `trajectory`, `rates`, `integrator`, `metrics` and the
-// keys `name`, `description`, `controllers`, `seed`, `duration_s`. `include:` lists files
+// A scenario is a YAML map with the blocks `vehicle`, `inner_loop`, one block per registered
+// controller (its gains, e.g. `pid_fcu`, `ann_pd`; control/registry.hpp), `wind`, `gps`,
+// `estimator`, `trajectory`, `rates`, `integrator`, `metrics` and the keys `name`,
+// `description`, `controllers` (default: every registered controller that flies a reference),
+// `seed`, `duration_s`. `include:` lists files
 // (paths relative to the including file) whose maps are merged first, in order; the scenario's
 // own keys then override them key by key (maps merge recursively, anything else replaces), so a
 // scenario can include the default vehicle and change only its mass. Errors name the file each
@@ -16,7 +18,7 @@
 #include <vector>
 
 #include "y6sim/config/config.hpp"
-#include "y6sim/control/position_controllers.hpp"
+#include "y6sim/control/registry.hpp"
 #include "y6sim/study/simulation.hpp"
 
 namespace y6sim {
@@ -34,17 +36,14 @@ struct Scenario {
   std::string file;                      ///< the scenario file
   std::string name;                      ///< `name:` (default: file stem)
   std::string description;
-  std::vector<std::string> controllers;  ///< default controller set of compare
+  std::vector<std::string> controllers;  ///< default controller set of compare and run
   std::uint64_t seed = 1;                ///< default seed
-  GainsSet gains;                        ///< inner loop and every position controller
-  SimulationSetup setup;                 ///< everything but the controller (setup.controller: pid_pos)
+  ControllerSet controller_set;          ///< the inner loop and every controller it can fly
+  SimulationSetup setup;                 ///< everything but the controller (see setupFor)
   double metrics_rate_hz = 50.0;         ///< metric sampling rate (Hz)
   /// Metrics use the truth from this time on (s): the vehicle starts in trim hover without wind
   /// compensation, and the first seconds of settling into the wind are not part of the study.
   double metrics_start_s = 0.0;
-  /// `open_loop: {commands_csv: FILE}`: rotor commands for the `open_loop` controller (absent:
-  /// that controller is not available in this scenario).
-  std::shared_ptr<const RotorCommandSchedule> open_loop;
 };
 
 /// Loads, merges and validates a scenario file (ConfigError on any problem).
@@ -57,8 +56,8 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc);
 /// Validates a file meant for `include:` (vehicle, gains and environment blocks, no trajectory).
 void validateFragment(const std::string& path);
 
-/// The simulation setup of one controller and seed of a scenario. `controller` is one of
-/// controllerNames() or `open_loop` (which needs the scenario's `open_loop:` block);
+/// The simulation setup of one controller and seed of a scenario. `controller` is one of the
+/// scenario's controller set (open_loop needs the scenario's `open_loop:` block);
 /// std::invalid_argument otherwise.
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
 

@@ -1,16 +1,26 @@
-// The closed-loop run: truth model, wind, GPS, estimator, a position controller and the shared
-// inner loop, scheduled at fixed rates.
+// The closed-loop run: truth model, wind, GPS, estimator, a controller and the stages of the
+// shared cascade below its level, scheduled on an integer tick clock.
 //
-// Schedule (all rates from the setup): inner ticks at `inner_hz` (250 Hz) are the base clock.
-// At each tick t_k = k / inner_hz: the GPS records the truth and may deliver a fix, the
-// estimator predicts with the accelerometer and applies the fix; the position controller runs
-// when t_k reaches its next time (j / position_hz, 30 Hz) and reads the estimate and the
-// reference; the inner loop turns its setpoint into rotor commands; the wind is sampled; the
-// physics is integrated to t_{k+1} with commands and wind held (zero-order hold), the integrator
-// re-initialised at every tick since its input jumps. A run ends at the trajectory's end
-// (`completed`), when the altitude goes below 0 (`crashed`), when the state is not finite or
-// the tilt exceeds 90 deg (`diverged`), or when the integrator fails (`solver_error`): each is a
-// result, never an exception out of `runSimulation` for a flight that goes wrong.
+// Inner ticks at `inner_hz` (250 Hz) are the base clock: tick k is at t_k = k / inner_hz. Each
+// tick runs the named steps of `ClosedLoop` (src/study/simulation.cpp), in the style of PX4's
+// PositionControl::update():
+//   sense      the GPS records the truth and may deliver a fix; the estimator predicts with the
+//              accelerometer and applies the fix;
+//   check end  the truth is recorded for the metrics; the run ends when the altitude is below 0
+//              (`crashed`), the state is not finite or the tilt exceeds 90 deg (`diverged`);
+//   controller a `position`-rate controller runs at the first tick k with
+//              k * position_hz >= j * inner_hz (its j-th update, integer arithmetic, so 30 Hz on
+//              250 Hz ticks alternates 36/32/32 ms); an `inner`-rate one at every tick. It reads
+//              the estimate and the reference; an acceleration-level output goes through the
+//              shared mapping at once and the result is handed back (Controller::mapped);
+//   inner      the stages below the controller's level turn the held setpoint into rotor commands;
+//   log        a row of the time series every inner_hz / log_hz ticks;
+//   integrate  the physics to t_{k+1} with commands and wind held (zero-order hold), the
+//              integrator re-initialised at every tick since its input jumps (`solver_error`
+//              when it fails).
+// The trajectory's end gives `completed`. Each status is a result, never an exception out of
+// `runSimulation` for a flight that goes wrong. Rates must be whole numbers of Hz, and log_hz
+// must divide inner_hz (scenario validation checks both; std::invalid_argument here otherwise).
 #pragma once
 
 #include <Eigen/Core>
@@ -19,12 +29,12 @@
 #include <string>
 #include <vector>
 
-#include "y6sim/control/position_controllers.hpp"
+#include "y6sim/control/inner_loop.hpp"
+#include "y6sim/control/registry.hpp"
 #include "y6sim/model/dynamics.hpp"
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
 #include "y6sim/model/integrator.hpp"
-#include "y6sim/control/open_loop.hpp"
 #include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/model/vehicle.hpp"
 #include "y6sim/environment/wind.hpp"
@@ -40,7 +50,7 @@ struct SimulationRates {
 struct SimulationSetup {
   VehicleParams vehicle;
   InnerLoopParams inner_loop;
-  ControllerConfig controller;
+  ControllerDefinition controller;          ///< what flies (ControllerSet::get, or built in code)
   WindParams wind;
   GpsParams gps = gpsPreset("ideal");
   EstimatorParams estimator;
@@ -49,9 +59,6 @@ struct SimulationSetup {
   std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
   std::shared_ptr<const Trajectory> trajectory;
   double duration_s = -1.0;                 ///< < 0: the trajectory's duration
-  /// `open_loop` controller: when set, these rotor commands are played instead of the position
-  /// controller and inner loop (the trajectory then only gives the start point and reference).
-  std::shared_ptr<const RotorCommandSchedule> open_loop;
 };
 
 enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError };
@@ -75,8 +82,8 @@ struct RunResult {
   std::vector<Eigen::Vector3d> p_W, p_ref_W, v_W;
   std::vector<double> tilt_deg;  ///< angle between z_B and z_W (deg)
   double max_tilt_deg = 0.0;
-  long position_updates = 0;
-  double controller_wall_ns = 0.0;  ///< summed wall time of the position-controller updates (not deterministic)
+  long controller_updates = 0;      ///< number of controller updates
+  double controller_wall_ns = 0.0;  ///< summed wall time of the controller updates (not deterministic)
 };
 
 RunResult runSimulation(const SimulationSetup& setup);

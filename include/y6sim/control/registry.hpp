@@ -1,0 +1,71 @@
+// The controller registry: the one table of built-in controllers, each with its name, its
+// display name, its YAML loader and its factory.
+//
+// Each built-in controller lives in one file, src/control/controllers/<name>.cpp, which defines
+// `const ControllerSpec& y6sim::registered::<name>()`. The build generates the table from the
+// files in that folder (an explicit list the linker cannot drop, unlike self-registering static
+// objects in a static library), so adding a controller is one C++ file and one YAML block of
+// gains; nothing else lists controllers. Everything that needs the set of controllers reads this
+// table: scenario validation, the CLI's help and errors, the run manifest the scripts read, and
+// the tests parametrised over it. docs/controllers.md ("Adding a controller") has a worked example.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "y6sim/control/controller.hpp"
+#include "y6sim/control/inner_loop.hpp"
+
+namespace y6sim {
+
+class ConfigMap;  // y6sim/config/config.hpp: the strict YAML reader the loaders use
+
+/// A controller as one scenario configures it: level, rate, and a factory holding its config.
+struct ControllerDefinition {
+  std::string name;
+  ControlLevel level = ControlLevel::kAcceleration;
+  ControlRate rate = ControlRate::kPosition;
+  /// A fresh controller for one run (each run has its own state).
+  std::function<std::unique_ptr<Controller>(const ControllerContext&)> make;
+};
+
+/// One built-in controller.
+struct ControllerSpec {
+  std::string name;             ///< YAML block and `--controllers` name
+  std::string display_name;     ///< name in tables and figures (e.g. "PID_FCU")
+  std::string summary;          ///< one line: what it is (CLI help, manifest)
+  int order = 0;                ///< place in tables and default lists (lower first, then by name)
+  bool flies_reference = true;  ///< false: ignores the reference (open_loop); not in default lists
+  /// Reads the controller's block of the scenario root (absent: its defaults) and returns its
+  /// definition, or nothing when it cannot fly this scenario (open_loop without commands).
+  /// ConfigError on bad input.
+  std::function<std::optional<ControllerDefinition>(ConfigMap& root)> load;
+  std::string needs;            ///< what a scenario must give when `load` can return nothing
+};
+
+/// Every built-in controller, ordered by (`order`, name).
+const std::vector<ControllerSpec>& controllerRegistry();
+/// The entry named `name`, or nullptr.
+const ControllerSpec* findController(const std::string& name);
+/// "pid_fcu, pid_pos, ann_pd, se3 or open_loop": every registered name, for messages.
+std::string controllerNameList();
+/// The registered controllers that fly a reference, in registry order.
+std::vector<std::string> referenceControllerNames();
+
+/// The shared inner loop and every controller a scenario can fly.
+struct ControllerSet {
+  InnerLoopParams inner_loop;
+  std::vector<ControllerDefinition> definitions;  ///< registry order; open_loop only when configured
+
+  const ControllerDefinition* find(const std::string& name) const;
+  /// The definition of `name`; std::invalid_argument naming the known ones otherwise.
+  const ControllerDefinition& get(const std::string& name) const;
+};
+
+/// Reads `inner_loop:` and every registered controller's block of `root` (each optional).
+ControllerSet loadControllerSet(ConfigMap& root);
+
+}  // namespace y6sim

@@ -1,0 +1,62 @@
+// open_loop: rotor speed commands played from a CSV file (control/open_loop.hpp), for validating
+// the truth model against flight logs or another simulator. It is in the registry so that
+// `--controller open_loop` works like any other name, but it ignores the reference: it is left
+// out of default controller lists and of the tests that fly a reference. Available only in a
+// scenario with an `open_loop: {commands_csv: FILE}` block (the path relative to that file).
+#include <filesystem>
+
+#include "y6sim/config/config.hpp"
+#include "y6sim/control/open_loop.hpp"
+#include "y6sim/control/registry.hpp"
+
+namespace y6sim {
+namespace {
+
+class OpenLoop final : public Controller {
+ public:
+  explicit OpenLoop(std::shared_ptr<const RotorCommandSchedule> s) : schedule_(std::move(s)) {}
+  ControllerOutput update(const ControllerInput& in, double) override {
+    ControllerOutput out;
+    out.omega_cmd_rad_s = schedule_->at(in.t_s);
+    return out;
+  }
+
+ private:
+  std::shared_ptr<const RotorCommandSchedule> schedule_;
+};
+
+}  // namespace
+
+ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedule> schedule) {
+  return ControllerDefinition{"open_loop", ControlLevel::kRotorSpeeds, ControlRate::kInner,
+                              [schedule](const ControllerContext&) { return std::make_unique<OpenLoop>(schedule); }};
+}
+
+namespace registered {
+const ControllerSpec& open_loop() {
+  static const ControllerSpec spec = [] {
+    ControllerSpec s;
+    s.name = "open_loop";
+    s.display_name = "open loop";
+    s.summary = "rotor speed commands played from a CSV file (ignores the reference)";
+    s.order = 1000;
+    s.flies_reference = false;
+    s.needs = "an open_loop: block with commands_csv";
+    s.load = [](ConfigMap& root) -> std::optional<ControllerDefinition> {
+      if (!root.has("open_loop")) return std::nullopt;
+      ConfigMap ol = root.map("open_loop");
+      const std::string csv = ol.string("commands_csv");
+      const std::filesystem::path p =
+          std::filesystem::path(ol.fileOf(ol.keyPath("commands_csv"))).parent_path() / csv;
+      if (!std::filesystem::exists(p)) ol.fail("commands_csv", "file not found", "'" + csv + "' (" + p.string() + ")");
+      auto schedule = std::make_shared<RotorCommandSchedule>(RotorCommandSchedule::fromCsv(p.string()));
+      ol.finish();
+      return openLoopDefinition(std::move(schedule));
+    };
+    return s;
+  }();
+  return spec;
+}
+}  // namespace registered
+
+}  // namespace y6sim

@@ -1,0 +1,77 @@
+#include "y6sim/control/registry.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "y6sim/config/config.hpp"
+
+namespace y6sim {
+
+// Generated at build time from the files of src/control/controllers/ (CMakeLists.txt).
+std::vector<const ControllerSpec*> generatedControllerSpecs();
+
+const std::vector<ControllerSpec>& controllerRegistry() {
+  static const std::vector<ControllerSpec> table = [] {
+    std::vector<ControllerSpec> t;
+    for (const ControllerSpec* s : generatedControllerSpecs()) t.push_back(*s);
+    std::sort(t.begin(), t.end(), [](const ControllerSpec& a, const ControllerSpec& b) {
+      return a.order != b.order ? a.order < b.order : a.name < b.name;
+    });
+    return t;
+  }();
+  return table;
+}
+
+const ControllerSpec* findController(const std::string& name) {
+  for (const auto& s : controllerRegistry()) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+std::string controllerNameList() {
+  const auto& t = controllerRegistry();
+  std::string out;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (i > 0) out += i + 1 == t.size() ? " or " : ", ";
+    out += t[i].name;
+  }
+  return out;
+}
+
+std::vector<std::string> referenceControllerNames() {
+  std::vector<std::string> out;
+  for (const auto& s : controllerRegistry()) {
+    if (s.flies_reference) out.push_back(s.name);
+  }
+  return out;
+}
+
+const ControllerDefinition* ControllerSet::find(const std::string& name) const {
+  for (const auto& d : definitions) {
+    if (d.name == name) return &d;
+  }
+  return nullptr;
+}
+
+const ControllerDefinition& ControllerSet::get(const std::string& name) const {
+  if (const ControllerDefinition* d = find(name)) return *d;
+  if (const ControllerSpec* spec = findController(name)) {
+    throw std::invalid_argument("controller '" + name + "' is not available here: it needs " + spec->needs);
+  }
+  throw std::invalid_argument("unknown controller '" + name + "' (expected " + controllerNameList() + ")");
+}
+
+ControllerSet loadControllerSet(ConfigMap& root) {
+  ControllerSet set;
+  if (root.has("inner_loop")) {
+    ConfigMap m = root.map("inner_loop");
+    set.inner_loop = loadInnerLoop(m);
+  }
+  for (const auto& spec : controllerRegistry()) {
+    if (auto d = spec.load(root)) set.definitions.push_back(std::move(*d));
+  }
+  return set;
+}
+
+}  // namespace y6sim
