@@ -7,7 +7,6 @@ include:
   - common/paper_environment.yaml
 name: circle
 description: circle r = 2 m, three turns at 1 m/s (Table II)
-controllers: [pid_fcu, pid_pos, ann_pd]
 seed: 1
 metrics:
   start_s: 10.0                   # after the start hover: settling into the wind is not measured

@@ -9,7 +9,6 @@ include:
   - controllers/paper_gains.yaml
 name: circle_5m
 description: circle r = 5 m, one turn at 1 m/s, no wind (Table I)
-controllers: [ann_pd]
 seed: 1
 gps:
   preset: ideal

@@ -8,7 +8,6 @@ include:
   - common/paper_environment.yaml
 name: zigzag
 description: zig-zag 30 m along x, +/-5 m in y, 5 m/s (Table II)
-controllers: [pid_fcu, pid_pos, ann_pd]
 seed: 1
 metrics:
   start_s: 10.0                   # after the start hover: settling into the wind is not measured

@@ -11,7 +11,6 @@ include:
   - common/paper_environment.yaml
 name: zigzag_line
 description: zig-zag (55 m, +/-5 m, 5 m/s) then a straight 70 m line at 15 m/s
-controllers: [pid_fcu, pid_pos, ann_pd]
 seed: 1
 metrics:
   start_s: 10.0                   # after the start hover: settling into the wind is not measured

@@ -52,7 +52,7 @@ TEST(Determinism, CompareIsByteIdenticalTwiceAndAcrossWorkerCounts) {
   ASSERT_EQ(runBinary(common + (work / "b").string() + " --jobs 2"), 0);
   ASSERT_EQ(runBinary(common + (work / "c").string() + " --jobs 2"), 0);
   const auto a = readTree(work / "a"), b = readTree(work / "b"), c = readTree(work / "c");
-  EXPECT_EQ(a.size(), 2u + 9u);  // compare.csv, tables.md and one JSON per run
+  EXPECT_EQ(a.size(), 3u + 9u);  // compare.csv, tables.md, manifest.json and one JSON per run
   EXPECT_GT(a.at("compare.csv").size(), 1000u);
   for (const auto& [name, content] : a) {
     ASSERT_TRUE(b.count(name)) << name;

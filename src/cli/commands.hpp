@@ -10,6 +10,7 @@
 namespace y6sim::cli {
 
 void setupVehicleInfo(CLI::App& app, int& exit_code);
+void setupControllers(CLI::App& app, int& exit_code);
 void setupValidate(CLI::App& app, int& exit_code);
 void setupRun(CLI::App& app, int& exit_code);
 void setupCompare(CLI::App& app, int& exit_code);
@@ -22,6 +23,7 @@ inline void setupCommands(CLI::App& app, int& exit_code) {
   setupSweep(app, exit_code);
   setupValidate(app, exit_code);
   setupVehicleInfo(app, exit_code);
+  setupControllers(app, exit_code);
 }
 
 /// Splits "a,b,c".

@@ -1,5 +1,6 @@
 // `y6sim compare SCENARIO...` and `y6sim sweep SCENARIO --set KEY=V1,V2,...`: batches of
 // flights over controllers and seeds (and values), with tidy CSV and Markdown tables.
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/batch.hpp"
+#include "y6sim/study/paper.hpp"
 
 namespace y6sim::cli {
 namespace {
@@ -75,6 +77,22 @@ std::vector<std::uint64_t> seedsFor(const BatchOptions& o, const Scenario& sc) {
   return parseSeeds(o.seeds);
 }
 
+/// The manifest of a batch: what it holds, the registry and the paper's numbers (study/paper.hpp).
+ManifestBatch manifestOf(const std::string& command, const std::vector<BatchJob>& jobs) {
+  ManifestBatch m;
+  m.command = command;
+  auto addOnce = [](auto& list, const auto& item) {
+    if (std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
+  };
+  for (const auto& j : jobs) {
+    addOnce(m.scenarios, j.scenario->name);
+    addOnce(m.controllers, j.controller);
+    addOnce(m.seeds, j.seed);
+    if (!j.sweep_value.empty()) addOnce(m.sweep_values, j.sweep_value);
+  }
+  return m;
+}
+
 int runCompare(const BatchOptions& o) {
   std::vector<ConfigOverride> overrides;
   for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
@@ -87,6 +105,7 @@ int runCompare(const BatchOptions& o) {
       for (const auto seed : seedsFor(o, *sc)) jobs.push_back({sc.get(), c, seed, ""});
     }
   }
+  writeFileAtomic(o.out + "/manifest.json", manifestJson(manifestOf("compare", jobs)));
   Progress progress(jobs.size());
   InterruptGuard guard;
   const std::vector<RunRecord> records =
@@ -120,6 +139,9 @@ int runSweep(const BatchOptions& o) {
       for (const auto seed : seedsFor(o, sc)) jobs.push_back({&sc, c, seed, v});
     }
   }
+  ManifestBatch manifest = manifestOf("sweep", jobs);
+  manifest.sweep_key = sweep.key_path;
+  writeFileAtomic(o.out + "/manifest.json", manifestJson(manifest));
   Progress progress(jobs.size());
   InterruptGuard guard;
   const std::vector<RunRecord> records =
@@ -142,7 +164,8 @@ int runSweep(const BatchOptions& o) {
 }
 
 void addBatchOptions(CLI::App* sub, BatchOptions& o) {
-  sub->add_option("--controllers", o.controllers, "comma list (default: the scenario's controllers)");
+  sub->add_option("--controllers", o.controllers,
+                  "comma list of " + controllerNameList() + " (default: the scenario's controllers)");
   sub->add_option("--seeds", o.seeds, "seeds: N, A-B or a comma list (default: the scenario's seed)");
   sub->add_option("--jobs", o.jobs, "worker threads (default: all cores)");
   sub->add_option("--out", o.out, "output folder")->capture_default_str();

@@ -1,5 +1,6 @@
 // `y6sim run SCENARIO`: one flight; writes the time-series CSV and the metrics JSON and prints
 // a one-screen summary.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/batch.hpp"
+#include "y6sim/study/paper.hpp"
 
 namespace y6sim::cli {
 namespace {
@@ -20,6 +22,50 @@ struct RunOptions {
   std::string integrator;               ///< empty: the scenario's
   std::vector<std::string> sets;
 };
+
+/// The folder's manifest.json, grown by this run: `run` is called once per flight into one
+/// folder (results/series), so the manifest lists every scenario, controller and seed of the
+/// runs in it, read back from the run JSONs already there.
+void writeManifest(const std::string& out, const std::string& scenario, const std::string& controller,
+                   std::uint64_t seed) {
+  namespace fs = std::filesystem;
+  ManifestBatch m;
+  m.command = "run";
+  auto addOnce = [](auto& list, const auto& item) {
+    if (std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
+  };
+  std::vector<fs::path> files;
+  for (const auto& dir : fs::directory_iterator(out)) {
+    if (!dir.is_directory()) continue;
+    for (const auto& f : fs::directory_iterator(dir.path())) {
+      if (f.path().extension() == ".json") files.push_back(f.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    // <out>/<scenario>/<controller>_seed<N>.json
+    const std::string stem = f.stem().string();
+    const std::size_t at = stem.rfind("_seed");
+    if (at == std::string::npos) continue;
+    const std::string seed_text = stem.substr(at + 5);
+    if (seed_text.empty() || seed_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    addOnce(m.scenarios, f.parent_path().filename().string());
+    addOnce(m.controllers, stem.substr(0, at));
+    addOnce(m.seeds, static_cast<std::uint64_t>(std::stoull(seed_text)));
+  }
+  addOnce(m.scenarios, scenario);
+  addOnce(m.controllers, controller);
+  addOnce(m.seeds, seed);
+  std::sort(m.seeds.begin(), m.seeds.end());
+  // Controllers in registry order, so the scripts draw them in the same order whatever the
+  // order of the runs.
+  std::vector<std::string> ordered;
+  for (const auto& spec : controllerRegistry()) {
+    if (std::find(m.controllers.begin(), m.controllers.end(), spec.name) != m.controllers.end()) ordered.push_back(spec.name);
+  }
+  m.controllers = ordered;
+  writeFileAtomic(out + "/manifest.json", manifestJson(m));
+}
 
 int runRun(const RunOptions& o) {
   std::vector<ConfigOverride> overrides;
@@ -35,6 +81,7 @@ int runRun(const RunOptions& o) {
   const std::string stem = o.out + "/" + sc.name + "/" + controller + "_seed" + std::to_string(seed);
   writeFileAtomic(stem + ".csv", timeSeriesCsv(run.series));
   writeFileAtomic(stem + ".json", metricsJson(r));
+  writeManifest(o.out, sc.name, controller, seed);
 
   std::printf("%s / %s / seed %llu: %s at t = %.2f s%s%s\n", sc.name.c_str(), controller.c_str(),
               static_cast<unsigned long long>(seed), toString(r.status), r.end_time_s, r.message.empty() ? "" : ": ",

@@ -69,7 +69,7 @@ ControllerSet loadControllerSet(ConfigMap& root) {
     set.inner_loop = loadInnerLoop(m);
   }
   for (const auto& spec : controllerRegistry()) {
-    if (auto d = spec.load(root)) set.definitions.push_back(std::move(*d));
+    if (auto make = spec.load(root)) set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make)});
   }
   return set;
 }

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "y6sim/study/output.hpp"
+#include "y6sim/study/paper.hpp"
 
 namespace y6sim {
 
@@ -52,7 +53,7 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
 std::string metricsJson(const RunRecord& r) {
   std::ostringstream o;
   o << "{\n  \"scenario\": " << jsonString(r.scenario) << ",\n  \"controller\": " << jsonString(r.controller)
-    << ",\n  \"seed\": " << r.seed << ",\n";
+    << ",\n  \"controller_info\": " << controllerInfoJson(r.controller) << ",\n  \"seed\": " << r.seed << ",\n";
   if (!r.sweep_value.empty()) o << "  \"sweep_value\": " << jsonString(r.sweep_value) << ",\n";
   o << "  \"status\": " << jsonString(toString(r.status)) << ",\n  \"message\": " << jsonString(r.message)
     << ",\n  \"end_time_s\": " << formatNumber(r.end_time_s) << ",\n  \"integrator\": {\"steps\": "
@@ -192,52 +193,6 @@ SampleStats sampleStats(const std::vector<double>& values) {
 
 namespace {
 
-struct PaperColumn {
-  std::string title;   ///< column heading
-  std::string metric;  ///< our metric
-  std::string note;    ///< definition for the legend
-};
-
-struct PaperRow {
-  std::string controller;
-  std::vector<double> values;  ///< one per column
-};
-
-struct PaperTable {
-  std::string title;
-  std::string scenario;  ///< our scenario name
-  std::string label;     ///< the paper's row label
-  std::vector<PaperColumn> columns;
-  std::vector<PaperRow> paper;
-};
-
-// The paper's numbers (Tables II and III), printed beside ours. Column mapping: design.md
-// section 8 and docs/metrics.md.
-const std::vector<PaperTable>& paperTables() {
-  static const std::vector<PaperColumn> table2{
-      {"Euc. error (m)", "contour", "paper: 'Euclidean error'; ours: contour = mean distance to the reference path"},
-      {"MAE (m)", "mae", "mean over t of |e_x| + |e_y| + |e_z|, e = p - p_ref(t)"},
-      {"sigma (m)", "std", "standard deviation over t of |e(t)|"},
-      {"time-based Euc. (m)", "euclidean", "ours only: mean over t of |p - p_ref(t)| (no paper value)"}};
-  static const std::vector<PaperColumn> table3{
-      {"MAE (m)", "mae", "mean over t of |e_x| + |e_y| + |e_z|"},
-      {"Max. speed (m/s)", "max_speed", "max over t of |v|"},
-      {"Max. acceleration (m/s^2)", "max_accel", "max over t of |dv/dt|"},
-      {"Euc. error (m)", "contour", "ours only: mean distance to the reference path"}};
-  const double nan = std::nan("");
-  static const std::vector<PaperTable> tables{
-      {"Table II (zig-zag)", "zigzag", "Zig-zag", table2,
-       {{"pid_fcu", {1.331, 5.378, 2.178, nan}}, {"pid_pos", {1.022, 4.942, 1.834, nan}},
-        {"ann_pd", {0.861, 4.550, 1.721, nan}}}},
-      {"Table II (circle)", "circle", "Circle", table2,
-       {{"pid_fcu", {1.147, 1.776, 0.396, nan}}, {"pid_pos", {1.042, 1.617, 0.542, nan}},
-        {"ann_pd", {0.511, 0.757, 0.299, nan}}}},
-      {"Table III (zig-zag + straight line)", "zigzag_line", "Zig-zag + line", table3,
-       {{"pid_fcu", {3.749, 17.8, 5.222, nan}}, {"pid_pos", {3.429, 20.0, 5.373, nan}},
-        {"ann_pd", {1.356, 18.3, 8.065, nan}}}}};
-  return tables;
-}
-
 /// Median (a run preempted by the OS inflates a mean of wall times).
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
@@ -289,7 +244,7 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
   o << "Cells: mean ± standard deviation [95 % interval of the mean] over seeds, whole flight, completed runs "
        "only; 'paper' is the published value. pid_fcu receives position setpoints only; pid_pos and ann_pd also "
        "see the reference velocity through de/dt = v_ref - v.\n\n";
-  for (const auto& t : paperTables()) {
+  for (const auto& t : paperData().tables) {
     if (!scenarios.count(t.scenario)) continue;
     o << "### " << t.title << " — scenario `" << t.scenario << "`\n\n| Controller | runs |";
     for (const auto& c : t.columns) o << " " << c.title << " | paper |";
@@ -301,12 +256,9 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
       std::size_t total = 0;
       for (const auto& r : records) total += (r.scenario == t.scenario && r.controller == ctrl) ? 1 : 0;
       o << "| " << ctrl << " | " << done << "/" << total << " |";
-      const PaperRow* paper = nullptr;
-      for (const auto& pr : t.paper) {
-        if (pr.controller == ctrl) paper = &pr;
-      }
       for (std::size_t i = 0; i < t.columns.size(); ++i) {
-        const double pv = paper ? paper->values[i] : std::nan("");
+        const auto it = t.columns[i].paper.find(ctrl);
+        const double pv = it != t.columns[i].paper.end() ? it->second : std::nan("");
         o << " " << cell(sampleStats(valuesOf(records, t.scenario, ctrl, t.columns[i].metric))) << " | "
           << (std::isfinite(pv) ? formatNumber(pv, 4) : "-") << " |";
       }
@@ -329,14 +281,15 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
     }
     scenario = r.scenario;
   }
-  const bool table1 = sweep_key == "ann_pd.ann.hidden_neurons";
-  // Table I of the paper: circle of 5 m at 1 m/s, computation time (ms) and error (m) per N2.
-  const std::map<std::string, std::pair<double, double>> paper1{{"3", {0.092, 1.55}},   {"9", {0.127, 1.52}},
-                                                                 {"20", {0.143, 1.56}},  {"50", {0.245, 1.55}},
-                                                                 {"100", {0.427, 1.58}}, {"500", {2.57, 1.69}}};
+  // The paper's sweep of this key (Table I for the ANN's neuron count), if it has one.
+  const PaperSweep* paper_sweep = nullptr;
+  for (const auto& ps : paperData().sweeps) {
+    if (ps.key == sweep_key) paper_sweep = &ps;
+  }
+  const bool table1 = paper_sweep != nullptr;
   std::ostringstream o;
   o << "### Sweep of `" << sweep_key << "` on scenario `" << scenario << "`"
-    << (table1 ? " (the paper's Table I)" : "") << "\n\n";
+    << (table1 ? " (the paper's " + paper_sweep->title + ")" : std::string()) << "\n\n";
   o << "Cells: mean ± std [95 % interval] over seeds of the whole flight. Error columns: `contour` (mean distance "
        "to the reference path) and `euclidean` (mean |p - p_ref(t)|). Time: median over seeds of the measured "
        "wall time per position-controller update on this machine (not deterministic; the paper timed one ANN loop "
@@ -354,9 +307,12 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
         << " | " << cell(sampleStats(valuesOf(records, scenario, c, "euclidean", v, true))) << " | "
         << formatNumber(median(times), 3) << " |";
       if (table1) {
-        const auto it = paper1.find(v);
-        if (it != paper1.end() && c == "ann_pd") {
-          o << " " << formatNumber(it->second.first, 3) << " | " << formatNumber(it->second.second, 3) << " |";
+        const PaperSweepRow* row = nullptr;
+        for (const auto& pr : paper_sweep->rows) {
+          if (pr.value == v) row = &pr;
+        }
+        if (row && c == paper_sweep->controller) {
+          o << " " << formatNumber(row->time_ms, 3) << " | " << formatNumber(row->error_m, 3) << " |";
         } else {
           o << " - | - |";
         }

@@ -23,13 +23,15 @@ namespace y6sim {
 
 class ConfigMap;  // y6sim/config/config.hpp: the strict YAML reader the loaders use
 
+/// Makes a fresh controller for one run (each run has its own state); holds the config.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
+
 /// A controller as one scenario configures it: level, rate, and a factory holding its config.
 struct ControllerDefinition {
   std::string name;
   ControlLevel level = ControlLevel::kAcceleration;
   ControlRate rate = ControlRate::kPosition;
-  /// A fresh controller for one run (each run has its own state).
-  std::function<std::unique_ptr<Controller>(const ControllerContext&)> make;
+  ControllerFactory make;
 };
 
 /// One built-in controller.
@@ -38,11 +40,13 @@ struct ControllerSpec {
   std::string display_name;     ///< name in tables and figures (e.g. "PID_FCU")
   std::string summary;          ///< one line: what it is (CLI help, manifest)
   int order = 0;                ///< place in tables and default lists (lower first, then by name)
+  ControlLevel level = ControlLevel::kAcceleration;  ///< where its output enters the cascade
+  ControlRate rate = ControlRate::kPosition;         ///< when it runs
   bool flies_reference = true;  ///< false: ignores the reference (open_loop); not in default lists
-  /// Reads the controller's block of the scenario root (absent: its defaults) and returns its
-  /// definition, or nothing when it cannot fly this scenario (open_loop without commands).
-  /// ConfigError on bad input.
-  std::function<std::optional<ControllerDefinition>(ConfigMap& root)> load;
+  /// Reads the controller's block of the scenario root (absent: its defaults) and returns a
+  /// factory holding the config, or nothing when it cannot fly this scenario (open_loop
+  /// without commands). ConfigError on bad input.
+  std::function<std::optional<ControllerFactory>(ConfigMap& root)> load;
   std::string needs;            ///< what a scenario must give when `load` can return nothing
 };
 

@@ -84,11 +84,12 @@ const ControllerSpec& ann_pd() {
     s.name = "ann_pd";
     s.display_name = "ANN-PD";
     s.summary = "the paper's PD assisted by an ANN trained online by a sliding-mode law";
+    s.level = ControlLevel::kAcceleration;
+    s.rate = ControlRate::kPosition;
     s.order = 30;
-    s.load = [](ConfigMap& root) -> std::optional<ControllerDefinition> {
+    s.load = [](ConfigMap& root) -> std::optional<ControllerFactory> {
       const AnnPdConfig c = loadAnnPd(root);
-      return ControllerDefinition{"ann_pd", ControlLevel::kAcceleration, ControlRate::kPosition,
-                                  [c](const ControllerContext& ctx) { return std::make_unique<AnnPd>(c, ctx); }};
+      return ControllerFactory([c](const ControllerContext& ctx) { return std::make_unique<AnnPd>(c, ctx); });
     };
     return s;
   }();

@@ -27,8 +27,13 @@ class OpenLoop final : public Controller {
 
 }  // namespace
 
+namespace registered {
+const ControllerSpec& open_loop();
+}  // namespace registered
+
 ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedule> schedule) {
-  return ControllerDefinition{"open_loop", ControlLevel::kRotorSpeeds, ControlRate::kInner,
+  const ControllerSpec& spec = registered::open_loop();
+  return ControllerDefinition{spec.name, spec.level, spec.rate,
                               [schedule](const ControllerContext&) { return std::make_unique<OpenLoop>(schedule); }};
 }
 
@@ -39,10 +44,12 @@ const ControllerSpec& open_loop() {
     s.name = "open_loop";
     s.display_name = "open loop";
     s.summary = "rotor speed commands played from a CSV file (ignores the reference)";
+    s.level = ControlLevel::kRotorSpeeds;
+    s.rate = ControlRate::kInner;
     s.order = 1000;
     s.flies_reference = false;
     s.needs = "an open_loop: block with commands_csv";
-    s.load = [](ConfigMap& root) -> std::optional<ControllerDefinition> {
+    s.load = [](ConfigMap& root) -> std::optional<ControllerFactory> {
       if (!root.has("open_loop")) return std::nullopt;
       ConfigMap ol = root.map("open_loop");
       const std::string csv = ol.string("commands_csv");
@@ -51,7 +58,7 @@ const ControllerSpec& open_loop() {
       if (!std::filesystem::exists(p)) ol.fail("commands_csv", "file not found", "'" + csv + "' (" + p.string() + ")");
       auto schedule = std::make_shared<RotorCommandSchedule>(RotorCommandSchedule::fromCsv(p.string()));
       ol.finish();
-      return openLoopDefinition(std::move(schedule));
+      return openLoopDefinition(std::move(schedule)).make;
     };
     return s;
   }();

@@ -137,12 +137,13 @@ const ControllerSpec& pid_fcu() {
     s.name = "pid_fcu";
     s.display_name = "PID_FCU";
     s.summary = "PX4 position cascade on position setpoints only (offboard position mode)";
+    s.level = ControlLevel::kAcceleration;
+    s.rate = ControlRate::kPosition;
     s.order = 10;
-    s.load = [](ConfigMap& root) -> std::optional<ControllerDefinition> {
+    s.load = [](ConfigMap& root) -> std::optional<ControllerFactory> {
       ConfigMap m = root.mapOrEmpty("pid_fcu");
       const PidFcuConfig c = loadPidFcu(m);
-      return ControllerDefinition{"pid_fcu", ControlLevel::kAcceleration, ControlRate::kPosition,
-                                  [c](const ControllerContext& ctx) { return std::make_unique<PidFcu>(c, ctx); }};
+      return ControllerFactory([c](const ControllerContext& ctx) { return std::make_unique<PidFcu>(c, ctx); });
     };
     return s;
   }();

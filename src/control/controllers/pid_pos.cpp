@@ -49,12 +49,13 @@ const ControllerSpec& pid_pos() {
     s.name = "pid_pos";
     s.display_name = "PID_pos";
     s.summary = "per-axis PID on position with the reference velocity in de/dt";
+    s.level = ControlLevel::kAcceleration;
+    s.rate = ControlRate::kPosition;
     s.order = 20;
-    s.load = [](ConfigMap& root) -> std::optional<ControllerDefinition> {
+    s.load = [](ConfigMap& root) -> std::optional<ControllerFactory> {
       ConfigMap m = root.mapOrEmpty("pid_pos");
       const PositionPidConfig c = loadPositionPid(m, PositionPidConfig{});
-      return ControllerDefinition{"pid_pos", ControlLevel::kAcceleration, ControlRate::kPosition,
-                                  [c](const ControllerContext& ctx) { return std::make_unique<PidPos>(c, ctx); }};
+      return ControllerFactory([c](const ControllerContext& ctx) { return std::make_unique<PidPos>(c, ctx); });
     };
     return s;
   }();

@@ -1,0 +1,73 @@
+// The paper's published numbers, read from scenarios/paper/paper_tables.yaml, which the build
+// compiles into the binary (so an installed y6sim and the scripts need no source tree), and the
+// manifest that tells the scripts what a batch holds.
+//
+// `paperData()` parses the embedded file once. `manifestJson()` is the manifest.json that
+// compare, sweep and run write into their output folder: the y6sim version, every registered
+// controller (name, display name, summary, level, rate), the batch (command, scenarios,
+// controllers, seeds), the sweep (key and values, or null) and the paper's numbers as JSON.
+// docs/metrics.md ("Outputs") documents the format.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace y6sim {
+
+/// One column of a paper table: its heading, our metric, and the paper's value per controller.
+struct PaperColumn {
+  std::string title;              ///< heading as the paper prints it, with its unit
+  std::string metric;             ///< the metric of ours it is compared with
+  bool higher_is_better = false;
+  std::string note;               ///< the definition, for the table's legend
+  std::map<std::string, double> paper;  ///< controller -> published value (absent: none)
+};
+
+struct PaperTable {
+  std::string id, title;
+  std::string scenario;  ///< our scenario name
+  std::string label;     ///< the paper's row label
+  std::vector<PaperColumn> columns;
+};
+
+struct PaperSweepRow {
+  std::string value;  ///< the swept value as text (e.g. "3")
+  double time_ms = 0.0, error_m = 0.0;
+};
+
+struct PaperSweep {
+  std::string id, title, key, scenario, controller, note;
+  std::vector<PaperSweepRow> rows;
+};
+
+struct PaperData {
+  std::string source;
+  std::vector<PaperTable> tables;
+  std::vector<PaperSweep> sweeps;
+  std::string max_deviation_scenario;
+  std::map<std::string, std::map<std::string, double>> max_deviation;  ///< segment -> controller -> m
+};
+
+/// The embedded paper_tables.yaml, parsed (once).
+const PaperData& paperData();
+/// The embedded file's text.
+const char* paperTablesYaml();
+
+/// What a batch holds, for the manifest.
+struct ManifestBatch {
+  std::string command;  ///< "compare", "sweep" or "run"
+  std::vector<std::string> scenarios, controllers;
+  std::vector<std::uint64_t> seeds;
+  std::optional<std::string> sweep_key;
+  std::vector<std::string> sweep_values;
+};
+
+std::string manifestJson(const ManifestBatch& batch);
+
+/// The JSON object of one controller's registry entry ({"name", "display_name", "level", "rate"}).
+std::string controllerInfoJson(const std::string& controller);
+
+}  // namespace y6sim

@@ -1,0 +1,185 @@
+#include "y6sim/study/paper.hpp"
+
+#include <sstream>
+
+#include "y6sim/config/config.hpp"
+#include "y6sim/control/registry.hpp"
+#include "y6sim/study/output.hpp"
+
+namespace y6sim {
+
+extern const char* const kPaperTablesYaml;  // generated from scenarios/paper/paper_tables.yaml
+
+const char* paperTablesYaml() { return kPaperTablesYaml; }
+
+namespace {
+
+constexpr const char* kFile = "scenarios/paper/paper_tables.yaml (built in)";
+
+PaperData parse() {
+  ConfigMap root(YAML::Load(kPaperTablesYaml), kFile, "");
+  PaperData d;
+  d.source = root.string("source");
+  auto controllerValues = [](ConfigMap& m) {
+    std::map<std::string, double> out;
+    const YAML::Node n = m.node("paper");
+    if (!n.IsMap()) m.fail("paper", "expected a map of controller: value", describeNode(n));
+    ConfigMap values(n, kFile, m.keyPath("paper"));
+    for (const auto& kv : n) out[kv.first.Scalar()] = values.number(kv.first.Scalar());
+    values.finish();
+    return out;
+  };
+  for (ConfigMap& t : root.mapList("tables", 1)) {
+    PaperTable table;
+    table.id = t.string("id");
+    table.title = t.string("title");
+    table.scenario = t.string("scenario");
+    table.label = t.string("label");
+    for (ConfigMap& c : t.mapList("columns", 1)) {
+      PaperColumn col;
+      col.title = c.string("title");
+      col.metric = c.string("metric");
+      col.higher_is_better = c.boolean("higher_is_better", false);
+      col.note = c.string("note");
+      col.paper = controllerValues(c);
+      c.finish();
+      table.columns.push_back(std::move(col));
+    }
+    t.finish();
+    d.tables.push_back(std::move(table));
+  }
+  for (ConfigMap& s : root.mapList("sweeps")) {
+    PaperSweep sweep;
+    sweep.id = s.string("id");
+    sweep.title = s.string("title");
+    sweep.key = s.string("key");
+    sweep.scenario = s.string("scenario");
+    sweep.controller = s.string("controller");
+    sweep.note = s.string("note");
+    for (ConfigMap& r : s.mapList("rows", 1)) {
+      PaperSweepRow row;
+      row.value = r.string("value");
+      row.time_ms = r.nonNegative("time_ms");
+      row.error_m = r.nonNegative("error_m");
+      r.finish();
+      sweep.rows.push_back(row);
+    }
+    s.finish();
+    d.sweeps.push_back(std::move(sweep));
+  }
+  {
+    ConfigMap md = root.map("max_deviation");
+    d.max_deviation_scenario = md.string("scenario");
+    const YAML::Node segs = md.node("segments");
+    ConfigMap segments(segs, kFile, "max_deviation.segments");
+    for (const auto& kv : segs) {
+      ConfigMap seg = segments.map(kv.first.Scalar());
+      for (const auto& c : kv.second) d.max_deviation[kv.first.Scalar()][c.first.Scalar()] = seg.number(c.first.Scalar());
+      seg.finish();
+    }
+    segments.finish();
+    md.finish();
+  }
+  root.finish();
+  return d;
+}
+
+void appendValues(std::ostringstream& o, const std::map<std::string, double>& values) {
+  o << "{";
+  bool first = true;
+  for (const auto& [k, v] : values) {
+    o << (first ? "" : ", ") << jsonString(k) << ": " << formatNumber(v);
+    first = false;
+  }
+  o << "}";
+}
+
+std::string paperJson() {
+  const PaperData& d = paperData();
+  std::ostringstream o;
+  o << "{\n    \"source\": " << jsonString(d.source) << ",\n    \"tables\": [";
+  for (std::size_t i = 0; i < d.tables.size(); ++i) {
+    const PaperTable& t = d.tables[i];
+    o << (i ? "," : "") << "\n      {\"id\": " << jsonString(t.id) << ", \"title\": " << jsonString(t.title)
+      << ", \"scenario\": " << jsonString(t.scenario) << ", \"label\": " << jsonString(t.label) << ", \"columns\": [";
+    for (std::size_t j = 0; j < t.columns.size(); ++j) {
+      const PaperColumn& c = t.columns[j];
+      o << (j ? "," : "") << "\n        {\"title\": " << jsonString(c.title) << ", \"metric\": " << jsonString(c.metric)
+        << ", \"higher_is_better\": " << (c.higher_is_better ? "true" : "false") << ", \"note\": " << jsonString(c.note)
+        << ", \"paper\": ";
+      appendValues(o, c.paper);
+      o << "}";
+    }
+    o << "]}";
+  }
+  o << "],\n    \"sweeps\": [";
+  for (std::size_t i = 0; i < d.sweeps.size(); ++i) {
+    const PaperSweep& s = d.sweeps[i];
+    o << (i ? "," : "") << "\n      {\"id\": " << jsonString(s.id) << ", \"title\": " << jsonString(s.title)
+      << ", \"key\": " << jsonString(s.key) << ", \"scenario\": " << jsonString(s.scenario)
+      << ", \"controller\": " << jsonString(s.controller) << ", \"note\": " << jsonString(s.note) << ", \"rows\": [";
+    for (std::size_t j = 0; j < s.rows.size(); ++j) {
+      o << (j ? ", " : "") << "{\"value\": " << jsonString(s.rows[j].value)
+        << ", \"time_ms\": " << formatNumber(s.rows[j].time_ms) << ", \"error_m\": " << formatNumber(s.rows[j].error_m)
+        << "}";
+    }
+    o << "]}";
+  }
+  o << "],\n    \"max_deviation\": {\"scenario\": " << jsonString(d.max_deviation_scenario) << ", \"segments\": {";
+  bool first = true;
+  for (const auto& [seg, values] : d.max_deviation) {
+    o << (first ? "" : ", ") << jsonString(seg) << ": ";
+    appendValues(o, values);
+    first = false;
+  }
+  o << "}}\n  }";
+  return o.str();
+}
+
+template <class T, class F>
+std::string jsonList(const std::vector<T>& items, F each) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + each(items[i]);
+  return out + "]";
+}
+
+}  // namespace
+
+const PaperData& paperData() {
+  static const PaperData data = parse();
+  return data;
+}
+
+std::string controllerInfoJson(const std::string& controller) {
+  const ControllerSpec* s = findController(controller);
+  if (!s) return "null";
+  return std::string("{\"name\": ") + jsonString(s->name) + ", \"display_name\": " + jsonString(s->display_name) +
+         ", \"level\": " + jsonString(toString(s->level)) + ", \"rate\": " + jsonString(toString(s->rate)) + "}";
+}
+
+std::string manifestJson(const ManifestBatch& b) {
+  std::ostringstream o;
+  o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"controllers\": [";
+  const auto& reg = controllerRegistry();
+  for (std::size_t i = 0; i < reg.size(); ++i) {
+    const ControllerSpec& s = reg[i];
+    o << (i ? "," : "") << "\n    {\"name\": " << jsonString(s.name) << ", \"display_name\": " << jsonString(s.display_name)
+      << ", \"summary\": " << jsonString(s.summary) << ", \"level\": " << jsonString(toString(s.level))
+      << ", \"rate\": " << jsonString(toString(s.rate)) << ", \"flies_reference\": " << (s.flies_reference ? "true" : "false")
+      << "}";
+  }
+  auto str = [](const std::string& x) { return jsonString(x); };
+  o << "\n  ],\n  \"batch\": {\"command\": " << jsonString(b.command) << ", \"scenarios\": " << jsonList(b.scenarios, str)
+    << ", \"controllers\": " << jsonList(b.controllers, str)
+    << ", \"seeds\": " << jsonList(b.seeds, [](std::uint64_t s) { return std::to_string(s); }) << "},\n  \"sweep\": ";
+  if (b.sweep_key) {
+    o << "{\"key\": " << jsonString(*b.sweep_key) << ", \"values\": " << jsonList(b.sweep_values, str)
+      << ", \"scenario\": " << jsonString(b.scenarios.empty() ? "" : b.scenarios.front()) << "}";
+  } else {
+    o << "null";
+  }
+  o << ",\n  \"paper\": " << paperJson() << "\n}\n";
+  return o.str();
+}
+
+}  // namespace y6sim
