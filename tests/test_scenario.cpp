@@ -94,7 +94,7 @@ TEST(Scenario, PaperScenariosLoad) {
 
 struct BadScenario {
   const char* file;
-  const char* message;  ///< expected text after "<path>:"
+  const char* message;  ///< expected text after "<path>:"; {controllers}: the registry's names
 };
 void PrintTo(const BadScenario& b, std::ostream* os) { *os << b.file; }
 
@@ -114,6 +114,10 @@ TEST_P(ScenarioRejects, WithFileLineAndKey) {
   for (std::size_t at = expected.find(rel); at != std::string::npos; at = expected.find(rel, at + 1)) {
     expected.replace(at, rel.size(), test::sourcePath(rel));
     at += test::sourcePath(rel).size() - rel.size();
+  }
+  const std::string names = "{controllers}";
+  if (const std::size_t at = expected.find(names); at != std::string::npos) {
+    expected.replace(at, names.size(), controllerNameList());
   }
   EXPECT_EQ(got, path + ":" + expected);
 }
@@ -141,7 +145,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_syntax_error.yaml", "7:5: YAML syntax error: end of sequence flow not found"},
         BadScenario{"bad_trajectory_kind.yaml", "19:13: trajectory.elements[1].kind: must be one of hover, line, polyline, zigzag, circle, got 'spiral'"},
         BadScenario{"bad_typo_top_key.yaml", "7:1: sede: unknown key"},
-        BadScenario{"bad_unknown_controller.yaml", "6:24: controllers: unknown controller (expected pid_fcu, pid_pos, ann_pd or open_loop), got 'lqr'"},
+        BadScenario{"bad_unknown_controller.yaml", "6:24: controllers: unknown controller (expected {controllers}), got 'lqr'"},
         BadScenario{"bad_unknown_top_key.yaml", "8:1: colour: unknown key"},
         BadScenario{"bad_vehicle_override_mass.yaml", "9:12: vehicle.mass_kg: must be positive, got '0'"},
         BadScenario{"bad_wind_negative.yaml", "9:14: wind.speed_m_s: must not be negative, got '-2.0'"},
