@@ -47,10 +47,10 @@ struct StepBound {
 // Stated bounds, from the measured responses with the tuned paper gains (docs/controllers.md) plus
 // margin: pid_fcu 4.48 s / 0.48 m; pid_pos 5.87 s / 0.67 m (k_i 1.0 1/s^3, the integral wound up
 // during the step and capped at 1.5 m/s^2; with the starting point k_i 0.3 it was 15.5 s / 0.81 m);
-// ann_pd 2.98 s / 0.02 m.
+// ann_pd 2.98 s / 0.02 m; se3 5.80 s / 0.68 m.
 std::optional<StepBound> stepBound(const std::string& c) {
   static const std::map<std::string, StepBound> bounds{
-      {"pid_fcu", {6.0, 0.6}}, {"pid_pos", {7.5, 0.85}}, {"ann_pd", {4.5, 0.2}}};
+      {"pid_fcu", {6.0, 0.6}}, {"pid_pos", {7.5, 0.85}}, {"ann_pd", {4.5, 0.2}}, {"se3", {7.5, 0.85}}};
   const auto it = bounds.find(c);
   if (it == bounds.end()) return std::nullopt;
   return it->second;

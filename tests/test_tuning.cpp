@@ -149,6 +149,12 @@ std::optional<TuningBounds> statedBounds(const TuningCase& c) {
     if (ideal) return TuningBounds{0.01, {{{3.7, 0.07}, {3.7, 0.07}, {2.2, 0.15}}}, 0.05};
     return TuningBounds{0.27, {{{4.8, 0.15}, {6.2, 0.09}, {5.2, 0.10}}}, 0.23};
   }
+  if (c.controller == "se3") {
+    // ideal: x 5.80 s / 0.676 m, y 5.81 s / 0.676 m, z 4.62 s / 0.373 m, eight 0.031 m
+    // wind:  hover 0.193 m, x 5.32 s / 0.716 m, y 2.51 s / 0.094 m, z 2.97 s / 0.312 m, eight 0.176 m
+    if (ideal) return TuningBounds{0.01, {{{7.3, 0.85}, {7.3, 0.85}, {5.8, 0.47}}}, 0.06};
+    return TuningBounds{0.25, {{{6.7, 0.90}, {3.2, 0.15}, {3.8, 0.39}}}, 0.22};
+  }
   return std::nullopt;
 }
 

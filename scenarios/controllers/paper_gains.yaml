@@ -56,3 +56,18 @@ ann_pd:                     # k_p, k_d, tilt limit: pid_pos's (no pd: block): on
     e_scale_m: 1.0           # m (starting point, kept; with v_i = (1, 1) the inputs only gate
                              # the update)
     de_scale_m_s: 1.0        # m/s (starting point, kept)
+
+se3:                        # geometric SE(3) tracking (Lee et al. 2010), thrust + torques at 250 Hz
+  kp_xy: 2.0                 # 1/s^2 (pid_pos's starting point, kept)
+  kd_xy: 2.2                 # 1/s   (starting point, kept)
+  ki_xy: 1.0                 # 1/s^3; with 0.3 a 5 m step took 14.7 s to settle (slow integral
+                             # mode, as pid_pos's); 1.0 settles it in 5.8 s (tuning set, ideal)
+  kp_z: 4.0                  # 1/s^2 (starting point, kept)
+  kd_z: 3.0                  # 1/s   (starting point, kept)
+  ki_z: 1.0                  # 1/s^3 (starting point, kept)
+  integral_limit_xy_m_s2: 1.5  # as pid_pos: 5 m/s wind needs about 1.2 m/s^2
+  integral_limit_z_m_s2: 1.0
+  k_R: [144, 144, 25]        # 1/s^2 per unit inertia: attitude natural frequency 12 rad/s
+                             # (roll, pitch), 5 rad/s (yaw)
+  k_omega: [19, 19, 8]       # 1/s: damping ratio about 0.8
+  tilt_max_deg: 50.0
