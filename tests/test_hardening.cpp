@@ -2,9 +2,11 @@
 // and exit code, batches that keep every finished run, escaped CSV and JSON fields.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -129,20 +131,44 @@ TEST(CliHardening, ASecondWriterIntoTheSameOutIsRefusedAndAStaleLockIsReplaced) 
 
 TEST(CliHardening, AFailedWriteRemovesItsTemporaryFileAndSaysWhy) {
   const fs::path dir = workDir("full");
-  // Given a file-size limit far below one metrics JSON (the shell ignores SIGXFSZ, so the write
-  // fails with EFBIG as on a full disk), when compare writes its files
+  // Given a file-size limit below the batch's manifest (the shell ignores SIGXFSZ, so the write
+  // fails with EFBIG as on a full disk), when compare writes it before any flight
   const CliResult r = runCli("compare " + kBase + " --controllers pid_pos --out " + (dir / "out").string(), dir,
                              "trap \"\" XFSZ; ulimit -f 1; ");
-  // Then it exits 1 naming each file and the reason, and leaves no temporary file behind.
+  // Then it exits 1 naming the file and the reason, and leaves no temporary file behind.
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("error: cannot write " + (dir / "out/runs/base/pid_pos_seed4.json").string() + ": File too large"),
-            std::string::npos)
-      << r.err;
+  EXPECT_EQ(r.err, "error: cannot write " + (dir / "out/manifest.json").string() + ": File too large\n");
   for (const auto& e : fs::recursive_directory_iterator(dir / "out")) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
   }
-  // The small aggregate files still fit under the limit and are written.
-  EXPECT_TRUE(fs::exists(dir / "out" / "tables.md"));
+  fs::remove_all(dir);
+}
+
+TEST(BatchHardening, AFileThatCannotBeWrittenIsReportedAndTheBatchGoesOn) {
+  const fs::path dir = workDir("batch_full");
+  // Given a per-run writer whose files exceed the process's file-size limit
+  rlimit old{};
+  ::getrlimit(RLIMIT_FSIZE, &old);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit small = old;
+  small.rlim_cur = 1024;
+  ::setrlimit(RLIMIT_FSIZE, &small);
+  const Scenario sc = loadScenario(kBase, {parseOverride("duration_s=0.1")});
+  const std::vector<BatchJob> jobs{{&sc, "pid_pos", 1, ""}, {&sc, "pid_pos", 2, ""}};
+  BatchReport report;
+  const std::vector<RunRecord> records = finishedOnly(runBatch(
+      jobs, 1,
+      [&dir](std::size_t i, const RunRecord&) {
+        writeFileAtomic((dir / ("run" + std::to_string(i) + ".json")).string(), std::string(4096, 'x'));
+      },
+      nullptr, nullptr, &report));
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  // Then both runs finish, each failure is reported with its reason, and no temporary file stays.
+  EXPECT_EQ(records.size(), 2u);
+  ASSERT_EQ(report.errors.size(), 2u);
+  EXPECT_EQ(report.errors[0], "cannot write " + (dir / "run0.json").string() + ": File too large");
+  EXPECT_TRUE(fs::is_empty(dir));
   fs::remove_all(dir);
 }
 
