@@ -32,12 +32,44 @@ Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W
 
 void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                      const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot) {
+  const RotorArray omega = Eigen::Map<const RotorArray>(x + sx::kRotor);
+  rigidBodyDerivative(p, g, x, omega, wind_W, xdot);
+  // Motors: first-order lag toward the clamped command, faster spinning up than down.
+  for (int i = 0; i < kNumRotors; ++i) {
+    const double target = std::clamp(omega_cmd_rad_s[i], p.omega_min_rad_s, p.omega_max_rad_s);
+    const double err = target - omega[i];
+    xdot[sx::kRotor + i] = err / (err > 0.0 ? p.tau_up_s : p.tau_down_s);
+  }
+}
+
+RotorLag::RotorLag(const VehicleParams& p, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s)
+    : inv_tau_up_(1.0 / p.tau_up_s), inv_tau_down_(1.0 / p.tau_down_s) {
+  for (int i = 0; i < kNumRotors; ++i) {
+    target_rad_s_[i] = std::clamp(omega_cmd_rad_s[i], p.omega_min_rad_s, p.omega_max_rad_s);
+    offset_rad_s_[i] = omega0_rad_s[i] - target_rad_s_[i];
+    // The same rule as the lag equation: err = target - Omega > 0 spins up.
+    spinning_up_[i] = offset_rad_s_[i] < 0.0 ? 1.0 : 0.0;
+  }
+}
+
+RotorArray RotorLag::speedsAfter(double elapsed_s) const {
+  // Two time constants only: two exponentials per call whatever the number of rotors.
+  const double decay_up = std::exp(-elapsed_s * inv_tau_up_);
+  const double decay_down = std::exp(-elapsed_s * inv_tau_down_);
+  RotorArray out;
+  for (int i = 0; i < kNumRotors; ++i) {
+    const double decay = spinning_up_[i] != 0.0 ? decay_up : decay_down;
+    out[i] = target_rad_s_[i] + offset_rad_s_[i] * decay;
+  }
+  return out;
+}
+
+void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
+                         const RotorArray& omega, const Eigen::Vector3d& wind_W, double* xdot) {
   const double qw = x[sx::kQ], qx = x[sx::kQ + 1], qy = x[sx::kQ + 2], qz = x[sx::kQ + 3];
   const double wx = x[sx::kOmega], wy = x[sx::kOmega + 1], wz = x[sx::kOmega + 2];
 
   // Rotor forces and the wrench of eq. (1)-(2).
-  RotorArray omega;
-  for (int i = 0; i < kNumRotors; ++i) omega[i] = x[sx::kRotor + i];
   const RotorArray force = rotorForces(p, g, omega);
   const Wrench w = wrenchFromRotorForces(p, g, force);
 
@@ -69,13 +101,6 @@ void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const doubl
   xdot[sx::kOmega] = (w.torque_B.x() - (wy * I.z() * wz - wz * I.y() * wy)) / I.x();
   xdot[sx::kOmega + 1] = (w.torque_B.y() - (wz * I.x() * wx - wx * I.z() * wz)) / I.y();
   xdot[sx::kOmega + 2] = (w.torque_B.z() - (wx * I.y() * wy - wy * I.x() * wx)) / I.z();
-
-  // Motors: first-order lag toward the clamped command, faster spinning up than down.
-  for (int i = 0; i < kNumRotors; ++i) {
-    const double target = std::clamp(omega_cmd_rad_s[i], p.omega_min_rad_s, p.omega_max_rad_s);
-    const double err = target - omega[i];
-    xdot[sx::kRotor + i] = err / (err > 0.0 ? p.tau_up_s : p.tau_down_s);
-  }
 }
 
 StateVector hoverState(const VehicleParams& p, const Eigen::Vector3d& p_W, double yaw_rad) {

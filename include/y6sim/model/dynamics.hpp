@@ -28,6 +28,7 @@ constexpr int kQ = 6;       ///< q_WB (w, x, y, z)
 constexpr int kOmega = 10;  ///< omega_B (rad/s)
 constexpr int kRotor = 13;  ///< Omega_1..6 (rad/s)
 constexpr int kSize = 19;
+constexpr int kRigidSize = 13;  ///< the rigid-body prefix p, v, q, omega (the rotors follow it)
 }  // namespace sx
 
 using StateVector = Eigen::Matrix<double, sx::kSize, 1>;
@@ -54,6 +55,32 @@ RotorArray rotorForces(const VehicleParams& p, const RotorGeometry& g, const Rot
 /// exactly unit: the rotation is taken from q / |q|.
 void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                      const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot);
+
+/// d/dt of the rigid-body prefix (the first sx::kRigidSize entries) of the state, for given rotor
+/// speeds `omega_rad_s`: the rotor forces enter through the speeds only, so this is the truth
+/// model without the motor lag. `x` and `xdot` point to 13 doubles; q need not be exactly unit.
+void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
+                         const RotorArray& omega_rad_s, const Eigen::Vector3d& wind_W, double* xdot);
+
+/// The motor lag over one zero-order-hold interval in closed form. With the command held, each
+/// rotor relaxes exponentially toward its clamped command, Omega_i(t0 + s) = target_i +
+/// (Omega_i(t0) - target_i) exp(-s / tau_i), and the sign of target_i - Omega_i never changes
+/// inside the interval, so tau_i (tau_up when spinning up, else tau_down) is fixed at its start:
+/// this is the exact solution of the lag equation in `stateDerivative`.
+class RotorLag final {
+ public:
+  /// Starts the interval with speeds `omega0_rad_s` and the held command `omega_cmd_rad_s`.
+  RotorLag(const VehicleParams& p, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s);
+  /// Rotor speeds a time `elapsed_s` >= 0 after the start of the interval (rad/s).
+  RotorArray speedsAfter(double elapsed_s) const;
+
+ private:
+  RotorArray target_rad_s_;          ///< clamped command (rad/s)
+  RotorArray offset_rad_s_;          ///< Omega_i(t0) - target_i (rad/s)
+  RotorArray spinning_up_;           ///< 1 where the rotor spins up (tau_up), 0 where it slows (tau_down)
+  double inv_tau_up_ = 0.0;          ///< 1 / tau_up (1/s)
+  double inv_tau_down_ = 0.0;        ///< 1 / tau_down (1/s)
+};
 
 /// Aerodynamic drag force in W (N) for air-relative velocity v_rel_W, body axis z_B (unit, in W)
 /// and summed rotor speed (rad/s).

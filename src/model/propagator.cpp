@@ -1,0 +1,51 @@
+#include "y6sim/model/propagator.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "y6sim/config/config.hpp"
+
+namespace y6sim {
+
+Eigen::Vector3d WindRamp::at(double t_s) const {
+  const double span = t_end_s - t_start_s;
+  if (!(span > 0.0)) return start_W;
+  const double s = (t_s - t_start_s) / span;
+  return start_W + s * (end_W - start_W);
+}
+
+WindRamp WindRamp::constant(double t_start_s, double t_end_s, const Eigen::Vector3d& wind_W) {
+  return WindRamp{t_start_s, t_end_s, wind_W, wind_W};
+}
+
+TruthPropagator::TruthPropagator(const VehicleParams& p, const IntegratorOptions& options, double t0_s,
+                                 const StateVector& x0)
+    : params_(p),
+      geometry_(makeGeometry(p)),
+      x_(x0),
+      t_s_(t0_s),
+      lag_(p, x0.segment<kNumRotors>(sx::kRotor), x0.segment<kNumRotors>(sx::kRotor)),
+      wind_(WindRamp::constant(t0_s, t0_s, Eigen::Vector3d::Zero())) {
+  integrator_ = makeIntegrator(options, sx::kRigidSize, [this](double t, const double* x, double* xdot) {
+    rigidBodyDerivative(params_, geometry_, x, lag_.speedsAfter(t - wind_.t_start_s), wind_.at(t), xdot);
+  });
+  integrator_->reset(t0_s, x_.data());
+}
+
+void TruthPropagator::advance(const RotorArray& omega_cmd_rad_s, const WindRamp& wind) {
+  if (wind.t_start_s != t_s_ || !(wind.t_end_s > wind.t_start_s)) {
+    throw std::invalid_argument("TruthPropagator::advance: the wind ramp [" + numberText(wind.t_start_s) + ", " +
+                                numberText(wind.t_end_s) + "] s must start at the current time " +
+                                numberText(t_s_) + " s and have a positive length");
+  }
+  lag_ = RotorLag(params_, x_.segment<kNumRotors>(sx::kRotor), omega_cmd_rad_s);
+  wind_ = wind;
+  integrator_->advanceTo(wind.t_end_s);
+  const double* rigid = integrator_->state();
+  for (int i = 0; i < sx::kRigidSize; ++i) x_[i] = rigid[i];
+  x_.segment<kNumRotors>(sx::kRotor) = lag_.speedsAfter(wind.t_end_s - wind.t_start_s);
+  t_s_ = wind.t_end_s;
+}
+
+}  // namespace y6sim
