@@ -8,6 +8,7 @@
 #include "y6sim/model/dynamics.hpp"
 #include "y6sim/model/integrator.hpp"
 #include "y6sim/model/mixer.hpp"
+#include "y6sim/model/propagator.hpp"
 
 namespace y6sim {
 namespace {
@@ -80,6 +81,78 @@ void BM_OpenLoop60s(benchmark::State& state) {
 }
 // Args: {method 0 = CVODE / 1 = RK4, CVODE first step after each reset in units of 0.1 ms (0 = estimated)}.
 BENCHMARK(BM_OpenLoop60s)->Args({0, 0})->Args({0, 2})->Args({1, 0})->Unit(benchmark::kMillisecond);
+
+/// The bounded 10 s open-loop manoeuvre of tests/test_integrator.cpp (hover trim plus 250 Hz
+/// zero-order-hold doublets and a collective pulse), flown at the integrator tolerances `o`:
+/// method 0 is the pre-issue-13 scheme (19 states, CVODE re-initialised at every tick after
+/// re-normalising q), method 1 the TruthPropagator (rotors in closed form, CVODE continued).
+StateVector flyManoeuvre(int method, const IntegratorOptions& o, long* steps) {
+  const VehicleParams p = benchVehicle();
+  const RotorGeometry g = makeGeometry(p);
+  const Mixer mixer(p);
+  auto command = [&](double t) {
+    Wrench w;
+    w.thrust_N = p.mass_kg * p.gravity_m_s2 * (1.0 + 0.15 * std::sin(0.9 * t));
+    w.torque_B = Eigen::Vector3d(0.02 * std::sin(2.1 * t), 0.015 * std::sin(1.3 * t + 0.4), 0.05 * std::sin(0.7 * t));
+    return mixer.allocate(w).omega_cmd_rad_s;
+  };
+  const double tick = 0.004;
+  const StateVector x0 = hoverState(p, Eigen::Vector3d(0, 0, 50));
+  IntegratorOptions io = o;
+  io.initial_step_s = tick / 20.0;  // as the closed loop
+  if (method == 1) {
+    TruthPropagator prop(p, io, 0.0, x0);
+    for (int k = 0; k < 2500; ++k) prop.advance(command(k * tick), WindRamp::constant(k * tick, (k + 1) * tick, Eigen::Vector3d::Zero()));
+    *steps = prop.stats().steps;
+    return prop.state();
+  }
+  StateVector x = x0;
+  RotorArray cmd;
+  auto integ = makeIntegrator(io, sx::kSize, [&](double, const double* s, double* sdot) {
+    stateDerivative(p, g, s, cmd, Eigen::Vector3d::Zero(), sdot);
+  });
+  for (int k = 0; k < 2500; ++k) {
+    cmd = command(k * tick);
+    normalizeQuaternion(x);
+    integ->reset(k * tick, x.data());
+    integ->advanceTo((k + 1) * tick);
+    std::copy(integ->state(), integ->state() + sx::kSize, x.data());
+  }
+  *steps = integ->stats().steps;
+  return x;
+}
+
+/// Accuracy of CVODE at the default tolerances (IntegratorOptions) on the manoeuvre, against the
+/// same scheme at rtol = atol = 1e-12: position error (m), attitude error (rad, the angle of
+/// q_ref^-1 q) and steps per 4 ms tick. Arg: the scheme (0 before issue 13, 1 now).
+void BM_OpenLoopAccuracy(benchmark::State& state) {
+  const int method = static_cast<int>(state.range(0));
+  IntegratorOptions tight;
+  tight.rel_tol = 1e-12;
+  tight.abs_tol = 1e-12;
+  tight.max_steps = 1000000;
+  IntegratorOptions defaults;
+  if (method == 0) {  // the defaults before issue 13
+    defaults.rel_tol = 1e-6;
+    defaults.abs_tol = 1e-8;
+  }
+  long steps_ref = 0, steps = 0;
+  const StateVector ref = flyManoeuvre(method, tight, &steps_ref);
+  StateVector x;
+  for (auto _ : state) {
+    x = flyManoeuvre(method, defaults, &steps);
+    benchmark::DoNotOptimize(x.data());
+  }
+  const Eigen::Quaterniond q = quaternionOf(x).normalized(), q_ref = quaternionOf(ref).normalized();
+  state.counters["position_error_m"] = (x.segment<3>(sx::kP) - ref.segment<3>(sx::kP)).norm();
+  state.counters["attitude_error_rad"] = q_ref.angularDistance(q);
+  state.counters["steps_per_tick"] = static_cast<double>(steps) / 2500.0;
+  state.counters["rtol"] = defaults.rel_tol;
+  state.counters["atol"] = defaults.abs_tol;
+  state.SetLabel(method == 0 ? "19 states, CVODE re-initialised per tick, rtol 1e-6 atol 1e-8"
+                             : "TruthPropagator, CVODE continued, default tolerances");
+}
+BENCHMARK(BM_OpenLoopAccuracy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace y6sim

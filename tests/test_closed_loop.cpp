@@ -25,6 +25,7 @@ SimulationSetup idealSetup(const std::string& controller, const std::vector<Conf
   s.integrator.rel_tol = 1e-6;
   s.integrator.abs_tol = 1e-8;
   s.rates.log_hz = 0.0;
+  s.record_truth = true;  // the tests read the per-tick truth
   return s;
 }
 
@@ -185,6 +186,7 @@ TEST(ClosedLoop, AllControllersFinishA30sCircleInDrydenWindWithRtkGps) {
   const Scenario sc = loadScenario(test::sourcePath("scenarios/circle.yaml"));
   for (const std::string name : {"pid_fcu", "pid_pos", "ann_pd"}) {
     SimulationSetup s = setupFor(sc, name, 3);
+    s.record_truth = true;  // the tests read the per-tick truth
     s.rates.log_hz = 0.0;
     s.trajectory = makeCircle(Eigen::Vector3d(0, 0, 10), 2.0, 1.0, 30.0 / (4.0 * M_PI), 0.0);
     const RunResult r = runSimulation(s);

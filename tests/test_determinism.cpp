@@ -137,6 +137,52 @@ TEST(Golden, PaperScenarioMetricsStayInTheirBands) {
   EXPECT_GT(checked, 100u);
 }
 
+/// CVODE at the scenario tolerances against RK4 at 1 ms, both continuing across ticks on the
+/// same truth propagator: RK4 at 1 ms is within 1e-8 relative of a 1e-10 CVODE reference on these
+/// flights (docs/models.md), so the band (the golden one: 0.1 % + 0.0005 in the metric's unit)
+/// measures CVODE's integration error at its tolerances.
+TEST(Integrators, CvodeAndRk4MetricsAgreeOnThePaperScenarios) {
+  std::vector<std::unique_ptr<Scenario>> scenarios;
+  for (const char* name : {"zigzag_line", "zigzag", "circle"}) {
+    scenarios.push_back(std::make_unique<Scenario>(loadScenario(test::sourcePath(std::string("scenarios/") + name + ".yaml"))));
+    scenarios.push_back(std::make_unique<Scenario>(loadScenario(
+        test::sourcePath(std::string("scenarios/") + name + ".yaml"), {{"integrator.method", "rk4"}})));
+  }
+  std::vector<BatchJob> jobs;
+  for (const auto& sc : scenarios) {
+    for (const char* c : {"pid_fcu", "pid_pos", "ann_pd"}) {
+      for (std::uint64_t seed : {1, 2}) jobs.push_back({sc.get(), c, seed, ""});
+    }
+  }
+  const std::vector<RunRecord> records = runBatch(jobs, 0);
+  const std::size_t half = records.size() / 2;
+  std::size_t checked = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < records.size(); i += 12) {
+    for (std::size_t j = 0; j < 6; ++j) {
+      const RunRecord& cv = records[i + j];
+      const RunRecord& rk = records[i + 6 + j];
+      ASSERT_EQ(cv.status, RunStatus::kCompleted) << cv.scenario << " " << cv.controller << " seed " << cv.seed;
+      ASSERT_EQ(rk.status, RunStatus::kCompleted) << rk.scenario << " " << rk.controller << " seed " << rk.seed;
+      ASSERT_EQ(cv.metrics.size(), rk.metrics.size());
+      for (std::size_t k = 0; k < cv.metrics.size(); ++k) {
+        for (const char* m : {"euclidean", "mae", "std", "contour", "max_speed", "max_accel", "max_tilt_deg"}) {
+          const double a = metricValue(cv.metrics[k].m, m), b = metricValue(rk.metrics[k].m, m);
+          if (std::isnan(a) && std::isnan(b)) continue;
+          const double band = 0.001 * std::abs(b) + 0.0005;
+          worst = std::max(worst, std::abs(a - b) / band);
+          EXPECT_LE(std::abs(a - b), band) << cv.scenario << " / " << cv.controller << " / seed " << cv.seed << " / "
+                                          << cv.metrics[k].segment << ": " << m << " CVODE " << a << ", RK4 " << b;
+          ++checked;
+        }
+      }
+    }
+  }
+  std::printf("CVODE against RK4 1 ms: worst difference %.3f of the band over %zu metrics\n", worst, checked);
+  EXPECT_EQ(half, 18u);
+  EXPECT_GT(checked, 300u);
+}
+
 }  // namespace
 }  // namespace y6sim
 

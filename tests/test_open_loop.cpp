@@ -18,6 +18,7 @@ SimulationSetup openLoopSetup(std::shared_ptr<const RotorCommandSchedule> schedu
   s.estimator.mode = EstimatorMode::kTruth;
   s.rates.log_hz = 0.0;
   s.trajectory = makeHover(Eigen::Vector3d(0, 0, 20), duration);
+  s.record_truth = true;  // the tests read the per-tick truth
   return s;
 }
 

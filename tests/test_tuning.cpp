@@ -55,6 +55,7 @@ SimulationSetup tuningSetup(const TuningCase& c) {
   s.integrator.rel_tol = 1e-6;
   s.integrator.abs_tol = 1e-8;
   s.rates.log_hz = 0.0;
+  s.record_truth = true;  // the tests read the per-tick truth
   if (c.conditions == Conditions::kIdeal) {
     s.gps = gpsPreset("ideal");
     s.estimator.mode = EstimatorMode::kTruth;

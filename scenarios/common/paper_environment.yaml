@@ -20,7 +20,7 @@ rates:
   log_hz: 50
 integrator:
   method: cvode
-  rel_tol: 1.0e-6
-  abs_tol: 1.0e-8
+  rel_tol: 1.0e-5
+  abs_tol: 1.0e-6
 metrics:
   sample_rate_hz: 50

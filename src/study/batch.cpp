@@ -18,6 +18,14 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
                         RunResult* result, bool keep_series) {
   SimulationSetup setup = setupFor(scenario, controller, seed);
   if (!keep_series) setup.rates.log_hz = 0.0;
+  const Trajectory& traj = *setup.trajectory;
+  // Metrics online from metrics_start_s on (the settling into the wind at the start is excluded).
+  MetricsSetup ms;
+  for (const auto& s : traj.segments()) ms.segments.push_back({s.name, s.t_start_s, s.t_end_s});
+  ms.path_polyline = traj.pathPolyline(0.05);
+  ms.sample_rate_hz = scenario.metrics_rate_hz;
+  ms.start_s = scenario.metrics_start_s;
+  setup.metrics = std::move(ms);
   const auto t0 = std::chrono::steady_clock::now();
   RunResult run = runSimulation(setup);
   RunRecord r;
@@ -30,19 +38,7 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.end_time_s = run.end_time_s;
   r.integrator_stats = run.integrator_stats;
   r.controller_ms_per_update = run.controller_updates > 0 ? run.controller_wall_ns * 1e-6 / run.controller_updates : 0.0;
-
-  const Trajectory& traj = *setup.trajectory;
-  std::vector<MetricSegment> segments;
-  for (const auto& s : traj.segments()) segments.push_back({s.name, s.t_start_s, s.t_end_s});
-  // Metrics from metrics_start_s on (the settling into the wind at the start is excluded).
-  const auto first = static_cast<std::size_t>(
-      std::lower_bound(run.t_s.begin(), run.t_s.end(), scenario.metrics_start_s - 1e-9) - run.t_s.begin());
-  auto tail = [first](const auto& v) { return std::vector<typename std::decay_t<decltype(v)>::value_type>(
-                                            v.begin() + static_cast<std::ptrdiff_t>(std::min(first, v.size())), v.end()); };
-  const std::vector<double> t_s = tail(run.t_s), tilt = tail(run.tilt_deg);
-  const std::vector<Eigen::Vector3d> p = tail(run.p_W), p_ref = tail(run.p_ref_W), v = tail(run.v_W);
-  const FlightSamples flight{t_s, p, p_ref, v, tilt};
-  r.metrics = computeMetrics(flight, segments, traj.pathPolyline(0.05), scenario.metrics_rate_hz);
+  r.metrics = run.metrics;
   r.segments = traj.segments();
   r.metrics_start_s = scenario.metrics_start_s;
   if (result) *result = std::move(run);

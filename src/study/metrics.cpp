@@ -28,6 +28,50 @@ double squaredDistanceToBox(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
   return outside.squaredNorm();
 }
 
+/// Welford's update of a running mean and sum of squared deviations with the n-th value x.
+void welford(double x, double n, double& mean, double& m2) {
+  const double d = x - mean;
+  mean += d / n;
+  m2 += d * (x - mean);
+}
+
+/// Linear interpolation (1 - w) a + w b, the one formula of the resampling.
+template <typename T>
+T lerpOf(const T& a, const T& b, double w) {
+  return (1.0 - w) * a + w * b;
+}
+
+/// |v_hi - v_lo| / ((hi - lo) / rate): the grid acceleration (m/s^2).
+double gridAccel(const Eigen::Vector3d& v_lo, const Eigen::Vector3d& v_hi, std::size_t steps, double rate_hz) {
+  return (v_hi - v_lo).norm() * rate_hz / static_cast<double>(steps);
+}
+
+/// Number of grid points t_first + j / rate up to t_last; the 1e-9 of a grid step keeps the last
+/// sample when the span is a whole number of steps.
+std::size_t gridSize(double t_first_s, double t_last_s, double rate_hz) {
+  return static_cast<std::size_t>(std::floor((t_last_s - t_first_s) * rate_hz + 1e-9)) + 1;
+}
+
+void validateRate(double sample_rate_hz) {
+  if (!std::isfinite(sample_rate_hz) || sample_rate_hz <= 0.0) {
+    std::ostringstream m;
+    m << "computeMetrics: sample_rate_hz must be finite and > 0, got " << sample_rate_hz;
+    throw std::invalid_argument(m.str());
+  }
+}
+
+void validateSegments(const std::vector<MetricSegment>& segments) {
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const MetricSegment& s = segments[k];
+    if (!(s.t_end_s >= s.t_start_s)) {
+      std::ostringstream m;
+      m << "computeMetrics: segment " << k << " '" << s.name << "' ends at " << s.t_end_s
+        << " s before it starts at " << s.t_start_s << " s";
+      throw std::invalid_argument(m.str());
+    }
+  }
+}
+
 /// The truth samples interpolated onto the fixed-rate grid, over the whole run.
 struct Grid {
   double t_first_s = 0.0, t_last_s = 0.0;  ///< span of the used input samples (s)
@@ -49,11 +93,7 @@ std::size_t finitePrefix(const FlightSamples& f) {
 }
 
 void validateShape(const FlightSamples& f, const std::vector<MetricSegment>& segments, double sample_rate_hz) {
-  if (!std::isfinite(sample_rate_hz) || sample_rate_hz <= 0.0) {
-    std::ostringstream m;
-    m << "computeMetrics: sample_rate_hz must be finite and > 0, got " << sample_rate_hz;
-    throw std::invalid_argument(m.str());
-  }
+  validateRate(sample_rate_hz);
   const std::size_t n = f.t_s.size();
   const std::pair<const char*, std::size_t> sizes[] = {
       {"p_W", f.p_W.size()}, {"p_ref_W", f.p_ref_W.size()}, {"v_W", f.v_W.size()}, {"tilt_deg", f.tilt_deg.size()}};
@@ -65,15 +105,7 @@ void validateShape(const FlightSamples& f, const std::vector<MetricSegment>& seg
       throw std::invalid_argument(m.str());
     }
   }
-  for (std::size_t k = 0; k < segments.size(); ++k) {
-    const MetricSegment& s = segments[k];
-    if (!(s.t_end_s >= s.t_start_s)) {
-      std::ostringstream m;
-      m << "computeMetrics: segment " << k << " '" << s.name << "' ends at " << s.t_end_s
-        << " s before it starts at " << s.t_start_s << " s";
-      throw std::invalid_argument(m.str());
-    }
-  }
+  validateSegments(segments);
 }
 
 void validateTimes(const FlightSamples& f, std::size_t n_used) {
@@ -93,9 +125,7 @@ Grid resample(const FlightSamples& f, std::size_t n, const std::vector<Eigen::Ve
   if (n == 0) return g;
   g.t_first_s = f.t_s.front();
   g.t_last_s = f.t_s[n - 1];
-  // The 1e-9 of a grid step keeps the last sample when the span is a whole number of steps.
-  const std::size_t n_grid =
-      static_cast<std::size_t>(std::floor((g.t_last_s - g.t_first_s) * rate_hz + 1e-9)) + 1;
+  const std::size_t n_grid = gridSize(g.t_first_s, g.t_last_s, rate_hz);
 
   std::vector<Eigen::Vector3d> p_W(n_grid), v_W(n_grid);
   g.t_s.resize(n_grid);
@@ -110,7 +140,7 @@ Grid resample(const FlightSamples& f, std::size_t n, const std::vector<Eigen::Ve
     // Repeated times are skipped by the loop above, so the interval has a positive length.
     const double w = i + 1 < n ? std::clamp((t_query - f.t_s[i]) / (f.t_s[i + 1] - f.t_s[i]), 0.0, 1.0) : 0.0;
     const std::size_t i1 = i + 1 < n ? i + 1 : i;
-    auto lerp = [w](const auto& a, const auto& b) -> std::decay_t<decltype(a)> { return (1.0 - w) * a + w * b; };
+    auto lerp = [w](const auto& a, const auto& b) { return lerpOf<std::decay_t<decltype(a)>>(a, b, w); };
     g.t_s[j] = t;
     p_W[j] = lerp(f.p_W[i], f.p_W[i1]);
     g.e_W[j] = p_W[j] - lerp(f.p_ref_W[i], f.p_ref_W[i1]);
@@ -133,7 +163,7 @@ Grid resample(const FlightSamples& f, std::size_t n, const std::vector<Eigen::Ve
     for (std::size_t j = 0; j < n_grid; ++j) {
       const std::size_t lo = j == 0 ? 0 : j - 1;
       const std::size_t hi = j + 1 < n_grid ? j + 1 : j;
-      g.accel_m_s2[j] = (v_W[hi] - v_W[lo]).norm() * rate_hz / static_cast<double>(hi - lo);
+      g.accel_m_s2[j] = gridAccel(v_W[lo], v_W[hi], hi - lo, rate_hz);
     }
   }
   return g;
@@ -171,13 +201,11 @@ Metrics metricsOver(const Grid& g, std::size_t j0, std::size_t j1, double durati
   m.euclidean_m = sum_norm / count;
   m.rmse_m = std::sqrt(sum_sq / count);
   m.mae_m = sum_l1 / count;
-  // Population standard deviation, two-pass so that a constant error gives exactly 0.
-  double sum_dev_sq = 0.0;
-  for (std::size_t j = j0; j < j1; ++j) {
-    const double d = g.e_W[j].norm() - m.euclidean_m;
-    sum_dev_sq += d * d;
-  }
-  m.std_m = std::sqrt(sum_dev_sq / count);
+  // Population standard deviation by Welford's update (one pass, so that OnlineMetrics can do
+  // the same; a constant error gives exactly 0).
+  double mean = 0.0, m2 = 0.0;
+  for (std::size_t j = j0; j < j1; ++j) welford(g.e_W[j].norm(), static_cast<double>(j - j0 + 1), mean, m2);
+  m.std_m = std::sqrt(m2 / count);
   m.contour_m = sum_contour / count;
   // std::max keeps its first argument against NaN: restore NaN where there is no path/accel.
   if (std::isnan(m.contour_m)) m.max_deviation_m = kNaN;
@@ -279,6 +307,139 @@ std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const st
     const double duration =
         n_used > 0 ? std::max(0.0, std::min(s.t_end_s, g.t_last_s) - std::max(s.t_start_s, g.t_first_s)) : 0.0;
     out.push_back({s.name, metricsOver(g, static_cast<std::size_t>(j0), static_cast<std::size_t>(j1), duration)});
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// OnlineMetrics
+
+OnlineMetrics::OnlineMetrics(std::vector<MetricSegment> segments, const std::vector<Eigen::Vector3d>& path_polyline,
+                             double sample_rate_hz)
+    : segments_(std::move(segments)), rate_hz_(sample_rate_hz), acc_(segments_.size() + 1) {
+  validateRate(sample_rate_hz);
+  validateSegments(segments_);
+  if (!path_polyline.empty()) distance_ = std::make_shared<const PolylineDistance>(path_polyline);
+}
+
+void OnlineMetrics::add(double t_s, const Eigen::Vector3d& p_W, const Eigen::Vector3d& p_ref_W,
+                        const Eigen::Vector3d& v_W, double tilt_deg) {
+  if (stopped_) return;
+  if (!std::isfinite(t_s) || !p_W.allFinite() || !p_ref_W.allFinite() || !v_W.allFinite() || !std::isfinite(tilt_deg)) {
+    stopped_ = true;  // computeMetrics uses only the leading run of finite samples
+    return;
+  }
+  const Sample next{t_s, p_W, p_ref_W, v_W, tilt_deg};
+  if (!have_sample_) {
+    have_sample_ = true;
+    t_first_s_ = t_s;
+    last_ = next;
+    return;
+  }
+  if (t_s < last_.t_s) {
+    std::ostringstream m;
+    m << "OnlineMetrics: sample at t = " << t_s << " s is before the previous one at " << last_.t_s
+      << " s; sample times must not decrease";
+    throw std::invalid_argument(m.str());
+  }
+  // Grid points in [t_last, t_s) lie between the last sample and this one (a repeated time has
+  // none: the later of equal samples is the one interpolated from, as in computeMetrics).
+  while (true) {
+    const double t = t_first_s_ + static_cast<double>(next_j_) / rate_hz_;
+    if (!(t < t_s)) break;
+    emitGridPoint(last_, next, t);
+  }
+  last_ = next;
+}
+
+void OnlineMetrics::emitGridPoint(const Sample& a, const Sample& b, double t_query) {
+  const double w = &a == &b ? 0.0 : std::clamp((t_query - a.t_s) / (b.t_s - a.t_s), 0.0, 1.0);
+  GridPoint g;
+  g.t_s = t_first_s_ + static_cast<double>(next_j_) / rate_hz_;
+  const Eigen::Vector3d p_W = lerpOf<Eigen::Vector3d>(a.p_W, b.p_W, w);
+  g.e_W = p_W - lerpOf<Eigen::Vector3d>(a.p_ref_W, b.p_ref_W, w);
+  const Eigen::Vector3d v_W = lerpOf<Eigen::Vector3d>(a.v_W, b.v_W, w);
+  g.speed_m_s = v_W.norm();
+  g.tilt_deg = lerpOf<double>(a.tilt_deg, b.tilt_deg, w);
+  g.contour_m = distance_ ? (*distance_)(p_W) : kNaN;
+  ++next_j_;
+  // The pending point's acceleration: central difference, one-sided at the start of the run.
+  if (has_pending_) {
+    const Eigen::Vector3d& v_lo = has_before_ ? before_v_W_ : pending_v_W_;
+    fold(pending_, gridAccel(v_lo, v_W, has_before_ ? 2 : 1, rate_hz_));
+    before_v_W_ = pending_v_W_;
+    has_before_ = true;
+  }
+  pending_ = g;
+  pending_v_W_ = v_W;
+  has_pending_ = true;
+}
+
+void OnlineMetrics::fold(const GridPoint& g, double accel_m_s2) {
+  auto take = [&](Accumulator& a) {
+    if (a.count == 0) {
+      a.max_contour = a.max_speed = a.max_accel = a.max_tilt = -kInf;
+      a.first_accel_nan = std::isnan(accel_m_s2);
+    }
+    ++a.count;
+    const double norm = g.e_W.norm();
+    a.sum_norm += norm;
+    a.sum_sq += g.e_W.squaredNorm();
+    a.sum_l1 += g.e_W.lpNorm<1>();
+    a.sum_contour += g.contour_m;
+    a.max_contour = std::max(a.max_contour, g.contour_m);
+    a.max_speed = std::max(a.max_speed, g.speed_m_s);
+    a.max_accel = std::max(a.max_accel, accel_m_s2);
+    a.max_tilt = std::max(a.max_tilt, g.tilt_deg);
+    welford(norm, static_cast<double>(a.count), a.mean_norm, a.m2_norm);
+  };
+  take(acc_[0]);
+  for (std::size_t k = 0; k < segments_.size(); ++k) {
+    if (g.t_s >= segments_[k].t_start_s && g.t_s < segments_[k].t_end_s) take(acc_[k + 1]);
+  }
+}
+
+void OnlineMetrics::finish() {
+  if (!have_sample_) return;
+  // The remaining grid points up to the last sample take its values (computeMetrics clamps the
+  // query time to the last sample).
+  const std::size_t n_grid = gridSize(t_first_s_, last_.t_s, rate_hz_);
+  while (next_j_ < n_grid) emitGridPoint(last_, last_, last_.t_s);
+  if (has_pending_) {
+    fold(pending_, has_before_ ? gridAccel(before_v_W_, pending_v_W_, 1, rate_hz_) : kNaN);
+    has_pending_ = false;
+  }
+}
+
+std::vector<SegmentMetrics> OnlineMetrics::result() const {
+  OnlineMetrics done = *this;  // finishing changes the state: work on a copy
+  done.finish();
+  auto metricsOf = [](const Accumulator& a, double duration_s) {
+    if (a.count == 0) return emptyMetrics(duration_s);
+    const double count = static_cast<double>(a.count);
+    Metrics m;
+    m.euclidean_m = a.sum_norm / count;
+    m.rmse_m = std::sqrt(a.sum_sq / count);
+    m.mae_m = a.sum_l1 / count;
+    m.std_m = std::sqrt(a.m2_norm / count);
+    m.contour_m = a.sum_contour / count;
+    m.max_deviation_m = std::isnan(m.contour_m) ? kNaN : a.max_contour;
+    m.max_speed_m_s = a.max_speed;
+    m.max_accel_m_s2 = a.first_accel_nan ? kNaN : a.max_accel;
+    m.max_tilt_deg = a.max_tilt;
+    m.duration_s = duration_s;
+    m.samples = a.count;
+    return m;
+  };
+  std::vector<SegmentMetrics> out;
+  out.reserve(segments_.size() + 1);
+  const double t_last = last_.t_s;
+  out.push_back({"whole", metricsOf(done.acc_[0], have_sample_ ? t_last - t_first_s_ : 0.0)});
+  for (std::size_t k = 0; k < segments_.size(); ++k) {
+    const MetricSegment& s = segments_[k];
+    const double duration =
+        have_sample_ ? std::max(0.0, std::min(s.t_end_s, t_last) - std::max(s.t_start_s, t_first_s_)) : 0.0;
+    out.push_back({s.name, metricsOf(done.acc_[k + 1], duration)});
   }
   return out;
 }

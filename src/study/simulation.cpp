@@ -9,6 +9,7 @@
 
 #include "y6sim/control/inner_loop.hpp"
 #include "y6sim/model/mixer.hpp"
+#include "y6sim/model/propagator.hpp"
 #include "y6sim/model/random.hpp"
 
 namespace y6sim {
@@ -101,7 +102,7 @@ class ClosedLoop {
   Wind wind_;
   Gps gps_;
   Estimator estimator_;
-  std::unique_ptr<Integrator> integrator_;
+  std::unique_ptr<TruthPropagator> truth_;
   // Clock
   const long inner_hz_, position_hz_;
   const double dt_in_;          ///< inner tick (s)
@@ -114,7 +115,7 @@ class ClosedLoop {
   // State
   StateVector x_;
   RotorArray cmd_;                 ///< rotor speed commands held over the tick (rad/s)
-  Eigen::Vector3d wind_W_;         ///< wind held over the tick (m/s)
+  Eigen::Vector3d wind_W_;         ///< wind at the start of the tick (m/s); it ramps to the next sample
   ReferenceSample ref_;
   ControllerOutput out_;           ///< the controller's held setpoint
   AttitudeThrustSetpoint mapped_;  ///< acceleration level: the shared mapping's result
@@ -123,6 +124,7 @@ class ClosedLoop {
   double tilt_deg_ = 0.0;
   std::vector<Column> columns_;
   std::vector<double> internals_;
+  std::optional<OnlineMetrics> metrics_;
   RunResult r_;
 };
 
@@ -156,17 +158,18 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
 
   IntegratorOptions io = s.integrator;
   if (io.initial_step_s <= 0.0) io.initial_step_s = dt_in_ / 20.0;
-  integrator_ = makeIntegrator(io, sx::kSize, [this](double, const double* xs, double* xdot) {
-    stateDerivative(vp_, geometry_, xs, cmd_, wind_W_, xdot);
-  });
+  truth_ = std::make_unique<TruthPropagator>(vp_, io, 0.0, x_);
   estimator_.initialize(truthInput());
   if (log_every_ > 0) {
     columns_ = seriesColumns(*controller_);
     for (const auto& c : columns_) r_.series.columns.push_back(c.name);
   }
-  for (auto* v : {&r_.p_W, &r_.p_ref_W, &r_.v_W}) v->reserve(static_cast<std::size_t>(n_ticks_) + 1);
-  r_.t_s.reserve(static_cast<std::size_t>(n_ticks_) + 1);
-  r_.tilt_deg.reserve(static_cast<std::size_t>(n_ticks_) + 1);
+  if (s.metrics) metrics_.emplace(s.metrics->segments, s.metrics->path_polyline, s.metrics->sample_rate_hz);
+  if (s.record_truth) {
+    for (auto* v : {&r_.p_W, &r_.p_ref_W, &r_.v_W}) v->reserve(static_cast<std::size_t>(n_ticks_) + 1);
+    r_.t_s.reserve(static_cast<std::size_t>(n_ticks_) + 1);
+    r_.tilt_deg.reserve(static_cast<std::size_t>(n_ticks_) + 1);
+  }
 }
 
 RunResult ClosedLoop::run() {
@@ -180,7 +183,8 @@ RunResult ClosedLoop::run() {
     if (log_every_ > 0 && k_ % log_every_ == 0) logRow();
     if (k_ == n_ticks_ || !integrate()) break;
   }
-  r_.integrator_stats = integrator_->stats();
+  r_.integrator_stats = truth_->stats();
+  if (metrics_) r_.metrics = metrics_->result();
   return std::move(r_);
 }
 
@@ -211,15 +215,21 @@ void ClosedLoop::sense() {
 
 bool ClosedLoop::endReached() {
   // Truth for the metrics.
-  r_.t_s.push_back(t_);
-  r_.p_W.push_back(x_.segment<3>(sx::kP));
-  r_.p_ref_W.push_back(ref_.p_W);
-  r_.v_W.push_back(x_.segment<3>(sx::kV));
   const Eigen::Vector3d z_B = quaternionOf(x_).normalized() * Eigen::Vector3d::UnitZ();
   tilt_deg_ = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * kRadToDeg;
   r_.max_tilt_deg = std::max(r_.max_tilt_deg, tilt_deg_);
-  r_.tilt_deg.push_back(tilt_deg_);
   r_.end_time_s = t_;
+  // 1e-9 s: the start time is a tick time up to the rounding of k / inner_hz.
+  if (metrics_ && t_ >= s_.metrics->start_s - 1e-9) {
+    metrics_->add(t_, x_.segment<3>(sx::kP), ref_.p_W, x_.segment<3>(sx::kV), tilt_deg_);
+  }
+  if (s_.record_truth) {
+    r_.t_s.push_back(t_);
+    r_.p_W.push_back(x_.segment<3>(sx::kP));
+    r_.p_ref_W.push_back(ref_.p_W);
+    r_.v_W.push_back(x_.segment<3>(sx::kV));
+    r_.tilt_deg.push_back(tilt_deg_);
+  }
 
   std::ostringstream m;
   if (!x_.allFinite()) {
@@ -332,19 +342,20 @@ void ClosedLoop::logRow() {
   r_.series.rows.push_back(std::move(row));
 }
 
-/// Physics to the next tick with commands and wind held; false when the integrator failed.
+/// Physics to the next tick with the commands held and the wind ramping from its value at t_k to
+/// its sample at t_{k+1} (taken at the altitude of t_k); false when the integrator failed.
 bool ClosedLoop::integrate() {
-  wind_W_ = wind_.velocity_W(t_, x_[sx::kP + 2]);
-  normalizeQuaternion(x_);
+  const double t_next = static_cast<double>(k_ + 1) * dt_in_;
+  const Eigen::Vector3d wind_next_W = wind_.velocity_W(t_next, x_[sx::kP + 2]);
   try {
-    integrator_->reset(t_, x_.data());
-    integrator_->advanceTo(t_ + dt_in_);
+    truth_->advance(cmd_, WindRamp{t_, t_next, wind_W_, wind_next_W});
   } catch (const IntegratorError& e) {
     r_.status = RunStatus::kSolverError;
     r_.message = e.what();
     return false;
   }
-  std::copy(integrator_->state(), integrator_->state() + sx::kSize, x_.data());
+  x_ = truth_->state();
+  wind_W_ = wind_next_W;
   return true;
 }
 

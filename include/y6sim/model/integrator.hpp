@@ -1,8 +1,9 @@
 // Time integration of the truth model between zero-order-hold ticks.
 //
 // `Integrator` advances a state x(t) of fixed size under a right-hand side f(t, x) that is
-// smooth between ticks; the caller re-initialises it (`reset`) wherever the input jumps, so no
-// multistep history is carried across a discontinuity (design.md section 4). Two methods:
+// smooth between ticks. Successive `advanceTo` calls continue the integration (CVODE keeps its
+// step size, order and history), which is right when f stays continuous across the tick (the
+// truth propagator's case: only df/dt jumps); `reset` restarts it where the state or f jumps. Two methods:
 // `CvodeIntegrator` (SUNDIALS CVODE, Adams-Moulton with the fixed-point nonlinear solver; stops
 // exactly at each requested time with CVodeSetStopTime) and `Rk4Integrator` (classical fixed-step
 // RK4, the last step shortened to land on the requested time). Only this component touches
@@ -29,8 +30,9 @@ enum class IntegratorMethod { kCvode, kRk4 };
 
 struct IntegratorOptions {
   IntegratorMethod method = IntegratorMethod::kCvode;
-  double rel_tol = 1e-6;      ///< CVODE relative tolerance (-)
-  double abs_tol = 1e-8;      ///< CVODE absolute tolerance, all components (state units)
+  // Tolerances from the measured accuracy-cost curve of the closed loop (docs/models.md).
+  double rel_tol = 1e-5;      ///< CVODE relative tolerance (-)
+  double abs_tol = 1e-6;      ///< CVODE absolute tolerance, all components (state units)
   long max_steps = 100000;    ///< CVODE internal steps allowed per advance call
   /// CVODE first step after each reset (s); 0 lets CVODE estimate it, which costs about three
   /// RHS evaluations per reset. The closed loop uses 1/20 of the inner-loop tick.

@@ -21,10 +21,13 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace y6sim {
+
+class PolylineDistance;
 
 /// A named time interval of the reference: grid points with t_start_s <= t < t_end_s.
 struct MetricSegment {
@@ -77,6 +80,71 @@ struct SegmentMetrics {
 std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const std::vector<MetricSegment>& segments,
                                            const std::vector<Eigen::Vector3d>& path_polyline,
                                            double sample_rate_hz);
+
+/// `computeMetrics` fed one truth sample at a time (normally at every inner tick), with memory
+/// that does not grow with the flight: the fixed-rate grid is produced as the samples arrive
+/// (each grid point interpolated between the two samples around it, as computeMetrics does), and
+/// each grid point is folded into running sums and maxima of the segments holding it as soon as
+/// its central-difference acceleration is known (one grid point later). The arithmetic is the
+/// same, operation for operation, as computeMetrics on the stored samples, so the results are
+/// identical to the last bit (tests/test_metrics.cpp checks this on a closed-loop flight).
+/// Only the leading run of finite samples counts: the first non-finite sample and all later ones
+/// are ignored. Constant memory: the polyline's search tree, one accumulator per segment.
+class OnlineMetrics {
+ public:
+  /// Throws std::invalid_argument as computeMetrics does for a bad rate or segment.
+  OnlineMetrics(std::vector<MetricSegment> segments, const std::vector<Eigen::Vector3d>& path_polyline,
+                double sample_rate_hz);
+
+  /// Adds the truth at t_s: position and reference (m), velocity (m/s), tilt (deg). Throws
+  /// std::invalid_argument when t_s is less than the previous sample's time.
+  void add(double t_s, const Eigen::Vector3d& p_W, const Eigen::Vector3d& p_ref_W, const Eigen::Vector3d& v_W,
+           double tilt_deg);
+
+  /// The metrics of the samples added so far: "whole" first, then each segment in order.
+  std::vector<SegmentMetrics> result() const;
+
+ private:
+  struct Sample {
+    double t_s = 0.0;
+    Eigen::Vector3d p_W, p_ref_W, v_W;
+    double tilt_deg = 0.0;
+  };
+  /// One grid point waiting for its acceleration.
+  struct GridPoint {
+    double t_s = 0.0;
+    Eigen::Vector3d e_W = Eigen::Vector3d::Zero();
+    double contour_m = 0.0, speed_m_s = 0.0, tilt_deg = 0.0;
+  };
+  /// Running sums and extremes of one segment (the first is "whole").
+  struct Accumulator {
+    std::size_t count = 0;
+    double sum_norm = 0.0, sum_sq = 0.0, sum_l1 = 0.0, sum_contour = 0.0;
+    double mean_norm = 0.0, m2_norm = 0.0;  ///< Welford's running mean and squared deviations of |e|
+    double max_contour = 0.0, max_speed = 0.0, max_accel = 0.0, max_tilt = 0.0;
+    bool first_accel_nan = false;           ///< the segment's first point has no acceleration
+  };
+
+  void emitGridPoint(const Sample& a, const Sample& b, double t_query);
+  void fold(const GridPoint& g, double accel_m_s2);
+  void finish();
+
+  std::vector<MetricSegment> segments_;
+  std::shared_ptr<const PolylineDistance> distance_;  ///< null without a path
+  double rate_hz_ = 1.0;
+  bool stopped_ = false;      ///< a non-finite sample arrived
+  bool have_sample_ = false;
+  double t_first_s_ = 0.0;
+  Sample last_;               ///< the latest sample
+  std::size_t next_j_ = 0;    ///< index of the next grid point to produce
+  // The newest grid point waits for the next one: its acceleration is a central difference.
+  bool has_pending_ = false;
+  GridPoint pending_;
+  Eigen::Vector3d pending_v_W_ = Eigen::Vector3d::Zero();
+  bool has_before_ = false;                               ///< a grid point precedes the pending one
+  Eigen::Vector3d before_v_W_ = Eigen::Vector3d::Zero();  ///< its velocity (m/s)
+  std::vector<Accumulator> acc_;  ///< whole, then one per segment
+};
 
 /// One metric for tables and JSON: its key, unit and one-line definition.
 struct MetricDefinition {
