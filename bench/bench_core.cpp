@@ -124,7 +124,7 @@ StateVector flyManoeuvre(int method, const IntegratorOptions& o, long* steps) {
 
 /// Accuracy of CVODE at the default tolerances (IntegratorOptions) on the manoeuvre, against the
 /// same scheme at rtol = atol = 1e-12: position error (m), attitude error (rad, the angle of
-/// q_ref^-1 q) and steps per 4 ms tick. Arg: the scheme (0 before issue 13, 1 now).
+/// q_ref^-1 q) and steps per 4 ms tick.
 void BM_OpenLoopAccuracy(benchmark::State& state) {
   const int method = static_cast<int>(state.range(0));
   IntegratorOptions tight;
@@ -135,6 +135,11 @@ void BM_OpenLoopAccuracy(benchmark::State& state) {
   if (method == 0) {  // the defaults before issue 13
     defaults.rel_tol = 1e-6;
     defaults.abs_tol = 1e-8;
+  }
+  if (state.range(3) > 0) defaults.max_order = static_cast<int>(state.range(3));
+  if (state.range(1) > 0) {  // a point of the accuracy-cost curve
+    defaults.rel_tol = std::pow(10.0, -static_cast<double>(state.range(1)));
+    defaults.abs_tol = std::pow(10.0, -static_cast<double>(state.range(2)));
   }
   long steps_ref = 0, steps = 0;
   const StateVector ref = flyManoeuvre(method, tight, &steps_ref);
@@ -149,10 +154,15 @@ void BM_OpenLoopAccuracy(benchmark::State& state) {
   state.counters["steps_per_tick"] = static_cast<double>(steps) / 2500.0;
   state.counters["rtol"] = defaults.rel_tol;
   state.counters["atol"] = defaults.abs_tol;
-  state.SetLabel(method == 0 ? "19 states, CVODE re-initialised per tick, rtol 1e-6 atol 1e-8"
-                             : "TruthPropagator, CVODE continued, default tolerances");
+  state.SetLabel(method == 0 ? "19 states, CVODE re-initialised per tick" : "TruthPropagator, CVODE continued");
 }
-BENCHMARK(BM_OpenLoopAccuracy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// Args: {scheme, -log10 rtol, -log10 atol, highest Adams order}; 0: the scheme's default.
+BENCHMARK(BM_OpenLoopAccuracy)
+    ->Args({0, 0, 0, 0})
+    ->Args({1, 0, 0, 0})
+    ->Args({1, 6, 8, 0})
+    ->Args({1, 7, 8, 0})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace y6sim

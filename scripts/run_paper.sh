@@ -22,8 +22,10 @@ for c in pid_fcu pid_pos ann_pd; do
   done
 done
 if [ -x "$bin/y6sim_bench" ]; then
+  # A short minimum time (one or a few iterations each): the benchmark figures are recorded
+  # with the results; docs/models.md has the medians of 5 full runs.
   "$bin/y6sim_bench" --benchmark_out=results/bench.json.tmp --benchmark_out_format=json \
-    --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > /dev/null
+    --benchmark_min_time=0.05 > /dev/null
   mv results/bench.json.tmp results/bench.json
 fi
 if [ -f scripts/plot.py ]; then

@@ -59,6 +59,7 @@ class CvodeIntegrator final : public Integrator {
     check(CVodeSetUserData(mem_.get(), this), "CVodeSetUserData", 0.0);
     check(CVodeSStolerances(mem_.get(), options_.rel_tol, options_.abs_tol), "CVodeSStolerances", 0.0);
     check(CVodeSetMaxNumSteps(mem_.get(), options_.max_steps), "CVodeSetMaxNumSteps", 0.0);
+    check(CVodeSetMaxOrd(mem_.get(), options_.max_order), "CVodeSetMaxOrd", 0.0);
     solver_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()));
     if (!solver_) throw IntegratorError("SUNNonlinSol_FixedPoint failed");
     check(CVodeSetNonlinearSolver(mem_.get(), solver_.get()), "CVodeSetNonlinearSolver", 0.0);

@@ -34,6 +34,7 @@ struct IntegratorOptions {
   double rel_tol = 1e-5;      ///< CVODE relative tolerance (-)
   double abs_tol = 1e-6;      ///< CVODE absolute tolerance, all components (state units)
   long max_steps = 100000;    ///< CVODE internal steps allowed per advance call
+  int max_order = 12;         ///< highest Adams order CVODE may use (1..12)
   /// CVODE first step after each reset (s); 0 lets CVODE estimate it, which costs about three
   /// RHS evaluations per reset. The closed loop uses 1/20 of the inner-loop tick.
   double initial_step_s = 0.0;
