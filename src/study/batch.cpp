@@ -244,6 +244,13 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
   o << "Cells: mean ± standard deviation [95 % interval of the mean] over seeds, whole flight, completed runs "
        "only; 'paper' is the published value. pid_fcu receives position setpoints only; pid_pos and ann_pd also "
        "see the reference velocity through de/dt = v_ref - v.\n\n";
+  o << "Controllers (level of the output, rate):";
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    const ControllerSpec* spec = findController(controllers[i]);
+    o << (i ? "; " : " ") << controllers[i];
+    if (spec) o << " (" << toString(spec->level) << ", " << toString(spec->rate) << " rate)";
+  }
+  o << ".\n\n";
   for (const auto& t : paperData().tables) {
     if (!scenarios.count(t.scenario)) continue;
     o << "### " << t.title << " — scenario `" << t.scenario << "`\n\n| Controller | runs |";
