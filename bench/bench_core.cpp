@@ -8,6 +8,7 @@
 #include "y6sim/model/dynamics.hpp"
 #include "y6sim/model/integrator.hpp"
 #include "y6sim/model/mixer.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim {
 namespace {

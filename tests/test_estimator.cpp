@@ -10,6 +10,7 @@
 #include "test_helpers.hpp"
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim {
 namespace {

@@ -8,6 +8,7 @@
 
 #include "test_helpers.hpp"
 #include "y6sim/sensing/gps.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim {
 namespace {

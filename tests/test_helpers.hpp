@@ -9,6 +9,7 @@
 
 #include "y6sim/config/config.hpp"
 #include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim::test {
 

@@ -5,6 +5,7 @@
 
 #include "test_helpers.hpp"
 #include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim {
 namespace {

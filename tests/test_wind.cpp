@@ -12,6 +12,7 @@
 
 #include "test_helpers.hpp"
 #include "y6sim/environment/wind.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim {
 namespace {

@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "y6sim/model/mixer.hpp"
 #include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim::cli {
 namespace {

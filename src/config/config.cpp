@@ -19,12 +19,6 @@ std::string formatConfigError(const std::string& file, const YAML::Mark& mark, c
   return out.str();
 }
 
-std::string numberText(double x) {
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
-
 std::string describeNode(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
   if (node.IsScalar()) return "'" + node.Scalar() + "'";

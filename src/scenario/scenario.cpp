@@ -6,11 +6,9 @@
 #include <set>
 #include <sstream>
 
-#include "y6sim/sensing/estimator.hpp"
-#include "y6sim/sensing/gps.hpp"
-#include "y6sim/study/output.hpp"
+#include "y6sim/model/number_format.hpp"
+#include "y6sim/scenario/loaders.hpp"
 #include "y6sim/scenario/trajectory.hpp"
-#include "y6sim/environment/wind.hpp"
 
 namespace y6sim {
 namespace {

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "y6sim/model/number_format.hpp"
 
 namespace y6sim {
 namespace {
@@ -199,29 +200,6 @@ Eigen::Vector3d Estimator::positionStd_m() const {
 
 Eigen::Vector3d Estimator::velocityStd_m_s() const {
   return Eigen::Vector3d(std::sqrt(filter_[0].pvv), std::sqrt(filter_[1].pvv), std::sqrt(filter_[2].pvv));
-}
-
-EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps) {
-  EstimatorParams p = estimatorDefaults(gps);
-  const std::string mode = m.choice("mode", {"kalman", "truth"}, "kalman");
-  p.mode = mode == "truth" ? EstimatorMode::kTruth : EstimatorMode::kKalman;
-  p.accel_noise_std_m_s2 = m.nonNegative("accel_noise_std_m_s2", p.accel_noise_std_m_s2);
-  p.accel_bias_m_s2 = m.vec3("accel_bias_m_s2", p.accel_bias_m_s2);
-  p.gyro_noise_std_rad_s = m.nonNegative("gyro_noise_std_rad_s", p.gyro_noise_std_rad_s);
-  p.attitude_noise_std_rad = m.nonNegative("attitude_noise_std_rad", p.attitude_noise_std_rad);
-  p.process_accel_density_m_s2_rthz = m.nonNegative("process_accel_density_m_s2_rthz", p.process_accel_density_m_s2_rthz);
-  p.gps_std_h_m = m.positive("gps_std_h_m", p.gps_std_h_m);
-  p.gps_std_v_m = m.positive("gps_std_v_m", p.gps_std_v_m);
-  p.initial_position_std_m = m.positive("initial_position_std_m", p.initial_position_std_m);
-  p.initial_velocity_std_m_s = m.positive("initial_velocity_std_m_s", p.initial_velocity_std_m_s);
-  p.history_s = m.positive("history_s", p.history_s);
-  const double needed = gps.latency_s + 1.0 / gps.rate_hz;
-  if (p.history_s < needed) {
-    m.fail("history_s", "must cover the GPS latency plus one fix interval (" + numberText(needed) + " s)", numberText(p.history_s));
-  }
-  if (m.has("seed")) p.seed = m.seed("seed", 0);
-  m.finish();
-  return p;
 }
 
 }  // namespace y6sim

@@ -1,8 +1,9 @@
 #include "y6sim/sensing/gps.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "y6sim/model/number_format.hpp"
 
 namespace y6sim {
 namespace {
@@ -94,43 +95,6 @@ std::optional<GpsFix> Gps::poll(double t_s) {
     out = fix;
   }
   return out;
-}
-
-GpsParams loadGps(ConfigMap& m) {
-  const std::string preset = m.choice("preset", {"rtk", "ideal"}, "rtk");
-  GpsParams p = gpsPreset(preset);
-  p.rate_hz = m.positive("rate_hz", p.rate_hz);
-  p.latency_s = m.nonNegative("latency_s", p.latency_s);
-  p.noise_std_h_m = m.nonNegative("noise_std_h_m", p.noise_std_h_m);
-  p.noise_std_v_m = m.nonNegative("noise_std_v_m", p.noise_std_v_m);
-  p.bias_std_h_m = m.nonNegative("bias_std_h_m", p.bias_std_h_m);
-  p.bias_std_v_m = m.nonNegative("bias_std_v_m", p.bias_std_v_m);
-  p.bias_tau_s = m.positive("bias_tau_s", p.bias_tau_s);
-  if (m.has("dropouts")) {
-    const YAML::Node list = m.node("dropouts");
-    if (!list.IsSequence()) m.failAt(list, "dropouts", "expected a list of [start_s, end_s] pairs", describeNode(list));
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const YAML::Node item = list[i];
-      const std::string key = "dropouts[" + std::to_string(i) + "]";
-      if (!item.IsSequence() || item.size() != 2) {
-        m.failAt(item, key, "expected a pair [start_s, end_s]", describeNode(item));
-      }
-      GpsDropout d;
-      double* ends[2] = {&d.start_s, &d.end_s};
-      for (int j = 0; j < 2; ++j) {
-        if (!item[j].IsScalar() || !YAML::convert<double>::decode(item[j], *ends[j]) || !std::isfinite(*ends[j])) {
-          m.failAt(item[j], key, "expected finite numbers", describeNode(item[j]));
-        }
-      }
-      if (!(d.end_s > d.start_s)) {
-        m.failAt(item, key, "end_s must be after start_s", "[" + numberText(d.start_s) + ", " + numberText(d.end_s) + "]");
-      }
-      p.dropouts.push_back(d);
-    }
-  }
-  if (m.has("seed")) p.seed = m.seed("seed", 0);
-  m.finish();
-  return p;
 }
 
 }  // namespace y6sim

@@ -2,11 +2,9 @@
 
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace y6sim {
@@ -23,15 +21,6 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     if (!out) throw std::runtime_error("cannot write " + tmp);
   }
   std::filesystem::rename(tmp, p);
-}
-
-std::string formatNumber(double x, int significant_digits) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  if (x == 0.0) return "0";  // also folds -0
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, x);
-  return buf;
 }
 
 std::string timeSeriesCsv(const TimeSeries& series) {

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "y6sim/model/number_format.hpp"
+
 namespace y6sim {
 
 /// The one exception type for bad configuration input.
@@ -31,9 +33,6 @@ class ConfigError : public std::runtime_error {
 /// Formats `file:line:col: key: what, got X` (the `, got X` part only when `got` is non-empty).
 std::string formatConfigError(const std::string& file, const YAML::Mark& mark, const std::string& key,
                               const std::string& what, const std::string& got = {});
-
-/// A number as error messages show it (6 significant digits, as std::ostream does).
-std::string numberText(double x);
 
 /// Renders a scalar or a short flow form of a node for "got X" in messages.
 std::string describeNode(const YAML::Node& node);

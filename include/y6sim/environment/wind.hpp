@@ -23,7 +23,6 @@
 #include <string>
 #include <vector>
 
-#include "y6sim/config/config.hpp"
 #include "y6sim/model/random.hpp"
 
 namespace y6sim {
@@ -161,10 +160,5 @@ class Wind final {
   Eigen::Vector3d sample_k_ = Eigen::Vector3d::Zero();   ///< (u, v, w) at t_k
   Eigen::Vector3d sample_k1_ = Eigen::Vector3d::Zero();  ///< (u, v, w) at t_{k+1}
 };
-
-/// Reads the `wind:` block (the map passed in), validates it and calls `finish()`.
-/// `default_turbulence_altitude_m` (the trajectory altitude) is h when `turbulence_altitude_m`
-/// is absent.
-WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m);
 
 }  // namespace y6sim

@@ -5,15 +5,13 @@
 // at (+l/2, -sqrt(3)/2 l), arm B (rotors 3, 4) at (-l, 0), arm C (rotors 5, 6) at
 // (+l/2, +sqrt(3)/2 l). Top rotors (1, 3, 5) spin clockwise seen from above (reaction torque
 // +K_tau Omega^2 about z_B); bottom rotors (2, 4, 6) give -K_tau Omega^2; bottom rotors produce
-// thrust and torque scaled by the lower-rotor efficiency eta. `loadVehicle` reads and validates
-// a `vehicle:` YAML block.
+// thrust and torque scaled by the lower-rotor efficiency eta. The `vehicle:` YAML block is read
+// by loadVehicle (scenario/loaders.hpp).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <string>
-
-#include "y6sim/config/config.hpp"
 
 namespace y6sim {
 
@@ -56,10 +54,5 @@ RotorArray trimRotorSpeeds(const VehicleParams& p);
 
 /// The yaw-balanced collective thrust limit 6 eta K_F Omega_max^2 (N).
 double yawBalancedThrustLimit(const VehicleParams& p);
-
-/// Reads `vehicle:` (the map passed in), validates it and calls `finish()`.
-VehicleParams loadVehicle(ConfigMap& m);
-/// Reads a file whose top level holds a `vehicle:` block.
-VehicleParams loadVehicleFile(const std::string& path);
 
 }  // namespace y6sim

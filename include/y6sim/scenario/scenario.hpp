@@ -17,7 +17,7 @@
 
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/position_controllers.hpp"
-#include "y6sim/study/simulation.hpp"
+#include "y6sim/scenario/simulation_setup.hpp"
 
 namespace y6sim {
 

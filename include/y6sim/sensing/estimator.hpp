@@ -28,7 +28,6 @@
 #include <cstdint>
 #include <optional>
 
-#include "y6sim/config/config.hpp"
 #include "y6sim/sensing/gps.hpp"
 #include "y6sim/model/random.hpp"
 #include "y6sim/model/ring_buffer.hpp"
@@ -132,9 +131,5 @@ class Estimator final {
   EstimatedState out_;
   int rejected_fixes_ = 0;
 };
-
-/// Reads the `estimator:` block, starting from estimatorDefaults(gps); checks that history_s
-/// covers the GPS latency plus one fix interval.
-EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps);
 
 }  // namespace y6sim

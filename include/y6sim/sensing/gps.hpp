@@ -19,7 +19,6 @@
 #include <string>
 #include <vector>
 
-#include "y6sim/config/config.hpp"
 #include "y6sim/model/random.hpp"
 #include "y6sim/model/ring_buffer.hpp"
 
@@ -94,8 +93,5 @@ class Gps final {
   std::int64_t next_k_ = 0;
   RingBuffer<TruthSample> history_;
 };
-
-/// Reads the `gps:` block: `preset` (rtk|ideal, default rtk) then overrides of any field.
-GpsParams loadGps(ConfigMap& m);
 
 }  // namespace y6sim

@@ -28,41 +28,13 @@
 #include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/model/vehicle.hpp"
 #include "y6sim/environment/wind.hpp"
+#include "y6sim/scenario/simulation_setup.hpp"
+#include "y6sim/study/time_series.hpp"
 
 namespace y6sim {
 
-struct SimulationRates {
-  double inner_hz = 250.0;     ///< attitude + rate loop, ZOH of rotor commands (Hz)
-  double position_hz = 30.0;   ///< position controller (Hz)
-  double log_hz = 50.0;        ///< time-series samples (Hz); 0: no time series
-};
-
-struct SimulationSetup {
-  VehicleParams vehicle;
-  InnerLoopParams inner_loop;
-  ControllerConfig controller;
-  WindParams wind;
-  GpsParams gps = gpsPreset("ideal");
-  EstimatorParams estimator;
-  IntegratorOptions integrator;
-  SimulationRates rates;
-  std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
-  std::shared_ptr<const Trajectory> trajectory;
-  double duration_s = -1.0;                 ///< < 0: the trajectory's duration
-  /// `open_loop` controller: when set, these rotor commands are played instead of the position
-  /// controller and inner loop (the trajectory then only gives the start point and reference).
-  std::shared_ptr<const RotorCommandSchedule> open_loop;
-};
-
 enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError };
 const char* toString(RunStatus s);
-
-/// Time series: column names and rows of equal length.
-struct TimeSeries {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const;  ///< index, or -1
-};
 
 struct RunResult {
   RunStatus status = RunStatus::kCompleted;

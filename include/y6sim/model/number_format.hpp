@@ -1,0 +1,21 @@
+// How numbers are written as text: `numberText` for error messages, `formatNumber` for result
+// files.
+//
+// `numberText` prints what std::ostream prints by default (6 significant digits), so messages
+// stay short. `formatNumber` prints the shortest "%.*g" form (10 significant digits by default,
+// C locale), "nan", "inf" or "-inf" for non-finite values and "0" for both zeros, so that result
+// files are byte-identical for identical values whatever the thread count. They sit in the
+// bottom layer because every layer writes messages (docs/architecture.md).
+#pragma once
+
+#include <string>
+
+namespace y6sim {
+
+/// A number as error messages show it (6 significant digits, as std::ostream does).
+std::string numberText(double x);
+
+/// A number as result files show it: "%.<significant_digits>g", "nan", "inf", "-inf", "0".
+std::string formatNumber(double x, int significant_digits = 10);
+
+}  // namespace y6sim

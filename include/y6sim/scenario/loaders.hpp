@@ -1,0 +1,39 @@
+// Readers of the YAML blocks of the layers below: `vehicle:`, `wind:`, `gps:` and `estimator:`.
+//
+// Each reads the map it is given strictly (ConfigMap: every key read, unknown keys rejected),
+// validates the values against the model's rules, calls `finish()` and returns the plain
+// parameter struct of the model (vehicle.hpp, wind.hpp, gps.hpp, estimator.hpp). They live in the
+// scenario layer so that model/, environment/ and sensing/ never see YAML (docs/architecture.md).
+// Errors are ConfigErrors of the form `file:line:col: key: what is wrong, got X`. The blocks'
+// keys, units and defaults are listed in docs/models.md and docs/environment.md.
+#pragma once
+
+#include <string>
+
+#include "y6sim/config/config.hpp"
+#include "y6sim/environment/wind.hpp"
+#include "y6sim/model/vehicle.hpp"
+#include "y6sim/sensing/estimator.hpp"
+#include "y6sim/sensing/gps.hpp"
+
+namespace y6sim {
+
+/// Reads `vehicle:` (the map passed in), validates it and calls `finish()`. Rejects, besides
+/// bad values, a vehicle that cannot hover with yaw balanced or hold 45 deg of tilt.
+VehicleParams loadVehicle(ConfigMap& m);
+/// Reads a file whose top level holds a `vehicle:` block.
+VehicleParams loadVehicleFile(const std::string& path);
+
+/// Reads the `wind:` block (the map passed in), validates it and calls `finish()`.
+/// `default_turbulence_altitude_m` (the trajectory altitude) is h when `turbulence_altitude_m`
+/// is absent.
+WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m);
+
+/// Reads the `gps:` block: `preset` (rtk|ideal, default rtk) then overrides of any field.
+GpsParams loadGps(ConfigMap& m);
+
+/// Reads the `estimator:` block, starting from estimatorDefaults(gps); checks that history_s
+/// covers the GPS latency plus one fix interval.
+EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps);
+
+}  // namespace y6sim

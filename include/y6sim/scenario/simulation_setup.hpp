@@ -1,0 +1,49 @@
+// The setup of one closed-loop run: the vehicle, the gains, the environment, the sensors, the
+// reference, the rates and the integrator, as plain data.
+//
+// A scenario file (scenario.hpp) is read into a `SimulationSetup`, and `runSimulation`
+// (study/simulation.hpp) flies one. It lives in the scenario layer so that the scenario reader
+// does not depend on the closed loop above it (docs/architecture.md).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "y6sim/control/inner_loop.hpp"
+#include "y6sim/control/open_loop.hpp"
+#include "y6sim/control/position_controllers.hpp"
+#include "y6sim/environment/wind.hpp"
+#include "y6sim/model/integrator.hpp"
+#include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/trajectory.hpp"
+#include "y6sim/sensing/estimator.hpp"
+#include "y6sim/sensing/gps.hpp"
+
+namespace y6sim {
+
+/// Rates of the closed loop; position_hz and log_hz are at most inner_hz.
+struct SimulationRates {
+  double inner_hz = 250.0;     ///< attitude + rate loop, ZOH of rotor commands (Hz)
+  double position_hz = 30.0;   ///< position controller (Hz)
+  double log_hz = 50.0;        ///< time-series samples (Hz); 0: no time series
+};
+
+/// Everything one run needs but the start: it starts in trim hover at the trajectory's first point.
+struct SimulationSetup {
+  VehicleParams vehicle;
+  InnerLoopParams inner_loop;
+  ControllerConfig controller;
+  WindParams wind;
+  GpsParams gps = gpsPreset("ideal");
+  EstimatorParams estimator;
+  IntegratorOptions integrator;
+  SimulationRates rates;
+  std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
+  std::shared_ptr<const Trajectory> trajectory;
+  double duration_s = -1.0;                 ///< < 0: the trajectory's duration
+  /// `open_loop` controller: when set, these rotor commands are played instead of the position
+  /// controller and inner loop (the trajectory then only gives the start point and reference).
+  std::shared_ptr<const RotorCommandSchedule> open_loop;
+};
+
+}  // namespace y6sim

@@ -1,0 +1,84 @@
+// The `vehicle:` block (docs/models.md, "Default vehicle" and the validation rules).
+#include "y6sim/scenario/loaders.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace y6sim {
+
+VehicleParams loadVehicle(ConfigMap& m) {
+  VehicleParams p;
+  p.mass_kg = m.positive("mass_kg");
+  p.inertia_kg_m2 = m.vec3("inertia_kg_m2");
+  for (int i = 0; i < 3; ++i) {
+    if (!(p.inertia_kg_m2[i] > 0.0)) m.fail("inertia_kg_m2", "every principal inertia must be positive", numberText(p.inertia_kg_m2[i]));
+  }
+  // Principal moments of a rigid body obey the triangle inequality.
+  const Eigen::Vector3d& I = p.inertia_kg_m2;
+  if (I[0] + I[1] < I[2] || I[1] + I[2] < I[0] || I[0] + I[2] < I[1]) {
+    m.fail("inertia_kg_m2", "violates the triangle inequality of principal moments",
+           "[" + numberText(I[0]) + ", " + numberText(I[1]) + ", " + numberText(I[2]) + "]");
+  }
+  p.arm_length_m = m.positive("arm_length_m");
+  p.gravity_m_s2 = m.positive("gravity_m_s2", 9.80665);
+  p.k_f = m.positive("k_f");
+  p.k_tau = m.positive("k_tau");
+  {
+    ConfigMap c = m.map("coaxial");
+    p.lower_efficiency = c.positive("lower_efficiency");
+    if (p.lower_efficiency > 1.0) c.fail("lower_efficiency", "must be in (0, 1]", numberText(p.lower_efficiency));
+    c.finish();
+  }
+  {
+    ConfigMap mo = m.map("motor");
+    p.tau_up_s = mo.positive("tau_up_s");
+    p.tau_down_s = mo.positive("tau_down_s");
+    p.omega_min_rad_s = mo.nonNegative("omega_min_rad_s");
+    p.omega_max_rad_s = mo.positive("omega_max_rad_s");
+    if (p.omega_max_rad_s <= p.omega_min_rad_s) {
+      mo.fail("omega_max_rad_s", "must exceed omega_min_rad_s (" + numberText(p.omega_min_rad_s) + ")",
+              numberText(p.omega_max_rad_s));
+    }
+    mo.finish();
+  }
+  {
+    ConfigMap d = m.map("drag");
+    p.rotor_drag = d.nonNegative("rotor_drag");
+    p.body_cd_area_m2 = d.nonNegative("body_cd_area_m2");
+    p.air_density_kg_m3 = d.positive("air_density_kg_m3", 1.225);
+    d.finish();
+  }
+  m.finish();
+
+  // Feasibility: the vehicle must hover with yaw balanced, and hold 45 deg of tilt at constant
+  // altitude (m g / cos 45 deg) within the yaw-balanced thrust limit.
+  const double weight = p.mass_kg * p.gravity_m_s2;
+  const double t_max = yawBalancedThrustLimit(p);
+  if (t_max <= weight) {
+    m.fail("motor", "vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = " + numberText(t_max) +
+                        " N is not above the weight " + numberText(weight) + " N",
+           "omega_max_rad_s " + numberText(p.omega_max_rad_s));
+  }
+  const double needed = weight / std::cos(M_PI / 4.0);
+  if (t_max < needed) {
+    m.fail("motor", "yaw-balanced thrust limit " + numberText(t_max) + " N cannot hold 45 deg tilt (needs " +
+                        numberText(needed) + " N)",
+           "omega_max_rad_s " + numberText(p.omega_max_rad_s));
+  }
+  const double hover_top = std::sqrt(weight / (6.0 * p.k_f));
+  if (hover_top <= p.omega_min_rad_s) {
+    m.fail("motor", "omega_min_rad_s is not below the hover speed of the top rotors (" + numberText(hover_top) + " rad/s)",
+           numberText(p.omega_min_rad_s));
+  }
+  return p;
+}
+
+VehicleParams loadVehicleFile(const std::string& path) {
+  ConfigMap root(loadYamlFile(path), path, "");
+  ConfigMap v = root.map("vehicle");
+  VehicleParams p = loadVehicle(v);
+  root.finish();
+  return p;
+}
+
+}  // namespace y6sim
