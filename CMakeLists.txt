@@ -62,6 +62,7 @@ if(Y6SIM_BUILD_TESTS)
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/plots.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/sources.cmake)
 
 if(Y6SIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
