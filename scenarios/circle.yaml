@@ -1,6 +1,7 @@
 # Circle of Table II: "a circle of 2 m radius circling three times" at "nominal speed".
-# Assumptions: 1 m/s (design.md section 7), counter-clockwise, 10 m altitude, speed ramped at
-# 4 m/s^2, 10 s of hover before (not measured: the vehicle starts in trim and settles into the wind) and 5 s after, the paper's outdoor wind and RTK GPS.
+# Assumptions (docs/trajectories.md, "The paper scenarios"): 1 m/s, counter-clockwise, 10 m
+# altitude, speed ramped at 4 m/s^2, 10 s of hover before (not measured: the vehicle starts in trim
+# and settles into the wind) and 5 s after, the paper's outdoor wind and RTK GPS.
 include:
   - vehicles/y6_default.yaml
   - controllers/paper_gains.yaml

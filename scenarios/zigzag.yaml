@@ -1,7 +1,9 @@
 # Zig-zag of Table II: "a pattern stretching 30 m along x and +/-5 m along y".
-# Assumptions: 5 m/s (the paper gives no speed; the zig-zag of the key experiment flies at 5 m/s),
-# 6 full legs between y = -5 and y = +5 as in zigzag_line (so 5 m along x per leg), 4 m/s^2 speed
-# changes, sharp corners, 10 m altitude, 10 s of hover before (not measured: the vehicle starts in trim and settles into the wind) and 5 s after.
+# Assumptions (docs/trajectories.md, "The paper scenarios"): 5 m/s (the paper gives no speed; the
+# zig-zag of the key experiment flies at 5 m/s), 6 full legs between y = -5 and y = +5 as in
+# zigzag_line (so 5 m along x per leg), 4 m/s^2 speed changes, sharp corners, 10 m altitude, 10 s
+# of hover before (not measured: the vehicle starts in trim and settles into the wind) and 5 s
+# after.
 include:
   - vehicles/y6_default.yaml
   - controllers/paper_gains.yaml

@@ -1,4 +1,4 @@
-// The per-axis ANN and its sliding-mode learning law (design.md section 6), tested on a one-axis
+// The per-axis ANN and its sliding-mode learning law (docs/ann.md), tested on a one-axis
 // double integrator x'' = u + d with an unknown constant disturbance d, closed by
 // u = u_PD - u_ANN, u_PD = kp e + kd de/dt, e = r - x: known answers of single steps, the
 // alpha law to rounding, the bounds, N2-independence with the default hidden weights, the eps
@@ -23,7 +23,7 @@ namespace y6sim {
 namespace {
 
 constexpr double kDt = 1.0 / 30.0;  // position-controller step (s), the paper's 30 Hz
-constexpr double kKp = 2.0;         // PD gains of design.md's xy starting point (s^-2, s^-1)
+constexpr double kKp = 2.0;         // PD gains of the xy starting point (s^-2, s^-1; docs/controllers.md 4)
 constexpr double kKd = 2.2;
 
 struct Reference {
@@ -104,7 +104,7 @@ LoopRun runDoubleIntegrator(AnnAxis* ann, double d, const Reference& ref, double
 // ---------------------------------------------------------------- learning on the double integrator
 
 TEST(AnnLearning, ConstantDisturbanceDrivesPdOutputToZeroInFiniteTime) {
-  // Given the design.md defaults (N2 3, alpha_0 0.01, gamma 0.05) and d = -2 m/s^2, r = 1 m
+  // Given the default parameters (N2 3, alpha_0 0.01, gamma 0.05; docs/ann.md) and d = -2 m/s^2, r = 1 m
   const double d = -2.0;
   AnnAxis ann(AnnParams{});
   // When flying 60 s with and without the ANN
@@ -395,7 +395,8 @@ AnnParams loadFromText(const std::string& text) {
   return test::loadBlockText(text, "fake.yaml", "ann", [](ConfigMap& m) { return loadAnnParams(m); });
 }
 
-TEST(AnnLoader, EmptyBlockGivesTheDesignDefaults) {
+TEST(AnnLoader, EmptyBlockGivesTheDocumentedDefaults) {
+  // The defaults of docs/ann.md ("Parameters").
   const AnnParams p = loadFromText("ann: {}\n");
   EXPECT_EQ(p.hidden_neurons, 3);
   EXPECT_TRUE(p.hidden_weights.empty());

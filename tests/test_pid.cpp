@@ -138,7 +138,7 @@ double settleError(Pid& pid, double d, double duration) {
 }
 
 TEST(PidClosedLoop, IntegralCancelsAConstantDisturbance) {
-  // Given the design.md xy starting gains kp 2, ki 0.3, kd 2.2 and d = -2 m/s^2
+  // Given the xy starting gains kp 2, ki 0.3, kd 2.2 (docs/controllers.md section 4) and d = -2 m/s^2
   Pid pid(gains(2.0, 0.3, 2.2));
   // When flying 80 s (slowest closed-loop pole about 0.16 1/s: about 13 time constants)
   const double e = settleError(pid, -2.0, 80.0);

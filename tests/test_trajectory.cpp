@@ -103,7 +103,7 @@ double maxSpeedIn(const Trajectory& tr, double t0, double t1) {
   return m;
 }
 
-// ---- zigzag_line (design.md section 7) -------------------------------------------------------
+// ---- zigzag_line (docs/trajectories.md, "The paper scenarios") ------------------------------
 
 const double kZigzagLeg_m = std::hypot(55.0 / 6.0, 10.0);  // one edge-to-edge leg
 const double kZigzagPath_m = 6.0 * kZigzagLeg_m;          // 81.394 m

@@ -1,4 +1,4 @@
-// The tuning set (design.md section 6, tuning protocol): the only flights the gains in
+// The tuning set (docs/controllers.md section 4, tuning protocol): the only flights the gains in
 // scenarios/controllers/paper_gains.yaml were tuned on, never the paper scenarios.
 //
 // Five flights per controller, at 10 m altitude: hover for 20 s; a 5 m step on x, on y and on z

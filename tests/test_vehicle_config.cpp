@@ -10,7 +10,8 @@
 namespace y6sim {
 namespace {
 
-TEST(VehicleConfig, DefaultFileLoadsWithDesignNumbers) {
+TEST(VehicleConfig, DefaultFileLoadsWithTheDocumentedNumbers) {
+  // The numbers of docs/models.md ("Default vehicle").
   const VehicleParams p = test::defaultVehicle();
   EXPECT_DOUBLE_EQ(p.mass_kg, 2.2);
   EXPECT_DOUBLE_EQ(p.inertia_kg_m2.y(), 0.025);

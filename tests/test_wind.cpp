@@ -110,8 +110,8 @@ WindParams drydenParams(double altitude_m, double rate_hz) {
 // ---------------------------------------------------------------------------------------------
 // MIL-F-8785C scales
 
-TEST(Dryden, MilF8785cScalesAtTenMetresMatchTheDesignNumbers) {
-  // design.md sec 5: W20 = 5 m/s at 10 m gives sigma_u ~ 0.94 m/s, sigma_w = 0.5 m/s.
+TEST(Dryden, MilF8785cScalesAtTenMetresMatchThePaperEnvironment) {
+  // docs/environment.md (the paper's outdoor conditions): W20 = 5 m/s at 10 m gives sigma_u ~ 0.94 m/s, sigma_w = 0.5 m/s.
   // h = 32.81 ft: L_u = 32.81 / 0.204^1.2 = 221.0 ft = 67.37 m, L_w = h = 10 m.
   const DrydenScales s = milF8785cLowAltitude(10.0, 5.0);
   EXPECT_NEAR(s.sigma_m_s[0], 0.9443, 5e-4);

@@ -1,4 +1,4 @@
-# The paper's outdoor conditions (design.md section 5), included by the flight scenarios.
+# The paper's outdoor conditions (docs/environment.md), included by the flight scenarios.
 # "Average wind gusts of 5 m/s": a 5 m/s mean crosswind from +y (across the main direction of
 # travel, +x), plus Dryden turbulence for W20 = 5 m/s (sigma_u ~ 0.94 m/s, sigma_w = 0.5 m/s at
 # 10 m). Assumption: the paper gives no gust shape, profile or direction.

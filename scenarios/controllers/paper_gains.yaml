@@ -1,7 +1,7 @@
 # Gains of the three position controllers and of the shared inner loop, used by every scenario.
 # Tuned only on the tuning set of tests/test_tuning.cpp (hover 20 s, 5 m steps on x, y and z, a
 # slow 10 m x 5 m figure-eight; ideal sensors and no wind, and again with 5 m/s wind + Dryden, RTK
-# GPS and the Kalman estimator), never on the paper scenarios (design.md 6, tuning protocol).
+# GPS and the Kalman estimator), never on the paper scenarios (docs/controllers.md section 4, tuning protocol).
 # docs/controllers.md has the candidates tried, their figures and the rationale.
 
 inner_loop:                 # PX4 multicopter defaults (mc_att_control, mc_rate_control)
@@ -30,7 +30,7 @@ pid_fcu:                    # PX4 mc_pos_control, offboard position setpoints on
   velocity_feedforward: false
 
 pid_pos:                    # a_des = kp e + ki int(e) + kd de/dt, de/dt = v_ref - v
-  kp_xy: 2.0                 # 1/s^2 (design.md starting point, kept; shared with ann_pd)
+  kp_xy: 2.0                 # 1/s^2 (starting point, kept; shared with ann_pd)
   kd_xy: 2.2                 # 1/s   (starting point, kept; shared with ann_pd)
   ki_xy: 1.0                 # 1/s^3; starting point 0.3 left a slow integral mode (real pole
                              # -0.18 1/s): 15.5 s to settle a 5 m step; 1.0 settles it in 5.9 s

@@ -1,4 +1,4 @@
-# Default Y6 (coaxial hexacopter), design.md section 3.
+# Default Y6 (coaxial hexacopter), docs/models.md ("Default vehicle").
 # Mass, geometry and inertia: the paper authors' public Y6 Gazebo model; rotor constants: the
 # RotorS motor model. Units are in the key names or stated per line.
 vehicle:

@@ -211,8 +211,8 @@ struct PaperTable {
   std::vector<PaperRow> paper;
 };
 
-// The paper's numbers (Tables II and III), printed beside ours. Column mapping: design.md
-// section 8 and docs/metrics.md.
+// The paper's numbers (Tables II and III), printed beside ours. Column mapping: docs/metrics.md
+// ("The paper's columns and ours").
 const std::vector<PaperTable>& paperTables() {
   static const std::vector<PaperColumn> table2{
       {"Euc. error (m)", "contour", "paper: 'Euclidean error'; ours: contour = mean distance to the reference path"},

@@ -2,7 +2,7 @@
 //
 // State x (19): p_W (3, m), v_W (3, m/s), q_WB (4, Hamilton, w first), omega_B (3, rad/s),
 // rotor speeds Omega_1..6 (6, rad/s). Inputs: commanded rotor speeds (rad/s, held between
-// inner-loop ticks) and the wind velocity wind_W (m/s). The model (design.md section 3):
+// inner-loop ticks) and the wind velocity wind_W (m/s). The model (docs/models.md, "Equations"):
 //   m dv_W/dt = R_WB (T z_B) - m g z_W + F_drag_W            (paper eq. 4-5, written in W)
 //   I domega_B/dt = tau_B - omega_B x I omega_B               (Euler's equation)
 //   dq/dt = 0.5 q * (0, omega_B)

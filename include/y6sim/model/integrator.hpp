@@ -2,7 +2,7 @@
 //
 // `Integrator` advances a state x(t) of fixed size under a right-hand side f(t, x) that is
 // smooth between ticks; the caller re-initialises it (`reset`) wherever the input jumps, so no
-// multistep history is carried across a discontinuity (design.md section 4). Two methods:
+// multistep history is carried across a discontinuity (docs/models.md, "Integrators"). Two methods:
 // `CvodeIntegrator` (SUNDIALS CVODE, Adams-Moulton with the fixed-point nonlinear solver; stops
 // exactly at each requested time with CVodeSetStopTime) and `Rk4Integrator` (classical fixed-step
 // RK4, the last step shortened to land on the requested time). Only this component touches

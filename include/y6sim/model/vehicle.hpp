@@ -1,8 +1,8 @@
 // Vehicle parameters of the coaxial hexacopter (Y6) and its rotor geometry.
 //
 // `VehicleParams` is a plain struct of physical constants (SI units, stated per field). The
-// geometry follows design.md section 3 in the body frame B (FLU): arm A (rotors 1 top, 2 bottom)
-// at (+l/2, -sqrt(3)/2 l), arm B (rotors 3, 4) at (-l, 0), arm C (rotors 5, 6) at
+// geometry (docs/models.md, "State and geometry"), in the body frame B (FLU): arm A (rotors 1
+// top, 2 bottom) at (+l/2, -sqrt(3)/2 l), arm B (rotors 3, 4) at (-l, 0), arm C (rotors 5, 6) at
 // (+l/2, +sqrt(3)/2 l). Top rotors (1, 3, 5) spin clockwise seen from above (reaction torque
 // +K_tau Omega^2 about z_B); bottom rotors (2, 4, 6) give -K_tau Omega^2; bottom rotors produce
 // thrust and torque scaled by the lower-rotor efficiency eta. The `vehicle:` YAML block is read

@@ -4,7 +4,7 @@
 // world frame W, yaw in rad). Besides `sample(t)` it names its parts for the metrics: segments
 // (one per element, with start and end time), corners (the times where the velocity reference
 // jumps, the paper's "sharp turns"), the geometric path as a dense polyline (for the contour
-// error) and the path length. `makeSequence` builds every kind of design.md section 7 (hover,
+// error) and the path length. `makeSequence` builds every kind of docs/trajectories.md (hover,
 // line, polyline, zigzag, circle, and sequences of them) from plain spec structs;
 // `loadTrajectory` reads the same from a `trajectory:` YAML block. Moving parts are legs (a
 // straight segment or a horizontal arc) flown with a trapezoidal speed profile: the speed at a
@@ -69,7 +69,8 @@ class Trajectory {
   virtual double pathLength_m() const = 0;
 };
 
-/// Default limit on speed changes along a leg (m/s^2), design.md section 7.
+/// Default limit on speed changes along a leg (m/s^2); docs/trajectories.md, "Legs and the speed
+/// profile".
 constexpr double kDefaultAccelLimit_m_s2 = 4.0;
 
 // ---- Element specs (data in; `makeSequence` validates them) --------------------------------

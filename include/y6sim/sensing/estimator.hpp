@@ -8,7 +8,7 @@
 // body-frame rotation vector dtheta ~ N(0, sigma_att^2 I) per sample (0 by default: attitude is
 // then the truth, as a well-tuned attitude filter is far better than the position loop needs).
 //
-// Filter, for each world axis independently (state [p, v], design.md section 5): between two
+// Filter, for each world axis independently (state [p, v], docs/environment.md section 3): between two
 // ticks t_{i-1}, t_i the world acceleration a_W = R_WB f_B,meas - g z_W is integrated with the
 // trapezoid of its two samples (exact kinematics for that constant), and the covariance grows
 // with a continuous white-acceleration noise of density q = sigma_a^2 dt_i + q_extra

@@ -1,4 +1,4 @@
-// Tracking metrics of a run (design.md section 8), for the whole run and per named segment, from
+// Tracking metrics of a run (docs/metrics.md), for the whole run and per named segment, from
 // the truth state.
 //
 // Inputs: the truth samples of a run (time t (s), position p_W and reference p_ref_W (m),
