@@ -28,8 +28,6 @@ FORBIDDEN = (r"design\.md",)
 # each entry when the file cites docs/ instead.
 TEMPORARY_EXCEPTIONS = {
     "include/y6sim/control/ann.hpp": "issue 9: control/ rewrite",
-    "include/y6sim/control/position_controllers.hpp": "issue 9: control/ rewrite",
-    "src/control/controller.cpp": "issue 9: control/ rewrite",
     "scripts/report.py": "issue 9: scripts read the controller manifest",
 }
 

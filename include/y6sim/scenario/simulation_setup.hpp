@@ -10,8 +10,7 @@
 #include <memory>
 
 #include "y6sim/control/inner_loop.hpp"
-#include "y6sim/control/open_loop.hpp"
-#include "y6sim/control/position_controllers.hpp"
+#include "y6sim/control/registry.hpp"
 #include "y6sim/environment/wind.hpp"
 #include "y6sim/model/integrator.hpp"
 #include "y6sim/model/vehicle.hpp"
@@ -32,7 +31,7 @@ struct SimulationRates {
 struct SimulationSetup {
   VehicleParams vehicle;
   InnerLoopParams inner_loop;
-  ControllerConfig controller;
+  ControllerDefinition controller;          ///< what flies (ControllerSet::get, or built in code)
   WindParams wind;
   GpsParams gps = gpsPreset("ideal");
   EstimatorParams estimator;
@@ -41,9 +40,6 @@ struct SimulationSetup {
   std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
   std::shared_ptr<const Trajectory> trajectory;
   double duration_s = -1.0;                 ///< < 0: the trajectory's duration
-  /// `open_loop` controller: when set, these rotor commands are played instead of the position
-  /// controller and inner loop (the trajectory then only gives the start point and reference).
-  std::shared_ptr<const RotorCommandSchedule> open_loop;
 };
 
 }  // namespace y6sim
