@@ -10,6 +10,7 @@
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/loaders.hpp"
 #include "y6sim/scenario/scenario.hpp"
 
 namespace y6sim::test {
