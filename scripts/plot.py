@@ -2,15 +2,17 @@
 """Figures of the paper's experiments (Figures 5-7, Table I) from y6sim's outputs.
 
 Reads the 50 Hz time-series CSVs and run JSONs that `y6sim run` (or `y6sim compare`) writes for
-one scenario, one file per controller (pid_fcu, pid_pos, ann_pd; whichever exist), and
-optionally the Table I sweep (`y6sim sweep`, its .csv or .md). Writes PNGs at print resolution:
+one scenario, one file per controller, and optionally the Table I sweep (`y6sim sweep`, its .csv
+or .md). The controllers, their order, display names and colours come from the manifest.json
+that y6sim writes beside its outputs (scripts/manifest.py): every controller of the registry
+that has a run is drawn, in registry order. Writes PNGs at print resolution:
 
   fig5_trajectory_3d.png   3D trajectory of each controller against the reference
   fig6_top_view.png        top view (x-y)
   fig6_tracking_error.png  tracking error p - p_ref(t) in x, y, z and its norm over time
   fig7_speed_accel.png     ground speed |v| and acceleration |dv/dt| (central difference)
   table1_neurons.png       error and time per update against hidden neurons, ours vs the paper
-  ann_internals.png        u_PD, u_ANN and alpha of the ann_pd flight, per axis
+  ann_internals.png        u_PD, u_ANN and alpha per axis, of the first run that logs them
   environment.png          wind and GPS error over time: what the controllers faced
 
 Usage:
@@ -18,8 +20,10 @@ Usage:
       [--seed N] [--sweep results/sweep_circle_5m.csv|.md]
 
 DIR holds `<scenario>/<controller>_seed<N>.csv` (the layout of `y6sim run --out DIR`) or the
-CSVs directly. Units: SI (m, m/s, m/s^2), angles in degrees. Every PNG is written whole or not at
-all (temporary file, then os.replace). Needs only the standard library, numpy and matplotlib.
+CSVs directly, and manifest.json (in DIR or beside the CSVs); the sweep's manifest.json is beside
+its CSV (else DIR's is used). Without a manifest plot.py stops with a message. Units: SI (m,
+m/s, m/s^2), angles in degrees. Every PNG is written whole or not at all (temporary file, then
+os.replace). Needs only the standard library, numpy and matplotlib.
 """
 
 import argparse
@@ -32,27 +36,20 @@ import re
 import sys
 import tempfile
 
-import matplotlib
+sys.dont_write_bytecode = True  # importing manifest.py must not leave __pycache__ in scripts/
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
+import manifest as manifest_mod  # noqa: E402
+
 DPI = 200  # print resolution; every figure has a fixed size in inches, so a fixed pixel size
 
-# Controllers in the paper's order, with the paper's names and one colour each for all figures.
-CONTROLLERS = ("pid_fcu", "pid_pos", "ann_pd")
-LABELS = {"pid_fcu": "PID$_{FCU}$ (pid_fcu)", "pid_pos": "PID$_{pos}$ (pid_pos)",
-          "ann_pd": "ANN-PD (ann_pd)"}
-COLOURS = {"pid_fcu": "#d62728", "pid_pos": "#1f77b4", "ann_pd": "#2ca02c"}
 REF_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.2, "label": "reference"}
 AXES = ("x", "y", "z")
-
-# The paper's Table I (Gazebo, circle r = 5 m at 1 m/s): hidden neurons, time per ANN loop on an
-# Odroid XU4 (ms), Euclidean error (m).
-PAPER_TABLE1 = {"neurons": [3, 9, 20, 50, 100, 500],
-                "time_ms": [0.092, 0.127, 0.143, 0.245, 0.427, 2.57],
-                "error_m": [1.55, 1.52, 1.56, 1.55, 1.58, 1.69]}
 
 # Pixel sizes follow from these (inches * DPI); tests/test_plots.py checks them.
 FIGSIZE = {
@@ -74,10 +71,12 @@ plt.rcParams.update({
 # ----------------------------------------------------------------------------- loading
 
 class Run:
-    """One flight: its time series (column name -> numpy array) and its run JSON (or {})."""
+    """One flight: its time series (column name -> numpy array) and its run JSON (or {}); its
+    name, label and colour from the manifest."""
 
-    def __init__(self, controller, seed, csv_path):
+    def __init__(self, controller, seed, csv_path, manifest):
         self.controller = controller
+        self.manifest = manifest
         self.seed = seed
         self.csv_path = csv_path
         with open(csv_path, newline="") as f:
@@ -106,36 +105,70 @@ class Run:
     @property
     def label(self):
         status = self.meta.get("status", "completed")
-        text = LABELS.get(self.controller, self.controller)
+        text = self.manifest.label(self.controller)
         if status != "completed":
             text += f" [{status} at t = {self.meta.get('end_time_s', self.t[-1]):.1f} s]"
         return text
 
     @property
+    def display(self):
+        return self.manifest.display(self.controller)
+
+    @property
     def colour(self):
-        return COLOURS.get(self.controller, "tab:purple")
+        return self.manifest.colour(self.controller)
+
+    @property
+    def linestyle(self):
+        return self.manifest.linestyle(self.controller)
+
+    def style(self, **kw):
+        """Line keywords of this run: its colour, line style and legend label."""
+        return dict(color=self.colour, linestyle=self.linestyle, label=self.label, **kw)
 
 
-def find_runs(series_dir, scenario, seed):
-    """The run of each controller for scenario (and seed; default: the lowest seed present)."""
-    folders = [os.path.join(series_dir, scenario), series_dir]
-    pattern = re.compile(r"^(?P<ctrl>[a-z_]+)_seed(?P<seed>\d+)\.csv$")
+CSV_NAME = re.compile(r"^(?P<ctrl>.+)_seed(?P<seed>\d+)\.csv$")
+
+
+def run_folders(series_dir, scenario):
+    """Where the runs of scenario are: <series>/<scenario>/ (y6sim run's layout), else <series>."""
+    return [os.path.join(series_dir, scenario), series_dir]
+
+
+def series_manifest(series_dir, scenario):
+    """The manifest of a series folder: in <series>/<scenario>/ or <series>/."""
+    return manifest_mod.find(run_folders(series_dir, scenario))
+
+
+def find_csvs(series_dir, scenario):
+    """{controller: {seed: CSV path}} of the run CSVs of scenario, whatever the controller."""
     found = {}
-    for folder in folders:
+    for folder in run_folders(series_dir, scenario):
         for path in sorted(glob.glob(os.path.join(folder, "*_seed*.csv"))):
-            m = pattern.match(os.path.basename(path))
-            if m and m.group("ctrl") in CONTROLLERS:
+            m = CSV_NAME.match(os.path.basename(path))
+            if m:
                 found.setdefault(m.group("ctrl"), {})[int(m.group("seed"))] = path
         if found:
             break
+    return found
+
+
+def find_runs(series_dir, scenario, seed, manifest, found=None):
+    """The run of each controller of the manifest's registry for scenario (and seed; default:
+    the lowest seed present), in registry order. A CSV of a controller the manifest does not
+    list is reported on stderr, not drawn."""
+    if found is None:
+        found = find_csvs(series_dir, scenario)
+    for ctrl in manifest.unknown(found):
+        print(f"warning: {ctrl}: not a controller of {manifest.path}; its runs "
+              f"({', '.join(os.path.basename(p) for p in found[ctrl].values())}) are not drawn",
+              file=sys.stderr)
     runs = []
-    for ctrl in CONTROLLERS:
-        if ctrl not in found:
-            continue
+    for ctrl in manifest.ordered(found):
         seeds = found[ctrl]
         s = seed if seed is not None else min(seeds)
         if s in seeds:
-            runs.append(Run(ctrl, s, seeds[s]))
+            runs.append(Run(ctrl, s, seeds[s], manifest))
     return runs
 
 
@@ -226,7 +259,7 @@ def fig5_trajectory_3d(runs, scenario, out_dir):
     ax.plot(ref[:, 0], ref[:, 1], ref[:, 2], **REF_STYLE)
     for r in runs:
         p = r.vec("p")
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=r.colour, label=r.label, linewidth=1.2)
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], **r.style(linewidth=1.2))
     allp = np.vstack([ref] + [r.vec("p") for r in runs])
     lo, hi = np.nanmin(allp, axis=0), np.nanmax(allp, axis=0)
     # z is drawn over at least 2 m, so decimetre wiggles are not blown up to the height of the
@@ -241,7 +274,8 @@ def fig5_trajectory_3d(runs, scenario, out_dir):
     ax.set_ylabel("y (m)", labelpad=8)
     ax.set_zlabel("z (m)", labelpad=6)
     ax.view_init(elev=28, azim=-62)
-    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=4, frameon=False)
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=min(len(runs) + 1, 6),
+               frameon=False)
     fig.suptitle(f"Fig. 5: trajectory tracking in 3D, {run_title(scenario, runs)}\n"
                  "(axes not to scale; dots: segment starts)")
     return save(fig, out_dir, name)
@@ -255,7 +289,7 @@ def fig6_top_view(runs, scenario, out_dir):
     ax.plot(ref[:, 0], ref[:, 1], **REF_STYLE)
     for r in runs:
         p = r.vec("p")
-        ax.plot(p[:, 0], p[:, 1], color=r.colour, label=r.label)
+        ax.plot(p[:, 0], p[:, 1], **r.style())
     points = segment_points(runs[0], segments_of(runs))
     for i, (seg_name, pt) in enumerate(points):
         last = i == len(points) - 1
@@ -280,8 +314,8 @@ def fig6_tracking_error(runs, scenario, out_dir):
     for r in runs:
         e = tracking_error(r)
         for k in range(3):
-            axs[k].plot(r.t, e[:, k], color=r.colour, label=r.label)
-        axs[3].plot(r.t, np.linalg.norm(e, axis=1), color=r.colour, label=r.label)
+            axs[k].plot(r.t, e[:, k], **r.style())
+        axs[3].plot(r.t, np.linalg.norm(e, axis=1), **r.style())
     for k, a in enumerate(AXES):
         axs[k].set_ylabel(f"$e_{a}$ (m)")
         axs[k].axhline(0.0, color="0.5", linewidth=0.8)
@@ -305,8 +339,8 @@ def fig7_speed_accel(runs, scenario, out_dir):
     ref = runs[0]
     axs[0].plot(ref.t, np.linalg.norm(ref.vec("v_ref"), axis=1), **REF_STYLE)
     for r in runs:
-        axs[0].plot(r.t, np.linalg.norm(r.vec("v"), axis=1), color=r.colour, label=r.label)
-        axs[1].plot(r.t, acceleration(r), color=r.colour, label=r.label)
+        axs[0].plot(r.t, np.linalg.norm(r.vec("v"), axis=1), **r.style())
+        axs[1].plot(r.t, acceleration(r), **r.style())
     axs[0].set_ylabel("ground speed |v| (m/s)")
     axs[1].set_ylabel("acceleration |dv/dt| (m/s$^2$)")
     axs[1].set_xlabel("time t (s)")
@@ -323,9 +357,10 @@ def fig7_speed_accel(runs, scenario, out_dir):
 
 def ann_internals(runs, scenario, out_dir):
     name = "ann_internals"
-    ann = [r for r in runs if r.controller == "ann_pd" and r.has("u_pd_x", "u_ann_x", "alpha_x")]
+    # Keyed on the columns, not on a controller's name: any controller that logs them is drawn.
+    ann = [r for r in runs if r.has("u_pd_x", "u_ann_x", "alpha_x")]
     if not ann:
-        print("skipped ann_internals.png: no ann_pd run with u_pd/u_ann/alpha columns")
+        print("skipped ann_internals.png: no run with u_pd/u_ann/alpha columns")
         return None
     r = ann[0]
     fig = new_figure(name)
@@ -348,7 +383,7 @@ def ann_internals(runs, scenario, out_dir):
     axs[2, 0].set_xlabel("time t (s)")
     axs[2, 1].set_xlabel("time t (s)")
     axs[0, 0].set_xlim(r.t[0], r.t[-1])
-    fig.suptitle(f"ANN-PD internals per axis, {run_title(scenario, [r])}")
+    fig.suptitle(f"{r.label}: ANN internals per axis, {run_title(scenario, [r])}")
     fig.tight_layout()
     return save(fig, out_dir, name)
 
@@ -379,7 +414,7 @@ def environment(runs, scenario, out_dir):
     axis_colours = {"x": "#1f77b4", "y": "#ff7f0e", "z": "#2ca02c"}
     styles = ["-", "--", ":"]
     for j, r in enumerate(drawn):
-        suffix = "" if shared else f", {r.controller}"
+        suffix = "" if shared else f", {r.display}"
         w, g = r.vec("wind"), r.vec("gps_err")
         for k, a in enumerate(AXES):
             axs[0].plot(r.t, w[:, k], color=axis_colours[a], linestyle=styles[j % 3],
@@ -405,8 +440,9 @@ def environment(runs, scenario, out_dir):
 # ----------------------------------------------------------------------------- Table I
 
 def read_sweep(path):
-    """The sweep as {N2: {"contour": [..], "euclidean": [..], "ms": [..]}}, per-seed lists.
-    Errors from the tidy CSV; the time per update from the timing CSV beside it
+    """The sweep as (swept key, {N2: {"contour": [..], "euclidean": [..], "ms": [..]}}), per-seed
+    lists; the key is the swept column's name (e.g. ann_pd.ann.hidden_neurons). Errors from the
+    tidy CSV; the time per update from the timing CSV beside it
     (`<base>_timing.csv`, column controller_ms_per_update), else from a metric of that name in
     the tidy CSV, else from the .md table (one mean per N2)."""
     base, ext = os.path.splitext(path)
@@ -414,6 +450,7 @@ def read_sweep(path):
         base = base[: -len("_timing")]
     csv_path, md_path, timing_path = base + ".csv", base + ".md", base + "_timing.csv"
     rows = {}
+    keys = set()
 
     def row_of(n):
         return rows.setdefault(n, {"contour": [], "euclidean": [], "ms": []})
@@ -422,6 +459,7 @@ def read_sweep(path):
         key = [c for c in fieldnames if c not in known]
         if len(key) != 1:
             raise ValueError(f"expected one swept column, got {key}")
+        keys.add(key[0])
         return key[0]
 
     if os.path.exists(csv_path):
@@ -449,7 +487,10 @@ def read_sweep(path):
             for n, ms in timed.items():
                 row_of(n)["ms"] = ms
     if os.path.exists(md_path):
-        for n, cells in parse_sweep_md(md_path).items():
+        md_key, md_rows = parse_sweep_md(md_path)
+        if md_key:
+            keys.add(md_key)
+        for n, cells in md_rows.items():
             d = row_of(n)
             if not d["ms"] and cells.get("ms") is not None:
                 d["ms"] = [cells["ms"]]
@@ -459,7 +500,10 @@ def read_sweep(path):
     if not rows:
         raise ValueError(f"{path}: no sweep data (looked for {csv_path}, {timing_path} and "
                          f"{md_path})")
-    return dict(sorted(rows.items()))
+    if len(keys) != 1:
+        raise ValueError(f"{path}: expected one swept key in {csv_path}, {timing_path} and "
+                         f"{md_path}, got {sorted(keys)}")
+    return keys.pop(), dict(sorted(rows.items()))
 
 
 def leading_number(cell):
@@ -468,9 +512,11 @@ def leading_number(cell):
 
 
 def parse_sweep_md(md_path):
-    """Rows of the sweep's Markdown table: {neurons: {"contour", "euclidean", "ms"}} (means)."""
+    """The swept key (the first column's title) and the rows of the sweep's Markdown table:
+    {neurons: {"contour", "euclidean", "ms"}} (means)."""
     out = {}
     header = None
+    key = None
     with open(md_path) as f:
         for line in f:
             if not line.startswith("|"):
@@ -478,6 +524,7 @@ def parse_sweep_md(md_path):
             cells = [c.strip() for c in line.strip().strip("|").split("|")]
             if header is None:
                 header = [c.lower() for c in cells]
+                key = cells[0]
                 continue
             if set("".join(cells)) <= set("-: "):
                 continue
@@ -493,16 +540,35 @@ def parse_sweep_md(md_path):
                 elif h.startswith("time per update"):
                     row["ms"] = leading_number(c)
             out[int(n)] = row
-    return out
+    return key, out
 
 
-def table1_neurons(sweep_path, out_dir):
+def paper_sweep_columns(manifest, key):
+    """The paper's rows for the swept key, as {"value": [..], "time_ms": [..], "error_m": [..]}
+    and its title, from the manifest's paper.sweeps; (None, None) when the paper has none."""
+    sweep = manifest.paper_sweep(key)
+    if not sweep or not sweep.get("rows"):
+        return None, None
+    rows = sweep["rows"]
+    return ({k: [float(r[k]) for r in rows] for k in ("value", "time_ms", "error_m")},
+            sweep.get("title", key))
+
+
+def sweep_manifest(sweep_path, fallback):
+    """The manifest beside the sweep's files, else fallback (the series' manifest)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(sweep_path)), manifest_mod.FILENAME)
+    return manifest_mod.load(path) if os.path.isfile(path) else fallback
+
+
+def table1_neurons(sweep_path, out_dir, manifest):
     name = "table1_neurons"
-    data = read_sweep(sweep_path)
+    key, data = read_sweep(sweep_path)
+    paper, paper_title = paper_sweep_columns(manifest, key)
     n = np.array(list(data.keys()), dtype=float)
     fig = new_figure(name)
     ax_e, ax_t, ax_r = fig.subplots(3, 1, sharex=True)
-    ax_e.plot(PAPER_TABLE1["neurons"], PAPER_TABLE1["error_m"], "ks--", label="paper: Euc. error")
+    if paper:
+        ax_e.plot(paper["value"], paper["error_m"], "ks--", label="paper: Euc. error")
     for metric, colour, marker, text in (("contour", "#2ca02c", "o", "ours: contour"),
                                          ("euclidean", "#1f77b4", "^", "ours: euclidean")):
         vals = [data[k][metric] for k in data]
@@ -519,9 +585,10 @@ def table1_neurons(sweep_path, out_dir):
     ax_e.set_title("error against hidden neurons N$_2$")
     ax_e.legend(loc="best")
 
-    paper_ms = np.array(PAPER_TABLE1["time_ms"])
-    ax_t.plot(PAPER_TABLE1["neurons"], paper_ms, "ks--", label="paper: one ANN loop, Odroid XU4")
-    ax_r.plot(PAPER_TABLE1["neurons"], paper_ms / paper_ms[0], "ks--", label="paper")
+    if paper:
+        paper_ms = np.array(paper["time_ms"])
+        ax_t.plot(paper["value"], paper_ms, "ks--", label="paper: one ANN loop, Odroid XU4")
+        ax_r.plot(paper["value"], paper_ms / paper_ms[0], "ks--", label="paper")
     # Wall-clock timing has outliers (other processes, parallel sweep jobs): the median over
     # seeds, with bars from the smallest to the largest.
     ms = np.array([np.median(data[k]["ms"]) if data[k]["ms"] else math.nan for k in data])
@@ -545,11 +612,17 @@ def table1_neurons(sweep_path, out_dir):
     ax_r.legend(loc="upper left")
     ax_r.set_xscale("log")
     ax_r.set_xlabel("hidden neurons N$_2$ (log)")
-    ticks = sorted(set(PAPER_TABLE1["neurons"]) | set(int(k) for k in data))
+    ticks = sorted(set(int(v) for v in (paper["value"] if paper else []))
+                   | set(int(k) for k in data))
     ax_r.set_xticks(ticks)
     ax_r.set_xticklabels([str(t) for t in ticks])
     ax_r.minorticks_off()
-    fig.suptitle(f"Table I: hidden-neuron sweep ({os.path.basename(sweep_path)})")
+    if paper:
+        title = f"{paper_title}: ours ({os.path.basename(sweep_path)}) beside the paper's"
+    else:
+        title = (f"Sweep of {key} ({os.path.basename(sweep_path)}); the paper has no values "
+                 "for this key")
+    fig.suptitle(title)
     fig.tight_layout()
     return save(fig, out_dir, name)
 
@@ -565,10 +638,22 @@ def main(argv=None):
     ap.add_argument("--sweep", default=None, help="Table I sweep: its .csv or .md")
     args = ap.parse_args(argv)
 
-    runs = find_runs(args.series, args.scenario, args.seed)
-    if not runs:
+    found = find_csvs(args.series, args.scenario)
+    if not found:
         print(f"error: no run CSVs of scenario '{args.scenario}' under {args.series} "
               f"(expected <controller>_seed<N>.csv)", file=sys.stderr)
+        return 1
+    try:
+        manifest = series_manifest(args.series, args.scenario)
+        sweep_mf = sweep_manifest(args.sweep, manifest) if args.sweep else None
+    except manifest_mod.ManifestError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    runs = find_runs(args.series, args.scenario, args.seed, manifest, found)
+    if not runs:
+        seeds = f" with seed {args.seed}" if args.seed is not None else ""
+        print(f"error: no run CSVs{seeds} of a controller of {manifest.path} under "
+              f"{args.series} (found {', '.join(sorted(found))})", file=sys.stderr)
         return 1
     print("runs: " + ", ".join(f"{r.controller} seed {r.seed}" for r in runs))
     os.makedirs(args.out, exist_ok=True)
@@ -576,7 +661,7 @@ def main(argv=None):
                 ann_internals, environment):
         fig(runs, args.scenario, args.out)
     if args.sweep:
-        table1_neurons(args.sweep, args.out)
+        table1_neurons(args.sweep, args.out, sweep_mf)
     return 0
 
 

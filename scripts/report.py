@@ -2,6 +2,10 @@
 """results/REPORT.md from the results folder: assumptions, tables, figures and a reading.
 
 Reads, under the results folder (default `results/`):
+  manifest.json         the controllers (registry order, display names, level, rate) and the
+                        paper's numbers (tables, sweeps, max_deviation) that y6sim writes beside
+                        its outputs (scripts/manifest.py); the report names no controller and
+                        holds no paper number of its own
   compare.csv           tidy metrics of `y6sim compare` (scenario,controller,seed,status,segment,
                         metric,value): the source of every number of the reading
   tables.md             Tables II and III with the paper's numbers beside ours (included as is)
@@ -17,8 +21,11 @@ Usage:
       [--series results/series] [--out results/REPORT.md]
 
 The reading is computed from the data: orderings of the controllers per table and metric, ours
-against the paper's, with the numbers. The report is written whole or not at all (temporary
-file, then os.replace). Needs the standard library (and scripts/plot.py for the sweep reader).
+against the paper's, with the numbers. Every controller of compare.csv is in every table of the
+reading; where the paper has no value for one, its cell says "-". The report is written whole
+or not at all (temporary file, then os.replace). Needs the standard library and numpy (and
+scripts/plot.py for the sweep and series readers). Without results/manifest.json it stops with
+a message.
 """
 
 import argparse
@@ -26,7 +33,6 @@ import csv
 import glob
 import math
 import os
-import re
 import statistics
 import sys
 import tempfile
@@ -35,36 +41,10 @@ from collections import defaultdict
 sys.dont_write_bytecode = True  # importing plot.py must not leave __pycache__ in scripts/
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import numpy as np  # noqa: E402
-import plot  # noqa: E402  (the sweep reader and the paper's Table I live there)
+import manifest as manifest_mod  # noqa: E402
+import plot  # noqa: E402  (the sweep and series readers live there)
 
-CONTROLLERS = ("pid_fcu", "pid_pos", "ann_pd")
-NAMES = {"pid_fcu": "PID_FCU", "pid_pos": "PID_pos", "ann_pd": "ANN-PD"}
-
-# The paper's Tables II and III. Each column: (label as in tables.md, our default metric, higher
-# is "better"?, {controller: value}). The mapping of a paper column to our metric is read from
-# the column legend of tables.md when present (the C++ side owns it); these are the fallbacks.
-PAPER_TABLES = [
-    {"title": "Table II (zig-zag)", "scenario": "zigzag", "columns": [
-        ("Euc. error (m)", "contour", False, {"pid_fcu": 1.331, "pid_pos": 1.022, "ann_pd": 0.861}),
-        ("MAE (m)", "mae", False, {"pid_fcu": 5.378, "pid_pos": 4.942, "ann_pd": 4.550}),
-        ("sigma (m)", "std", False, {"pid_fcu": 2.178, "pid_pos": 1.834, "ann_pd": 1.721}),
-    ]},
-    {"title": "Table II (circle)", "scenario": "circle", "columns": [
-        ("Euc. error (m)", "contour", False, {"pid_fcu": 1.147, "pid_pos": 1.042, "ann_pd": 0.511}),
-        ("MAE (m)", "mae", False, {"pid_fcu": 1.776, "pid_pos": 1.617, "ann_pd": 0.757}),
-        ("sigma (m)", "std", False, {"pid_fcu": 0.396, "pid_pos": 0.542, "ann_pd": 0.299}),
-    ]},
-    {"title": "Table III (zig-zag + straight line)", "scenario": "zigzag_line", "columns": [
-        ("MAE (m)", "mae", False, {"pid_fcu": 3.749, "pid_pos": 3.429, "ann_pd": 1.356}),
-        ("Max. speed (m/s)", "max_speed", True, {"pid_fcu": 17.8, "pid_pos": 20.0, "ann_pd": 18.3}),
-        ("Max. acceleration (m/s^2)", "max_accel", True,
-         {"pid_fcu": 5.222, "pid_pos": 5.373, "ann_pd": 8.065}),
-    ]},
-]
-
-# The paper's text on Fig. 6: maximum deviation from the trajectory, zig-zag and straight line.
-PAPER_MAX_DEVIATION = {"zigzag": {"pid_fcu": 2.5, "pid_pos": 2.0, "ann_pd": 1.0},
-                       "line": {"pid_fcu": 13.0, "pid_pos": 9.0, "ann_pd": 5.0}}
+NOT_IN_PAPER = "-"
 
 FIGURES = [
     ("fig5_trajectory_3d.png", "Fig. 5: 3D trajectory of each controller against the reference."),
@@ -75,8 +55,8 @@ FIGURES = [
      "difference of the 50 Hz truth velocity)."),
     ("table1_neurons.png", "Table I: tracking error and time per update against the number of "
      "hidden neurons, ours beside the paper's."),
-    ("ann_internals.png", "ANN-PD internals per axis: u_PD, u_ANN, a_des = u_PD - u_ANN and the "
-     "learning rate alpha."),
+    ("ann_internals.png", "ANN internals per axis, of the flight that logs them: u_PD, u_ANN, "
+     "a_des = u_PD - u_ANN and the learning rate alpha."),
     ("environment.png", "What the controllers faced: wind velocity and the error of the last "
      "GPS fix."),
 ]
@@ -152,24 +132,6 @@ def read_compare(path):
     return values, counts
 
 
-def column_metrics(tables_md):
-    """{(table title, column label): metric} from the '- label (`metric`): ...' legend lines
-    of tables.md, per '### Table ...' section."""
-    out = {}
-    if not tables_md:
-        return out
-    title = None
-    for line in tables_md.splitlines():
-        m = re.match(r"^#+\s*(Table .+?)\s+(?:—|--|-)\s+scenario", line)
-        if m:
-            title = m.group(1).strip()
-            continue
-        m = re.match(r"^- (.+?) \(`(\w+)`\):", line)
-        if m and title:
-            out[(title, m.group(1).strip())] = m.group(2)
-    return out
-
-
 # ----------------------------------------------------------------------------- reading
 
 def ordering(values, higher_better):
@@ -177,10 +139,15 @@ def ordering(values, higher_better):
     return sorted(values, key=lambda c: values[c], reverse=higher_better)
 
 
-def order_text(order, values=None):
+def order_text(mf, order, values=None):
     if values is None:
-        return " < ".join(NAMES[c] for c in order)
-    return ", ".join(f"{NAMES[c]} {fmt(values[c])}" for c in order)
+        return " < ".join(mf.display(c) for c in order)
+    return ", ".join(f"{mf.display(c)} {fmt(values[c])}" for c in order)
+
+
+def missing_text(mf, names):
+    """", SE(3) -" for the controllers the paper has no value for (empty when none)."""
+    return "".join(f", {mf.display(c)} {NOT_IN_PAPER}" for c in names)
 
 
 def separated(order, stats):
@@ -193,106 +160,186 @@ def separated(order, stats):
     return ties
 
 
-def reading_tables(values, counts, mapping):
-    """Markdown lines of the per-table, per-metric ordering comparison, and the tallies."""
+def scenario_controllers(mf, counts, scen):
+    """The controllers with runs of scen in compare.csv, in registry order."""
+    return mf.ordered(c for s, c in counts if s == scen)
+
+
+def paper_values(column):
+    """{controller: the paper's value} of a column of the manifest's paper tables."""
+    return {c: float(v) for c, v in (column.get("paper") or {}).items()}
+
+
+def compare_orders(ours, paper, higher):
+    """Our ordering restricted to the controllers the paper flew, the paper's, and the verdict:
+    'agrees', 'best agrees', 'disagrees', or None when fewer than two can be compared."""
+    both = [c for c in ours if c in paper]
+    if len(both) < 2:
+        return None, None, None
+    o_ours = ordering({c: ours[c] for c in both}, higher)
+    o_paper = ordering({c: paper[c] for c in both}, higher)
+    if o_ours == o_paper:
+        return o_ours, o_paper, "agrees"
+    return o_ours, o_paper, ("best agrees" if o_ours[0] == o_paper[0] else "disagrees")
+
+
+def reading_tables(mf, values, counts):
+    """Markdown lines of the per-table, per-metric ordering comparison, the notes, the tallies
+    and the relative differences of each pair of controllers the paper flew."""
     lines = []
     rows = []
     tally = {"full": 0, "best": 0, "total": 0}
-    improvements = []
-    for table in PAPER_TABLES:
-        scen = table["scenario"]
-        present = [c for c in CONTROLLERS if (scen, c) in counts]
+    pairs = []
+    for table in mf.tables:
+        scen, title = table["scenario"], table["title"]
+        present = scenario_controllers(mf, counts, scen)
         if not present:
-            lines.append(f"- {table['title']}: scenario `{scen}` is not in compare.csv; "
-                         "not compared.")
+            lines.append(f"- {title}: scenario `{scen}` is not in compare.csv; not compared.")
             continue
-        for label, default_metric, higher, paper in table["columns"]:
-            metric = mapping.get((table["title"], label), default_metric)
+        for col in table["columns"]:
+            label, metric, higher = col["title"], col["metric"], bool(col["higher_is_better"])
+            paper = paper_values(col)
             stats = {c: Stat(values.get((scen, c, "whole", metric), [])) for c in present}
             have = [c for c in present if stats[c].n > 0]
-            if len(have) < 2:
+            if not have:
                 continue
             ours = {c: stats[c].mean for c in have}
-            paper_sub = {c: paper[c] for c in have}
-            o_ours, o_paper = ordering(ours, higher), ordering(paper_sub, higher)
-            full = o_ours == o_paper
-            best = o_ours[0] == o_paper[0]
-            tally["total"] += 1
-            tally["full"] += full
-            tally["best"] += best
-            ties = separated(o_ours, stats)
-            verdict = "agrees" if full else ("best agrees" if best else "disagrees")
-            tie_text = "; ".join(f"{NAMES[a]}/{NAMES[b]} overlap" for a, b in ties) or "-"
-            rel = ", ".join(f"{fmt(ours[c] / paper_sub[c])}" for c in have)
-            tally.setdefault(verdict, []).append(f"{table['title']} {label}")
-            rows.append(f"| {table['title']} | {label} | `{metric}` | "
-                        f"{'higher' if higher else 'lower'} | {order_text(o_paper, paper_sub)} | "
-                        f"{order_text(o_ours, ours)} | {verdict} | {tie_text} | {rel} |")
-            if "ann_pd" in have:
-                for other in ("pid_fcu", "pid_pos"):
-                    if other in have:
-                        improvements.append((table["title"], label, metric, other,
-                                             (paper["ann_pd"] - paper[other]) / paper[other],
-                                             (ours["ann_pd"] - ours[other]) / ours[other]))
+            o_all = ordering(ours, higher)
+            in_paper = [c for c in have if c in paper]
+            paper_text = (order_text(mf, ordering({c: paper[c] for c in in_paper}, higher), paper)
+                          + missing_text(mf, [c for c in have if c not in paper])
+                          if in_paper else NOT_IN_PAPER)
+            verdict = compare_orders(ours, paper, higher)[2]
+            if verdict:
+                tally["total"] += 1
+                tally["full"] += verdict == "agrees"
+                tally["best"] += verdict != "disagrees"
+                tally.setdefault(verdict, []).append(f"{title} {label}")
+            else:
+                verdict = "not in the paper" if not in_paper else "one controller in the paper"
+            ties = separated(o_all, stats)
+            tie_text = "; ".join(f"{mf.display(a)}/{mf.display(b)} overlap"
+                                 for a, b in ties) or "-"
+            rel = ", ".join(f"{mf.display(c)} "
+                            f"{fmt(ours[c] / paper[c]) if c in paper else NOT_IN_PAPER}"
+                            for c in have) if in_paper else NOT_IN_PAPER
+            rows.append(f"| {title} | {label} | `{metric}` | "
+                        f"{'higher' if higher else 'lower'} | {paper_text} | "
+                        f"{order_text(mf, o_all, ours)} | {verdict} | {tie_text} | {rel} |")
+            for i, a in enumerate(in_paper):
+                for b in in_paper[:i]:
+                    pairs.append((title, label, a, b, (paper[a] - paper[b]) / paper[b],
+                                  (ours[a] - ours[b]) / ours[b]))
     header = ["| Table | Paper column | our metric | better | paper (best first) | "
               "ours, mean over seeds (best first) | ordering | 95 % intervals of neighbours | "
-              "ours / paper (" + ", ".join(NAMES[c] for c in CONTROLLERS) + ") |",
+              "ours / paper |",
               "|---|---|---|---|---|---|---|---|---|"]
-    return header + rows, lines, tally, improvements
+    return header + rows, lines, tally, pairs
 
 
-def reading_improvements(improvements):
-    lines = ["| Table | column | ANN-PD vs | paper (ANN-PD - X) / X | ours | same sign |",
-             "|---|---|---|---|---|---|"]
+def reading_pairs(mf, pairs):
+    lines = ["| Table | column | A | B | paper (A - B) / B | ours | same sign |",
+             "|---|---|---|---|---|---|---|"]
     agree = 0
-    for title, label, _, other, p, o in improvements:
+    for title, label, a, b, p, o in pairs:
         same = (p > 0) == (o > 0)
         agree += same
-        lines.append(f"| {title} | {label} | {NAMES[other]} | {pct(p)} | {pct(o)} | "
-                     f"{'yes' if same else 'no'} |")
+        lines.append(f"| {title} | {label} | {mf.display(a)} | {mf.display(b)} | {pct(p)} | "
+                     f"{pct(o)} | {'yes' if same else 'no'} |")
     return lines, agree
 
 
-def reading_max_deviation(values, counts):
-    scen = "zigzag_line"
-    if not any((scen, c) in counts for c in CONTROLLERS):
+def not_in_paper(mf, counts):
+    """Controllers of compare.csv that no paper table has a value for, in registry order."""
+    flown = set()
+    for table in mf.tables:
+        for col in table["columns"]:
+            flown |= set(paper_values(col))
+    return [c for c in mf.ordered(c for _, c in counts) if c not in flown]
+
+
+def reading_max_deviation(mf, values, counts):
+    """Our max_deviation per segment beside the paper's text on Fig. 6 (manifest's
+    paper.max_deviation: {scenario, segments: {segment: {controller: m}}})."""
+    spec = mf.max_deviation
+    scen, segments = spec.get("scenario"), spec.get("segments") or {}
+    present = scenario_controllers(mf, counts, scen)
+    if not present or not segments:
         return []
     lines = ["| Segment | Controller | paper (m) | ours `max_deviation` (m), mean [95 %] | "
              "ours `contour` (m) |", "|---|---|---|---|---|"]
     found = False
-    for seg, paper in PAPER_MAX_DEVIATION.items():
-        for c in CONTROLLERS:
+    for seg, paper in segments.items():
+        for c in present:
             s = Stat(values.get((scen, c, seg, "max_deviation"), []))
             m = Stat(values.get((scen, c, seg, "contour"), []))
             if s.n == 0:
                 continue
             found = True
-            lines.append(f"| {seg} | {NAMES[c]} | {fmt(paper[c])} | {s.text()} | {m.text()} |")
+            shown = fmt(float(paper[c])) if c in paper else NOT_IN_PAPER
+            lines.append(f"| {seg} | {mf.display(c)} | {shown} | {s.text()} | {m.text()} |")
     if not found:
         return []
     out = lines + [""]
-    for seg, paper in PAPER_MAX_DEVIATION.items():
-        ours = {c: Stat(values.get((scen, c, seg, "max_deviation"), [])).mean for c in CONTROLLERS
+    for seg, paper in segments.items():
+        paper = {c: float(v) for c, v in paper.items()}
+        ours = {c: Stat(values.get((scen, c, seg, "max_deviation"), [])).mean for c in present
                 if values.get((scen, c, seg, "max_deviation"))}
         if len(ours) < 2:
             continue
-        o_ours = ordering(ours, False)
-        o_paper = ordering({c: paper[c] for c in ours}, False)
-        out.append(f"- {seg}: paper {order_text(o_paper)}; ours {order_text(o_ours)} "
-                   f"({'same order' if o_ours == o_paper else 'different order'}); our largest "
-                   f"maximum deviation is {fmt(max(ours.values()))} m against the paper's "
-                   f"{fmt(max(paper[c] for c in ours))} m.")
+        o_both, o_paper, verdict = compare_orders(ours, paper, False)
+        text = f"- {seg}: ours {order_text(mf, ordering(ours, False))}"
+        if verdict:
+            text += (f"; paper {order_text(mf, o_paper)} "
+                     f"({'same order' if verdict == 'agrees' else 'different order'} among "
+                     f"the controllers it flew); our largest maximum deviation among them is "
+                     f"{fmt(max(ours[c] for c in o_both))} m against the paper's "
+                     f"{fmt(max(paper[c] for c in o_both))} m")
+        missing = [c for c in ours if c not in paper]
+        if missing:
+            text += (f"; {', '.join(mf.display(c) for c in missing)}: not in the paper "
+                     f"({', '.join(fmt(ours[c]) + ' m' for c in missing)})")
+        out.append(text + ".")
     return out
 
 
-def reading_sweep(sweep_paths):
+def reading_other_definition(mf, values, counts):
+    """Each paper column read as `contour` or `euclidean`, read again as the other one."""
+    alt = []
+    for table in mf.tables:
+        scen = table["scenario"]
+        present = scenario_controllers(mf, counts, scen)
+        for col in table["columns"]:
+            metric, paper = col["metric"], paper_values(col)
+            if metric not in ("contour", "euclidean") or not paper:
+                continue
+            other = "euclidean" if metric == "contour" else "contour"
+            means = {c: Stat(values.get((scen, c, "whole", other), [])).mean for c in present
+                     if values.get((scen, c, "whole", other))}
+            if len(means) < 2:
+                continue
+            _, o_p, verdict = compare_orders(means, paper, False)
+            text = (f"- {table['title']}, \"{col['title']}\" read as `{other}` instead of "
+                    f"`{metric}`: {order_text(mf, ordering(means, False), means)} m")
+            if verdict:
+                same = "the paper's order" if verdict == "agrees" else "not the paper's order"
+                text += f", {same} ({order_text(mf, o_p)})"
+            alt.append(text + ".")
+    return alt
+
+
+def reading_sweep(mf, sweep_paths):
     out = []
-    paper = plot.PAPER_TABLE1
     for path in sweep_paths:
         try:
-            data = plot.read_sweep(path)
-        except (ValueError, OSError) as e:
+            key, data = plot.read_sweep(path)
+            paper, paper_title = plot.paper_sweep_columns(plot.sweep_manifest(path, mf), key)
+        except (ValueError, OSError, manifest_mod.ManifestError) as e:
             out.append(f"- `{os.path.basename(path)}`: not read ({e}).")
+            continue
+        if not paper:
+            out.append(f"- `{os.path.basename(path)}`: the paper has no sweep of `{key}`; ours "
+                       "is in the tables above without a paper column.")
             continue
         ns = list(data)
         for metric in ("contour", "euclidean"):
@@ -313,15 +360,15 @@ def reading_sweep(sweep_paths):
         ms = {n: statistics.median(d["ms"]) for n, d in data.items() if d["ms"]}
         if len(ms) >= 2:
             n0, n1 = min(ms), max(ms)
-            paper_ms = dict(zip(paper["neurons"], paper["time_ms"]))
+            paper_ms = dict(zip((int(v) for v in paper["value"]), paper["time_ms"]))
             growth = ms[n1] / ms[n0]
             text = (f"- Time per update (median over seeds) grows {fmt(growth)}-fold from N2 = "
                     f"{n0} to {n1} ({fmt(ms[n0])} to {fmt(ms[n1])} ms on this machine)")
             if n0 in paper_ms and n1 in paper_ms:
                 p_growth = paper_ms[n1] / paper_ms[n0]
                 text += (f"; the paper's {fmt(p_growth)}-fold ({fmt(paper_ms[n0])} to "
-                         f"{fmt(paper_ms[n1])} ms, one ANN loop on an Odroid XU4). Our absolute "
-                         f"times are {fmt(paper_ms[n0] / ms[n0])} times shorter at N2 = {n0}")
+                         f"{fmt(paper_ms[n1])} ms, {paper_title}). Our absolute times are "
+                         f"{fmt(paper_ms[n0] / ms[n0])} times shorter at N2 = {n0}")
             monotone = all(ms[a] <= ms[b] for a, b in zip(sorted(ms), sorted(ms)[1:]))
             text += (". Our time rises monotonically with N2." if monotone else
                      ". Our time is not monotone in N2 (timing noise on this machine).")
@@ -329,12 +376,18 @@ def reading_sweep(sweep_paths):
     return out
 
 
-def reading_series(series_dir):
-    """Checks of the paper's statements on Figures 5-7 against the plotted zigzag_line flights."""
+def reading_series(mf, series_dir):
+    """Checks of the paper's statements on Figures 5-7 against the plotted zigzag_line flights
+    (every controller with a run; the series' own manifest when it has one)."""
+    scenario = "zigzag_line"
     if not series_dir or not os.path.isdir(series_dir):
         return []
     try:
-        runs = plot.find_runs(series_dir, "zigzag_line", None)
+        series_mf = plot.series_manifest(series_dir, scenario)
+    except manifest_mod.ManifestError:
+        series_mf = mf
+    try:
+        runs = plot.find_runs(series_dir, scenario, None, series_mf)
     except (ValueError, OSError) as e:
         return [f"- Time series not read: {e}."]
     if not runs:
@@ -367,66 +420,86 @@ def reading_series(series_dir):
             mask = r.t >= t0
             ez[r.controller] = float(np.max(np.abs(p[mask, 2] - ref[mask, 2])))
     seed = runs[0].seed
+    names = series_mf
     if speeds:
         o = ordering(speeds, True)
         out.append(f"- Paper: \"highest average speeds are observed for the ANN during the zig-zag "
                    f"path\". Ours (seed {seed}, mean |v| over the zig-zag segment): "
-                   f"{order_text(o, speeds)} m/s, so "
-                   f"{'ANN-PD is fastest' if o[0] == 'ann_pd' else NAMES[o[0]] + ' is fastest'}.")
+                   f"{order_text(names, o, speeds)} m/s, so {names.display(o[0])} is fastest.")
     if arrival:
         o = ordering(arrival, False)
         line_end = fmt(seg["line"][1]) if "line" in seg else "n/a"
         out.append(f"- Paper: \"the ANN is the fastest to ... complete the trajectory\". Ours: "
-                   f"first time within 1 m of the end point, {order_text(o, arrival)} s "
+                   f"first time within 1 m of the end point, {order_text(names, o, arrival)} s "
                    f"(the reference reaches it at t = {line_end} s).")
     if overshoot:
         o = ordering(overshoot, False)
         out.append(f"- Paper: an overshoot at the end of the 15 m/s line, then hover. Ours: "
-                   f"overshoot past the end point along the line, {order_text(o, overshoot)} m.")
+                   f"overshoot past the end point along the line, "
+                   f"{order_text(names, o, overshoot)} m.")
     if ez:
         o = ordering(ez, False)
         out.append(f"- Paper: \"slight deviation in z towards the end of the trajectory\". Ours: "
-                   f"largest |e_z| from the start of the line on, {order_text(o, ez)} m.")
+                   f"largest |e_z| from the start of the line on, {order_text(names, o, ez)} m.")
     return out
 
 
-def assumptions_list():
+def controllers_text(mf, names):
+    """One line per controller: display name, what it is, its output level and its rate."""
+    rate = {"position": "the position rate (rates.position_hz)",
+            "inner": "the inner-loop rate (rates.inner_hz)"}
+    out = []
+    for c in names:
+        info = mf.info[c]
+        out.append(f"{mf.display(c)} (`{c}`): {info.get('summary', '')}; output level "
+                   f"`{info.get('level', '?')}`, run at "
+                   f"{rate.get(info.get('rate'), repr(info.get('rate')))}")
+    return "; ".join(out)
+
+
+def assumptions_list(mf, names):
     return [
         "Error definitions: the paper does not define its columns. Our `mae` and `euclidean` are "
         "time-indexed (p(t) - p_ref(t)): a controller that lags behind the reference is charged "
         "for the lag even on the path. `contour` is a path error (distance to the nearest point "
-        "of the path), which the tables use for the paper's \"Euc. error\" (design.md section 8). "
-        "Orderings can flip between the two kinds, as the reading above shows where they do.",
-        "Reference information: `pid_fcu` gets position setpoints only (PX4 offboard position "
-        "mode, no velocity feed-forward), so in steady flight it trails the reference by "
-        "v / MPC_XY_P (5.3 m at 5 m/s with MPC_XY_P = 0.95 1/s) while it can stay close to the "
-        "path; `pid_pos` and `ann_pd` see the reference velocity through de/dt = v_ref - v. "
-        "This lag enters the time-indexed errors (`mae`, `euclidean`, `std`) of `pid_fcu`, "
-        "not its `contour`.",
-        "Shared gains: `ann_pd` uses `pid_pos`'s k_p and k_d without its integral; the paper's "
-        "gains and learning rates are not published, ours are tuned on a separate tuning set "
-        "(scenarios/controllers/paper_gains.yaml). There is no ground truth of the paper's "
+        "of the path), which the tables use for the paper's \"Euc. error\" (docs/metrics.md, "
+        "\"The paper's columns and ours\"). Orderings can flip between the two kinds, as the "
+        "reading above shows where they do.",
+        "Controllers compared: " + controllers_text(mf, names) + ". A controller run at the "
+        "inner-loop rate updates more often on the same estimate than one at the position rate, "
+        "which is part of the comparison (docs/controllers.md).",
+        "Reference information: a controller fed position setpoints only (no velocity "
+        "feed-forward) trails a moving reference by about v / k_p (its position gain) while it "
+        "can stay close to the path, so the lag enters its time-indexed errors (`mae`, "
+        "`euclidean`, `std`), not its `contour`; controllers that see the reference velocity "
+        "do not lag this way (docs/controllers.md, \"The information difference\").",
+        "Gains: the paper's gains and learning rates are not published; ours are tuned on a "
+        "separate tuning set (scenarios/controllers/paper_gains.yaml; protocol in "
+        "docs/controllers.md, \"Tuning protocol\"). There is no ground truth of the paper's "
         "tuning.",
         "Wind: a 5 m/s mean crosswind from +y with Dryden turbulence (W20 = 5 m/s) is our "
         "reading of \"average wind gusts of 5 m/s\"; the paper gives no direction, profile or "
-        "gust shape. Every controller meets the same wind for a seed (common random numbers).",
+        "gust shape (docs/environment.md, \"Wind\"). Every controller meets the same wind for a "
+        "seed (common random numbers).",
         "Sensing: RTK GPS (10 Hz, 0.1 s latency, 2-4 cm noise, 5-10 cm bias) through a Kalman "
-        "estimator read at 30 Hz; the paper's Pixhawk estimator is not modelled.",
-        "Vehicle: drag and the lower-rotor efficiency are modelled choices (design.md section 3); "
-        "the maximum speed and acceleration depend on them and on the tilt limits (50 deg).",
+        "estimator read at each controller's rate; the paper's Pixhawk estimator is not "
+        "modelled (docs/environment.md, \"GPS\" and \"Estimator\").",
+        "Vehicle: drag and the lower-rotor efficiency are modelled choices (docs/models.md, "
+        "\"Equations\"); the maximum speed and acceleration depend on them and on the tilt "
+        "limits (50 deg).",
         "Trajectories: the zig-zag's number of legs and the speeds of Table II's trajectories are "
         "not given in the paper (assumed: 6 legs, 5 m/s zig-zag, 1 m/s circle); corners are "
-        "flown without blending, so the velocity reference jumps there.",
+        "flown without blending, so the velocity reference jumps there (docs/trajectories.md, "
+        "\"Legs and the speed profile\" and \"The paper scenarios: path lengths and times\").",
         "Table I: our sweep flies the circle with no wind and ideal GPS, and times a whole "
         "position-controller update on this machine, not one ANN loop on an Odroid XU4; with the "
         "hidden weights fixed at v_i = (1, 1) the ANN output does not depend on N2 "
-        "(design.md section 6), so a flat error column is expected by construction.",
+        "(docs/ann.md, \"N2-independence with the default hidden weights\"), so a flat error "
+        "column is expected by construction.",
         "Seeds: the paper repeats each experiment twice (Table II); our means are over the seeds "
         "of compare.csv, and the 95 % intervals show which differences those seeds separate.",
     ]
 
-
-# ----------------------------------------------------------------------------- sections
 
 def scenario_headers(scen_dir):
     """[(relative path, header text)] of scenario YAML files: top level first, then shared."""
@@ -451,7 +524,7 @@ def read_text(path):
     return None
 
 
-def build_report(results, scen_dir, series_dir, out_path):
+def build_report(mf, results, scen_dir, series_dir, out_path):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     md = ["# y6sim: reproduction of Patel et al., *An ANN-Assisted Controller for Fast and "
           "Agile UAV Flight*", "",
@@ -496,19 +569,29 @@ def build_report(results, scen_dir, series_dir, out_path):
     compare_csv = os.path.join(results, "compare.csv")
     if os.path.exists(compare_csv):
         values, counts = read_compare(compare_csv)
-        mapping = column_metrics(tables_md)
-        table_lines, notes, tally, improvements = reading_tables(values, counts, mapping)
+        unknown = mf.unknown(c for _, c in counts)
+        if unknown:
+            print(f"warning: compare.csv has runs of {', '.join(unknown)}, not a controller of "
+                  f"{mf.path}: left out of the reading", file=sys.stderr)
+            counts = {k: v for k, v in counts.items() if k[1] not in unknown}
+        table_lines, notes, tally, pairs = reading_tables(mf, values, counts)
         bad = {k: v for k, v in counts.items() if v[0] < v[1]}
         md += [f"From `{os.path.relpath(compare_csv, out_dir)}`: whole-flight metrics, means over "
-               "the completed seeds of each controller. \"ordering\" compares the order of the "
-               "controllers (best first) in our means with the paper's; \"95 % intervals of "
-               "neighbours\" names adjacent pairs in our order whose intervals overlap, i.e. "
-               "that our seeds do not separate.", ""]
-        md += table_lines + [""] + notes
+               "the completed seeds of each controller; the paper's numbers and the controllers' "
+               f"names from `{os.path.relpath(mf.path, out_dir)}`. \"ordering\" compares the "
+               "order (best first) of our means with the paper's, among the controllers the "
+               f"paper flew; a controller it did not fly is ranked in ours and shown as "
+               f"\"{NOT_IN_PAPER}\" in the paper's column. \"95 % intervals of neighbours\" names "
+               "adjacent pairs in our order whose intervals overlap, i.e. that our seeds do not "
+               "separate.", ""]
+        if unknown:
+            md += [f"compare.csv also has runs of {', '.join(f'`{c}`' for c in unknown)}, which "
+                   f"the manifest does not list: left out.", ""]
+        md += table_lines + [""] + (notes + [""] if notes else [])
         if tally["total"]:
-            md += [f"Of {tally['total']} paper columns, our ordering of the three controllers "
-                   f"matches the paper's in {tally['full']} and names the same best controller "
-                   f"in {tally['best']}.", ""]
+            md += [f"Of {tally['total']} paper columns, our ordering of the controllers the "
+                   f"paper flew matches the paper's in {tally['full']} and names the same best "
+                   f"controller in {tally['best']}.", ""]
             for verdict, text in (("agrees", "Same order as the paper"),
                                   ("best agrees", "Same best controller, different order"),
                                   ("disagrees", "Different best controller")):
@@ -524,54 +607,48 @@ def build_report(results, scen_dir, series_dir, out_path):
                    + ".", ""]
         else:
             md += ["Every run in compare.csv completed.", ""]
-        if improvements:
-            lines, agree = reading_improvements(improvements)
-            md += ["### ANN-PD against each PID, relative difference", "",
-                   "The paper's \"63 % and 60 %\" improvements are Table III's MAE: "
-                   "(1.356 - 3.749) / 3.749 and (1.356 - 3.429) / 3.429. Negative: ANN-PD lower.",
-                   ""] + lines + ["", f"The sign of the difference agrees in {agree} of "
-                                      f"{len(improvements)} comparisons.", ""]
-        # Alternative definition for the paper's "Euc. error" column of Table II.
-        alt = []
-        for table in PAPER_TABLES[:2]:
-            scen = table["scenario"]
-            label, default_metric, _, paper = table["columns"][0]
-            metric = mapping.get((table["title"], label), default_metric)
-            other = "euclidean" if metric != "euclidean" else "contour"
-            means = {c: Stat(values.get((scen, c, "whole", other), [])).mean for c in CONTROLLERS
-                     if values.get((scen, c, "whole", other))}
-            if len(means) >= 2:
-                o = ordering(means, False)
-                o_p = ordering({c: paper[c] for c in means}, False)
-                same = "the paper's order" if o == o_p else "not the paper's order"
-                alt.append(f"- {table['title']}, \"Euc. error\" read as `{other}` instead of "
-                           f"`{metric}`: {order_text(o, means)} m, {same} ({order_text(o_p)}).")
+        if pairs:
+            lines, agree = reading_pairs(mf, pairs)
+            md += ["### Each pair of controllers the paper flew, relative difference", "",
+                   "(A - B) / B per paper column, in the paper and in our means; negative: A "
+                   "lower. The paper's headline improvements of its ANN-assisted controller over "
+                   "the two PIDs are rows of this kind (Table III, MAE).", ""] + lines + [
+                       "", f"The sign of the difference agrees in {agree} of {len(pairs)} "
+                       "comparisons."]
+            missing = not_in_paper(mf, counts)
+            if missing:
+                md += ["", "Not in the paper (no pair to compare): "
+                       + ", ".join(mf.display(c) for c in missing)
+                       + "; its values are in the table above."]
+            md += [""]
+        alt = reading_other_definition(mf, values, counts)
         if alt:
             md += ["### The other error definition", ""] + alt + [""]
-        maxdev = reading_max_deviation(values, counts)
+        maxdev = reading_max_deviation(mf, values, counts)
         if maxdev:
             md += ["### Maximum deviation from the path (the paper's text on Fig. 6)", "",
-                   "Paper: \"the maximum deviation from the trajectory in case of ANN is about 1 m "
-                   "and 5 m ... for the zig-zag and straight-line parts ... for PID_FCU and "
-                   "PID_pos it is about 2.5 m and 2 m for zig-zag and 13 m and 9 m for "
-                   "straight-line parts\". Ours: `max_deviation` (largest distance to the path) "
-                   "per segment of `zigzag_line`.", ""] + maxdev + [""]
+                   "Paper: the maximum deviation from the trajectory per controller and segment, "
+                   "as its text on Fig. 6 gives it. Ours: `max_deviation` (largest distance to "
+                   f"the path) per segment of `{mf.max_deviation.get('scenario')}`.", ""]
+            md += maxdev + [""]
     else:
         md += [f"(compare.csv not found under {results}: no reading of Tables II and III)", ""]
 
     sweep_csvs = sorted(p for p in glob.glob(os.path.join(results, "sweep_*.csv"))
                         if not p.endswith("_timing.csv"))
-    sweep_lines = reading_sweep(sweep_csvs or sweep_mds)
+    sweep_lines = reading_sweep(mf, sweep_csvs or sweep_mds)
     if sweep_lines:
         md += ["### Table I (hidden neurons)", ""] + sweep_lines + [""]
-    series_lines = reading_series(series_dir)
+    series_lines = reading_series(mf, series_dir)
     if series_lines:
         md += ["### The paper's statements on Figures 5-7, checked on the plotted flights", "",
                f"From the time series under `{os.path.relpath(series_dir, out_dir)}`; one seed, "
                "so these are illustrations, not statistics.", ""] + series_lines + [""]
 
     md += ["### Modelling assumptions that plausibly explain differences", ""]
-    md += [f"- {a}" for a in assumptions_list()] + [""]
+    compared = (mf.ordered(c for _, c in read_compare(compare_csv)[1])
+                if os.path.exists(compare_csv) else [])
+    md += [f"- {a}" for a in assumptions_list(mf, compared or mf.controllers)] + [""]
     return "\n".join(md)
 
 
@@ -602,7 +679,12 @@ def main(argv=None):
         return 1
     out = args.out or os.path.join(args.results, "REPORT.md")
     series = args.series or os.path.join(args.results, "series")
-    write_atomic(out, build_report(args.results, args.scenarios, series, out))
+    try:
+        mf = manifest_mod.load(os.path.join(args.results, manifest_mod.FILENAME))
+    except manifest_mod.ManifestError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    write_atomic(out, build_report(mf, args.results, args.scenarios, series, out))
     print(f"wrote {out}")
     return 0
 
