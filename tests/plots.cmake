@@ -11,7 +11,7 @@ if(Y6SIM_BUILD_TESTS)
                      --y6sim $<TARGET_FILE:y6sim>
                      --source ${CMAKE_CURRENT_SOURCE_DIR}
                      --work ${CMAKE_CURRENT_BINARY_DIR}/plots_smoke)
-    set_tests_properties(PlotsSmoke PROPERTIES TIMEOUT 120 LABELS plots)
+    set_tests_properties(PlotsSmoke PROPERTIES TIMEOUT 300 LABELS plots)
   else()
     message(WARNING "/usr/bin/python3 not found: the PlotsSmoke test is not registered")
   endif()

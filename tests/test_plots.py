@@ -2,11 +2,18 @@
 """PlotsSmoke: a short flight of each controller, a two-value sweep and a two-seed comparison
 of tests/data/plot_smoke.yaml, then scripts/plot.py and scripts/report.py on them.
 
-Checks that every figure exists, has its pixel size (figure size in inches times 200 dpi), is not
-blank (grey-level spread above a floor) and shows what it must (each controller's colour in the
-trajectory, error and speed figures; our points beside the paper's in Table I), that no
-temporary file is left behind, that plot.py fails cleanly on a folder without runs, and that the
-report has its sections, its computed reading and only links that resolve.
+The controllers are the registry's (`y6sim controllers --names`); their colours follow from
+their index in the manifest y6sim writes (scripts/manifest.py). Checks that every figure exists,
+has its pixel size (figure size in inches times 200 dpi), is not blank (grey-level spread above
+a floor) and shows what it must (each controller's colour in the trajectory, error and speed
+figures; our points beside the paper's in Table I), that no temporary file is left behind, that
+plot.py fails cleanly on a folder without runs or without a manifest, and that the report has
+its sections, its computed reading and only links that resolve.
+
+Then a controller the scripts' code cannot know: a copy of one run under a new name (with a
+digit in it) added to copies of the manifests and of compare.csv. It must appear in every legend
+of the controller figures, in its colour, and in the report's tables, with "-" where the paper
+has no value.
 
 Usage (ctest runs it from tests/plots.cmake):
   /usr/bin/python3 tests/test_plots.py --y6sim build/y6sim --source . --work /tmp/plots_smoke
@@ -14,7 +21,9 @@ Exit status 0 when every check passes; each failure is printed with the value an
 """
 
 import argparse
+import csv
 import glob
+import json
 import os
 import re
 import shutil
@@ -28,12 +37,14 @@ matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
 import numpy as np  # noqa: E402
 
-CONTROLLERS = ("pid_fcu", "pid_pos", "ann_pd")
-# scripts/plot.py draws each controller in one colour in every figure.
-COLOURS = {"pid_fcu": (0xd6, 0x27, 0x28), "pid_pos": (0x1f, 0x77, 0xb4),
-           "ann_pd": (0x2c, 0xa0, 0x2c)}
 RED = (0xd6, 0x27, 0x28)
 BLACK = (0, 0, 0)
+# Figures with one curve per controller, in the controller's colour, and a legend naming it.
+PER_CONTROLLER = ("fig5_trajectory_3d.png", "fig6_top_view.png", "fig6_tracking_error.png",
+                  "fig7_speed_accel.png")
+# The controller added in the second part: unknown to the scripts' code, a digit in its name.
+EXTRA = {"name": "zz_extra9", "display_name": "Extra-9", "summary": "a copy of another run",
+         "level": "thrust_torques", "rate": "inner", "flies_reference": True}
 
 # (width, height) in pixels: the figure sizes of scripts/plot.py (inches) at 200 dpi.
 EXPECTED = {
@@ -45,12 +56,9 @@ EXPECTED = {
     "ann_internals.png": (2400, 1800),
     "environment.png": (2400, 1400),
 }
-# Colours that must appear (at least MIN_PIXELS pixels within COLOUR_TOL of each).
+# Colours that must appear (at least MIN_PIXELS pixels within COLOUR_TOL of each) besides the
+# controllers' own in PER_CONTROLLER.
 MUST_SHOW = {
-    "fig5_trajectory_3d.png": [COLOURS[c] for c in CONTROLLERS],
-    "fig6_top_view.png": [COLOURS[c] for c in CONTROLLERS],
-    "fig6_tracking_error.png": [COLOURS[c] for c in CONTROLLERS],
-    "fig7_speed_accel.png": [COLOURS[c] for c in CONTROLLERS],
     "table1_neurons.png": [BLACK, RED],
     "ann_internals.png": [(0x1f, 0x77, 0xb4), (0xff, 0x7f, 0x0e), (0x94, 0x67, 0xbd)],
     "environment.png": [(0x1f, 0x77, 0xb4), (0xff, 0x7f, 0x0e), (0x2c, 0xa0, 0x2c)],
@@ -95,7 +103,12 @@ def load_rgb(path):
     return img[..., :3]
 
 
-def check_figure(c, path, name):
+def rgb_of(hex_colour):
+    return tuple(int(hex_colour[i:i + 2], 16) for i in (1, 3, 5))
+
+
+def check_figure(c, path, name, colours=()):
+    """colours: (what, (r, g, b)) that must show, besides MUST_SHOW[name]."""
     c.check(os.path.exists(path), f"{name}: exists at {path}")
     if not os.path.exists(path):
         return
@@ -109,10 +122,85 @@ def check_figure(c, path, name):
     c.check(std > MIN_STD, f"{name}: grey-level std {std:.4f}, expected > {MIN_STD}")
     c.check(dark > MIN_DARK, f"{name}: dark-pixel fraction {dark:.4f}, expected > {MIN_DARK}")
     pix = np.rint(rgb * 255.0)
-    for colour in MUST_SHOW[name]:
+    wanted = [("", colour) for colour in MUST_SHOW.get(name, [])] + list(colours)
+    for what, colour in wanted:
         near = np.all(np.abs(pix - np.array(colour)) <= COLOUR_TOL, axis=2).sum()
-        c.check(near >= MIN_PIXELS, f"{name}: {int(near)} pixels of colour #{colour[0]:02x}"
-                f"{colour[1]:02x}{colour[2]:02x}, expected >= {MIN_PIXELS}")
+        c.check(near >= MIN_PIXELS, f"{name}: {int(near)} pixels of {what} colour #"
+                f"{colour[0]:02x}{colour[1]:02x}{colour[2]:02x}, expected >= {MIN_PIXELS}")
+
+
+def legend_texts(plot_module, argv):
+    """{figure name: [legend entries]} of a plot.py run in this process (its save() replaced
+    by one that reads the legends and then saves as usual)."""
+    texts = {}
+    save = plot_module.save
+
+    def reading_save(fig, out_dir, name):
+        legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend()]
+        texts[name + ".png"] = [t.get_text() for leg in legends for t in leg.get_texts()]
+        return save(fig, out_dir, name)
+
+    plot_module.save = reading_save
+    try:
+        status = plot_module.main(argv)
+    finally:
+        plot_module.save = save
+    return status, texts
+
+
+def with_extra_controller(manifest_path, out_path):
+    """A copy of a manifest with EXTRA appended to its controllers (the last registry index)."""
+    with open(manifest_path) as f:
+        data = json.load(f)
+    data["controllers"].append(EXTRA)
+    with open(out_path, "w") as f:
+        json.dump(data, f, indent=2)
+
+
+def copy_run(csv_path, new_csv, name, dy_m):
+    """The run at csv_path (and its JSON) as controller `name`, its positions moved by dy_m in
+    y so that its curves do not hide the original's."""
+    with open(csv_path, newline="") as f:
+        rows = list(csv.reader(f))
+    i = rows[0].index("p_y")
+    for row in rows[1:]:
+        row[i] = repr(float(row[i]) + dy_m)
+    with open(new_csv, "w", newline="") as f:
+        csv.writer(f, lineterminator="\n").writerows(rows)
+    json_path = os.path.splitext(csv_path)[0] + ".json"
+    if os.path.exists(json_path):
+        with open(json_path) as f:
+            meta = json.load(f)
+        meta["controller"] = name
+        meta["controller_info"] = {k: EXTRA[k] for k in ("name", "display_name", "level",
+                                                          "rate")}
+        with open(os.path.splitext(new_csv)[0] + ".json", "w") as f:
+            json.dump(meta, f)
+
+
+def compare_with_extra(compare_csv, out_csv, source):
+    """compare.csv plus a copy of `source`'s rows as EXTRA's (metric values times 1.1)."""
+    with open(compare_csv, newline="") as f:
+        rows = list(csv.DictReader(f))
+        fields = list(rows[0].keys())
+    extra = []
+    for row in rows:
+        if row["controller"] == source:
+            new = dict(row, controller=EXTRA["name"])
+            try:
+                new["value"] = repr(1.1 * float(row["value"]))
+            except ValueError:
+                pass
+            extra.append(new)
+    with open(out_csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows + extra)
+
+
+def read_manifest(path):
+    with open(path) as f:
+        return json.load(f)
 
 
 def main():
@@ -126,6 +214,12 @@ def main():
     work = os.path.abspath(args.work)
     y6sim = os.path.abspath(args.y6sim)
     scenario = os.path.join(src, "tests", "data", "plot_smoke.yaml")
+    scripts = os.path.join(src, "scripts")
+    plot_py, report_py = os.path.join(scripts, "plot.py"), os.path.join(scripts, "report.py")
+    sys.dont_write_bytecode = True  # importing the scripts must not leave __pycache__ there
+    sys.path.insert(0, scripts)
+    import manifest as manifest_mod  # scripts/manifest.py: the palette and its assignment
+    import plot as plot_module
     py = sys.executable
     if os.path.isdir(work):
         shutil.rmtree(work)
@@ -133,24 +227,46 @@ def main():
     series = os.path.join(results, "series")
     figures = os.path.join(results, "figures")
     os.makedirs(results)
-
-    # Given: the smoke flight under the name of the paper's key experiment, so that the report's
-    # Table III reading and its checks of Figures 5-7 have data to work on.
-    name = ["--set", "name=zigzag_line"]
-    for ctrl in CONTROLLERS:
-        run([y6sim, "run", scenario, "--controller", ctrl, "--seed", "1", "--out", series] + name)
-    run([y6sim, "compare", scenario, "--seeds", "1-2", "--out", results] + name)
-    run([y6sim, "sweep", scenario, "--set", "ann_pd.ann.hidden_neurons=3,20",
-         "--controllers", "ann_pd", "--seeds", "1", "--out", results])
-    sweep_csv = os.path.join(results, "sweep_plot_smoke.csv")
-
     c = Checks()
+
+    # Given: the smoke flight of every registered controller that flies a reference, under the
+    # name of the paper's key experiment, so that the report's Table III reading and its checks
+    # of Figures 5-7 have data to work on.
+    controllers = run([y6sim, "controllers", "--names"]).stdout.split()
+    c.check(len(controllers) >= 3, f"y6sim controllers --names lists {controllers}")
+    name = ["--set", "name=zigzag_line"]
+    for ctrl in controllers:
+        run([y6sim, "run", scenario, "--controller", ctrl, "--seed", "1", "--out", series] + name)
+    run([y6sim, "compare", scenario, "--seeds", "1-2", "--controllers", ",".join(controllers),
+         "--out", results] + name)
+    series_manifest = os.path.join(series, "manifest.json")
+    c.check(os.path.exists(series_manifest), f"y6sim run wrote {series_manifest}")
+    mf = manifest_mod.load(series_manifest)
+    c.check(mf.ordered(controllers) == controllers,
+            f"the manifest lists {controllers} in registry order, got {mf.controllers}")
+    # The paper's sweep (Table I) as the manifest gives it: key and controller.
+    paper_sweep = mf.sweeps[0]
+    run([y6sim, "sweep", scenario, "--set", f"{paper_sweep['key']}=3,20",
+         "--controllers", paper_sweep["controller"], "--seeds", "1", "--out", results])
+    sweep_csv = os.path.join(results, "sweep_plot_smoke.csv")
+    colours = {ctrl: rgb_of(mf.colour(ctrl)) for ctrl in controllers}
+    for i, ctrl in enumerate(mf.controllers):
+        c.check(mf.colour(ctrl) == manifest_mod.PALETTE[i % len(manifest_mod.PALETTE)],
+                f"{ctrl}: colour {mf.colour(ctrl)} is palette entry {i}, its registry index")
+
     # When: the figures are drawn.
-    run([py, os.path.join(src, "scripts", "plot.py"), "--series", series,
-         "--scenario", "zigzag_line", "--out", figures, "--sweep", sweep_csv])
-    # Then: every figure is there, at its size, not blank, showing what it must.
+    status, legends = legend_texts(plot_module, ["--series", series, "--scenario", "zigzag_line",
+                                                 "--out", figures, "--sweep", sweep_csv])
+    c.check(status == 0, f"plot.py exit status {status}")
+    # Then: every figure is there, at its size, not blank, showing what it must, and every
+    # controller is drawn in its colour and named in the legend.
     for fig in EXPECTED:
-        check_figure(c, os.path.join(figures, fig), fig)
+        shown = [(ctrl, colours[ctrl]) for ctrl in controllers] if fig in PER_CONTROLLER else []
+        check_figure(c, os.path.join(figures, fig), fig, shown)
+    for fig in PER_CONTROLLER:
+        for ctrl in controllers:
+            c.check(any(mf.display(ctrl) in t for t in legends.get(fig, [])),
+                    f"{fig}: legend names {mf.display(ctrl)}, got {legends.get(fig)}")
     leftovers = (glob.glob(os.path.join(figures, ".*tmp"))
                  + glob.glob(os.path.join(figures, "*.tmp")))
     c.check(not leftovers, f"no temporary files left in figures/, found {leftovers}")
@@ -159,7 +275,7 @@ def main():
     md_only = os.path.join(work, "md_only")
     os.makedirs(md_only)
     shutil.copy(os.path.join(results, "sweep_plot_smoke.md"), md_only)
-    run([py, os.path.join(src, "scripts", "plot.py"), "--series", series,
+    run([py, plot_py, "--series", series,
          "--scenario", "zigzag_line", "--out", os.path.join(md_only, "figures"),
          "--sweep", os.path.join(md_only, "sweep_plot_smoke.md")])
     check_figure(c, os.path.join(md_only, "figures", "table1_neurons.png"), "table1_neurons.png")
@@ -167,15 +283,31 @@ def main():
     # A folder without runs is an error with a message, not a traceback.
     empty = os.path.join(work, "empty")
     os.makedirs(empty)
-    proc = run([py, os.path.join(src, "scripts", "plot.py"), "--series", empty,
+    proc = run([py, plot_py, "--series", empty,
                 "--scenario", "zigzag_line", "--out", os.path.join(work, "none")], expect_ok=False)
     c.check(proc.returncode != 0 and "no run CSVs" in proc.stderr
             and "Traceback" not in proc.stderr,
             f"plot.py on an empty folder: exit {proc.returncode}, stderr {proc.stderr.strip()!r}")
+    # So are runs without a manifest, for the figures and for the report.
+    bare = os.path.join(work, "bare")
+    shutil.copytree(os.path.join(series, "zigzag_line"), os.path.join(bare, "zigzag_line"))
+    shutil.copy(os.path.join(results, "compare.csv"), bare)
+    proc = run([py, plot_py, "--series", bare, "--scenario", "zigzag_line",
+                "--out", os.path.join(work, "none")], expect_ok=False)
+    c.check(proc.returncode != 0 and "no manifest.json found" in proc.stderr
+            and "Traceback" not in proc.stderr,
+            f"plot.py without a manifest: exit {proc.returncode}, "
+            f"stderr {proc.stderr.strip()!r}")
+    proc = run([py, report_py, "--results", bare, "--scenarios", os.path.join(src, "scenarios")],
+               expect_ok=False)
+    c.check(proc.returncode != 0 and "manifest.json: not found" in proc.stderr
+            and "Traceback" not in proc.stderr and not os.path.exists(
+                os.path.join(bare, "REPORT.md")),
+            f"report.py without a manifest: exit {proc.returncode}, "
+            f"stderr {proc.stderr.strip()!r}")
 
     # When: the report is generated.
-    run([py, os.path.join(src, "scripts", "report.py"), "--results", results,
-         "--scenarios", os.path.join(src, "scenarios")])
+    run([py, report_py, "--results", results, "--scenarios", os.path.join(src, "scenarios")])
     report = os.path.join(results, "REPORT.md")
     c.check(os.path.exists(report), f"REPORT.md written at {report}")
     text = open(report).read() if os.path.exists(report) else ""
@@ -187,18 +319,22 @@ def main():
     for scen in ("zigzag_line", "zigzag", "circle", "circle_5m"):
         c.check(f"### `{scen}` (scenarios/{scen}.yaml)" in text,
                 f"REPORT.md has the assumptions of scenario {scen}")
-    # The reading is computed: a Table III MAE row naming our metric and both orderings.
+    # The reading is computed: a Table III MAE row naming our metric and both orderings (the
+    # paper's, as published; "-" for controllers it did not fly) and every controller in ours.
     row = re.search(r"^\| Table III [^|]*\| MAE \(m\) \| `mae` \| lower \| ANN-PD 1\.36, PID_pos "
-                    r"3\.43, PID_FCU 3\.75 \| (.+?) \|", text, re.M)
+                    r"3\.43, PID_FCU 3\.75(?:, [^|,]+ -)* \| (.+?) \|", text, re.M)
     c.check(row is not None, "REPORT.md reading has the Table III MAE row with the paper's order")
     if row:
-        names = re.findall(r"(PID_FCU|PID_pos|ANN-PD) [-+0-9.e]+", row.group(1))
-        c.check(sorted(names) == ["ANN-PD", "PID_FCU", "PID_pos"],
-                f"Table III MAE row orders our three controllers, got {row.group(1)!r}")
+        names = re.findall(r"([^,]+) [-+0-9.e]+(?:,|$)", row.group(1))
+        c.check(sorted(n.strip() for n in names) == sorted(mf.display(x) for x in controllers),
+                f"Table III MAE row orders our controllers {controllers}, got {row.group(1)!r}")
     c.check(re.search(r"Of \d+ paper columns, our ordering", text) is not None,
             "REPORT.md reading has the agreement tally")
     c.check("### Table I (hidden neurons)" in text and "fold from N2 = 3 to 20" in text,
             "REPORT.md reading has the Table I time growth from the sweep")
+    # report.py's own text cites docs/; section 1 quotes the scenario files' headers as they are.
+    own = text.split("## 2. Tables", 1)[-1]
+    c.check("design.md" not in own, "REPORT.md (sections 2-4) cites docs/, not design.md")
     links = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     c.check(len(links) == len(EXPECTED), f"REPORT.md links {len(links)} figures, expected "
             f"{len(EXPECTED)}")
@@ -206,6 +342,57 @@ def main():
         c.check(not os.path.isabs(link) and os.path.exists(os.path.join(results, link)),
                 f"REPORT.md link {link} is relative and resolves")
     c.check(not glob.glob(os.path.join(results, ".report.*")), "no temporary report left")
+
+    # Given: a controller that exists only as data, a renamed copy of the last controller's run
+    # (moved 0.3 m in y) and of its compare.csv rows (times 1.1), listed last in copies of the
+    # manifests.
+    extra_results = os.path.join(work, "extra")
+    extra_series = os.path.join(extra_results, "series")
+    shutil.copytree(series, extra_series)
+    source = controllers[-1]
+    copy_run(os.path.join(series, "zigzag_line", f"{source}_seed1.csv"),
+             os.path.join(extra_series, "zigzag_line", f"{EXTRA['name']}_seed1.csv"),
+             EXTRA["name"], 0.3)
+    with_extra_controller(series_manifest, os.path.join(extra_series, "manifest.json"))
+    with_extra_controller(os.path.join(results, "manifest.json"),
+                          os.path.join(extra_results, "manifest.json"))
+    compare_with_extra(os.path.join(results, "compare.csv"),
+                       os.path.join(extra_results, "compare.csv"), source)
+    shutil.copy(os.path.join(results, "tables.md"), extra_results)
+    extra_mf = manifest_mod.load(os.path.join(extra_series, "manifest.json"))
+    extra_colour = rgb_of(extra_mf.colour(EXTRA["name"]))
+    # When: the figures and the report are made from them.
+    extra_figures = os.path.join(extra_results, "figures")
+    status, legends = legend_texts(plot_module, ["--series", extra_series, "--scenario",
+                                                 "zigzag_line", "--out", extra_figures])
+    c.check(status == 0, f"plot.py with {EXTRA['name']}: exit status {status}")
+    # Then: it is drawn in the colour of its registry index and named in every legend, and the
+    # other controllers keep theirs.
+    for fig in PER_CONTROLLER:
+        check_figure(c, os.path.join(extra_figures, fig), fig,
+                     [(EXTRA["name"], extra_colour)]
+                     + [(ctrl, colours[ctrl]) for ctrl in controllers])
+        c.check(any(EXTRA["display_name"] in t for t in legends.get(fig, [])),
+                f"{fig}: legend names {EXTRA['display_name']}, got {legends.get(fig)}")
+    for ctrl in controllers:
+        c.check(extra_mf.colour(ctrl) == mf.colour(ctrl),
+                f"{ctrl}: colour {mf.colour(ctrl)} unchanged by a new controller, got "
+                f"{extra_mf.colour(ctrl)}")
+    run([py, report_py, "--results", extra_results,
+         "--scenarios", os.path.join(src, "scenarios")])
+    extra_text = open(os.path.join(extra_results, "REPORT.md")).read()
+    shown = EXTRA["display_name"]
+    row = re.search(r"^\| Table III [^|]*\| MAE \(m\) \| `mae` \| lower \| ([^|]+) \| ([^|]+) \|",
+                    extra_text, re.M)
+    c.check(row is not None and f"{shown} -" in row.group(1) and shown in row.group(2),
+            f"REPORT.md: the Table III MAE row has {shown} with '-' for the paper and a value "
+            f"of ours, got {row.group(0) if row else None!r}")
+    c.check(re.search(rf"^\| zigzag \| {re.escape(shown)} \| - \| [0-9.]+", extra_text, re.M)
+            is not None, f"REPORT.md: the maximum-deviation table has {shown}, paper '-'")
+    c.check(re.search(r"Not in the paper \(no pair to compare\): [^\n]*" + re.escape(shown),
+                      extra_text) is not None, f"REPORT.md: {shown} is said not to be in the paper")
+    c.check(f"{shown} (`{EXTRA['name']}`): {EXTRA['summary']}" in extra_text,
+            f"REPORT.md: the assumptions list {shown} with its summary")
 
     elapsed = time.time() - t_start
     print(f"{c.passed} checks passed, {len(c.failures)} failed, {elapsed:.1f} s")
