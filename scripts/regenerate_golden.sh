@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates tests/golden/paper_metrics.csv on purpose (after a deliberate model or controller
-# change): the paper scenarios, every controller, seeds 1-2, selected metrics per segment, each
+# change): the paper scenarios, every controller of the registry that flies a reference
+# (`y6sim controllers --names`), seeds 1-2, selected metrics per segment, each
 # with its tolerance band (0.1 % of the value plus 0.0005 in the metric's unit): wide enough for
 # last-bit differences between compilers and libm versions, narrow enough to catch a model change.
 set -euo pipefail
@@ -8,9 +9,14 @@ cd "$(dirname "$0")/.."
 bin=${BUILD_DIR:-build}/y6sim
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# Read from the registry, so regenerating after a controller was added also adds its rows (the
+# golden test, tests/test_determinism.cpp, flies every (scenario, controller, seed) of the file).
+controllers=$("$bin" controllers --names | paste -sd, -)
+[ -n "$controllers" ] || { echo "error: '$bin controllers --names' printed nothing" >&2; exit 1; }
 "$bin" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
-  --controllers pid_fcu,pid_pos,ann_pd --seeds 1-2 --out "$tmp/paper" > /dev/null
-"$bin" compare scenarios/circle_5m.yaml --controllers pid_fcu,pid_pos,ann_pd --seeds 1-2 --out "$tmp/c5" > /dev/null
+  --controllers "$controllers" --seeds 1-2 --out "$tmp/paper" > /dev/null
+"$bin" compare scenarios/circle_5m.yaml --controllers "$controllers" --seeds 1-2 \
+  --out "$tmp/c5" > /dev/null
 {
   echo "scenario,controller,seed,segment,metric,value,band"
   for f in "$tmp/paper/compare.csv" "$tmp/c5/compare.csv"; do

@@ -14,9 +14,19 @@ mkdir -p results
 "$y6sim" vehicle-info scenarios/vehicles/y6_default.yaml > results/vehicle.txt
 "$y6sim" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
   --seeds "$seeds" --out results
-"$y6sim" sweep scenarios/circle_5m.yaml --set ann_pd.ann.hidden_neurons=3,9,20,50,100,500 \
-  --controllers ann_pd --seeds 1-5 --jobs 1 --out results   # one worker: the time column is measured
-for c in pid_fcu pid_pos ann_pd; do
+# Table I: the paper's sweeps (scenario, key, controller, values) as compare's manifest gives
+# them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured.
+/usr/bin/python3 scripts/manifest.py sweeps results/manifest.json |
+  while read -r scen key ctrl values; do
+    "$y6sim" sweep "scenarios/$scen.yaml" --set "$key=$values" --controllers "$ctrl" \
+      --seeds 1-5 --jobs 1 --out results < /dev/null
+  done
+# The registry's controllers that fly a reference, one per line, in registry order: a controller
+# added to the registry gets its time series (and so its curves in every figure) with no change
+# here.
+controllers=$("$y6sim" controllers --names)
+[ -n "$controllers" ] || { echo "error: '$y6sim controllers --names' printed nothing" >&2; exit 1; }
+for c in $controllers; do
   for s in zigzag_line circle; do
     "$y6sim" run "scenarios/$s.yaml" --controller "$c" --seed 1 --out results/series > /dev/null
   done
