@@ -27,7 +27,6 @@ FORBIDDEN = (r"design\.md",)
 # Rewritten by the lead engineer for issue 9 (controller registry, closed-loop cut); he removes
 # each entry when the file cites docs/ instead.
 TEMPORARY_EXCEPTIONS = {
-    "scripts/report.py": "issue 9: scripts read the controller manifest",
 }
 
 
