@@ -7,9 +7,6 @@ a citation relied on belongs in docs/ (docs/architecture.md, "Self-contained sou
 docs/ page and section instead. Each hit is printed as `file:line: mentions NAME, ...` and the
 exit status is 1 when there is any.
 
-TEMPORARY_EXCEPTIONS lists files that are being rewritten on another branch and still carry
-such citations; an entry that no longer has any is reported too, so that the list only shrinks.
-
 Usage: python3 scripts/check_self_contained.py [--root DIR] [--forbid REGEX]...
 (DIR: the source tree, default this script's parent folder; without git, the tree is walked,
 skipping results/, hidden folders and CMake build folders). Standard library only.
@@ -23,11 +20,6 @@ import sys
 
 # Regular expressions, so that this file does not name the documents itself.
 FORBIDDEN = (r"design\.md",)
-
-# Rewritten by the lead engineer for issue 9 (controller registry, closed-loop cut); he removes
-# each entry when the file cites docs/ instead.
-TEMPORARY_EXCEPTIONS = {
-}
 
 
 def tracked_files(root):
@@ -62,33 +54,22 @@ def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     parser.add_argument("--forbid", action="append", help="regular expression (default: FORBIDDEN)")
-    parser.add_argument("--no-exceptions", action="store_true", help="ignore TEMPORARY_EXCEPTIONS")
+    parser.add_argument("--no-exceptions", action="store_true", help="(kept for old callers; there are none)")
     args = parser.parse_args(argv)
     patterns = [re.compile(p) for p in (args.forbid or FORBIDDEN)]
-    exceptions = {} if args.no_exceptions else TEMPORARY_EXCEPTIONS
 
     files = [f for f in tracked_files(args.root) if not f.startswith("results/")]
     problems = []
-    excused = 0
     for rel in files:
-        found = hits(args.root, rel, patterns)
-        if rel in exceptions:
-            excused += len(found)
-            continue
-        for number, name in found:
+        for number, name in hits(args.root, rel, patterns):
             problems.append(f"{rel}:{number}: mentions {name}, which is not in the repository; cite the "
                             "docs/ page that holds what it relies on")
-    for rel, why in sorted(exceptions.items()):
-        if rel not in files or not hits(args.root, rel, patterns):
-            problems.append(f"{rel}:1: temporary exception ({why}) no longer needed: remove it from "
-                            "TEMPORARY_EXCEPTIONS in scripts/check_self_contained.py")
     for p in problems:
         print(p)
     if problems:
         print(f"{len(problems)} problem(s) in {len(files)} files")
         return 1
-    print(f"self-contained: {len(files)} files, {excused} citation(s) left in "
-          f"{len(exceptions)} temporary exception(s)")
+    print(f"self-contained: {len(files)} files, no citation of a document outside the repository")
     return 0
 
 

@@ -10,7 +10,6 @@ Usage (ctest runs it from tests/sources.cmake):
 """
 
 import argparse
-import importlib.util
 import os
 import subprocess
 import sys
@@ -126,12 +125,6 @@ class SelfContainedCheck(unittest.TestCase):
                 subprocess.run(["git", "-C", d.name, *cmd], check=True, capture_output=True)
         return d.name
 
-    def exceptions(self):
-        spec = importlib.util.spec_from_file_location("check_self_contained", script("check_self_contained.py"))
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-        return module.TEMPORARY_EXCEPTIONS
-
     def test_citation_in_a_tracked_file_fails(self):
         root = self.repo({"src/a.cpp": "// ok\n// see outside_notes.md section 3\n", "docs/x.md": "fine\n"})
         rc, out = run("check_self_contained.py", "--root", root, "--forbid", self.FORBID, "--no-exceptions")
@@ -152,18 +145,6 @@ class SelfContainedCheck(unittest.TestCase):
         self.assertEqual(rc, 1, out)
         self.assertEqual(len([line for line in out if "mentions" in line]), 1, out)
         self.assertTrue(out[0].startswith("README.md:1: mentions"), out)
-
-    def test_exceptions_excuse_their_files_only_while_they_still_cite(self):
-        cited = {rel: "// outside_notes.md\n" for rel in self.exceptions()}
-        rc, out = run("check_self_contained.py", "--root", self.repo(cited), "--forbid", self.FORBID)
-        self.assertEqual(rc, 0, out)
-        fixed = dict(cited)
-        first = sorted(cited)[0]
-        fixed[first] = "// docs/controllers.md\n"
-        rc, out = run("check_self_contained.py", "--root", self.repo(fixed), "--forbid", self.FORBID)
-        self.assertEqual(rc, 1, out)
-        self.assertTrue(any(line.startswith(f"{first}:1: temporary exception") and "no longer needed" in line
-                            for line in out), out)
 
 
 def main():
