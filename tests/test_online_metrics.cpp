@@ -58,7 +58,7 @@ TEST(OnlineMetrics, BitIdenticalToComputeMetricsOnAPaperFlight) {
   s.rates.log_hz = 0.0;
   s.record_truth = true;
   MetricsSetup ms;
-  for (const auto& seg : s.trajectory->segments()) ms.segments.push_back({seg.name, seg.t_start_s, seg.t_end_s});
+  ms.segments = s.trajectory->segments();
   ms.path_polyline = s.trajectory->pathPolyline(0.05);
   ms.sample_rate_hz = sc.metrics_rate_hz;
   ms.start_s = sc.metrics_start_s;
@@ -71,7 +71,9 @@ TEST(OnlineMetrics, BitIdenticalToComputeMetricsOnAPaperFlight) {
     if (r.t_s[i] >= ms.start_s - 1e-9) tail.push(r.t_s[i], r.p_W[i], r.p_ref_W[i], r.v_W[i], r.tilt_deg[i]);
   }
   ASSERT_GT(tail.t_s.size(), 5000u);
-  const auto stored = computeMetrics(tail.view(), ms.segments, ms.path_polyline, ms.sample_rate_hz);
+  std::vector<MetricSegment> segments;
+  for (const auto& seg : ms.segments) segments.push_back({seg.name, seg.t_start_s, seg.t_end_s});
+  const auto stored = computeMetrics(tail.view(), segments, ms.path_polyline, ms.sample_rate_hz);
   // Then the metrics computed online during the flight are the same to the last bit
   expectIdentical(stored, r.metrics);
   EXPECT_GT(r.metrics.at(0).m.samples, 1500u);

@@ -5,11 +5,13 @@
 
 #include "test_helpers.hpp"
 #include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/loaders.hpp"
 
 namespace y6sim {
 namespace {
 
-TEST(VehicleConfig, DefaultFileLoadsWithDesignNumbers) {
+TEST(VehicleConfig, DefaultFileLoadsWithTheDocumentedNumbers) {
+  // The numbers of docs/models.md ("Default vehicle").
   const VehicleParams p = test::defaultVehicle();
   EXPECT_DOUBLE_EQ(p.mass_kg, 2.2);
   EXPECT_DOUBLE_EQ(p.inertia_kg_m2.y(), 0.025);

@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <sstream>
 #include <string>
-
-#include "y6sim/config/config.hpp"
 
 namespace y6sim {
 
@@ -35,9 +34,10 @@ TruthPropagator::TruthPropagator(const VehicleParams& p, const IntegratorOptions
 
 void TruthPropagator::advance(const RotorArray& omega_cmd_rad_s, const WindRamp& wind) {
   if (wind.t_start_s != t_s_ || !(wind.t_end_s > wind.t_start_s)) {
-    throw std::invalid_argument("TruthPropagator::advance: the wind ramp [" + numberText(wind.t_start_s) + ", " +
-                                numberText(wind.t_end_s) + "] s must start at the current time " +
-                                numberText(t_s_) + " s and have a positive length");
+    std::ostringstream m;
+    m << "TruthPropagator::advance: the wind ramp [" << wind.t_start_s << ", " << wind.t_end_s
+      << "] s must start at the current time " << t_s_ << " s and have a positive length";
+    throw std::invalid_argument(m.str());
   }
   lag_ = RotorLag(params_, x_.segment<kNumRotors>(sx::kRotor), omega_cmd_rad_s);
   wind_ = wind;

@@ -22,7 +22,7 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   const Trajectory& traj = *setup.trajectory;
   // Metrics online from metrics_start_s on (the settling into the wind at the start is excluded).
   MetricsSetup ms;
-  for (const auto& s : traj.segments()) ms.segments.push_back({s.name, s.t_start_s, s.t_end_s});
+  ms.segments = traj.segments();
   ms.path_polyline = traj.pathPolyline(0.05);
   ms.sample_rate_hz = scenario.metrics_rate_hz;
   ms.start_s = scenario.metrics_start_s;

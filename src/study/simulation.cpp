@@ -164,7 +164,11 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
     columns_ = seriesColumns(*controller_);
     for (const auto& c : columns_) r_.series.columns.push_back(c.name);
   }
-  if (s.metrics) metrics_.emplace(s.metrics->segments, s.metrics->path_polyline, s.metrics->sample_rate_hz);
+  if (s.metrics) {
+    std::vector<MetricSegment> segments;
+    for (const auto& seg : s.metrics->segments) segments.push_back({seg.name, seg.t_start_s, seg.t_end_s});
+    metrics_.emplace(std::move(segments), s.metrics->path_polyline, s.metrics->sample_rate_hz);
+  }
   if (s.record_truth) {
     for (auto* v : {&r_.p_W, &r_.p_ref_W, &r_.v_W}) v->reserve(static_cast<std::size_t>(n_ticks_) + 1);
     r_.t_s.reserve(static_cast<std::size_t>(n_ticks_) + 1);

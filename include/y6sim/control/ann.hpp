@@ -1,4 +1,4 @@
-// The paper's ANN for one axis, trained online by the sliding-mode learning rule (design.md 6).
+// The paper's ANN for one axis, trained online by the sliding-mode learning rule (docs/ann.md).
 //
 // Inputs per controller step: the PD output u_PD (m/s^2, the sliding variable S = u_PD of eq. 14),
 // the error e = p_ref - p (m), its rate de/dt = v_ref - v (m/s) and the step dt (s). Output: u_ANN
@@ -74,7 +74,7 @@ struct AnnParams {
 };
 
 /// Reads an `ann:` block (the map passed in), validates it and calls `finish()`. Every key is
-/// optional; absent keys take the AnnParams defaults above (design.md section 6).
+/// optional; absent keys take the AnnParams defaults above (docs/ann.md).
 AnnParams loadAnnParams(ConfigMap& m);
 
 /// Throws std::invalid_argument if `p` breaks a rule loadAnnParams enforces (for code-built params).

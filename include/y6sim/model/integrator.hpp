@@ -3,7 +3,8 @@
 // `Integrator` advances a state x(t) of fixed size under a right-hand side f(t, x) that is
 // smooth between ticks. Successive `advanceTo` calls continue the integration (CVODE keeps its
 // step size, order and history), which is right when f stays continuous across the tick (the
-// truth propagator's case: only df/dt jumps); `reset` restarts it where the state or f jumps. Two methods:
+// truth propagator's case: only df/dt jumps; docs/models.md, "Integrators"); `reset` restarts it where the state or f
+// jumps. Two methods:
 // `CvodeIntegrator` (SUNDIALS CVODE, Adams-Moulton with the fixed-point nonlinear solver; stops
 // exactly at each requested time with CVodeSetStopTime) and `Rk4Integrator` (classical fixed-step
 // RK4, the last step shortened to land on the requested time). Only this component touches

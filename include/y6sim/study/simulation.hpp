@@ -41,51 +41,14 @@
 #include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/model/vehicle.hpp"
 #include "y6sim/environment/wind.hpp"
+#include "y6sim/scenario/simulation_setup.hpp"
 #include "y6sim/study/metrics.hpp"
+#include "y6sim/study/time_series.hpp"
 
 namespace y6sim {
 
-struct SimulationRates {
-  double inner_hz = 250.0;     ///< attitude + rate loop, ZOH of rotor commands (Hz)
-  double position_hz = 30.0;   ///< position controller (Hz)
-  double log_hz = 50.0;        ///< time-series samples (Hz); 0: no time series
-};
-
-/// What the online metrics measure (metrics.hpp): the truth from `start_s` on.
-struct MetricsSetup {
-  std::vector<MetricSegment> segments;          ///< named time segments of the reference
-  std::vector<Eigen::Vector3d> path_polyline;   ///< the whole reference path (m); empty: no contour
-  double sample_rate_hz = 50.0;                 ///< metric grid rate (Hz)
-  double start_s = 0.0;                         ///< ticks from this time on are measured (s)
-};
-
-struct SimulationSetup {
-  VehicleParams vehicle;
-  InnerLoopParams inner_loop;
-  ControllerDefinition controller;          ///< what flies (ControllerSet::get, or built in code)
-  WindParams wind;
-  GpsParams gps = gpsPreset("ideal");
-  EstimatorParams estimator;
-  IntegratorOptions integrator;
-  SimulationRates rates;
-  std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
-  std::shared_ptr<const Trajectory> trajectory;
-  double duration_s = -1.0;                 ///< < 0: the trajectory's duration
-  /// Metrics computed online at every tick (constant memory); absent: RunResult::metrics is empty.
-  std::optional<MetricsSetup> metrics;
-  /// Keep the truth of every tick in RunResult (t_s, p_W, ...): memory grows with the flight.
-  bool record_truth = false;
-};
-
 enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError };
 const char* toString(RunStatus s);
-
-/// Time series: column names and rows of equal length.
-struct TimeSeries {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const;  ///< index, or -1
-};
 
 struct RunResult {
   RunStatus status = RunStatus::kCompleted;
