@@ -22,6 +22,14 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
                         RunResult* result, bool keep_series) {
   SimulationSetup setup = setupFor(scenario, controller, seed);
   if (!keep_series) setup.rates.log_hz = 0.0;
+  const Trajectory& traj = *setup.trajectory;
+  // Metrics online from metrics_start_s on (the settling into the wind at the start is excluded).
+  MetricsSetup ms;
+  ms.segments = traj.segments();
+  ms.path_polyline = traj.pathPolyline(0.05);
+  ms.sample_rate_hz = scenario.metrics_rate_hz;
+  ms.start_s = scenario.metrics_start_s;
+  setup.metrics = std::move(ms);
   const auto t0 = std::chrono::steady_clock::now();
   RunResult run = runSimulation(setup);
   RunRecord r;
@@ -34,19 +42,7 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.end_time_s = run.end_time_s;
   r.integrator_stats = run.integrator_stats;
   r.controller_ms_per_update = run.controller_updates > 0 ? run.controller_wall_ns * 1e-6 / run.controller_updates : 0.0;
-
-  const Trajectory& traj = *setup.trajectory;
-  std::vector<MetricSegment> segments;
-  for (const auto& s : traj.segments()) segments.push_back({s.name, s.t_start_s, s.t_end_s});
-  // Metrics from metrics_start_s on (the settling into the wind at the start is excluded).
-  const auto first = static_cast<std::size_t>(
-      std::lower_bound(run.t_s.begin(), run.t_s.end(), scenario.metrics_start_s - 1e-9) - run.t_s.begin());
-  auto tail = [first](const auto& v) { return std::vector<typename std::decay_t<decltype(v)>::value_type>(
-                                            v.begin() + static_cast<std::ptrdiff_t>(std::min(first, v.size())), v.end()); };
-  const std::vector<double> t_s = tail(run.t_s), tilt = tail(run.tilt_deg);
-  const std::vector<Eigen::Vector3d> p = tail(run.p_W), p_ref = tail(run.p_ref_W), v = tail(run.v_W);
-  const FlightSamples flight{t_s, p, p_ref, v, tilt};
-  r.metrics = computeMetrics(flight, segments, traj.pathPolyline(0.05), scenario.metrics_rate_hz);
+  r.metrics = run.metrics;
   r.segments = traj.segments();
   r.metrics_start_s = scenario.metrics_start_s;
   if (result) *result = std::move(run);
@@ -353,6 +349,13 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
   o << "Cells: mean ± standard deviation [95 % interval of the mean] over seeds, whole flight, completed runs "
        "only; 'paper' is the published value. pid_fcu receives position setpoints only; pid_pos and ann_pd also "
        "see the reference velocity through de/dt = v_ref - v.\n\n";
+  o << "Controllers (level of the output, rate):";
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    const ControllerSpec* spec = findController(controllers[i]);
+    o << (i ? "; " : " ") << controllers[i];
+    if (spec) o << " (" << toString(spec->level) << ", " << toString(spec->rate) << " rate)";
+  }
+  o << ".\n\n";
   for (const auto& t : paperData().tables) {
     if (!scenarios.count(t.scenario)) continue;
     o << "### " << t.title << " — scenario `" << t.scenario << "`\n\n| Controller | runs |";

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "y6sim/config/config.hpp"
@@ -113,15 +112,6 @@ OutputLock::~OutputLock() { release(); }
 void OutputLock::release() {
   if (!path_.empty()) ::unlink(path_.c_str());
   path_.clear();
-}
-
-std::string formatNumber(double x, int significant_digits) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  if (x == 0.0) return "0";  // also folds -0
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, x);
-  return buf;
 }
 
 std::string timeSeriesCsv(const TimeSeries& series) {

@@ -19,7 +19,7 @@
 
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/registry.hpp"
-#include "y6sim/study/simulation.hpp"
+#include "y6sim/scenario/simulation_setup.hpp"
 
 namespace y6sim {
 

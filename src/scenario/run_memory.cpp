@@ -1,4 +1,4 @@
-#include "y6sim/study/run_memory.hpp"
+#include "y6sim/scenario/run_memory.hpp"
 
 #include <algorithm>
 

@@ -9,7 +9,7 @@
 
 #include <cstddef>
 
-#include "y6sim/study/simulation.hpp"
+#include "y6sim/scenario/simulation_setup.hpp"
 
 namespace y6sim {
 
