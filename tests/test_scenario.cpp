@@ -219,9 +219,9 @@ TEST(ScenarioHardening, UpperBoundsAdmitAnHourAndRefuseWhatWouldNotFit) {
             "--set wind.turbulence_rate_hz=1e12: wind.turbulence_rate_hz: must be at most 10000 Hz, got 1e+12");
   EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("rates.log_hz=0.000001")}); }),
             "--set rates.log_hz=0.000001: rates.log_hz: must be 0 (no time series) or at least 1 Hz, got 1e-06");
-  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("duration_s=3601"), parseOverride("rates.inner_hz=10000")}); }),
-            circle + ": a run would need about 6146 MiB, above the limit of 1024 MiB (flight 3601 s, rates.inner_hz "
-                     "10000 Hz, rates.log_hz 50 Hz, path 37.6991 m)");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("duration_s=3601"), parseOverride("rates.inner_hz=10000"), parseOverride("rates.log_hz=10000")}); }),
+            circle + ": a run would need about 18135 MiB, above the limit of 1024 MiB (flight 3601 s, rates.inner_hz "
+                     "10000 Hz, rates.log_hz 10000 Hz, path 37.6991 m)");
   EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=a,b")}); }),
             "--set name=a,b: name: must not contain a comma (it is a CSV field), got 'a,b'");
   EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=\"a\xff\"")}); }),
