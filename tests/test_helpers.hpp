@@ -4,7 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <ostream>
+#include <sstream>
 #include <string>
 
 #include "y6sim/config/config.hpp"
@@ -14,6 +16,14 @@
 #include "y6sim/scenario/scenario.hpp"
 
 namespace y6sim::test {
+
+/// The whole content of a file ("" when it cannot be read).
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 inline std::string sourcePath(const std::string& relative) { return std::string(Y6SIM_SOURCE_DIR) + "/" + relative; }
 
