@@ -208,6 +208,16 @@ TEST(ScenarioHardening, ErrorsCausedByASetAreBlamedOnTheSet) {
             "--set seed=&a [*a]: seed[0]: alias refers to a node that contains it (a recursive alias)");
 }
 
+TEST(ScenarioHardening, RatesAreWholeHzForTheTickClock) {
+  const std::string circle = test::sourcePath("scenarios/circle.yaml");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("rates.position_hz=30.5")}); }),
+            "--set rates.position_hz=30.5: rates.position_hz: must be a whole number of Hz (the schedule counts whole "
+            "inner ticks), got 30.5");
+  EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("rates.inner_hz=250.25")}); }),
+            "--set rates.inner_hz=250.25: rates.inner_hz: must be a whole number of Hz (the schedule counts whole "
+            "inner ticks), got 250.25");
+}
+
 TEST(ScenarioHardening, UpperBoundsAdmitAnHourAndRefuseWhatWouldNotFit) {
   const std::string circle = test::sourcePath("scenarios/circle.yaml");
   // A 3600 s flight at the paper's rates fits.

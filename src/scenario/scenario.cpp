@@ -310,8 +310,8 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
     rates.position_hz = r.inRange("position_hz", 1.0, rates.inner_hz, rates.position_hz);
     // The closed loop counts whole inner ticks: a controller's j-th update is at the first tick
     // k with k * position_hz >= j * inner_hz, in integers (study/simulation.hpp).
-    for (const char* key : {"inner_hz", "position_hz"}) {
-      const double hz = std::string(key) == "inner_hz" ? rates.inner_hz : rates.position_hz;
+    for (const auto& [key, hz] : {std::pair<const char*, double>{"inner_hz", rates.inner_hz},
+                                  std::pair<const char*, double>{"position_hz", rates.position_hz}}) {
       if (hz != std::round(hz)) r.fail(key, "must be a whole number of Hz (the schedule counts whole inner ticks)", numberText(hz));
     }
     rates.log_hz = r.inRange("log_hz", 0.0, rates.inner_hz, rates.log_hz);

@@ -236,19 +236,20 @@ bool ClosedLoop::endReached() {
     r_.tilt_deg.push_back(tilt_deg_);
   }
 
+  const bool finite = x_.allFinite();
+  const bool crashed = finite && x_[sx::kP + 2] < 0.0;
+  const bool tipped = finite && !crashed && tilt_deg_ > 90.0;
+  if (finite && !crashed && !tipped) return false;
+  // The message is formatted only when the run ends (no stream on the per-tick path).
   std::ostringstream m;
-  if (!x_.allFinite()) {
-    r_.status = RunStatus::kDiverged;
+  if (!finite) {
     m << "state is not finite";
-  } else if (x_[sx::kP + 2] < 0.0) {
-    r_.status = RunStatus::kCrashed;
+  } else if (crashed) {
     m << "altitude below 0 at t = " << t_ << " s";
-  } else if (tilt_deg_ > 90.0) {
-    r_.status = RunStatus::kDiverged;
-    m << "tilt " << tilt_deg_ << " deg beyond 90 deg at t = " << t_ << " s";
   } else {
-    return false;
+    m << "tilt " << tilt_deg_ << " deg beyond 90 deg at t = " << t_ << " s";
   }
+  r_.status = crashed ? RunStatus::kCrashed : RunStatus::kDiverged;
   r_.message = m.str();
   return true;
 }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 
 #include "y6sim/control/pid.hpp"
 
@@ -26,6 +27,11 @@ struct PositionPidConfig {
 
 /// Reads a gains block over `base` (absent keys keep base's values) and calls `finish()`.
 PositionPidConfig loadPositionPid(ConfigMap& m, const PositionPidConfig& base);
+
+/// A per-axis gain given as `<xy_key>` (x and y) and `<z_key>` (z), absent keys keeping
+/// `fallback`'s; each >= 0, or > 0 when `positive`.
+Eigen::Vector3d loadXyzGain(ConfigMap& m, const std::string& xy_key, const std::string& z_key,
+                            const Eigen::Vector3d& fallback, bool positive = false);
 
 /// The scalar PID of one axis (the integral dropped when `with_integral` is false).
 PidGains axisGains(const PositionPidConfig& c, int axis, bool with_integral);

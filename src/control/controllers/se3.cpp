@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "y6sim/config/config.hpp"
+#include "y6sim/control/position_pid.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/units.hpp"
 
@@ -101,21 +102,14 @@ class Se3 final : public Controller {
   Eigen::Vector3d e_R_ = Eigen::Vector3d::Zero();       ///< last attitude error (-)
 };
 
-Eigen::Vector3d axes(ConfigMap& m, const std::string& xy_key, const std::string& z_key, const Eigen::Vector3d& base,
-                     bool positive) {
-  const double xy = positive ? m.positive(xy_key, base.x()) : m.nonNegative(xy_key, base.x());
-  const double z = positive ? m.positive(z_key, base.z()) : m.nonNegative(z_key, base.z());
-  return Eigen::Vector3d(xy, xy, z);
-}
-
 Se3Config loadSe3(ConfigMap& m) {
   Se3Config c;
-  c.kp = axes(m, "kp_xy", "kp_z", c.kp, false);
-  c.kd = axes(m, "kd_xy", "kd_z", c.kd, false);
-  c.ki = axes(m, "ki_xy", "ki_z", c.ki, false);
+  c.kp = loadXyzGain(m, "kp_xy", "kp_z", c.kp);
+  c.kd = loadXyzGain(m, "kd_xy", "kd_z", c.kd);
+  c.ki = loadXyzGain(m, "ki_xy", "ki_z", c.ki);
   if (m.has("k_R")) c.k_R = m.vec3Positive("k_R");
   if (m.has("k_omega")) c.k_W = m.vec3Positive("k_omega");
-  c.integral_limit_m_s2 = axes(m, "integral_limit_xy_m_s2", "integral_limit_z_m_s2", c.integral_limit_m_s2, true);
+  c.integral_limit_m_s2 = loadXyzGain(m, "integral_limit_xy_m_s2", "integral_limit_z_m_s2", c.integral_limit_m_s2, true);
   c.tilt_max_deg = m.inRange("tilt_max_deg", 1.0, 89.0, c.tilt_max_deg);
   m.finish();
   return c;
