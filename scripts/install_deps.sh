@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages y6sim needs (clang-14 and libfuzzer-14-dev: the fuzz build), if any are missing (apt-get; sudo when not root).
 set -euo pipefail
-packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev
+packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
           libgtest-dev libbenchmark-dev python3-matplotlib clang-14 libfuzzer-14-dev)
 missing=()
 for p in "${packages[@]}"; do

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "y6sim/model/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"y6sim: closed-loop flight simulator for a coaxial hexacopter (Y6)"};

@@ -10,6 +10,7 @@
 #include <set>
 #include <thread>
 
+#include "y6sim/config/config.hpp"
 #include "cli/commands.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/batch.hpp"
@@ -55,6 +56,7 @@ struct BatchOptions {
   unsigned jobs = 0;        ///< 0: all cores
   std::string out = "results";
   std::vector<std::string> sets;  ///< fixed overrides
+  std::vector<std::string> includes;  ///< --include FILE: fragments merged into every scenario
   std::string sweep;              ///< sweep: KEY=V1,V2,...
 };
 
@@ -167,6 +169,7 @@ ManifestBatch manifestOf(const std::string& command, const std::vector<BatchJob>
   for (const auto& j : jobs) {
     addOnce(m.scenarios, j.scenario->name);
     addOnce(m.controllers, j.controller);
+    addExternal(m, j.scenario->controller_set.get(j.controller));
     addOnce(m.seeds, j.seed);
     if (!j.sweep_value.empty()) addOnce(m.sweep_values, j.sweep_value);
   }
@@ -181,7 +184,7 @@ int runCompare(const BatchOptions& o) {
   std::vector<BatchJob> jobs;
   std::vector<std::string> names;
   for (const auto& f : o.scenarios) {
-    scenarios.push_back(std::make_unique<Scenario>(loadScenario(f, overrides)));
+    scenarios.push_back(std::make_unique<Scenario>(loadScenario(f, overrides, o.includes)));
     names.push_back(scenarios.back()->name);
   }
   refuseDuplicates("scenarios: scenario name", names);
@@ -224,7 +227,7 @@ int runSweep(const BatchOptions& o) {
   for (const auto& v : values) {
     std::vector<ConfigOverride> ov = fixed;
     ov.push_back({sweep.key_path, v});
-    scenarios.push_back(std::make_unique<Scenario>(loadScenario(o.scenarios.front(), ov)));
+    scenarios.push_back(std::make_unique<Scenario>(loadScenario(o.scenarios.front(), ov, o.includes)));
     const Scenario& sc = *scenarios.back();
     const std::vector<std::string> controllers = controllersFor(o, sc);
     refuseDuplicates("--controllers", controllers);
@@ -260,6 +263,9 @@ void addBatchOptions(CLI::App* sub, BatchOptions& o) {
   sub->add_option("--seeds", o.seeds, "seeds: N, A-B or a comma list (default: the scenario's seed)");
   sub->add_option("--jobs", o.jobs, "worker threads (default: all cores)");
   sub->add_option("--out", o.out, "output folder")->capture_default_str();
+  sub->add_option("--include", o.includes,
+                  "a YAML fragment merged into every scenario (e.g. an external controller's block; repeatable)")
+      ->check(CLI::ExistingFile);
 }
 
 }  // namespace

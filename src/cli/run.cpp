@@ -21,13 +21,15 @@ struct RunOptions {
   std::string out = "results/runs";
   std::string integrator;               ///< empty: the scenario's
   std::vector<std::string> sets;
+  std::vector<std::string> includes;    ///< --include FILE: fragments merged into the scenario
 };
 
 /// The folder's manifest.json, grown by this run: `run` is called once per flight into one
 /// folder (results/series), so the manifest lists every scenario, controller and seed of the
 /// runs in it, read back from the run JSONs already there.
-void writeManifest(const std::string& out, const std::string& scenario, const std::string& controller,
+void writeManifest(const std::string& out, const std::string& scenario, const ControllerDefinition& flown,
                    std::uint64_t seed) {
+  const std::string& controller = flown.name;
   namespace fs = std::filesystem;
   ManifestBatch m;
   m.command = "run";
@@ -63,6 +65,12 @@ void writeManifest(const std::string& out, const std::string& scenario, const st
   for (const auto& spec : controllerRegistry()) {
     if (std::find(m.controllers.begin(), m.controllers.end(), spec.name) != m.controllers.end()) ordered.push_back(spec.name);
   }
+  // An external controller (control/external.hpp) flown now is listed after the registry's;
+  // those of earlier runs into the folder keep their names in the batch list.
+  addExternal(m, flown);
+  for (const auto& c : m.controllers) {
+    if (!findController(c)) ordered.push_back(c);
+  }
   m.controllers = ordered;
   writeFileAtomic(out + "/manifest.json", manifestJson(m));
 }
@@ -71,7 +79,7 @@ int runRun(const RunOptions& o) {
   std::vector<ConfigOverride> overrides;
   for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
   if (!o.integrator.empty()) overrides.push_back({"integrator.method", o.integrator});
-  const Scenario sc = loadScenario(o.scenario, overrides);
+  const Scenario sc = loadScenario(o.scenario, overrides, o.includes);
   const std::string controller = o.controller.empty() ? sc.controllers.front() : o.controller;
   setupFor(sc, controller, 0);  // rejects an unknown name before flying
   const std::uint64_t seed = o.seed.empty() ? sc.seed : parseSeed(o.seed);
@@ -82,7 +90,7 @@ int runRun(const RunOptions& o) {
   const std::string stem = outputPath(o.out, {sc.name, controller + "_seed" + std::to_string(seed)});
   writeFileAtomic(stem + ".csv", timeSeriesCsv(run.series));
   writeFileAtomic(stem + ".json", metricsJson(r));
-  writeManifest(o.out, sc.name, controller, seed);
+  writeManifest(o.out, sc.name, sc.controller_set.get(controller), seed);
 
   std::printf("%s / %s / seed %llu: %s at t = %.2f s%s%s\n", sc.name.c_str(), controller.c_str(),
               static_cast<unsigned long long>(seed), toString(r.status), r.end_time_s, r.message.empty() ? "" : ": ",
@@ -114,6 +122,9 @@ void setupRun(CLI::App& app, int& exit_code) {
   sub->add_option("--integrator", opt->integrator, "cvode or rk4 (default: the scenario's)")
       ->check(CLI::IsMember({"cvode", "rk4"}));
   sub->add_option("--set", opt->sets, "override a scenario key: KEY.PATH=VALUE (repeatable)");
+  sub->add_option("--include", opt->includes,
+                  "a YAML fragment merged into the scenario (e.g. an external controller's block; repeatable)")
+      ->check(CLI::ExistingFile);
   sub->callback([opt, &exit_code]() { exit_code = runRun(*opt); });
 }
 

@@ -550,6 +550,19 @@ std::vector<ConfigMap> ConfigMap::mapList(const std::string& key, std::size_t mi
   return out;
 }
 
+std::vector<std::string> ConfigMap::unreadKeys() const {
+  std::vector<std::string> keys;
+  for (const auto& kv : node_) {
+    if (!used_.count(kv.first.Scalar())) keys.push_back(kv.first.Scalar());
+  }
+  return keys;
+}
+
+YAML::Node ConfigMap::peek(const std::string& key) const {
+  const YAML::Node& n = node_;
+  return n[key];
+}
+
 void ConfigMap::finish() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();

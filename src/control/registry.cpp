@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "y6sim/config/config.hpp"
+#include "y6sim/control/external.hpp"
 
 namespace y6sim {
 
@@ -56,10 +57,13 @@ const ControllerDefinition* ControllerSet::find(const std::string& name) const {
 
 const ControllerDefinition& ControllerSet::get(const std::string& name) const {
   if (const ControllerDefinition* d = find(name)) return *d;
+  std::string external;
+  for (const auto& d : definitions) external += d.external.empty() ? "" : ", " + d.name;
   if (const ControllerSpec* spec = findController(name)) {
     throw std::invalid_argument("controller '" + name + "' is not available here: it needs " + spec->needs);
   }
-  throw std::invalid_argument("unknown controller '" + name + "' (expected " + controllerNameList() + ")");
+  throw std::invalid_argument("unknown controller '" + name + "' (expected " + controllerNameList() + external +
+                              "; an external controller is defined in the scenario or a --include file)");
 }
 
 ControllerSet loadControllerSet(ConfigMap& root) {
@@ -69,8 +73,9 @@ ControllerSet loadControllerSet(ConfigMap& root) {
     set.inner_loop = loadInnerLoop(m);
   }
   for (const auto& spec : controllerRegistry()) {
-    if (auto make = spec.load(root)) set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make)});
+    if (auto make = spec.load(root)) set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make), {}});
   }
+  for (auto& d : loadExternalControllers(root)) set.definitions.push_back(std::move(d));
   return set;
 }
 

@@ -49,7 +49,33 @@ void mergeUnder(YAML::Node top, const YAML::Node& base, const std::string& path,
   }
 }
 
-MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stack) {
+/// One entry of an include list: the file as written, where (for messages) and its full path.
+struct IncludeItem {
+  std::string text;
+  YAML::Mark mark;
+  fs::path path;
+  bool command_line = false;  ///< a --include FILE (messages say so)
+};
+
+void checkIncludeFile(const std::string& file, const IncludeItem& item) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(item.path, ec);
+  const std::string key = item.command_line ? "--include" : "include";
+  const std::string got = "'" + item.text + "' (" + item.path.string() + ")";
+  if (!fs::exists(st)) {
+    if (item.command_line) throw ConfigError("--include " + item.text + ": file not found");
+    throw ConfigError(formatConfigError(file, item.mark, key, "file not found", got));
+  }
+  if (!fs::is_regular_file(st)) {
+    const std::string what = fs::is_directory(st) ? "is a directory, not a regular file" : "not a regular file";
+    if (item.command_line) throw ConfigError("--include " + item.text + ": " + what);
+    throw ConfigError(formatConfigError(file, item.mark, key, what, got));
+  }
+}
+
+/// `extra`: the command line's --include files, merged as the last entries of this file's list.
+MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stack,
+                         const std::vector<std::string>& extra = {}) {
   const std::string canonical = fs::weakly_canonical(fs::path(path)).string();
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
     throw ConfigError(path + ": include: circular include of " + canonical);
@@ -66,37 +92,31 @@ MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stac
   recordOrigins(out.root, "", path, *out.origins);
   const YAML::Node& const_root = out.root;
   const YAML::Node includes = const_root["include"];
+  std::vector<IncludeItem> items;
   if (includes) {
-    std::vector<YAML::Node> items;
+    std::vector<YAML::Node> nodes;
     if (includes.IsScalar()) {
-      items.push_back(includes);
+      nodes.push_back(includes);
     } else if (includes.IsSequence()) {
-      for (const auto& item : includes) items.push_back(item);
+      for (const auto& item : includes) nodes.push_back(item);
     } else {
       throw ConfigError(formatConfigError(path, includes.Mark(), "include", "expected a file name or a list of them",
                                           describeNode(includes)));
     }
-    out.root.remove("include");
-    // Later includes override earlier ones; the including file overrides all.
-    for (auto it = items.rbegin(); it != items.rend(); ++it) {
-      if (!it->IsScalar()) {
-        throw ConfigError(formatConfigError(path, it->Mark(), "include", "expected a file name", describeNode(*it)));
+    for (const auto& n : nodes) {
+      if (!n.IsScalar()) {
+        throw ConfigError(formatConfigError(path, n.Mark(), "include", "expected a file name", describeNode(n)));
       }
-      const fs::path inc = fs::path(path).parent_path() / it->Scalar();
-      std::error_code ec;
-      const fs::file_status st = fs::status(inc, ec);
-      if (!fs::exists(st)) {
-        throw ConfigError(formatConfigError(path, it->Mark(), "include", "file not found",
-                                            "'" + it->Scalar() + "' (" + inc.string() + ")"));
-      }
-      if (!fs::is_regular_file(st)) {
-        throw ConfigError(formatConfigError(path, it->Mark(), "include",
-                                            fs::is_directory(st) ? "is a directory, not a regular file" : "not a regular file",
-                                            "'" + it->Scalar() + "' (" + inc.string() + ")"));
-      }
-      const MergedYaml sub = loadRecursive(inc.string(), stack);
-      mergeUnder(out.root, sub.root, "", *sub.origins, *out.origins);
+      items.push_back({n.Scalar(), n.Mark(), fs::path(path).parent_path() / n.Scalar(), false});
     }
+    out.root.remove("include");
+  }
+  for (const auto& e : extra) items.push_back({e, YAML::Mark::null_mark(), fs::path(e), true});
+  // Later includes override earlier ones; the including file overrides all.
+  for (auto it = items.rbegin(); it != items.rend(); ++it) {
+    checkIncludeFile(path, *it);
+    const MergedYaml sub = loadRecursive(it->path.string(), stack);
+    mergeUnder(out.root, sub.root, "", *sub.origins, *out.origins);
   }
   stack.pop_back();
   return out;
@@ -159,6 +179,13 @@ void checkFlight(ConfigMap& root, const Trajectory& traj, double flown_s) {
   }
 }
 
+/// ", a, b": the external controllers of a set, for messages after the registered names.
+std::string externalNames(const ControllerSet& set) {
+  std::string out;
+  for (const auto& d : set.definitions) out += d.external.empty() ? "" : ", " + d.name;
+  return out;
+}
+
 /// Reads the default altitude of the trajectory for the turbulence (its first point).
 double trajectoryAltitude(const Trajectory& t) { return t.sample(0.0).p_W.z(); }
 
@@ -184,20 +211,22 @@ void validateFragment(const std::string& path) {
   root.finish();
 }
 
-std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides) {
-  const MergedYaml merged = loadMergedYaml(path, overrides);
+std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
+                         const std::vector<std::string>& includes) {
+  const MergedYaml merged = loadMergedYaml(path, overrides, includes);
   const YAML::Node& root = merged.root;
   bool scenario = false;
   for (const char* key : {"trajectory", "name", "description", "controllers", "seed", "duration_s"}) {
     scenario = scenario || static_cast<bool>(root[key]);
   }
   if (scenario) {
-    const Scenario sc = loadScenario(path, overrides);
+    const Scenario sc = loadScenario(path, overrides, includes);
     std::ostringstream ok;
     ok << path << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s)";
     return ok.str();
   }
   if (!overrides.empty()) throw std::invalid_argument(path + ": --set applies to scenarios, not include fragments");
+  if (!includes.empty()) throw std::invalid_argument(path + ": --include applies to scenarios, not include fragments");
   validateFragment(path);
   return path + ": ok (include fragment)";
 }
@@ -210,15 +239,17 @@ ConfigOverride parseOverride(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides,
+                          const std::vector<std::string>& includes) {
   std::vector<std::string> stack;
-  MergedYaml m = loadRecursive(path, stack);
+  MergedYaml m = loadRecursive(path, stack, includes);
   for (const auto& o : overrides) applyOverride(m, o);
   return m;
 }
 
-Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides) {
-  MergedYaml merged = loadMergedYaml(path, overrides);
+Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides,
+                      const std::vector<std::string>& includes) {
+  MergedYaml merged = loadMergedYaml(path, overrides, includes);
   ConfigMap root(merged.root, path, "", merged.origins);
   Scenario sc;
   sc.file = path;
@@ -240,8 +271,9 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     if (!list.IsSequence() || list.size() == 0) root.fail("controllers", "expected a non-empty list of controller names", describeNode(list));
     for (const auto& item : list) {
       const std::string n = item.IsScalar() ? item.Scalar() : "";
-      if (!findController(n)) {
-        root.failAt(item, "controllers", "unknown controller (expected " + controllerNameList() + ")", describeNode(item));
+      if (!findController(n) && !sc.controller_set.find(n)) {
+        root.failAt(item, "controllers", "unknown controller (expected " + controllerNameList() + externalNames(sc.controller_set) + ")",
+                    describeNode(item));
       }
       if (std::find(sc.controllers.begin(), sc.controllers.end(), n) != sc.controllers.end()) {
         root.failAt(item, "controllers", "controller listed twice", describeNode(item));
@@ -351,6 +383,7 @@ SimulationSetup setupFor(const Scenario& scenario, const std::string& controller
   SimulationSetup s = scenario.setup;
   s.controller = scenario.controller_set.get(controller);
   s.seed = seed;
+  s.scenario_name = scenario.name;
   return s;
 }
 

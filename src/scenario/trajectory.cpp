@@ -1,3 +1,4 @@
+#include "y6sim/config/config.hpp"
 #include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/model/units.hpp"
 

@@ -4,6 +4,7 @@
 
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/registry.hpp"
+#include "y6sim/model/version.hpp"
 #include "y6sim/study/output.hpp"
 
 namespace y6sim {
@@ -157,6 +158,14 @@ std::string controllerInfoJson(const std::string& controller) {
          ", \"level\": " + jsonString(toString(s->level)) + ", \"rate\": " + jsonString(toString(s->rate)) + "}";
 }
 
+void addExternal(ManifestBatch& batch, const ControllerDefinition& d) {
+  if (d.external.empty()) return;
+  for (const auto& e : batch.external) {
+    if (e.name == d.name) return;
+  }
+  batch.external.push_back(d);
+}
+
 std::string manifestJson(const ManifestBatch& b) {
   std::ostringstream o;
   o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"controllers\": [";
@@ -167,6 +176,12 @@ std::string manifestJson(const ManifestBatch& b) {
       << ", \"summary\": " << jsonString(s.summary) << ", \"level\": " << jsonString(toString(s.level))
       << ", \"rate\": " << jsonString(toString(s.rate)) << ", \"flies_reference\": " << (s.flies_reference ? "true" : "false")
       << "}";
+  }
+  for (const ControllerDefinition& d : b.external) {
+    o << (reg.empty() ? "" : ",") << "\n    {\"name\": " << jsonString(d.name) << ", \"display_name\": " << jsonString(d.name)
+      << ", \"summary\": " << jsonString("external controller (" + d.external + ")")
+      << ", \"level\": " << jsonString(toString(d.level)) << ", \"rate\": " << jsonString(toString(d.rate))
+      << ", \"flies_reference\": true, \"external\": true}";
   }
   auto str = [](const std::string& x) { return jsonString(x); };
   o << "\n  ],\n  \"batch\": {\"command\": " << jsonString(b.command) << ", \"scenarios\": " << jsonList(b.scenarios, str)

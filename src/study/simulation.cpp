@@ -20,6 +20,7 @@ const char* toString(RunStatus s) {
     case RunStatus::kCrashed: return "crashed";
     case RunStatus::kDiverged: return "diverged";
     case RunStatus::kSolverError: return "solver_error";
+    case RunStatus::kControllerError: return "controller_error";
     case RunStatus::kFailed: return "failed";
   }
   return "?";
@@ -67,6 +68,8 @@ ControllerContext contextFor(const SimulationSetup& s, const Mixer& mixer) {
   ctx.torque_max_N_m = mixer.maxTorque();
   ctx.inner_hz = s.rates.inner_hz;
   ctx.position_hz = s.rates.position_hz;
+  ctx.seed = s.seed;
+  ctx.scenario = s.scenario_name;
   return ctx;
 }
 
@@ -86,7 +89,7 @@ class ClosedLoop {
 
   void sense();
   bool endReached();
-  void controllerStep();
+  bool controllerStep();  ///< false: the controller failed (the run ends)
   void innerStep();
   void logRow();
   bool integrate();
@@ -183,7 +186,7 @@ RunResult ClosedLoop::run() {
     ref_ = traj_.sample(t_);
     sense();
     if (endReached()) break;
-    controllerStep();
+    if (!controllerStep()) break;
     innerStep();
     if (log_every_ > 0 && k_ % log_every_ == 0) logRow();
     if (k_ == n_ticks_ || !integrate()) break;
@@ -254,10 +257,10 @@ bool ClosedLoop::endReached() {
   return true;
 }
 
-void ClosedLoop::controllerStep() {
+bool ClosedLoop::controllerStep() {
   double dt = dt_in_;
   if (s_.controller.rate == ControlRate::kPosition) {
-    if (k_ * position_hz_ < next_update_ * inner_hz_) return;
+    if (k_ * position_hz_ < next_update_ * inner_hz_) return true;
     // The real interval since the last update: 30 Hz on 250 Hz ticks alternates 36/32/32 ms.
     dt = next_update_ == 0 ? 1.0 / s_.rates.position_hz : t_ - last_update_t_;
     ++next_update_;
@@ -276,12 +279,18 @@ void ClosedLoop::controllerStep() {
   in.yaw_ref_rad = ref_.yaw_rad;
   const auto t0 = std::chrono::steady_clock::now();
   out_ = controller_->update(in, dt);
+  if (const std::string* why = controller_->failure()) {
+    r_.status = RunStatus::kControllerError;
+    r_.message = *why;
+    return false;
+  }
   if (s_.controller.level == ControlLevel::kAcceleration) {
     mapped_ = accelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, controller_->mappingLimits());
     controller_->mapped(mapped_);
   }
   r_.controller_wall_ns += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
   ++r_.controller_updates;
+  return true;
 }
 
 void ClosedLoop::innerStep() {

@@ -2,7 +2,7 @@
 # then fuzzes the scenario loader for Y6SIM_FUZZ_SECONDS (default 120 s) from the seed corpus.
 set(Y6SIM_FUZZ_SECONDS 120 CACHE STRING "Duration of the fuzz run of ctest -L fuzz (s)")
 add_executable(y6sim_fuzz_scenario ${CMAKE_CURRENT_LIST_DIR}/fuzz_scenario.cpp)
-target_link_libraries(y6sim_fuzz_scenario PRIVATE y6sim_core y6sim_warnings)
+target_link_libraries(y6sim_fuzz_scenario PRIVATE y6sim_core yaml-cpp y6sim_warnings)
 target_compile_definitions(y6sim_fuzz_scenario PRIVATE Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(y6sim_fuzz_scenario PRIVATE -fsanitize=fuzzer)
 target_link_options(y6sim_fuzz_scenario PRIVATE -fsanitize=fuzzer)

@@ -116,6 +116,11 @@ class ConfigMap {
 
   /// Throws for the first key that was never read.
   void finish() const;
+  /// The keys not read so far, in file order (e.g. to find named blocks such as external
+  /// controllers, whose names are not known in advance).
+  std::vector<std::string> unreadKeys() const;
+  /// The raw node of a key without marking it read (null when absent).
+  YAML::Node peek(const std::string& key) const;
 
   /// Throws a ConfigError located at `key` (or at the map if the key is absent).
   [[noreturn]] void fail(const std::string& key, const std::string& what, const std::string& got = {}) const;

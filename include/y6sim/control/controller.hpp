@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,6 +83,9 @@ struct ControllerContext {
   Eigen::Vector3d torque_max_N_m = Eigen::Vector3d::Zero();      ///< mixer's largest torque per axis at hover (N m)
   double inner_hz = 0.0;                                         ///< inner-loop rate (Hz)
   double position_hz = 0.0;                                      ///< position-loop rate (Hz)
+  // The run (for external controllers' `init`: docs/external_controllers.md)
+  std::uint64_t seed = 0;                                        ///< the run's seed
+  std::string scenario;                                          ///< the scenario's name
 };
 
 /// Limits of the acceleration-to-attitude mapping.
@@ -120,6 +124,10 @@ class Controller {
   virtual std::vector<std::string> internalNames() const { return {}; }
   /// Current values of those signals, in the same order.
   virtual void internals(std::vector<double>& out) const { out.clear(); }
+  /// Why the controller cannot go on (an external controller's error, timeout or non-finite
+  /// output), or nullptr: the loop checks it after each update and ends the run with status
+  /// `controller_error` and this message. Built-in controllers never fail.
+  virtual const std::string* failure() const { return nullptr; }
 };
 
 }  // namespace y6sim

@@ -32,6 +32,9 @@ struct ControllerDefinition {
   ControlLevel level = ControlLevel::kAcceleration;
   ControlRate rate = ControlRate::kPosition;
   ControllerFactory make;
+  /// External controllers only (control/external.hpp): what runs it ("process: ..." or
+  /// "plugin: ..."); empty for a registered one.
+  std::string external;
 };
 
 /// One built-in controller.
@@ -69,7 +72,8 @@ struct ControllerSet {
   const ControllerDefinition& get(const std::string& name) const;
 };
 
-/// Reads `inner_loop:` and every registered controller's block of `root` (each optional).
+/// Reads `inner_loop:`, every registered controller's block of `root` (each optional) and every
+/// external controller block (a map with `process:` or `plugin:`; control/external.hpp).
 ControllerSet loadControllerSet(ConfigMap& root);
 
 }  // namespace y6sim

@@ -15,6 +15,7 @@
 #include "y6sim/model/vehicle.hpp"
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
+#include "y6sim/scenario/scenario.hpp"
 
 namespace y6sim {
 
@@ -35,5 +36,15 @@ GpsParams loadGps(ConfigMap& m);
 /// Reads the `estimator:` block, starting from estimatorDefaults(gps); checks that history_s
 /// covers the GPS latency plus one fix interval.
 EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps);
+
+/// The merged YAML tree of a file and its includes, with the origin of each key (exposed for
+/// `validate` and tests).
+struct MergedYaml {
+  YAML::Node root;
+  std::shared_ptr<ConfigOrigins> origins;
+};
+MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
+                          const std::vector<std::string>& includes = {});
+
 
 }  // namespace y6sim

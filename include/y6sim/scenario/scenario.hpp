@@ -17,11 +17,12 @@
 #include <utility>
 #include <vector>
 
-#include "y6sim/config/config.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/scenario/simulation_setup.hpp"
 
 namespace y6sim {
+
+class ConfigMap;  // y6sim/config/config.hpp (this header stays free of yaml-cpp: it is installed)
 
 /// Upper bounds of what a scenario may ask for (README, "What validate guarantees").
 constexpr double kMaxFlight_s = 7200.0;         ///< flight duration (s)
@@ -52,8 +53,11 @@ struct Scenario {
   double metrics_start_s = 0.0;
 };
 
-/// Loads, merges and validates a scenario file (ConfigError on any problem).
-Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+/// Loads, merges and validates a scenario file (ConfigError on any problem). `includes` (the
+/// command line's --include FILE) are merged as if they were the last entries of the scenario's
+/// own `include:` list (paths as given, relative to the working directory).
+Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
+                      const std::vector<std::string>& includes = {});
 
 /// Reads the wind, gps, estimator, rates and integrator blocks into `sc.setup` (scenario and
 /// fragment files share it); `altitude` is the default turbulence altitude (m).
@@ -65,19 +69,12 @@ void validateFragment(const std::string& path);
 /// What `y6sim validate` checks: a file with any scenario-level key is a scenario, loaded as
 /// `run` would load it (with `overrides`); any other is an include fragment. Returns the "ok"
 /// line; throws ConfigError (or std::invalid_argument for a bad override) otherwise.
-std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
+                         const std::vector<std::string>& includes = {});
 
 /// The simulation setup of one controller and seed of a scenario. `controller` is one of the
 /// scenario's controller set (open_loop needs the scenario's `open_loop:` block);
 /// std::invalid_argument otherwise.
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
-
-/// The merged YAML tree of a file and its includes, with the origin of each key (exposed for
-/// `validate` and tests).
-struct MergedYaml {
-  YAML::Node root;
-  std::shared_ptr<ConfigOrigins> origins;
-};
-MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
 
 }  // namespace y6sim

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "y6sim/control/inner_loop.hpp"
@@ -48,6 +49,7 @@ struct SimulationSetup {
   IntegratorOptions integrator;
   SimulationRates rates;
   std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
+  std::string scenario_name;                ///< the scenario's name (external controllers' `init`)
   std::shared_ptr<const Trajectory> trajectory;
   double duration_s = -1.0;                 ///< < 0: the trajectory's duration
   /// Metrics computed online at every tick (constant memory); absent: RunResult::metrics is empty.

@@ -23,9 +23,10 @@
 #include <variant>
 #include <vector>
 
-#include "y6sim/config/config.hpp"
 
 namespace y6sim {
+
+class ConfigMap;  // y6sim/config/config.hpp
 
 struct ReferenceSample {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< position (m)

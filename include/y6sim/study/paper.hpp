@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "y6sim/control/registry.hpp"
+
 namespace y6sim {
 
 /// One column of a paper table: its heading, our metric, and the paper's value per controller.
@@ -63,7 +65,12 @@ struct ManifestBatch {
   std::vector<std::uint64_t> seeds;
   std::optional<std::string> sweep_key;
   std::vector<std::string> sweep_values;
+  /// External controllers of the batch (control/external.hpp), listed after the registry's.
+  std::vector<ControllerDefinition> external;
 };
+
+/// Adds `d` to `batch.external` when it is an external controller not listed yet.
+void addExternal(ManifestBatch& batch, const ControllerDefinition& d);
 
 std::string manifestJson(const ManifestBatch& batch);
 

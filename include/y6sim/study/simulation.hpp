@@ -47,8 +47,10 @@
 
 namespace y6sim {
 
-/// kFailed: the run threw (a program error, not a flight outcome); batches record it and go on.
-enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError, kFailed };
+/// kControllerError: an external controller failed (Controller::failure: an error code, a
+/// non-finite output, a dead, hung or garbled process). kFailed: the run threw (a program error,
+/// not a flight outcome); batches record both and go on.
+enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError, kControllerError, kFailed };
 const char* toString(RunStatus s);
 
 struct RunResult {

@@ -1,0 +1,66 @@
+// External controllers: a controller defined by a named block of a scenario or of a --include
+// fragment instead of by C++ inside the tree (docs/external_controllers.md).
+//
+//   python_pd:                       # the name, used in --controllers like a built-in one
+//     process: [/usr/bin/python3, pd.py]   # or  plugin: libmyctrl.so
+//     level: acceleration            # acceleration | attitude_thrust | rates_thrust |
+//                                    # thrust_torques | rotor_speeds (controller.hpp)
+//     rate: position                 # position (rates.position_hz) | inner (rates.inner_hz)
+//     config: {kp_xy: 2.0}           # any map, handed to the controller as JSON
+//     tilt_max_deg: 50               # acceleration level: tilt limit of the shared mapping (deg)
+//     timeout_s: 10                  # process: the longest wait for one reply (s)
+//     framing: binary                # process: binary (default) or json (JSON lines)
+//
+// Paths are relative to the file that defines the block; a process runs in that file's folder.
+// A plugin is a shared library with the C ABI of control/controller_plugin.h, loaded once when
+// the scenario is read (a missing library or a wrong ABI version is a located ConfigError); each
+// run creates its own instance. A process speaks the lockstep protocol of
+// docs/external_controllers.md over a Unix socket on its file descriptor 3 (never its stdout,
+// which y6sim sends to its own stderr): one `init` per run, one request and one reply per
+// controller update. Processes are pooled: a run takes an idle process or starts one, and gives
+// it back after a clean run, so a batch worker pays the start-up once; a process that died,
+// hung or replied garbage is killed and reaped, and the next run starts a fresh one. Every
+// failure inside a run is reported through Controller::failure (run status
+// `controller_error`), never thrown.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "y6sim/control/registry.hpp"
+
+namespace y6sim {
+
+class ConfigMap;  // y6sim/config/config.hpp
+
+/// One external controller block, read and checked.
+struct ExternalControllerSpec {
+  std::string name;
+  ControlLevel level = ControlLevel::kAcceleration;
+  ControlRate rate = ControlRate::kPosition;
+  std::string config_json = "{}";      ///< the `config:` block as JSON text
+  double tilt_max_deg = 50.0;          ///< acceleration level: tilt limit of the mapping (deg)
+  // Plugin
+  std::string plugin_path;             ///< the shared library (resolved against the defining file)
+  // Process
+  std::vector<std::string> argv;       ///< program and arguments (argv[0] without '/': PATH lookup)
+  std::string working_dir;             ///< the defining file's folder
+  double timeout_s = 10.0;             ///< longest wait for one reply (s)
+  bool json_framing = false;           ///< JSON lines instead of length-prefixed binary frames
+};
+
+/// A factory flying a plugin: loads the library now (ConfigError-free: std::runtime_error with
+/// the dlopen message, or a version mismatch), one instance per run.
+ControllerFactory makePluginFactory(const ExternalControllerSpec& spec);
+/// A factory flying an external process, with its own pool of processes (one per concurrent run).
+ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec);
+
+/// The external controller blocks of `root`: every key not read yet whose value is a map with
+/// `process:` or `plugin:`. ConfigError (located) on a bad block, a name that is a registered
+/// controller's, a missing plugin library or a plugin of another ABI version.
+std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root);
+
+/// The version of the external-process protocol, sent in every `init` and checked in the reply.
+constexpr int kExternalProtocolVersion = 1;
+
+}  // namespace y6sim

@@ -1,0 +1,339 @@
+// External controller blocks and the plugin route (control/external.hpp); the process route is
+// in external_process.cpp.
+#include "y6sim/control/external.hpp"
+
+#include <dlfcn.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "y6sim/config/config.hpp"
+#include "y6sim/control/controller_plugin.h"
+#include "y6sim/model/number_format.hpp"
+#include "y6sim/model/units.hpp"
+
+namespace y6sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A YAML value as JSON: plain scalars that read as numbers become numbers, true/false become
+/// booleans, null/~ become null; quoted scalars and anything else stay strings.
+nlohmann::json yamlToJson(const YAML::Node& n) {
+  if (n.IsMap()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& kv : n) j[kv.first.Scalar()] = yamlToJson(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& item : n) j.push_back(yamlToJson(item));
+    return j;
+  }
+  if (!n.IsScalar()) return nullptr;
+  const std::string& text = n.Scalar();
+  if (n.Tag() == "!") return text;  // quoted: a string whatever it looks like
+  if (text == "true" || text == "false") return text == "true";
+  if (text == "null" || text == "~" || text.empty()) return nullptr;
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end && *end == '\0' && std::isfinite(x)) {
+    const bool integral = text.find_first_not_of("+-0123456789") == std::string::npos;
+    if (integral && std::abs(x) < 9e15) return static_cast<long long>(x);
+    return x;
+  }
+  return text;
+}
+
+bool allFinite(const double* v, int n) {
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+/// The shared library of one plugin block, loaded once and shared by the runs that fly it.
+class PluginLibrary {
+ public:
+  explicit PluginLibrary(const std::string& path) : path_(path) {
+    handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle_) throw std::runtime_error(std::string("cannot load the library: ") + dlerror());
+    auto entry = reinterpret_cast<y6sim_plugin_entry_fn>(dlsym(handle_, Y6SIM_PLUGIN_ENTRY));
+    if (!entry) fail(std::string("the library has no function ") + Y6SIM_PLUGIN_ENTRY);
+    api_ = entry();
+    if (!api_) fail(std::string(Y6SIM_PLUGIN_ENTRY) + " returned no function table");
+    auto check = [this](const char* what, std::uint32_t got, std::uint32_t want) {
+      if (got != want) {
+        fail(std::string(what) + " version " + std::to_string(got) + ", this y6sim supports " + std::to_string(want) +
+             " (rebuild the plugin against this y6sim's controller_plugin.h)");
+      }
+    };
+    check("ABI", api_->abi_version, Y6SIM_PLUGIN_ABI_VERSION);
+    check("context struct", api_->context_version, Y6SIM_PLUGIN_CONTEXT_VERSION);
+    check("input struct", api_->input_version, Y6SIM_PLUGIN_INPUT_VERSION);
+    check("output struct", api_->output_version, Y6SIM_PLUGIN_OUTPUT_VERSION);
+    if (!api_->create || !api_->update || !api_->destroy || !api_->internal_count || !api_->internal_name ||
+        !api_->internals) {
+      fail("the function table has a null entry (create, update, destroy and the internals are required)");
+    }
+  }
+  ~PluginLibrary() {
+    if (handle_) dlclose(handle_);
+  }
+  PluginLibrary(const PluginLibrary&) = delete;
+  PluginLibrary& operator=(const PluginLibrary&) = delete;
+
+  const y6sim_plugin_api& api() const { return *api_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) {
+    dlclose(handle_);
+    handle_ = nullptr;
+    throw std::runtime_error(what);
+  }
+  std::string path_;
+  void* handle_ = nullptr;
+  const y6sim_plugin_api* api_ = nullptr;
+};
+
+y6sim_plugin_context pluginContext(const ControllerContext& ctx, ControlLevel level) {
+  y6sim_plugin_context c{};
+  c.struct_version = Y6SIM_PLUGIN_CONTEXT_VERSION;
+  c.mass_kg = ctx.mass_kg;
+  c.gravity_m_s2 = ctx.gravity_m_s2;
+  for (int i = 0; i < 3; ++i) {
+    c.inertia_kg_m2[i] = ctx.inertia_kg_m2[i];
+    c.torque_max_N_m[i] = ctx.torque_max_N_m[i];
+  }
+  c.k_f = ctx.k_f;
+  c.k_tau = ctx.k_tau;
+  c.thrust_min_N = ctx.thrust_min_N;
+  c.thrust_max_N = ctx.thrust_max_N;
+  c.inner_hz = ctx.inner_hz;
+  c.position_hz = ctx.position_hz;
+  for (int r = 0; r < kNumRotors; ++r) {
+    c.rotor_position_B_m[r][0] = ctx.geometry.position_B[r].x();
+    c.rotor_position_B_m[r][1] = ctx.geometry.position_B[r].y();
+    c.rotor_spin[r] = ctx.geometry.spin[r];
+    c.rotor_efficiency[r] = ctx.geometry.efficiency[r];
+  }
+  c.seed = ctx.seed;
+  c.scenario = ctx.scenario.c_str();
+  c.level = static_cast<int32_t>(level);
+  return c;
+}
+
+/// One run's instance of a plugin.
+class PluginController final : public Controller {
+ public:
+  PluginController(std::shared_ptr<const PluginLibrary> lib, const ExternalControllerSpec& spec,
+                   const ControllerContext& ctx)
+      : lib_(std::move(lib)), api_(lib_->api()), name_(spec.name), level_(spec.level) {
+    limits_.tilt_max_rad = spec.tilt_max_deg * kDegToRad;
+    const y6sim_plugin_context c = pluginContext(ctx, spec.level);
+    char error[512] = {0};
+    const y6sim_status st = api_.create(spec.config_json.c_str(), &c, &instance_, error, sizeof(error));
+    if (st != Y6SIM_OK || !instance_) {
+      error[sizeof(error) - 1] = '\0';
+      fail("create returned status " + std::to_string(st) + (error[0] ? std::string(": ") + error : ""));
+      instance_ = nullptr;
+      return;
+    }
+    const std::size_t n = api_.internal_count(instance_);
+    for (std::size_t i = 0; i < n; ++i) {
+      const char* s = api_.internal_name(instance_, i);
+      names_.push_back(s ? s : "internal_" + std::to_string(i));
+    }
+    values_.assign(n, std::nan(""));
+    out_c_.struct_version = Y6SIM_PLUGIN_OUTPUT_VERSION;
+    out_c_.q_sp_WB[0] = 1.0;
+  }
+  ~PluginController() override {
+    if (instance_) api_.destroy(instance_);
+  }
+
+  ControllerOutput update(const ControllerInput& in, double dt) override {
+    if (failure_.empty()) step(in, dt);
+    ControllerOutput out;
+    for (int i = 0; i < 3; ++i) {
+      out.a_des_W[i] = out_c_.a_des_W[i];
+      out.rate_sp_B[i] = out_c_.rate_sp_B[i];
+      out.torque_B[i] = out_c_.torque_B[i];
+    }
+    out.q_sp_WB = Eigen::Quaterniond(out_c_.q_sp_WB[0], out_c_.q_sp_WB[1], out_c_.q_sp_WB[2], out_c_.q_sp_WB[3]);
+    out.thrust_N = out_c_.thrust_N;
+    for (int r = 0; r < kNumRotors; ++r) out.omega_cmd_rad_s[r] = out_c_.omega_cmd_rad_s[r];
+    return out;
+  }
+  AttitudeMappingLimits mappingLimits() const override { return limits_; }
+  std::vector<std::string> internalNames() const override { return names_; }
+  void internals(std::vector<double>& out) const override {
+    if (instance_ && failure_.empty() && !values_.empty()) api_.internals(instance_, values_.data(), values_.size());
+    out = values_;
+  }
+  const std::string* failure() const override { return failure_.empty() ? nullptr : &failure_; }
+
+ private:
+  void step(const ControllerInput& in, double dt) {
+    y6sim_plugin_input c{};
+    c.struct_version = Y6SIM_PLUGIN_INPUT_VERSION;
+    c.t_s = in.t_s;
+    c.dt_s = dt;
+    for (int i = 0; i < 3; ++i) {
+      c.p_W[i] = in.p_W[i];
+      c.v_W[i] = in.v_W[i];
+      c.omega_B[i] = in.omega_B[i];
+      c.p_ref_W[i] = in.p_ref_W[i];
+      c.v_ref_W[i] = in.v_ref_W[i];
+      c.a_ref_W[i] = in.a_ref_W[i];
+    }
+    c.q_WB[0] = in.q_WB.w();
+    c.q_WB[1] = in.q_WB.x();
+    c.q_WB[2] = in.q_WB.y();
+    c.q_WB[3] = in.q_WB.z();
+    c.yaw_ref_rad = in.yaw_ref_rad;
+    out_c_.struct_version = Y6SIM_PLUGIN_OUTPUT_VERSION;
+    const y6sim_status st = api_.update(instance_, &c, &out_c_);
+    if (st != Y6SIM_OK) {
+      const char* why = api_.last_error ? api_.last_error(instance_) : nullptr;
+      fail("update returned status " + std::to_string(st) + (why ? std::string(": ") + why : ""), in.t_s);
+      return;
+    }
+    const char* bad = nonFiniteField();
+    if (bad) fail(std::string("update returned a non-finite ") + bad, in.t_s);
+  }
+
+  /// The first non-finite output field of the level, or nullptr.
+  const char* nonFiniteField() const {
+    switch (level_) {
+      case ControlLevel::kAcceleration: return allFinite(out_c_.a_des_W, 3) ? nullptr : "a_des_W";
+      case ControlLevel::kAttitudeThrust:
+        if (!allFinite(out_c_.q_sp_WB, 4)) return "q_sp_WB";
+        return std::isfinite(out_c_.thrust_N) ? nullptr : "thrust_N";
+      case ControlLevel::kRatesThrust:
+        if (!allFinite(out_c_.rate_sp_B, 3)) return "rate_sp_B";
+        return std::isfinite(out_c_.thrust_N) ? nullptr : "thrust_N";
+      case ControlLevel::kThrustTorques:
+        if (!allFinite(out_c_.torque_B, 3)) return "torque_B";
+        return std::isfinite(out_c_.thrust_N) ? nullptr : "thrust_N";
+      case ControlLevel::kRotorSpeeds: return allFinite(out_c_.omega_cmd_rad_s, kNumRotors) ? nullptr : "omega_cmd_rad_s";
+    }
+    return nullptr;
+  }
+
+  void fail(const std::string& what, double t_s = 0.0) {
+    failure_ = "plugin controller '" + name_ + "': " + what + " at t = " + numberText(t_s) + " s";
+  }
+
+  std::shared_ptr<const PluginLibrary> lib_;
+  const y6sim_plugin_api& api_;
+  std::string name_;
+  ControlLevel level_;
+  AttitudeMappingLimits limits_;
+  void* instance_ = nullptr;
+  y6sim_plugin_output out_c_{};
+  std::vector<std::string> names_;
+  mutable std::vector<double> values_;
+  std::string failure_;
+};
+
+/// `path` relative to the folder of `defining_file` (absolute paths as they are).
+std::string relativeTo(const std::string& defining_file, const std::string& path) {
+  const fs::path p(path);
+  if (p.is_absolute()) return path;
+  return (fs::path(defining_file).parent_path() / p).lexically_normal().string();
+}
+
+ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
+  ConfigMap m = root.map(name);
+  ExternalControllerSpec spec;
+  spec.name = name;
+  const std::string file = m.fileOf(m.keyPath(m.has("plugin") ? "plugin" : "process"));
+  if (m.has("plugin") && m.has("process")) m.fail("process", "give either plugin or process, not both");
+  std::vector<std::string> levels, rates;
+  for (auto l : {ControlLevel::kAcceleration, ControlLevel::kAttitudeThrust, ControlLevel::kRatesThrust,
+                 ControlLevel::kThrustTorques, ControlLevel::kRotorSpeeds}) {
+    levels.push_back(toString(l));
+  }
+  for (auto r : {ControlRate::kPosition, ControlRate::kInner}) rates.push_back(toString(r));
+  spec.level = *parseControlLevel(m.choice("level", levels));
+  spec.rate = *parseControlRate(m.choice("rate", rates, "position"));
+  if (m.has("config")) {
+    const YAML::Node c = m.node("config");
+    if (!c.IsMap()) m.fail("config", "expected a map (handed to the controller as JSON)", describeNode(c));
+    spec.config_json = yamlToJson(c).dump();
+  }
+  if (spec.level == ControlLevel::kAcceleration) spec.tilt_max_deg = m.inRange("tilt_max_deg", 1.0, 89.0, 50.0);
+  if (m.has("plugin")) {
+    spec.plugin_path = relativeTo(file, m.string("plugin"));
+    std::error_code ec;
+    if (!fs::is_regular_file(spec.plugin_path, ec)) {
+      m.fail("plugin", "library not found", "'" + spec.plugin_path + "'");
+    }
+  } else {
+    const YAML::Node argv = m.node("process");
+    if (!argv.IsSequence() || argv.size() == 0) {
+      m.fail("process", "expected a non-empty list: the program and its arguments", describeNode(argv));
+    }
+    for (const auto& a : argv) {
+      if (!a.IsScalar() || a.Scalar().empty()) m.failAt(a, "process", "expected a program or argument text", describeNode(a));
+      spec.argv.push_back(a.Scalar());
+    }
+    spec.working_dir = fs::path(file).parent_path().string();
+    if (spec.working_dir.empty()) spec.working_dir = ".";
+    if (spec.argv[0].find('/') != std::string::npos) {
+      std::error_code ec;
+      const std::string exe = relativeTo(file, spec.argv[0]);
+      if (!fs::is_regular_file(exe, ec)) m.fail("process", "program not found", "'" + exe + "'");
+    }
+    spec.timeout_s = m.inRange("timeout_s", 1e-3, 3600.0, spec.timeout_s);
+    spec.json_framing = m.choice("framing", {"binary", "json"}, "binary") == "json";
+  }
+  m.finish();
+  return spec;
+}
+
+}  // namespace
+
+ControllerFactory makePluginFactory(const ExternalControllerSpec& spec) {
+  auto lib = std::make_shared<const PluginLibrary>(spec.plugin_path);
+  return [lib, spec](const ControllerContext& ctx) { return std::make_unique<PluginController>(lib, spec, ctx); };
+}
+
+std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root) {
+  std::vector<ControllerDefinition> out;
+  for (const std::string& key : root.unreadKeys()) {
+    const YAML::Node block = root.peek(key);  // not marked read: other keys stay the strict reader's
+    if (!block.IsMap() || !(block["plugin"] || block["process"])) continue;
+    if (findController(key)) root.fail(key, "is a registered controller's name; give the external controller another");
+    if (const std::string problem = fileNameComponentProblem(key); !problem.empty()) {
+      root.fail(key, "external controller name: " + problem, "'" + key + "'");
+    }
+    const ExternalControllerSpec spec = readSpec(root, key);
+    ControllerDefinition d;
+    d.name = spec.name;
+    d.level = spec.level;
+    d.rate = spec.rate;
+    if (!spec.plugin_path.empty()) {
+      try {
+        d.make = makePluginFactory(spec);
+      } catch (const std::runtime_error& e) {
+        ConfigMap m = root.map(key);
+        m.fail("plugin", e.what(), "'" + spec.plugin_path + "'");
+      }
+      d.external = "plugin: " + spec.plugin_path;
+    } else {
+      d.make = makeProcessFactory(spec);
+      std::string cmd;
+      for (const auto& a : spec.argv) cmd += (cmd.empty() ? "" : " ") + a;
+      d.external = "process: " + cmd;
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace y6sim

@@ -1,0 +1,455 @@
+// The external-process route (control/external.hpp; protocol: docs/external_controllers.md).
+//
+// Transport: a Unix stream socket pair; the process gets its end as file descriptor 3 (and the
+// environment variables Y6SIM_CONTROLLER_FD=3 and Y6SIM_FRAMING), stdin from /dev/null and its
+// stdout sent to y6sim's stderr, so a stray print never reaches the channel. It runs in its own
+// process group (a Ctrl-C of y6sim does not reach it) and in the folder of the defining file.
+// Writes use MSG_NOSIGNAL, so a dead process is an error return, not a SIGPIPE.
+//
+// Framing. binary: every message is a little-endian uint32 byte count, then that many bytes: a
+// kind byte, then the body ('J' JSON text, 'T' tick: float64 values, 'U' reply: float64
+// values, 'E' error: UTF-8 text). json: every message is one line of JSON. The measurement
+// that chose binary as the default is in docs/external_controllers.md ("Framing").
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "y6sim/control/external.hpp"
+#include "y6sim/model/number_format.hpp"
+#include "y6sim/model/units.hpp"
+
+extern char** environ;
+
+namespace y6sim {
+namespace {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the binary framing is little-endian");
+
+constexpr int kChildFd = 3;                    ///< the channel's descriptor in the process
+constexpr std::uint32_t kMaxMessageBytes = 1u << 20;  ///< a longer reply is garbage
+
+/// Number of output values of a level in a tick reply (before the internal signals).
+int outputCount(ControlLevel level) {
+  switch (level) {
+    case ControlLevel::kAcceleration: return 3;    // a_des_W
+    case ControlLevel::kAttitudeThrust: return 5;  // q_sp_WB (w, x, y, z), thrust_N
+    case ControlLevel::kRatesThrust: return 4;     // rate_sp_B, thrust_N
+    case ControlLevel::kThrustTorques: return 4;   // thrust_N, torque_B
+    case ControlLevel::kRotorSpeeds: return kNumRotors;
+  }
+  return 0;
+}
+
+/// The tick request's values, in protocol order (docs/external_controllers.md, "tick").
+constexpr int kTickValues = 25;
+void packTick(const ControllerInput& in, double dt, double* x) {
+  int k = 0;
+  x[k++] = in.t_s;
+  x[k++] = dt;
+  for (int i = 0; i < 3; ++i) x[k++] = in.p_W[i];
+  for (int i = 0; i < 3; ++i) x[k++] = in.v_W[i];
+  x[k++] = in.q_WB.w();
+  x[k++] = in.q_WB.x();
+  x[k++] = in.q_WB.y();
+  x[k++] = in.q_WB.z();
+  for (int i = 0; i < 3; ++i) x[k++] = in.omega_B[i];
+  for (int i = 0; i < 3; ++i) x[k++] = in.p_ref_W[i];
+  for (int i = 0; i < 3; ++i) x[k++] = in.v_ref_W[i];
+  for (int i = 0; i < 3; ++i) x[k++] = in.a_ref_W[i];
+  x[k++] = in.yaw_ref_rad;
+}
+
+/// Thrown inside this file only, caught by ProcessController (never leaves a Controller call).
+struct ChannelError {
+  std::string what;
+};
+
+/// One running controller process and its end of the channel.
+class ControllerProcess {
+ public:
+  ControllerProcess(const ExternalControllerSpec& spec) : json_(spec.json_framing) {
+    int sv[2];
+    if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) throw ChannelError{std::string("socketpair: ") + std::strerror(errno)};
+    fd_ = sv[0];
+    // The child's end above 3 so that dup2 to 3 really happens (and clears close-on-exec).
+    const int child_end = fcntl(sv[1], F_DUPFD_CLOEXEC, 10);
+    close(sv[1]);
+    if (child_end < 0) throw ChannelError{std::string("fcntl: ") + std::strerror(errno)};
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, child_end, kChildFd);
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_adddup2(&fa, STDERR_FILENO, STDOUT_FILENO);
+    posix_spawn_file_actions_addchdir_np(&fa, spec.working_dir.c_str());
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+    posix_spawnattr_setpgroup(&attr, 0);
+    sigset_t all, none;
+    sigfillset(&all);
+    sigemptyset(&none);
+    posix_spawnattr_setsigdefault(&attr, &all);
+    posix_spawnattr_setsigmask(&attr, &none);
+    std::vector<std::string> env_text{std::string("Y6SIM_CONTROLLER_FD=") + std::to_string(kChildFd),
+                                      std::string("Y6SIM_FRAMING=") + (json_ ? "json" : "binary")};
+    std::vector<char*> envp;
+    for (char** e = environ; e && *e; ++e) {
+      if (std::strncmp(*e, "Y6SIM_CONTROLLER_FD=", 20) != 0 && std::strncmp(*e, "Y6SIM_FRAMING=", 14) != 0) envp.push_back(*e);
+    }
+    for (auto& e : env_text) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    std::vector<char*> argv;
+    std::vector<std::string> args = spec.argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int rc = posix_spawnp(&pid_, argv[0], &fa, &attr, argv.data(), envp.data());
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
+    close(child_end);
+    if (rc != 0) {
+      pid_ = -1;
+      close(fd_);
+      fd_ = -1;
+      throw ChannelError{"cannot start '" + spec.argv[0] + "' in " + spec.working_dir + ": " + std::strerror(rc)};
+    }
+  }
+  ~ControllerProcess() { stop(); }
+  ControllerProcess(const ControllerProcess&) = delete;
+  ControllerProcess& operator=(const ControllerProcess&) = delete;
+
+  bool json() const { return json_; }
+
+  /// Sends one message (binary: kind + body; json: the line).
+  void send(char kind, const void* body, std::size_t n) {
+    std::string buf;
+    if (json_) {
+      buf.assign(static_cast<const char*>(body), n);
+      buf += '\n';
+    } else {
+      const auto len = static_cast<std::uint32_t>(n + 1);
+      buf.resize(4 + n + 1);
+      std::memcpy(buf.data(), &len, 4);
+      buf[4] = kind;
+      std::memcpy(buf.data() + 5, body, n);
+    }
+    std::size_t done = 0;
+    while (done < buf.size()) {
+      const ssize_t w = ::send(fd_, buf.data() + done, buf.size() - done, MSG_NOSIGNAL);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) throw ChannelError{std::string("cannot write to the process (") + std::strerror(errno) + ")" + exitNote()};
+      done += static_cast<std::size_t>(w);
+    }
+  }
+
+  /// Receives one message within `timeout_s`: binary: kind and body; json: the line (kind 'L').
+  std::pair<char, std::string> receive(double timeout_s) {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_s));
+    if (json_) {
+      while (true) {
+        const std::size_t nl = pending_.find('\n');
+        if (nl != std::string::npos) {
+          std::string line = pending_.substr(0, nl);
+          pending_.erase(0, nl + 1);
+          return {'L', line};
+        }
+        if (pending_.size() > kMaxMessageBytes) throw ChannelError{"reply line longer than 1 MiB"};
+        fill(deadline, timeout_s);
+      }
+    }
+    while (pending_.size() < 4) fill(deadline, timeout_s);
+    std::uint32_t len = 0;
+    std::memcpy(&len, pending_.data(), 4);
+    if (len == 0 || len > kMaxMessageBytes) throw ChannelError{"malformed frame (length " + std::to_string(len) + ")"};
+    while (pending_.size() < 4 + len) fill(deadline, timeout_s);
+    std::pair<char, std::string> m{pending_[4], pending_.substr(5, len - 1)};
+    pending_.erase(0, 4 + len);
+    return m;
+  }
+
+  /// Closes the channel (the process sees end of file and should exit), waits briefly, then
+  /// kills and reaps it: no zombie is left.
+  void stop() {
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+    if (pid_ <= 0) return;
+    for (int i = 0; i < 50; ++i) {  // up to 0.5 s for a clean exit
+      if (waitpid(pid_, nullptr, WNOHANG) == pid_) {
+        pid_ = -1;
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    kill(-pid_, SIGKILL);
+    kill(pid_, SIGKILL);
+    while (waitpid(pid_, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+  }
+
+  /// Kills at once (a process that failed: nothing it says is trusted any more).
+  void killNow() {
+    if (pid_ > 0) {
+      kill(-pid_, SIGKILL);
+      kill(pid_, SIGKILL);
+    }
+    stop();
+  }
+
+ private:
+  void fill(std::chrono::steady_clock::time_point deadline, double timeout_s) {
+    while (true) {
+      const auto left = std::chrono::duration<double, std::milli>(deadline - std::chrono::steady_clock::now()).count();
+      if (left <= 0.0) throw ChannelError{"no reply within timeout_s = " + numberText(timeout_s) + " s"};
+      pollfd p{fd_, POLLIN, 0};
+      const int rc = poll(&p, 1, static_cast<int>(std::ceil(left)));
+      if (rc < 0 && errno == EINTR) continue;
+      if (rc < 0) throw ChannelError{std::string("poll: ") + std::strerror(errno)};
+      if (rc == 0) continue;
+      char buf[65536];
+      const ssize_t n = recv(fd_, buf, sizeof(buf), 0);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw ChannelError{"the process closed the channel" + exitNote()};
+      pending_.append(buf, static_cast<std::size_t>(n));
+      return;
+    }
+  }
+
+  /// ": it exited with status N" / ": killed by signal S" when the process has ended.
+  std::string exitNote() {
+    if (pid_ <= 0) return "";
+    int status = 0;
+    pid_t r = 0;
+    for (int i = 0; i < 20 && r == 0; ++i) {  // it may take a moment to be reapable
+      r = waitpid(pid_, &status, WNOHANG);
+      if (r == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (r != pid_) return "";
+    pid_ = -1;
+    if (WIFEXITED(status)) return ": it exited with status " + std::to_string(WEXITSTATUS(status));
+    if (WIFSIGNALED(status)) return std::string(": it was killed by signal ") + strsignal(WTERMSIG(status));
+    return "";
+  }
+
+  bool json_;
+  int fd_ = -1;
+  pid_t pid_ = -1;
+  std::string pending_;  ///< received bytes not consumed yet
+};
+
+/// The idle processes of one controller block: a run takes one (or starts one) and gives it
+/// back after a clean run, so there are never more processes than concurrent runs.
+class ProcessPool {
+ public:
+  explicit ProcessPool(ExternalControllerSpec spec) : spec_(std::move(spec)) {}
+  std::unique_ptr<ControllerProcess> acquire() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!idle_.empty()) {
+        auto p = std::move(idle_.back());
+        idle_.pop_back();
+        return p;
+      }
+    }
+    return std::make_unique<ControllerProcess>(spec_);
+  }
+  void release(std::unique_ptr<ControllerProcess> p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    idle_.push_back(std::move(p));
+  }
+  const ExternalControllerSpec& spec() const { return spec_; }
+
+ private:
+  ExternalControllerSpec spec_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<ControllerProcess>> idle_;
+};
+
+nlohmann::json contextJson(const ControllerContext& ctx) {
+  auto v3 = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json rotors = nlohmann::json::array();
+  for (int r = 0; r < kNumRotors; ++r) {
+    rotors.push_back({{"x_m", ctx.geometry.position_B[r].x()},
+                      {"y_m", ctx.geometry.position_B[r].y()},
+                      {"spin", ctx.geometry.spin[r]},
+                      {"efficiency", ctx.geometry.efficiency[r]}});
+  }
+  return {{"mass_kg", ctx.mass_kg},
+          {"gravity_m_s2", ctx.gravity_m_s2},
+          {"inertia_kg_m2", v3(ctx.inertia_kg_m2)},
+          {"k_f", ctx.k_f},
+          {"k_tau", ctx.k_tau},
+          {"thrust_min_N", ctx.thrust_min_N},
+          {"thrust_max_N", ctx.thrust_max_N},
+          {"torque_max_N_m", v3(ctx.torque_max_N_m)},
+          {"inner_hz", ctx.inner_hz},
+          {"position_hz", ctx.position_hz},
+          {"rotors", rotors}};
+}
+
+/// One run flown by a pooled process.
+class ProcessController final : public Controller {
+ public:
+  ProcessController(std::shared_ptr<ProcessPool> pool, const ControllerContext& ctx)
+      : pool_(std::move(pool)), spec_(pool_->spec()), n_out_(outputCount(spec_.level)) {
+    limits_.tilt_max_rad = spec_.tilt_max_deg * kDegToRad;
+    try {
+      proc_ = pool_->acquire();
+      nlohmann::json init = {{"type", "init"},
+                             {"protocol", kExternalProtocolVersion},
+                             {"controller", spec_.name},
+                             {"scenario", ctx.scenario},
+                             {"seed", ctx.seed},
+                             {"level", toString(spec_.level)},
+                             {"rate", toString(spec_.rate)},
+                             {"config", nlohmann::json::parse(spec_.config_json)},
+                             {"vehicle", contextJson(ctx)}};
+      const std::string text = init.dump();
+      proc_->send('J', text.data(), text.size());
+      const auto [kind, body] = proc_->receive(spec_.timeout_s);
+      if (kind == 'E') throw ChannelError{"init refused: " + body};
+      if (kind != 'J' && kind != 'L') throw ChannelError{"init: expected a JSON reply"};
+      const nlohmann::json ready = nlohmann::json::parse(body, nullptr, false);
+      if (ready.is_discarded() || !ready.is_object()) throw ChannelError{"init: the reply is not a JSON object"};
+      if (ready.value("type", "") == "error") throw ChannelError{"init refused: " + ready.value("message", "")};
+      if (ready.value("type", "") != "ready") throw ChannelError{"init: expected {\"type\": \"ready\", ...}"};
+      if (!ready.contains("protocol") || ready["protocol"] != kExternalProtocolVersion) {
+        throw ChannelError{"init: the process speaks protocol " + (ready.contains("protocol") ? ready["protocol"].dump() : "?") +
+                           ", y6sim " + std::to_string(kExternalProtocolVersion)};
+      }
+      if (ready.contains("internals")) {
+        if (!ready["internals"].is_array()) throw ChannelError{"init: internals must be a list of names"};
+        for (const auto& n : ready["internals"]) {
+          if (!n.is_string()) throw ChannelError{"init: internals must be a list of names"};
+          names_.push_back(n.get<std::string>());
+        }
+      }
+      values_.assign(names_.size(), std::nan(""));
+    } catch (const ChannelError& e) {
+      fail("init: " + e.what, 0.0);
+    } catch (const std::exception& e) {
+      fail(std::string("init: ") + e.what(), 0.0);
+    }
+  }
+  ~ProcessController() override {
+    if (proc_ && failure_.empty()) {
+      pool_->release(std::move(proc_));
+    } else if (proc_) {
+      proc_->killNow();
+    }
+  }
+
+  ControllerOutput update(const ControllerInput& in, double dt) override {
+    if (failure_.empty()) {
+      try {
+        exchange(in, dt);
+      } catch (const ChannelError& e) {
+        fail(e.what, in.t_s);
+      } catch (const std::exception& e) {
+        fail(e.what(), in.t_s);
+      }
+    }
+    return out_;
+  }
+  AttitudeMappingLimits mappingLimits() const override { return limits_; }
+  std::vector<std::string> internalNames() const override { return names_; }
+  void internals(std::vector<double>& out) const override { out = values_; }
+  const std::string* failure() const override { return failure_.empty() ? nullptr : &failure_; }
+
+ private:
+  void exchange(const ControllerInput& in, double dt) {
+    double x[kTickValues];
+    packTick(in, dt, x);
+    const std::size_t n_reply = static_cast<std::size_t>(n_out_) + names_.size();
+    reply_.assign(n_reply, 0.0);
+    if (proc_->json()) {
+      std::string line = "{\"type\":\"tick\",\"x\":[";
+      for (int i = 0; i < kTickValues; ++i) {
+        if (i) line += ',';
+        line += formatNumber(x[i], 17);
+      }
+      line += "]}";
+      proc_->send('L', line.data(), line.size());
+      const auto [kind, body] = proc_->receive(spec_.timeout_s);
+      const nlohmann::json j = nlohmann::json::parse(body, nullptr, false);
+      if (j.is_discarded() || !j.is_object()) throw ChannelError{"garbled reply (not a JSON object): " + body.substr(0, 80)};
+      if (j.value("type", "") == "error") throw ChannelError{"the process reported: " + j.value("message", "")};
+      if (!j.contains("u") || !j["u"].is_array() || j["u"].size() != n_reply) {
+        throw ChannelError{"garbled reply: expected \"u\" with " + std::to_string(n_reply) + " numbers"};
+      }
+      for (std::size_t i = 0; i < n_reply; ++i) {
+        if (!j["u"][i].is_number()) throw ChannelError{"garbled reply: u[" + std::to_string(i) + "] is not a number"};
+        reply_[i] = j["u"][i].get<double>();
+      }
+    } else {
+      proc_->send('T', x, sizeof(x));
+      const auto [kind, body] = proc_->receive(spec_.timeout_s);
+      if (kind == 'E') throw ChannelError{"the process reported: " + body};
+      if (kind != 'U' || body.size() != n_reply * sizeof(double)) {
+        throw ChannelError{"garbled reply: expected kind 'U' with " + std::to_string(n_reply) + " float64, got kind " +
+                           std::to_string(static_cast<int>(static_cast<unsigned char>(kind))) + " with " +
+                           std::to_string(body.size()) + " bytes"};
+      }
+      std::memcpy(reply_.data(), body.data(), body.size());
+    }
+    for (int i = 0; i < n_out_; ++i) {
+      if (!std::isfinite(reply_[i])) throw ChannelError{"the reply's output " + std::to_string(i) + " is not finite"};
+    }
+    const double* u = reply_.data();
+    switch (spec_.level) {
+      case ControlLevel::kAcceleration: out_.a_des_W = Eigen::Vector3d(u[0], u[1], u[2]); break;
+      case ControlLevel::kAttitudeThrust:
+        out_.q_sp_WB = Eigen::Quaterniond(u[0], u[1], u[2], u[3]);
+        out_.thrust_N = u[4];
+        break;
+      case ControlLevel::kRatesThrust:
+        out_.rate_sp_B = Eigen::Vector3d(u[0], u[1], u[2]);
+        out_.thrust_N = u[3];
+        break;
+      case ControlLevel::kThrustTorques:
+        out_.thrust_N = u[0];
+        out_.torque_B = Eigen::Vector3d(u[1], u[2], u[3]);
+        break;
+      case ControlLevel::kRotorSpeeds:
+        for (int r = 0; r < kNumRotors; ++r) out_.omega_cmd_rad_s[r] = u[r];
+        break;
+    }
+    for (std::size_t i = 0; i < names_.size(); ++i) values_[i] = reply_[static_cast<std::size_t>(n_out_) + i];
+  }
+
+  void fail(const std::string& what, double t_s) {
+    failure_ = "process controller '" + spec_.name + "': " + what + " at t = " + numberText(t_s) + " s";
+  }
+
+  std::shared_ptr<ProcessPool> pool_;
+  const ExternalControllerSpec& spec_;
+  const int n_out_;
+  AttitudeMappingLimits limits_;
+  std::unique_ptr<ControllerProcess> proc_;
+  ControllerOutput out_;
+  std::vector<double> reply_;
+  std::vector<std::string> names_;
+  std::vector<double> values_;
+  std::string failure_;
+};
+
+}  // namespace
+
+ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec) {
+  auto pool = std::make_shared<ProcessPool>(spec);
+  return [pool](const ControllerContext& ctx) { return std::make_unique<ProcessController>(pool, ctx); };
+}
+
+}  // namespace y6sim
