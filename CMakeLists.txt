@@ -121,11 +121,21 @@ if(Y6SIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   file(GLOB Y6SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
-  add_executable(y6sim_tests ${Y6SIM_TEST_SOURCES})
+  # The in-tree route's example is compiled here and flown by tests/test_external.cpp.
+  add_executable(y6sim_tests ${Y6SIM_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/examples/in_tree/my_pd.cpp)
+  # Plugins that misbehave on purpose (tests/plugins/).
+  foreach(plugin fault_plugin old_abi_plugin)
+    add_library(y6sim_test_${plugin} MODULE ${CMAKE_CURRENT_SOURCE_DIR}/tests/plugins/${plugin}.c)
+    target_link_libraries(y6sim_test_${plugin} PRIVATE y6sim_plugin m)
+    set_target_properties(y6sim_test_${plugin} PROPERTIES C_VISIBILITY_PRESET hidden)
+    add_dependencies(y6sim_tests y6sim_test_${plugin})
+  endforeach()
   target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
   target_compile_definitions(y6sim_tests PRIVATE
     Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    Y6SIM_BINARY="$<TARGET_FILE:y6sim>")
+    Y6SIM_BINARY="$<TARGET_FILE:y6sim>"
+    Y6SIM_TEST_FAULT_PLUGIN="$<TARGET_FILE:y6sim_test_fault_plugin>"
+    Y6SIM_TEST_OLD_ABI_PLUGIN="$<TARGET_FILE:y6sim_test_old_abi_plugin>")
   add_dependencies(y6sim_tests y6sim)
   include(GoogleTest)
   gtest_discover_tests(y6sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

@@ -319,11 +319,11 @@ class ProcessController final : public Controller {
       const std::string text = init.dump();
       proc_->send('J', text.data(), text.size());
       const auto [kind, body] = proc_->receive(spec_.timeout_s);
-      if (kind == 'E') throw ChannelError{"init refused: " + body};
+      if (kind == 'E') throw ChannelError{"refused: " + body};
       if (kind != 'J' && kind != 'L') throw ChannelError{"init: expected a JSON reply"};
       const nlohmann::json ready = nlohmann::json::parse(body, nullptr, false);
       if (ready.is_discarded() || !ready.is_object()) throw ChannelError{"init: the reply is not a JSON object"};
-      if (ready.value("type", "") == "error") throw ChannelError{"init refused: " + ready.value("message", "")};
+      if (ready.value("type", "") == "error") throw ChannelError{"refused: " + ready.value("message", "")};
       if (ready.value("type", "") != "ready") throw ChannelError{"init: expected {\"type\": \"ready\", ...}"};
       if (!ready.contains("protocol") || ready["protocol"] != kExternalProtocolVersion) {
         throw ChannelError{"init: the process speaks protocol " + (ready.contains("protocol") ? ready["protocol"].dump() : "?") +

@@ -1,0 +1,262 @@
+// External controllers (control/external.hpp): the three routes flown on the circle (in-tree
+// example, C plugin, Python process), their failures as run statuses, located errors in their
+// blocks, process reuse without zombies, and batches byte-identical for any worker count.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "test_helpers.hpp"
+#include "y6sim/control/external.hpp"
+#include "y6sim/study/batch.hpp"
+
+namespace y6sim {
+namespace registered {
+const ControllerSpec& my_pd();  // examples/in_tree/my_pd.cpp, compiled into this binary
+}  // namespace registered
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kCircle = test::sourcePath("scenarios/circle.yaml");
+const std::string kPythonPd = test::sourcePath("examples/python_pd/controller.yaml");
+
+/// A fragment file with `text` in a fresh folder under the test's temporary directory.
+std::string writeFragment(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / ("y6sim_external_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+/// A fault-plugin block (tests/plugins/fault_plugin.c) named `name`.
+std::string faultPlugin(const std::string& name, const std::string& fault, int after) {
+  return name + ":\n  plugin: " + Y6SIM_TEST_FAULT_PLUGIN + "\n  level: acceleration\n  config: {fault: " + fault +
+         ", after: " + std::to_string(after) + "}\n";
+}
+
+/// A faulty-process block (tests/data/controllers/faulty_process.py) named `name`.
+std::string faultyProcess(const std::string& name, const std::string& fault, int after, double timeout_s = 10.0) {
+  return name + ":\n  process: [/usr/bin/python3, " + test::sourcePath("tests/data/controllers/faulty_process.py") +
+         "]\n  level: acceleration\n  timeout_s: " + std::to_string(timeout_s) + "\n  config: {fault: " + fault +
+         ", after: " + std::to_string(after) + "}\n";
+}
+
+/// The circle, shortened to `duration_s` (the hover and the first part of the circle).
+Scenario shortCircle(const std::vector<std::string>& includes, double duration_s = 14.0,
+                     std::vector<ConfigOverride> overrides = {}) {
+  overrides.push_back({"duration_s", std::to_string(duration_s)});
+  return loadScenario(kCircle, overrides, includes);
+}
+
+/// No child process is left: every process started was reaped (no zombie, none running).
+void expectNoChildren() {
+  errno = 0;
+  EXPECT_EQ(waitpid(-1, nullptr, WNOHANG), -1);
+  EXPECT_EQ(errno, ECHILD) << "a controller process was left behind";
+}
+
+/// Whole-flight metrics of two runs equal within `rel` (relative, with a 1e-12 m floor).
+void expectSameFlight(const RunRecord& a, const RunRecord& b, double rel) {
+  ASSERT_EQ(a.status, RunStatus::kCompleted) << a.message;
+  ASSERT_EQ(b.status, RunStatus::kCompleted) << b.message;
+  ASSERT_FALSE(a.metrics.empty());
+  const Metrics& x = a.metrics.front().m;
+  const Metrics& y = b.metrics.front().m;
+  const std::pair<const char*, std::pair<double, double>> values[] = {
+      {"rmse_m", {x.rmse_m, y.rmse_m}},           {"contour_m", {x.contour_m, y.contour_m}},
+      {"max_deviation_m", {x.max_deviation_m, y.max_deviation_m}}, {"max_accel_m_s2", {x.max_accel_m_s2, y.max_accel_m_s2}},
+      {"max_tilt_deg", {x.max_tilt_deg, y.max_tilt_deg}}};
+  for (const auto& [name, v] : values) {
+    EXPECT_NEAR(v.first, v.second, rel * std::abs(v.second) + 1e-12) << name << ": " << a.controller << " vs " << b.controller;
+  }
+}
+
+// The Python PD of examples/python_pd is pid_pos without its integral, computed in the same
+// order (k_p e + 0 + k_d de) in IEEE double precision, and the binary framing carries float64
+// exactly, so the flights should agree to rounding. 1e-9 relative leaves room for a different
+// evaluation order (a few ulp per update, damped by the stable closed loop) and is six orders
+// below what a real difference does: a 1 % change of k_p moves the circle's rmse by about 1e-3.
+TEST(ExternalProcess, PythonPdFliesTheCircleAsTheBuiltInPd) {
+  const Scenario sc = loadScenario(kCircle, {{"pid_pos.ki_xy", "0"}, {"pid_pos.ki_z", "0"}}, {kPythonPd});
+  const RunRecord builtin = runAndMeasure(sc, "pid_pos", 1);
+  const RunRecord python = runAndMeasure(sc, "python_pd", 1);
+  expectSameFlight(python, builtin, 1e-9);
+  // With its integral pid_pos flies another flight: the comparison can tell them apart.
+  const Scenario with_integral = loadScenario(kCircle, {}, {kPythonPd});
+  const RunRecord pid = runAndMeasure(with_integral, "pid_pos", 1);
+  EXPECT_GT(std::abs(pid.metrics.front().m.rmse_m - python.metrics.front().m.rmse_m), 1e-4);
+}
+
+// JSON lines carry 17 significant digits each way (Python's repr is the shortest round trip),
+// so the JSON framing gives the same flight as the binary one.
+TEST(ExternalProcess, JsonFramingFliesTheSameFlight) {
+  const Scenario binary = shortCircle({kPythonPd});
+  const Scenario json = shortCircle({kPythonPd}, 14.0, {{"python_pd.framing", "json"}});
+  expectSameFlight(runAndMeasure(json, "python_pd", 2), runAndMeasure(binary, "python_pd", 2), 1e-12);
+}
+
+TEST(ExternalProcess, StrayPrintsOnStdoutDoNotDisturbTheChannel) {
+  const Scenario sc = shortCircle({writeFragment("print.yaml", faultyProcess("chatty", "print", 0))});
+  const RunRecord r = runAndMeasure(sc, "chatty", 1);
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+}
+
+struct ProcessFault {
+  const char* fault;
+  const char* message;  ///< part of the run's message
+};
+void PrintTo(const ProcessFault& f, std::ostream* os) { *os << f.fault; }
+
+class ProcessFails : public ::testing::TestWithParam<ProcessFault> {};
+
+// Given a process that dies, hangs, replies garbage or refuses its init, when it flies two runs
+// in a row on one worker, then each run ends with status controller_error and the fault's
+// message (the second run got a fresh process: it fails the same way, not at its init), and no
+// process is left once the scenario is gone.
+TEST_P(ProcessFails, AsARunStatusWithAFreshProcessForTheNextRun) {
+  {
+    const Scenario sc = shortCircle({writeFragment(std::string(GetParam().fault) + ".yaml",
+                                                   faultyProcess("faulty", GetParam().fault, 20, 0.5))});
+    const std::vector<RunRecord> records = runBatch({{&sc, "faulty", 1, ""}, {&sc, "faulty", 2, ""}}, 1);
+    for (const auto& r : records) {
+      EXPECT_EQ(r.status, RunStatus::kControllerError) << r.message;
+      EXPECT_THAT(r.message, HasSubstr("process controller 'faulty'"));
+      EXPECT_THAT(r.message, HasSubstr(GetParam().message));
+    }
+    EXPECT_EQ(records[0].message, records[1].message);
+  }
+  expectNoChildren();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Faults, ProcessFails,
+    ::testing::Values(ProcessFault{"die", "the process closed the channel: it exited with status 3 at t = 0.6"},
+                      ProcessFault{"hang", "no reply within timeout_s = 0.5 s at t = 0.6"},
+                      ProcessFault{"garbage", "garbled reply: expected kind 'U' with 4 float64, got kind 85 with 24 bytes"},
+                      ProcessFault{"refuse", "init: refused: ValueError: refused on purpose at t = 0 s"}),
+    [](const auto& info) { return std::string(info.param.fault); });
+
+// A healthy process serves every run of its worker: after a batch, no process is left running.
+TEST(ExternalProcess, PooledProcessesEndWithTheScenario) {
+  {
+    const Scenario sc = shortCircle({kPythonPd}, 11.0);
+    const auto records = runBatch({{&sc, "python_pd", 1, ""}, {&sc, "python_pd", 2, ""}, {&sc, "python_pd", 3, ""}}, 2);
+    for (const auto& r : records) EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  }
+  expectNoChildren();
+}
+
+TEST(ExternalPlugin, FliesTheCircleAsTheBuiltInPd) {
+  // fault_plugin.c with no fault is a PD with k_p 2, k_d 2.2 on every axis: my_pd's defaults.
+  Scenario sc = loadScenario(kCircle, {}, {writeFragment("plugin.yaml", faultPlugin("plugin_pd", "none", 0))});
+  ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
+  const ControllerSpec& spec = registered::my_pd();
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}});
+  expectSameFlight(runAndMeasure(sc, "plugin_pd", 1), runAndMeasure(sc, "my_pd", 1), 1e-9);
+}
+
+TEST(InTree, ExampleControllerFliesTheCircle) {
+  Scenario sc = loadScenario(kCircle);
+  ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
+  const ControllerSpec& spec = registered::my_pd();
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}});
+  const RunRecord r = runAndMeasure(sc, "my_pd", 1);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  // A PD without integral lags the 1 m/s circle in the paper's wind, but stays within 1.5 m.
+  EXPECT_LT(r.metrics.front().m.max_deviation_m, 1.5);
+}
+
+TEST(ExternalPlugin, ErrorCodeAndNanOutputAreRunStatuses) {
+  const Scenario sc = shortCircle({writeFragment("faults.yaml", faultPlugin("plugin_error", "error", 10) +
+                                                                    faultPlugin("plugin_nan", "nan", 10) +
+                                                                    faultPlugin("plugin_create", "create", 0))});
+  const RunRecord error = runAndMeasure(sc, "plugin_error", 1);
+  EXPECT_EQ(error.status, RunStatus::kControllerError);
+  EXPECT_THAT(error.message, HasSubstr("plugin controller 'plugin_error': update returned status 3: failed on purpose at t = 0.3"));
+  const RunRecord nan = runAndMeasure(sc, "plugin_nan", 1);
+  EXPECT_EQ(nan.status, RunStatus::kControllerError);
+  EXPECT_THAT(nan.message, HasSubstr("update returned a non-finite a_des_W at t = 0.3"));
+  const RunRecord create = runAndMeasure(sc, "plugin_create", 1);
+  EXPECT_EQ(create.status, RunStatus::kControllerError);
+  EXPECT_THAT(create.message, HasSubstr("create returned status 1: refused on purpose"));
+}
+
+struct BadBlockCase {
+  const char* name;
+  std::string yaml;
+  const char* message;  ///< part of the ConfigError
+};
+void PrintTo(const BadBlockCase& c, std::ostream* os) { *os << c.name; }
+class ExternalBlockRejected : public ::testing::TestWithParam<BadBlockCase> {};
+
+TEST_P(ExternalBlockRejected, WithALocatedError) {
+  const std::string file = writeFragment(std::string(GetParam().name) + ".yaml", GetParam().yaml);
+  try {
+    loadScenario(kCircle, {}, {file});
+    ADD_FAILURE() << "accepted:\n" << GetParam().yaml;
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(file + ":"));
+    EXPECT_THAT(e.what(), HasSubstr(GetParam().message));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Blocks, ExternalBlockRejected,
+    ::testing::Values(
+        BadBlockCase{"missing_library", "mine:\n  plugin: libnothere.so\n  level: acceleration\n",
+                     "2:11: mine.plugin: library not found, got '"},
+        BadBlockCase{"old_abi", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI_PLUGIN + "\n  level: acceleration\n",
+                     "mine.plugin: ABI version 2, this y6sim supports 1"},
+        BadBlockCase{"builtin_name", "pid_pos:\n  process: [/usr/bin/python3]\n  level: acceleration\n",
+                     "2:3: pid_pos.process: unknown key"},
+        BadBlockCase{"unknown_key", "mine:\n  process: [/usr/bin/python3]\n  level: acceleration\n  rates: inner\n",
+                     "4:3: mine.rates: unknown key"},
+        BadBlockCase{"bad_level", "mine:\n  process: [/usr/bin/python3]\n  level: velocity\n", "mine.level:"},
+        BadBlockCase{"no_program", "mine:\n  process: [./nothere.py]\n  level: acceleration\n",
+                     "mine.process: program not found"},
+        BadBlockCase{"bad_framing", "mine:\n  process: [/usr/bin/python3]\n  level: acceleration\n  framing: xml\n",
+                     "mine.framing:"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(External, UnknownControllerNameListsTheExternalOnes) {
+  const Scenario sc = loadScenario(kCircle, {}, {kPythonPd});
+  try {
+    sc.controller_set.get("python_pdd");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr(", python_pd;"));
+  }
+}
+
+// Each worker has its own process or plugin instance, and every run starts with its own init:
+// the records are the same whatever the number of workers.
+TEST(External, BatchIsIdenticalForAnyWorkerCount) {
+  std::string outputs[2];
+  {
+    const Scenario sc = shortCircle({kPythonPd, writeFragment("det.yaml", faultPlugin("plugin_pd", "none", 0))}, 12.0);
+    std::vector<BatchJob> jobs;
+    for (const char* c : {"python_pd", "plugin_pd"}) {
+      for (std::uint64_t seed : {1, 2, 3}) jobs.push_back({&sc, c, seed, ""});
+    }
+    for (unsigned workers : {1u, 3u}) {
+      const auto records = runBatch(jobs, workers);
+      std::string& o = outputs[workers == 1 ? 0 : 1];
+      o = tidyCsv(records);
+      for (const auto& r : records) o += metricsJson(r);
+    }
+  }
+  EXPECT_EQ(outputs[0], outputs[1]);
+  EXPECT_THAT(outputs[0], HasSubstr("python_pd,3,completed"));
+  expectNoChildren();
+}
+
+}  // namespace
+}  // namespace y6sim
