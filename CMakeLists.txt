@@ -143,6 +143,7 @@ endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/plots.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/install.cmake)
 
 if(Y6SIM_FUZZ)
   enable_testing()
@@ -155,5 +156,11 @@ if(Y6SIM_BUILD_BENCH)
   add_executable(y6sim_bench ${Y6SIM_BENCH_SOURCES})
   target_link_libraries(y6sim_bench PRIVATE y6sim_core yaml-cpp benchmark::benchmark benchmark::benchmark_main
                                             y6sim_warnings)
-  target_compile_definitions(y6sim_bench PRIVATE Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # The plugin example, built here for the per-tick cost of the plugin route (bench_external.cpp).
+  add_library(y6sim_bench_custom_pd MODULE ${CMAKE_CURRENT_SOURCE_DIR}/examples/custom_controller/custom_pd.c)
+  target_link_libraries(y6sim_bench_custom_pd PRIVATE y6sim_plugin m)
+  set_target_properties(y6sim_bench_custom_pd PROPERTIES C_VISIBILITY_PRESET hidden)
+  add_dependencies(y6sim_bench y6sim_bench_custom_pd)
+  target_compile_definitions(y6sim_bench PRIVATE Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                                 Y6SIM_BENCH_PLUGIN="$<TARGET_FILE:y6sim_bench_custom_pd>")
 endif()

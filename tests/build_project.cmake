@@ -1,0 +1,17 @@
+# cmake -DSOURCE=dir -DBUILD=dir "-DARGS=..." [-DRUN=program;args] -P build_project.cmake:
+# configures and builds a CMake project from scratch, then runs RUN (tests/install.cmake).
+file(REMOVE_RECURSE ${BUILD})
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${BUILD} ${ARGS} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configuring ${SOURCE} failed (${rc})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "building ${SOURCE} failed (${rc})")
+endif()
+if(RUN)
+  execute_process(COMMAND ${RUN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${RUN} failed (${rc})")
+  endif()
+endif()

@@ -1,0 +1,36 @@
+# The installed package, tested as a user would use it (docs/external_controllers.md,
+# "Installing"): `cmake --install` into the build folder, no yaml-cpp or nlohmann header among
+# the installed ones, the out-of-tree plugin of examples/custom_controller built against the
+# package and flown by the installed y6sim, and a consumer linked with y6sim::core alone
+# (tests/install_consumer). Included from the top-level CMakeLists.txt.
+if(Y6SIM_BUILD_TESTS AND NOT Y6SIM_SANITIZE AND NOT Y6SIM_FUZZ)
+  set(prefix ${CMAKE_BINARY_DIR}/test-install)
+  set(build_args -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                 -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+  add_test(NAME InstallPackage
+           COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix})
+  add_test(NAME InstalledHeadersKeepYamlPrivate
+           COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_installed_headers.cmake)
+  add_test(NAME BuildCustomController
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/examples/custom_controller
+                   -DBUILD=${CMAKE_BINARY_DIR}/test-custom-controller "-DARGS=${build_args}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_project.cmake)
+  add_test(NAME FlyCustomController
+           COMMAND ${prefix}/bin/y6sim run scenarios/circle.yaml
+                   --include ${CMAKE_BINARY_DIR}/test-custom-controller/controller.yaml --controller custom_pd
+                   --out ${CMAKE_BINARY_DIR}/test-custom-controller/out
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME ConsumerLinksCoreAlone
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/tests/install_consumer
+                   -DBUILD=${CMAKE_BINARY_DIR}/test-consumer "-DARGS=${build_args}"
+                   "-DRUN=${CMAKE_BINARY_DIR}/test-consumer/fly;${CMAKE_CURRENT_SOURCE_DIR}/scenarios/circle.yaml;pid_pos"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_project.cmake)
+  set_tests_properties(InstallPackage PROPERTIES FIXTURES_SETUP y6sim_installed TIMEOUT 120 LABELS install)
+  set_tests_properties(InstalledHeadersKeepYamlPrivate ConsumerLinksCoreAlone PROPERTIES
+                       FIXTURES_REQUIRED y6sim_installed TIMEOUT 300 LABELS install)
+  set_tests_properties(BuildCustomController PROPERTIES FIXTURES_REQUIRED y6sim_installed
+                       FIXTURES_SETUP y6sim_custom_controller TIMEOUT 300 LABELS install)
+  set_tests_properties(FlyCustomController PROPERTIES FIXTURES_REQUIRED "y6sim_installed;y6sim_custom_controller"
+                       PASS_REGULAR_EXPRESSION "circle / custom_pd / seed 1: completed" TIMEOUT 120 LABELS install)
+  set_tests_properties(ConsumerLinksCoreAlone PROPERTIES PASS_REGULAR_EXPRESSION "y6sim [0-9.]+ completed rmse=")
+endif()
