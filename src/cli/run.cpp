@@ -27,9 +27,8 @@ struct RunOptions {
 /// The folder's manifest.json, grown by this run: `run` is called once per flight into one
 /// folder (results/series), so the manifest lists every scenario, controller and seed of the
 /// runs in it, read back from the run JSONs already there.
-void writeManifest(const std::string& out, const std::string& scenario, const ControllerDefinition& flown,
-                   std::uint64_t seed) {
-  const std::string& controller = flown.name;
+void writeManifest(const std::string& out, const std::string& scenario, const ControllerSet& set,
+                   const std::string& controller, std::uint64_t seed) {
   namespace fs = std::filesystem;
   ManifestBatch m;
   m.command = "run";
@@ -65,9 +64,11 @@ void writeManifest(const std::string& out, const std::string& scenario, const Co
   for (const auto& spec : controllerRegistry()) {
     if (std::find(m.controllers.begin(), m.controllers.end(), spec.name) != m.controllers.end()) ordered.push_back(spec.name);
   }
-  // An external controller (control/external.hpp) flown now is listed after the registry's;
-  // those of earlier runs into the folder keep their names in the batch list.
-  addExternal(m, flown);
+  // External controllers (control/external.hpp) with runs in the folder are listed after the
+  // registry's, when this scenario (with its --include files) defines them.
+  for (const auto& c : m.controllers) {
+    if (const ControllerDefinition* d = set.find(c)) addExternal(m, *d);
+  }
   for (const auto& c : m.controllers) {
     if (!findController(c)) ordered.push_back(c);
   }
@@ -90,7 +91,7 @@ int runRun(const RunOptions& o) {
   const std::string stem = outputPath(o.out, {sc.name, controller + "_seed" + std::to_string(seed)});
   writeFileAtomic(stem + ".csv", timeSeriesCsv(run.series));
   writeFileAtomic(stem + ".json", metricsJson(r));
-  writeManifest(o.out, sc.name, sc.controller_set.get(controller), seed);
+  writeManifest(o.out, sc.name, sc.controller_set, controller, seed);
 
   std::printf("%s / %s / seed %llu: %s at t = %.2f s%s%s\n", sc.name.c_str(), controller.c_str(),
               static_cast<unsigned long long>(seed), toString(r.status), r.end_time_s, r.message.empty() ? "" : ": ",
