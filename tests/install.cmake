@@ -34,3 +34,13 @@ if(Y6SIM_BUILD_TESTS AND NOT Y6SIM_SANITIZE AND NOT Y6SIM_FUZZ)
                        PASS_REGULAR_EXPRESSION "circle / custom_pd / seed 1: completed" TIMEOUT 120 LABELS install)
   set_tests_properties(ConsumerLinksCoreAlone PROPERTIES PASS_REGULAR_EXPRESSION "y6sim [0-9.]+ completed rmse=")
 endif()
+
+# The README's command for the Python controller: it must fly and appear in the tables.
+if(Y6SIM_BUILD_TESTS)
+  add_test(NAME ReadmeComparePythonPd
+           COMMAND y6sim compare scenarios/circle.yaml --include examples/python_pd/controller.yaml
+                   --controllers pid_pos,python_pd --jobs 2 --out ${CMAKE_BINARY_DIR}/test-readme-python-pd
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(ReadmeComparePythonPd PROPERTIES PASS_REGULAR_EXPRESSION "\\| python_pd \\| 1/1 \\|"
+                       TIMEOUT 120 LABELS examples)
+endif()
