@@ -4,6 +4,7 @@
 
 #include "cli/commands.hpp"
 #include "y6sim/scenario/scenario.hpp"
+#include "y6sim/study/batch.hpp"
 
 namespace y6sim::cli {
 namespace {
@@ -11,15 +12,17 @@ namespace {
 struct ValidateOptions {
   std::vector<std::string> files;
   std::vector<std::string> sets;  ///< KEY.PATH=VALUE overrides, as `run --set` applies them
+  std::string seeds;              ///< seeds whose draws of the random parameters are checked too
 };
 
 int runValidate(const ValidateOptions& o) {
   int failures = 0;
   std::vector<ConfigOverride> overrides;
   for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
+  const std::vector<std::uint64_t> seeds = o.seeds.empty() ? std::vector<std::uint64_t>{} : parseSeeds(o.seeds);
   for (const auto& f : o.files) {
     try {
-      std::cout << validateFile(f, overrides) << '\n';
+      std::cout << validateFile(f, overrides, seeds) << '\n';
     } catch (const std::exception& e) {
       std::cerr << e.what() << '\n';
       ++failures;
@@ -35,6 +38,8 @@ void setupValidate(CLI::App& app, int& exit_code) {
   CLI::App* sub = app.add_subcommand("validate", "Check scenario, vehicle or gains files without flying");
   sub->add_option("files", opt->files, "YAML files")->required();
   sub->add_option("--set", opt->sets, "override a scenario key as run does: KEY.PATH=VALUE (repeatable)");
+  sub->add_option("--seeds", opt->seeds,
+                  "also draw the random parameters for these seeds (1-20, 1,3,5) and check every draw");
   sub->callback([opt, &exit_code]() { exit_code = runValidate(*opt); });
 }
 

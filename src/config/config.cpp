@@ -11,6 +11,9 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
+
+#include "y6sim/model/random.hpp"
 
 namespace y6sim {
 
@@ -236,9 +239,20 @@ std::string readRegularFile(const std::string& path, std::size_t max_bytes) {
 
 YAML::Node loadYamlFile(const std::string& path) { return loadYamlText(readRegularFile(path, kYamlMaxFileBytes), path); }
 
+void ParameterDraws::record(const std::string& key_path, double value) {
+  for (const auto& d : values_) {
+    if (d.key_path == key_path) return;
+  }
+  values_.push_back({key_path, value});
+}
+
 ConfigMap::ConfigMap(YAML::Node node, std::string file, std::string path,
-                     std::shared_ptr<const ConfigOrigins> origins)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), origins_(std::move(origins)) {
+                     std::shared_ptr<const ConfigOrigins> origins, std::shared_ptr<ParameterDraws> draws)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      origins_(std::move(origins)),
+      draws_(std::move(draws)) {
   if (!node_.IsMap()) {
     throw ConfigError(formatConfigError(fileOf(path_), node_.Mark(), path_.empty() ? "(top level)" : path_,
                                         "expected a map of keys", describeNode(node_)));
@@ -358,7 +372,7 @@ long long ConfigMap::decimalInteger(const YAML::Node& v, const std::string& key,
   return x;
 }
 
-double ConfigMap::finiteNumber(const YAML::Node& value, const std::string& key) const {
+double ConfigMap::plainNumber(const YAML::Node& value, const std::string& key) const {
   if (!value.IsScalar()) failAt(value, key, "expected a number", describeNode(value));
   if (quoted(value)) failAt(value, key, "expected a number, not a quoted string", describeNode(value));
   double x = 0.0;
@@ -368,54 +382,243 @@ double ConfigMap::finiteNumber(const YAML::Node& value, const std::string& key) 
   return x;
 }
 
+double ConfigMap::finiteNumber(const YAML::Node& value, const std::string& key, const double* fallback,
+                               bool integer) const {
+  if (value.IsMap()) return distributionValue(value, key, fallback, integer);
+  if (integer) return static_cast<double>(decimalInteger(value, key, "expected an integer"));
+  return plainNumber(value, key);
+}
+
+namespace {
+
+/// Flow form of a small node for messages: `{normal: [2.2, 0.1]}`.
+std::string flowText(const YAML::Node& node) {
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << node;
+  return e.c_str();
+}
+
+/// Probability that N(0, 1) lies in [a, b].
+double normalMass(double a, double b) { return 0.5 * (std::erfc(-b / std::sqrt(2.0)) - std::erfc(-a / std::sqrt(2.0))); }
+
+constexpr const char* kDistributionKinds = "normal, uniform, lognormal, scale_normal or choice";
+/// Truncation must keep at least this share of a normal-family distribution (so that drawing by
+/// rejection ends quickly), and rejection gives up after kMaxRejections draws.
+constexpr double kMinTruncatedMass = 0.01;
+constexpr int kMaxRejections = 100000;
+
+}  // namespace
+
+double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key, const double* fallback,
+                                    bool integer) const {
+  const std::string path = keyPath(key);
+  std::string kind;
+  YAML::Node params, truncate;
+  bool truncated = false;
+  std::set<std::string> seen;
+  for (const auto& kv : v) {
+    const std::string k = kv.first.Scalar();
+    if (!seen.insert(k).second) failAt(kv.first, key + "." + k, "duplicate key");
+    if (k == "truncate") {
+      truncate = kv.second;
+      truncated = true;
+    } else if (k == "normal" || k == "uniform" || k == "lognormal" || k == "scale_normal" || k == "choice") {
+      if (!kind.empty()) failAt(kv.first, key, "a distribution has one kind, got both " + kind + " and " + k);
+      kind = k;
+      params = kv.second;
+    } else {
+      failAt(kv.first, key + "." + k,
+             std::string("unknown key of a distribution (expected ") + kDistributionKinds + ", and truncate)");
+    }
+  }
+  if (kind.empty()) {
+    failAt(v, key, std::string("expected a number or a distribution (") + kDistributionKinds + ")", flowText(v));
+  }
+  const std::string pkey = key + "." + kind;
+  // [a, b] of two plain numbers.
+  auto pair = [&](const YAML::Node& n, const std::string& k, const char* names) {
+    if (!n.IsSequence() || n.size() != 2) failAt(n, k, std::string("expected ") + names, describeNode(n));
+    return std::pair<double, double>{plainNumber(n[0], k + "[0]"), plainNumber(n[1], k + "[1]")};
+  };
+  if (integer && kind != "choice" && kind != "uniform") {
+    failAt(v, key, "an integer key takes only choice or uniform", flowText(v));
+  }
+  double nominal = 0.0;
+  double a = 0.0, b = 0.0;  // the kind's two parameters
+  std::vector<double> choices;
+  if (kind == "normal" || kind == "lognormal") {
+    std::tie(a, b) = pair(params, pkey, kind == "normal" ? "[mean, std]" : "[mu, sigma] (of the log)");
+    if (b < 0.0) failAt(params[1], pkey + "[1]", "must not be negative", describeNode(params[1]));
+    if (kind == "lognormal" && !(std::abs(a) + 10.0 * b < 700.0)) {
+      failAt(params, pkey, "mu and sigma must keep exp(mu + 10 sigma) finite (|mu| + 10 sigma < 700)", flowText(params));
+    }
+    nominal = kind == "normal" ? a : std::exp(a);
+  } else if (kind == "uniform") {
+    std::tie(a, b) = pair(params, pkey, "[lo, hi]");
+    if (b < a) failAt(params, pkey, "lo must not exceed hi", flowText(params));
+    if (integer) {
+      if (a != std::floor(a) || b != std::floor(b) || std::abs(a) > 1e9 || std::abs(b) > 1e9) {
+        failAt(params, pkey, "the bounds of an integer key must be whole numbers", flowText(params));
+      }
+      nominal = std::floor(0.5 * (a + b) + 0.5);
+    } else {
+      nominal = 0.5 * (a + b);
+    }
+  } else if (kind == "scale_normal") {
+    a = plainNumber(params, pkey);
+    if (a < 0.0) failAt(params, pkey, "must not be negative", describeNode(params));
+    const auto below = draws_ ? draws_->beneath.find(path) : decltype(draws_->beneath.end()){};
+    if (draws_ && below != draws_->beneath.end()) {
+      nominal = plainNumber(below->second, key);
+    } else if (fallback) {
+      nominal = *fallback;
+    } else {
+      failAt(v, key, "scale_normal needs a nominal value to scale: a number beneath it in an included file or an "
+                     "earlier --set, or a key that has a default", flowText(v));
+    }
+  } else {  // choice
+    if (!params.IsSequence() || params.size() == 0) failAt(params, pkey, "expected a non-empty list of numbers", describeNode(params));
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const std::string ik = pkey + "[" + std::to_string(i) + "]";
+      choices.push_back(integer ? static_cast<double>(decimalInteger(params[i], ik, "expected an integer"))
+                                : plainNumber(params[i], ik));
+    }
+    nominal = choices.front();
+  }
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  if (truncated) {
+    std::tie(lo, hi) = pair(truncate, key + ".truncate", "[lo, hi]");
+    if (hi < lo) failAt(truncate, key + ".truncate", "lo must not exceed hi", flowText(truncate));
+    if (nominal < lo || nominal > hi) {
+      failAt(truncate, key + ".truncate", "must contain the nominal value " + numberText(nominal), flowText(truncate));
+    }
+    // Share of the distribution the truncation keeps, where drawing is by rejection.
+    double mass = 1.0;
+    if (kind == "normal" && b > 0.0) mass = normalMass((lo - a) / b, (hi - a) / b);
+    if (kind == "lognormal" && b > 0.0) {
+      mass = normalMass(lo > 0.0 ? (std::log(lo) - a) / b : -INFINITY, hi > 0.0 ? (std::log(hi) - a) / b : -INFINITY);
+    }
+    if (kind == "scale_normal" && a > 0.0 && nominal != 0.0) {
+      const double f1 = (lo / nominal - 1.0) / a, f2 = (hi / nominal - 1.0) / a;
+      mass = normalMass(std::min(f1, f2), std::max(f1, f2));
+    }
+    if (mass < kMinTruncatedMass) {
+      failAt(truncate, key + ".truncate",
+             "keeps only " + numberText(100.0 * mass) + " % of the distribution (at least 1 % is needed)", flowText(truncate));
+    }
+  }
+  double x = nominal;
+  if (draws_ && draws_->seeded()) {
+    Rng rng(deriveSeed(draws_->seed(), "parameter " + path));
+    if (kind == "uniform") {
+      const double l = std::max(a, lo), h = std::min(b, hi);
+      if (integer) {
+        const double cl = std::ceil(l), ch = std::floor(h);
+        x = cl + std::floor(rng.uniform() * (ch - cl + 1.0));
+        x = std::min(x, ch);
+      } else {
+        x = l + (h - l) * rng.uniform();
+      }
+    } else if (kind == "choice") {
+      std::vector<double> kept;
+      for (const double c : choices) {
+        if (c >= lo && c <= hi) kept.push_back(c);
+      }
+      const auto n = static_cast<double>(kept.size());  // >= 1: the nominal is kept
+      x = kept[std::min(kept.size() - 1, static_cast<std::size_t>(rng.uniform() * n))];
+    } else {
+      int tries = 0;
+      do {
+        if (++tries > kMaxRejections) {
+          failAt(truncate, key + ".truncate", "no draw fell inside it in " + std::to_string(kMaxRejections) + " tries",
+                 flowText(truncate));
+        }
+        const double z = rng.normal();
+        x = kind == "normal" ? a + b * z : kind == "lognormal" ? std::exp(a + b * z) : nominal * (1.0 + a * z);
+      } while (x < lo || x > hi);
+    }
+  }
+  if (!std::isfinite(x)) failAt(v, key, "drew a value that is not finite", flowText(v));
+  if (draws_) draws_->record(path, x);
+  return x;
+}
+
+std::string ConfigMap::gotNumber(const YAML::Node& v, double x) const {
+  if (!v.IsMap()) return describeNode(v);
+  if (draws_ && draws_->seeded()) {
+    return numberText(x) + " (drawn from " + flowText(v) + " for seed " + std::to_string(draws_->seed()) + ")";
+  }
+  return numberText(x) + " (the nominal value of " + flowText(v) + ")";
+}
+
+double ConfigMap::numberAt(const YAML::Node& value, const std::string& key) const { return finiteNumber(value, key); }
+
 double ConfigMap::number(const std::string& key) { return finiteNumber(required(key), key); }
 
 double ConfigMap::number(const std::string& key, double fallback) {
-  return has(key) ? number(key) : fallback;
+  return has(key) ? finiteNumber(required(key), key, &fallback) : fallback;
 }
 
 double ConfigMap::positive(const std::string& key) {
   const YAML::Node v = required(key);
   const double x = finiteNumber(v, key);
-  if (!(x > 0.0)) failAt(v, key, "must be positive", describeNode(v));
+  if (!(x > 0.0)) failAt(v, key, "must be positive", gotNumber(v, x));
   return x;
 }
 
 double ConfigMap::positive(const std::string& key, double fallback) {
-  return has(key) ? positive(key) : fallback;
+  if (!has(key)) return fallback;
+  const YAML::Node v = required(key);
+  const double x = finiteNumber(v, key, &fallback);
+  if (!(x > 0.0)) failAt(v, key, "must be positive", gotNumber(v, x));
+  return x;
 }
 
 double ConfigMap::nonNegative(const std::string& key) {
   const YAML::Node v = required(key);
   const double x = finiteNumber(v, key);
-  if (x < 0.0) failAt(v, key, "must not be negative", describeNode(v));
+  if (x < 0.0) failAt(v, key, "must not be negative", gotNumber(v, x));
   return x;
 }
 
 double ConfigMap::nonNegative(const std::string& key, double fallback) {
-  return has(key) ? nonNegative(key) : fallback;
+  if (!has(key)) return fallback;
+  const YAML::Node v = required(key);
+  const double x = finiteNumber(v, key, &fallback);
+  if (x < 0.0) failAt(v, key, "must not be negative", gotNumber(v, x));
+  return x;
 }
+
+namespace {
+std::string rangeText(double lo, double hi) {
+  std::ostringstream what;
+  what << "must be in [" << lo << ", " << hi << "]";
+  return what.str();
+}
+}  // namespace
 
 double ConfigMap::inRange(const std::string& key, double lo, double hi) {
   const YAML::Node v = required(key);
   const double x = finiteNumber(v, key);
-  if (x < lo || x > hi) {
-    std::ostringstream what;
-    what << "must be in [" << lo << ", " << hi << "]";
-    failAt(v, key, what.str(), describeNode(v));
-  }
+  if (x < lo || x > hi) failAt(v, key, rangeText(lo, hi), gotNumber(v, x));
   return x;
 }
 
 double ConfigMap::inRange(const std::string& key, double lo, double hi, double fallback) {
-  return has(key) ? inRange(key, lo, hi) : fallback;
+  if (!has(key)) return fallback;
+  const YAML::Node v = required(key);
+  const double x = finiteNumber(v, key, &fallback);
+  if (x < lo || x > hi) failAt(v, key, rangeText(lo, hi), gotNumber(v, x));
+  return x;
 }
 
 int ConfigMap::integer(const std::string& key, long lo, long hi) {
   const YAML::Node v = required(key);
-  const long long x = decimalInteger(v, key, "expected an integer");
-  if (x < lo || x > hi) {
-    failAt(v, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", describeNode(v));
+  const double x = finiteNumber(v, key, nullptr, true);
+  if (x < static_cast<double>(lo) || x > static_cast<double>(hi)) {
+    failAt(v, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", gotNumber(v, x));
   }
   return static_cast<int>(x);
 }
@@ -477,7 +680,7 @@ std::vector<double> ConfigMap::numbers(const std::string& key, std::size_t min_s
     failAt(v, key, "expected at least " + std::to_string(min_size) + " numbers", describeNode(v));
   }
   std::vector<double> out;
-  for (const auto& item : v) out.push_back(finiteNumber(item, key));
+  for (std::size_t i = 0; i < v.size(); ++i) out.push_back(finiteNumber(v[i], key + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -485,12 +688,17 @@ Eigen::Vector3d ConfigMap::vec3(const std::string& key) {
   const YAML::Node v = required(key);
   if (!v.IsSequence() || v.size() != 3) failAt(v, key, "expected a list of 3 numbers", describeNode(v));
   Eigen::Vector3d out;
-  for (int i = 0; i < 3; ++i) out[i] = finiteNumber(v[i], key);
+  for (int i = 0; i < 3; ++i) out[i] = finiteNumber(v[i], key + "[" + std::to_string(i) + "]");
   return out;
 }
 
 Eigen::Vector3d ConfigMap::vec3(const std::string& key, const Eigen::Vector3d& fallback) {
-  return has(key) ? vec3(key) : fallback;
+  if (!has(key)) return fallback;
+  const YAML::Node v = required(key);
+  if (!v.IsSequence() || v.size() != 3) failAt(v, key, "expected a list of 3 numbers", describeNode(v));
+  Eigen::Vector3d out;
+  for (int i = 0; i < 3; ++i) out[i] = finiteNumber(v[i], key + "[" + std::to_string(i) + "]", &fallback[i]);
+  return out;
 }
 
 namespace {
@@ -506,7 +714,10 @@ Eigen::Vector3d ConfigMap::vec3NonNegative(const std::string& key) {
 }
 
 Eigen::Vector3d ConfigMap::vec3NonNegative(const std::string& key, const Eigen::Vector3d& fallback) {
-  return has(key) ? vec3NonNegative(key) : fallback;
+  if (!has(key)) return fallback;
+  const Eigen::Vector3d v = vec3(key, fallback);
+  if ((v.array() < 0.0).any()) fail(key, "no entry may be negative", vec3Text(v));
+  return v;
 }
 
 Eigen::Vector3d ConfigMap::vec3Positive(const std::string& key) {
@@ -515,12 +726,14 @@ Eigen::Vector3d ConfigMap::vec3Positive(const std::string& key) {
   return v;
 }
 
-ConfigMap ConfigMap::map(const std::string& key) { return ConfigMap(required(key), file_, keyPath(key), origins_); }
+ConfigMap ConfigMap::map(const std::string& key) {
+  return ConfigMap(required(key), file_, keyPath(key), origins_, draws_);
+}
 
 ConfigMap ConfigMap::mapOrEmpty(const std::string& key) {
   if (has(key)) return map(key);
   YAML::Node empty(YAML::NodeType::Map);
-  return ConfigMap(empty, file_, keyPath(key), origins_);
+  return ConfigMap(empty, file_, keyPath(key), origins_, draws_);
 }
 
 const std::string& ConfigMap::fileOf(const std::string& key_path) const {
@@ -545,7 +758,7 @@ std::vector<ConfigMap> ConfigMap::mapList(const std::string& key, std::size_t mi
   }
   std::vector<ConfigMap> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
-    out.emplace_back(v[i], file_, keyPath(key) + "[" + std::to_string(i) + "]", origins_);
+    out.emplace_back(v[i], file_, keyPath(key) + "[" + std::to_string(i) + "]", origins_, draws_);
   }
   return out;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -27,11 +28,36 @@ void recordOrigins(const YAML::Node& node, const std::string& path, const std::s
   }
 }
 
+/// Whether a map is a distribution written in place of a number (config.hpp, ParameterDraws):
+/// it replaces what lies beneath it instead of merging with it.
+bool isDistributionMap(const YAML::Node& n) {
+  if (!n.IsMap()) return false;
+  for (const auto& kv : n) {
+    const std::string k = kv.first.Scalar();
+    if (k == "normal" || k == "uniform" || k == "lognormal" || k == "scale_normal" || k == "choice" || k == "truncate") {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// `value` at `path` replaces `old`: when `value` is a distribution, what a scale_normal in it
+/// scales is the number beneath (or what lay beneath `old` when `old` was a distribution too).
+void recordBeneath(const YAML::Node& value, const YAML::Node& old, const std::string& path, ValuesBeneath& beneath,
+                   const ValuesBeneath* old_beneath) {
+  if (!isDistributionMap(value) || beneath.count(path)) return;
+  if (old.IsScalar()) {
+    beneath[path] = YAML::Clone(old);  // a copy: a --set then assigns the new value through `old`
+  } else if (old_beneath && isDistributionMap(old)) {
+    if (const auto it = old_beneath->find(path); it != old_beneath->end()) beneath[path] = it->second;
+  }
+}
+
 /// Merges `base` (from an include) under `top` (the including file): keys of `top` win, maps
-/// merge recursively. `top` is modified in place so that its marks survive; keys only in `base`
-/// are linked in by reference (with their own marks).
+/// merge recursively (a distribution replaces, as a number does). `top` is modified in place so
+/// that its marks survive; keys only in `base` are linked in by reference (with their own marks).
 void mergeUnder(YAML::Node top, const YAML::Node& base, const std::string& path, const ConfigOrigins& base_origins,
-                ConfigOrigins& origins) {
+                ConfigOrigins& origins, const ValuesBeneath& base_beneath, ValuesBeneath& beneath) {
   for (const auto& kv : base) {
     const std::string k = kv.first.Scalar();
     const std::string p = path.empty() ? k : path + "." + k;
@@ -43,8 +69,14 @@ void mergeUnder(YAML::Node top, const YAML::Node& base, const std::string& path,
         if (it->first != p && it->first.compare(0, p.size() + 1, p + ".") != 0) break;
         origins[it->first] = it->second;
       }
-    } else if (mine.IsMap() && kv.second.IsMap()) {
-      mergeUnder(mine, kv.second, p, base_origins, origins);
+      for (auto it = base_beneath.lower_bound(p); it != base_beneath.end(); ++it) {
+        if (it->first != p && it->first.compare(0, p.size(), p) != 0) break;
+        beneath.insert(*it);
+      }
+    } else if (mine.IsMap() && kv.second.IsMap() && !isDistributionMap(mine) && !isDistributionMap(kv.second)) {
+      mergeUnder(mine, kv.second, p, base_origins, origins, base_beneath, beneath);
+    } else {
+      recordBeneath(mine, kv.second, p, beneath, &base_beneath);
     }
   }
 }
@@ -59,6 +91,7 @@ MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stac
   out.root = loadYamlFile(path);
   if (out.root.IsNull()) out.root = YAML::Node(YAML::NodeType::Map);
   out.origins = std::make_shared<ConfigOrigins>();
+  out.beneath = std::make_shared<ValuesBeneath>();
   if (!out.root.IsMap()) {
     throw ConfigError(formatConfigError(path, out.root.Mark(), "(top level)", "expected a map of keys",
                                         describeNode(out.root)));
@@ -95,35 +128,95 @@ MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stac
                                             "'" + it->Scalar() + "' (" + inc.string() + ")"));
       }
       const MergedYaml sub = loadRecursive(inc.string(), stack);
-      mergeUnder(out.root, sub.root, "", *sub.origins, *out.origins);
+      mergeUnder(out.root, sub.root, "", *sub.origins, *out.origins, *sub.beneath, *out.beneath);
     }
   }
   stack.pop_back();
   return out;
 }
 
-void applyOverride(MergedYaml& m, const ConfigOverride& o) {
-  const std::string origin = "--set " + o.key_path + "=" + o.value;
-  const YAML::Node value = loadYamlText(o.value, origin, o.key_path);
-  // Walk the dotted path, creating maps as needed (unknown keys are caught by the strict reader).
-  std::vector<std::string> parts;
+/// One step of a `--set` key path: a key, then any number of list indices (`elements[1]`).
+struct PathStep {
+  std::string key;
+  std::vector<std::size_t> indices;
+};
+
+std::vector<PathStep> parseKeyPath(const std::string& key_path, const std::string& origin) {
+  std::vector<PathStep> steps;
   std::size_t start = 0;
   while (true) {
-    const std::size_t dot = o.key_path.find('.', start);
-    parts.push_back(o.key_path.substr(start, dot - start));
+    const std::size_t dot = key_path.find('.', start);
+    const std::string part = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    PathStep step;
+    const std::size_t bracket = part.find('[');
+    step.key = part.substr(0, bracket);
+    if (step.key.empty()) throw ConfigError(origin + ": expected KEY.PATH with a name before every '.' and '['");
+    std::size_t i = bracket;
+    while (i != std::string::npos && i < part.size()) {
+      const std::size_t close = part.find(']', i);
+      const std::string digits = close == std::string::npos ? "" : part.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos ||
+          (digits.size() > 1 && digits[0] == '0')) {
+        throw ConfigError(origin + ": '" + part + "': a list index is written [N] with N a whole number from 0");
+      }
+      step.indices.push_back(static_cast<std::size_t>(std::stoul(digits)));
+      i = close + 1;
+      if (i < part.size() && part[i] != '[') {
+        throw ConfigError(origin + ": '" + part + "': expected '.' or '[' after ']'");
+      }
+    }
+    steps.push_back(std::move(step));
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
+  return steps;
+}
+
+void applyOverride(MergedYaml& m, const ConfigOverride& o) {
+  const std::string origin = "--set " + o.key_path + "=" + o.value;
+  const YAML::Node value = loadYamlText(o.value, origin, o.key_path);
+  // Walk the key path, creating maps as needed (unknown keys are caught by the strict reader);
+  // a list index must name an existing element.
+  const std::vector<PathStep> steps = parseKeyPath(o.key_path, origin);
   YAML::Node node;
   node.reset(m.root);
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+  std::string walked;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const PathStep& step = steps[s];
+    const bool last_step = s + 1 == steps.size();
+    walked += (walked.empty() ? "" : ".") + step.key;
+    if (!node.IsMap()) throw ConfigError(origin + ": '" + walked + "': its parent is not a map");
     const YAML::Node& cnode = node;
-    if (!cnode[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    YAML::Node child = node[parts[i]];
-    if (!child.IsMap()) throw ConfigError(origin + ": '" + parts[i] + "' is not a map");
+    if (last_step && step.indices.empty()) {
+      if (cnode[step.key]) recordBeneath(value, cnode[step.key], o.key_path, *m.beneath, nullptr);
+      node[step.key] = value;
+      break;
+    }
+    if (!cnode[step.key]) {
+      if (!step.indices.empty()) throw ConfigError(origin + ": '" + walked + "': no such list to index");
+      node[step.key] = YAML::Node(YAML::NodeType::Map);
+    }
+    YAML::Node child = node[step.key];
+    for (std::size_t k = 0; k < step.indices.size(); ++k) {
+      const std::size_t idx = step.indices[k];
+      if (!child.IsSequence()) throw ConfigError(origin + ": '" + walked + "' is not a list");
+      if (idx >= child.size()) {
+        throw ConfigError(origin + ": '" + walked + "[" + std::to_string(idx) + "]': index out of range (the list has " +
+                          std::to_string(child.size()) + " elements)");
+      }
+      walked += "[" + std::to_string(idx) + "]";
+      if (last_step && k + 1 == step.indices.size()) {
+        recordBeneath(value, child[idx], o.key_path, *m.beneath, nullptr);
+        child[idx] = value;
+        break;
+      }
+      YAML::Node element = child[idx];
+      child.reset(element);
+    }
+    if (last_step) break;
+    if (!child.IsMap()) throw ConfigError(origin + ": '" + walked + "' is not a map");
     node.reset(child);  // rebind the handle (operator= would overwrite the node's content)
   }
-  node[parts.back()] = value;
   (*m.origins)[o.key_path] = origin;
 }
 
@@ -184,7 +277,8 @@ void validateFragment(const std::string& path) {
   root.finish();
 }
 
-std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
+                         const std::vector<std::uint64_t>& seeds) {
   const MergedYaml merged = loadMergedYaml(path, overrides);
   const YAML::Node& root = merged.root;
   bool scenario = false;
@@ -193,8 +287,14 @@ std::string validateFile(const std::string& path, const std::vector<ConfigOverri
   }
   if (scenario) {
     const Scenario sc = loadScenario(path, overrides);
+    for (const std::uint64_t seed : seeds) scenarioForSeed(sc, seed);
     std::ostringstream ok;
-    ok << path << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s)";
+    ok << path << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s";
+    if (sc.random()) {
+      ok << ", " << sc.parameters.size() << " random parameter" << (sc.parameters.size() == 1 ? "" : "s");
+      if (!seeds.empty()) ok << " drawn for " << seeds.size() << " seed" << (seeds.size() == 1 ? "" : "s");
+    }
+    ok << ")";
     return ok.str();
   }
   if (!overrides.empty()) throw std::invalid_argument(path + ": --set applies to scenarios, not include fragments");
@@ -217,9 +317,19 @@ MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverr
   return m;
 }
 
-Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides) {
-  MergedYaml merged = loadMergedYaml(path, overrides);
-  ConfigMap root(merged.root, path, "", merged.origins);
+struct ScenarioSource {
+  std::string path;
+  MergedYaml merged;
+  /// yaml-cpp trees are not safe to read from several threads at once: draws read under it.
+  mutable std::mutex mutex;
+};
+
+namespace {
+
+/// Reads a scenario from its merged tree; `draws` decides how distributions read.
+Scenario readScenario(const std::string& path, const MergedYaml& merged, const std::shared_ptr<ParameterDraws>& draws) {
+  draws->beneath = *merged.beneath;
+  ConfigMap root(merged.root, path, "", merged.origins, draws);
   Scenario sc;
   sc.file = path;
   sc.name = root.string("name", fs::path(path).stem().string());
@@ -283,7 +393,41 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
          << " Hz, rates.log_hz " << sc.setup.rates.log_hz << " Hz, path " << sc.setup.trajectory->pathLength_m() << " m)";
     throw ConfigError(formatConfigError(path, YAML::Mark::null_mark(), "", what.str()));
   }
+  sc.parameters = draws->values();
+  sc.setup.parameters = sc.parameters;
   return sc;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides) {
+  auto source = std::make_shared<ScenarioSource>();
+  source->path = path;
+  source->merged = loadMergedYaml(path, overrides);
+  Scenario sc = readScenario(path, source->merged, std::make_shared<ParameterDraws>());
+  sc.source = std::move(source);
+  return sc;
+}
+
+Scenario scenarioForSeed(const Scenario& scenario, std::uint64_t seed) {
+  if (!scenario.random() || !scenario.source) return scenario;
+  Scenario drawn;
+  const auto draws = std::make_shared<ParameterDraws>(seed);
+  try {
+    const std::lock_guard<std::mutex> lock(scenario.source->mutex);
+    drawn = readScenario(scenario.source->path, scenario.source->merged, draws);
+  } catch (const ConfigError& e) {
+    // A check on a value derived from draws (the vehicle cannot hover, say) names the draws.
+    const std::string what = e.what();
+    if (what.find("(drawn from") != std::string::npos || draws->values().empty()) throw;
+    std::string list;
+    for (const auto& d : draws->values()) list += (list.empty() ? "" : ", ") + d.key_path + " = " + numberText(d.value);
+    throw ConfigError(what + " (random parameters drawn for seed " + std::to_string(seed) + ": " + list + ")");
+  }
+  drawn.source = scenario.source;
+  // The flight controller is built for the vehicle as the scenario describes it, not the draw.
+  drawn.setup.nominal_vehicle = scenario.setup.vehicle;
+  return drawn;
 }
 
 void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {

@@ -27,11 +27,7 @@ GpsParams loadGps(ConfigMap& m) {
       }
       GpsDropout d;
       double* ends[2] = {&d.start_s, &d.end_s};
-      for (int j = 0; j < 2; ++j) {
-        if (!item[j].IsScalar() || !YAML::convert<double>::decode(item[j], *ends[j]) || !std::isfinite(*ends[j])) {
-          m.failAt(item[j], key, "expected finite numbers", describeNode(item[j]));
-        }
-      }
+      for (int j = 0; j < 2; ++j) *ends[j] = m.numberAt(item[j], key + "[" + std::to_string(j) + "]");
       if (!(d.end_s > d.start_s)) {
         m.failAt(item, key, "end_s must be after start_s", "[" + numberText(d.start_s) + ", " + numberText(d.end_s) + "]");
       }

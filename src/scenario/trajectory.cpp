@@ -479,9 +479,7 @@ std::vector<Eigen::Vector3d> points(ConfigMap& m, const std::string& key, std::s
     if (!item.IsSequence() || item.size() != 3) m.failAt(item, item_key, "expected a list of 3 numbers", describeNode(item));
     Eigen::Vector3d p;
     for (int c = 0; c < 3; ++c) {
-      const YAML::Node x = item[c];
-      if (!x.IsScalar() || !YAML::convert<double>::decode(x, p[c])) m.failAt(x, item_key, "expected a number", describeNode(x));
-      if (!std::isfinite(p[c])) m.failAt(x, item_key, "must be a finite number", describeNode(x));
+      p[c] = m.numberAt(item[c], item_key + "[" + std::to_string(c) + "]");
     }
     out.push_back(p);
   }

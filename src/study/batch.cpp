@@ -20,15 +20,17 @@ namespace y6sim {
 
 RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
                         RunResult* result, bool keep_series) {
-  SimulationSetup setup = setupFor(scenario, controller, seed);
+  // A random scenario is drawn for the seed first (a draw out of its key's range throws).
+  const Scenario drawn = scenarioForSeed(scenario, seed);
+  SimulationSetup setup = setupFor(drawn, controller, seed);
   if (!keep_series) setup.rates.log_hz = 0.0;
   const Trajectory& traj = *setup.trajectory;
   // Metrics online from metrics_start_s on (the settling into the wind at the start is excluded).
   MetricsSetup ms;
   ms.segments = traj.segments();
   ms.path_polyline = traj.pathPolyline(0.05);
-  ms.sample_rate_hz = scenario.metrics_rate_hz;
-  ms.start_s = scenario.metrics_start_s;
+  ms.sample_rate_hz = drawn.metrics_rate_hz;
+  ms.start_s = drawn.metrics_start_s;
   setup.metrics = std::move(ms);
   const auto t0 = std::chrono::steady_clock::now();
   RunResult run = runSimulation(setup);
@@ -44,7 +46,8 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.controller_ms_per_update = run.controller_updates > 0 ? run.controller_wall_ns * 1e-6 / run.controller_updates : 0.0;
   r.metrics = run.metrics;
   r.segments = traj.segments();
-  r.metrics_start_s = scenario.metrics_start_s;
+  r.metrics_start_s = drawn.metrics_start_s;
+  r.parameters = drawn.parameters;
   if (result) *result = std::move(run);
   return r;
 }
@@ -58,7 +61,16 @@ std::string metricsJson(const RunRecord& r) {
     << ",\n  \"end_time_s\": " << formatNumber(r.end_time_s) << ",\n  \"integrator\": {\"steps\": "
     << r.integrator_stats.steps << ", \"rhs_evals\": " << r.integrator_stats.rhs_evals << ", \"resets\": "
     << r.integrator_stats.resets << "},\n  \"metrics_start_s\": " << formatNumber(r.metrics_start_s)
-    << ",\n  \"trajectory_segments\": [";
+    << ",\n";
+  if (!r.parameters.empty()) {
+    // Round-trip precision: the drawn value itself, not a rounding of it.
+    o << "  \"parameters\": {";
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+      o << (i ? ", " : "") << jsonString(r.parameters[i].key_path) << ": " << formatNumber(r.parameters[i].value, 17);
+    }
+    o << "},\n";
+  }
+  o << "  \"trajectory_segments\": [";
   for (std::size_t i = 0; i < r.segments.size(); ++i) {
     o << (i ? ", " : "") << "{\"name\": " << jsonString(r.segments[i].name) << ", \"t_start_s\": "
       << formatNumber(r.segments[i].t_start_s) << ", \"t_end_s\": " << formatNumber(r.segments[i].t_end_s) << "}";
@@ -203,14 +215,26 @@ std::string csvField(const std::string& s) {
 }
 
 std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key) {
+  // One column per random parameter of any run, by key path (empty where a run has none).
+  std::set<std::string> parameter_keys;
+  for (const auto& r : records) {
+    for (const auto& p : r.parameters) parameter_keys.insert(p.key_path);
+  }
   std::string out = "scenario,controller,seed,";
   if (!sweep_key.empty()) out += csvField(sweep_key) + ",";
+  for (const auto& k : parameter_keys) out += csvField(k) + ",";
   out += "status,segment,metric,value\n";
   for (const auto& r : records) {
+    std::string parameters;
+    for (const auto& k : parameter_keys) {
+      const auto it = std::find_if(r.parameters.begin(), r.parameters.end(), [&](const DrawnValue& p) { return p.key_path == k; });
+      parameters += (it == r.parameters.end() ? "" : formatNumber(it->value, 17)) + ",";
+    }
     for (const auto& s : r.metrics) {
       for (const auto& d : metricDefinitions()) {
         out += csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + ",";
         if (!sweep_key.empty()) out += csvField(r.sweep_value) + ",";
+        out += parameters;
         out += std::string(toString(r.status)) + "," + csvField(s.segment) + "," + d.name + "," +
                formatNumber(metricValue(s.m, d.name)) + "\n";
       }

@@ -53,8 +53,13 @@ long wholeHz(double hz, const char* what) {
   return n;
 }
 
+/// The vehicle the flight controller is built for (SimulationSetup::nominal_vehicle).
+const VehicleParams& controllerVehicle(const SimulationSetup& s) {
+  return s.nominal_vehicle ? *s.nominal_vehicle : s.vehicle;
+}
+
 ControllerContext contextFor(const SimulationSetup& s, const Mixer& mixer) {
-  const VehicleParams& vp = s.vehicle;
+  const VehicleParams& vp = controllerVehicle(s);
   ControllerContext ctx;
   ctx.mass_kg = vp.mass_kg;
   ctx.gravity_m_s2 = vp.gravity_m_s2;
@@ -133,7 +138,7 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
     : s_(s),
       vp_(s.vehicle),
       geometry_(makeGeometry(s.vehicle)),
-      mixer_(s.vehicle),
+      mixer_(controllerVehicle(s)),
       traj_(*s.trajectory),
       ctx_(contextFor(s, mixer_)),
       controller_(s.controller.make(ctx_)),

@@ -67,17 +67,63 @@ bool isValidUtf8(const std::string& text);
 /// (scenario includes). A key's file is that of its longest recorded prefix.
 using ConfigOrigins = std::map<std::string, std::string>;
 
+/// The number a distribution replaced in an include or a `--set`, by key path (what a
+/// `scale_normal` scales).
+using ValuesBeneath = std::map<std::string, YAML::Node>;
+
+/// One value a distribution gave: its dotted key path (`vehicle.mass_kg`,
+/// `vehicle.inertia_kg_m2[0]`) and the number read in its place.
+struct DrawnValue {
+  std::string key_path;
+  double value = 0.0;
+};
+
+/// How the numeric readers of ConfigMap treat a distribution written in place of a number
+/// (README, "Random parameters"): `{normal: [mean, std]}`, `{uniform: [lo, hi]}`,
+/// `{lognormal: [mu, sigma]}` (of the log), `{scale_normal: std}` (a factor N(1, std) on the
+/// nominal value), `{choice: [a, b, ...]}`, each with an optional `truncate: [lo, hi]`.
+///
+/// Nominal (default-constructed): each distribution reads as its nominal value, the value the
+/// scenario describes without randomness (the mean of a normal, the middle of a uniform,
+/// exp(mu) of a lognormal, the value beneath a scale_normal, the first of a choice). Seeded:
+/// each reads as a draw from its own stream, seeded from the run's seed and the key path, so a
+/// key gets the same value at a seed whatever else is random and in whatever order keys are read
+/// (every controller meets the same vehicle at a seed). Every value read is recorded.
+class ParameterDraws {
+ public:
+  ParameterDraws() = default;
+  explicit ParameterDraws(std::uint64_t seed) : seeded_(true), seed_(seed) {}
+
+  bool seeded() const { return seeded_; }
+  std::uint64_t seed() const { return seed_; }
+  /// The values read, in the order first read (a key read twice is recorded once).
+  const std::vector<DrawnValue>& values() const { return values_; }
+  void record(const std::string& key_path, double value);
+
+  /// What a `scale_normal` scales: the node it replaced in an include or a `--set`, by key path.
+  ValuesBeneath beneath;
+
+ private:
+  bool seeded_ = false;
+  std::uint64_t seed_ = 0;
+  std::vector<DrawnValue> values_;
+};
+
 /// One YAML mapping being read strictly. Not copyable into two readers of the same keys.
 class ConfigMap {
  public:
   /// `node` must be a map (else ConfigError at its mark); `path` is its dotted key ("" for root).
   /// `origins` (optional) names the file of merged-in subtrees; `file` is the default.
+  /// `draws` (optional) decides how distributions read (nominal when absent) and records them.
   ConfigMap(YAML::Node node, std::string file, std::string path,
-            std::shared_ptr<const ConfigOrigins> origins = nullptr);
+            std::shared_ptr<const ConfigOrigins> origins = nullptr,
+            std::shared_ptr<ParameterDraws> draws = nullptr);
 
   bool has(const std::string& key) const;
 
-  // Numbers. `positive` means > 0, `nonNegative` means >= 0; all reject NaN and infinity.
+  // Numbers. `positive` means > 0, `nonNegative` means >= 0; all reject NaN and infinity. Each
+  // accepts a distribution (ParameterDraws) in place of the number; a fallback is then the
+  // nominal value a `scale_normal` scales when nothing lies beneath it.
   double number(const std::string& key);
   double number(const std::string& key, double fallback);
   double positive(const std::string& key);
@@ -106,6 +152,9 @@ class ConfigMap {
   Eigen::Vector3d vec3Positive(const std::string& key);
   /// A sequence of finite numbers (any length >= min_size).
   std::vector<double> numbers(const std::string& key, std::size_t min_size = 0);
+  /// A number (or a distribution) found inside a value of this map, e.g. one coordinate of a
+  /// waypoint list; `key` is its path below this map (`points[2][1]`).
+  double numberAt(const YAML::Node& value, const std::string& key) const;
 
   /// A nested map, read strictly by the returned reader.
   ConfigMap map(const std::string& key);
@@ -139,7 +188,16 @@ class ConfigMap {
 
  private:
   YAML::Node required(const std::string& key);
-  double finiteNumber(const YAML::Node& value, const std::string& key) const;
+  /// A plain number (a scalar), or the value of a distribution (`fallback`: nominal of a
+  /// scale_normal with nothing beneath; `integer`: only choice and whole-number uniform).
+  double finiteNumber(const YAML::Node& value, const std::string& key, const double* fallback = nullptr,
+                      bool integer = false) const;
+  double plainNumber(const YAML::Node& value, const std::string& key) const;
+  double distributionValue(const YAML::Node& value, const std::string& key, const double* fallback,
+                           bool integer) const;
+  /// "got" text of a number that failed a range check: the scalar, or the value drawn and the
+  /// distribution it came from.
+  std::string gotNumber(const YAML::Node& value, double x) const;
   /// The text of a plain decimal integer scalar (refusing quotes, 0x/0o forms and leading zeros).
   std::string decimalDigits(const YAML::Node& value, const std::string& key, const std::string& what) const;
   long long decimalInteger(const YAML::Node& value, const std::string& key, const std::string& what) const;
@@ -149,6 +207,7 @@ class ConfigMap {
   std::string path_;
   std::set<std::string> used_;
   std::shared_ptr<const ConfigOrigins> origins_;
+  std::shared_ptr<ParameterDraws> draws_;
 };
 
 }  // namespace y6sim

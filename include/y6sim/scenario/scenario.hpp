@@ -38,6 +38,8 @@ struct ConfigOverride {
 /// Parses "key.path=value" (std::invalid_argument when there is no '=' or the key is empty).
 ConfigOverride parseOverride(const std::string& text);
 
+struct ScenarioSource;  // the merged tree of a scenario (scenario.cpp)
+
 struct Scenario {
   std::string file;                      ///< the scenario file
   std::string name;                      ///< `name:` (default: file stem)
@@ -50,10 +52,24 @@ struct Scenario {
   /// Metrics use the truth from this time on (s): the vehicle starts in trim hover without wind
   /// compensation, and the first seconds of settling into the wind are not part of the study.
   double metrics_start_s = 0.0;
+  /// Every key written as a distribution (README, "Random parameters"), with the value read: its
+  /// nominal value in a scenario as loaded, its draw in one from `scenarioForSeed`. Empty: the
+  /// scenario has no random parameters.
+  std::vector<DrawnValue> parameters;
+  bool random() const { return !parameters.empty(); }
+  /// The merged tree the scenario was read from (kept to draw it again for each seed).
+  std::shared_ptr<const ScenarioSource> source;
 };
 
-/// Loads, merges and validates a scenario file (ConfigError on any problem).
+/// Loads, merges and validates a scenario file (ConfigError on any problem). Distributions read
+/// as their nominal values.
 Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+
+/// The scenario as flown at `seed`: a random scenario read again from its tree with every
+/// distribution drawn from the seed's streams (ConfigError, naming the key and the draw, when a
+/// draw leaves its key's valid range); any other scenario unchanged. Safe to call from several
+/// threads at once.
+Scenario scenarioForSeed(const Scenario& scenario, std::uint64_t seed);
 
 /// Reads the wind, gps, estimator, rates and integrator blocks into `sc.setup` (scenario and
 /// fragment files share it); `altitude` is the default turbulence altitude (m).
@@ -64,12 +80,14 @@ void validateFragment(const std::string& path);
 
 /// What `y6sim validate` checks: a file with any scenario-level key is a scenario, loaded as
 /// `run` would load it (with `overrides`); any other is an include fragment. Returns the "ok"
-/// line; throws ConfigError (or std::invalid_argument for a bad override) otherwise.
-std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
+/// line; throws ConfigError (or std::invalid_argument for a bad override) otherwise. The random
+/// parameters of a scenario are checked at their nominal values, and drawn for each of `seeds`.
+std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
+                         const std::vector<std::uint64_t>& seeds = {});
 
-/// The simulation setup of one controller and seed of a scenario. `controller` is one of the
-/// scenario's controller set (open_loop needs the scenario's `open_loop:` block);
-/// std::invalid_argument otherwise.
+/// The simulation setup of one controller and seed of a scenario as read (a random scenario is
+/// first drawn by scenarioForSeed). `controller` is one of the scenario's controller set
+/// (open_loop needs the scenario's `open_loop:` block); std::invalid_argument otherwise.
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
 
 /// The merged YAML tree of a file and its includes, with the origin of each key (exposed for
@@ -77,6 +95,7 @@ SimulationSetup setupFor(const Scenario& scenario, const std::string& controller
 struct MergedYaml {
   YAML::Node root;
   std::shared_ptr<ConfigOrigins> origins;
+  std::shared_ptr<ValuesBeneath> beneath;  ///< what each distribution replaced (config.hpp)
 };
 MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides = {});
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "y6sim/config/config.hpp"
 #include "y6sim/control/inner_loop.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/environment/wind.hpp"
@@ -39,7 +40,11 @@ struct MetricsSetup {
 
 /// Everything one run needs but the start: it starts in trim hover at the trajectory's first point.
 struct SimulationSetup {
-  VehicleParams vehicle;
+  VehicleParams vehicle;                    ///< the truth
+  /// The vehicle the flight controller is built for (the controllers' ControllerContext and the
+  /// mixer), when it differs from the truth: the nominal vehicle of a scenario whose vehicle
+  /// parameters are drawn (README, "Random parameters"). Absent: the truth.
+  std::optional<VehicleParams> nominal_vehicle;
   InnerLoopParams inner_loop;
   ControllerDefinition controller;          ///< what flies (ControllerSet::get, or built in code)
   WindParams wind;
@@ -48,6 +53,7 @@ struct SimulationSetup {
   IntegratorOptions integrator;
   SimulationRates rates;
   std::uint64_t seed = 1;                   ///< scenario seed; each noise model derives its own stream
+  std::vector<DrawnValue> parameters;       ///< the scenario's random parameters as drawn for this run
   std::shared_ptr<const Trajectory> trajectory;
   double duration_s = -1.0;                 ///< < 0: the trajectory's duration
   /// Metrics computed online at every tick (constant memory); absent: RunResult::metrics is empty.

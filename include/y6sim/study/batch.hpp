@@ -29,6 +29,7 @@ struct RunRecord {
   RunStatus status = RunStatus::kCompleted;
   std::string message;
   double end_time_s = 0.0;
+  std::vector<DrawnValue> parameters;   ///< the scenario's random parameters as drawn (key path, value)
   std::vector<SegmentMetrics> metrics;  ///< "whole" first, then each segment
   std::vector<TrajectorySegment> segments;  ///< the trajectory's named elements and their times
   double metrics_start_s = 0.0;             ///< metrics use the truth from this time on (s)
@@ -74,7 +75,8 @@ std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned work
 /// The records of jobs that ran, in job order.
 std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records);
 
-/// Tidy CSV: scenario,controller,seed,[sweep_value,]status,segment,metric,value.
+/// Tidy CSV: scenario,controller,seed,[sweep_value,][one column per random parameter,]status,
+/// segment,metric,value.
 std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key = "");
 
 /// Markdown tables laid out as the paper's Tables II and III for the scenarios present, with
