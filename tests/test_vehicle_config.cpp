@@ -1,6 +1,7 @@
 // Vehicle YAML loading: the default file, and malformed files each rejected with its message.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "test_helpers.hpp"
@@ -26,6 +27,20 @@ TEST(VehicleConfig, ZeroOmegaMinAndZeroDragAreAllowed) {
   EXPECT_EQ(p.omega_min_rad_s, 0.0);
   EXPECT_EQ(p.rotor_drag, 0.0);
   EXPECT_EQ(p.body_cd_area_m2, 0.0);
+}
+
+TEST(VehicleConfig, FileFollowsIncludesAndAScenarioIsCheckedWhole) {
+  // vehicle-info on a scenario: the vehicle its includes give, the scenario's own keys checked.
+  const VehicleParams p = loadVehicleFile(test::sourcePath("scenarios/circle.yaml"));
+  EXPECT_DOUBLE_EQ(p.mass_kg, 2.2);
+  const std::string dir = ::testing::TempDir();
+  const std::string heavy = dir + "/y6sim_heavy_vehicle.yaml";
+  std::ofstream(heavy) << "include: [" << test::sourcePath("scenarios/vehicles/y6_default.yaml")
+                       << "]\nvehicle:\n  mass_kg: 2.5\n";
+  EXPECT_DOUBLE_EQ(loadVehicleFile(heavy).mass_kg, 2.5);
+  const std::string bad = dir + "/y6sim_bad_scenario.yaml";
+  std::ofstream(bad) << "include: [" << test::sourcePath("scenarios/circle.yaml") << "]\nbogus: 1\n";
+  EXPECT_THROW(loadVehicleFile(bad), ConfigError);
 }
 
 struct BadVehicle {

@@ -1,4 +1,5 @@
-// `y6sim vehicle-info FILE`: validates a vehicle file and prints its derived figures.
+// `y6sim vehicle-info FILE`: validates a vehicle file (or a scenario, includes followed) and prints
+// its derived figures.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,7 +13,7 @@ namespace y6sim::cli {
 namespace {
 
 struct VehicleInfoOptions {
-  std::string file;  ///< YAML file with a top-level vehicle: block
+  std::string file;  ///< a vehicle file, or a scenario or fragment whose includes give the vehicle
 };
 
 int runVehicleInfo(const VehicleInfoOptions& o) {
@@ -34,7 +35,7 @@ int runVehicleInfo(const VehicleInfoOptions& o) {
 void setupVehicleInfo(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<VehicleInfoOptions>();
   CLI::App* sub = app.add_subcommand("vehicle-info", "Validate a vehicle file and print its derived figures");
-  sub->add_option("file", opt->file, "YAML file with a vehicle: block")->required()->check(CLI::ExistingFile);
+  sub->add_option("file", opt->file, "a vehicle file, or a scenario or fragment (includes followed)")->required()->check(CLI::ExistingFile);
   sub->callback([opt, &exit_code]() { exit_code = runVehicleInfo(*opt); });
 }
 

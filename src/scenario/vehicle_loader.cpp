@@ -1,5 +1,6 @@
 // The `vehicle:` block (docs/models.md, "Default vehicle" and the validation rules).
 #include "y6sim/scenario/loaders.hpp"
+#include "y6sim/scenario/scenario.hpp"
 
 #include <cmath>
 #include <string>
@@ -74,10 +75,15 @@ VehicleParams loadVehicle(ConfigMap& m) {
 }
 
 VehicleParams loadVehicleFile(const std::string& path) {
-  ConfigMap root(loadYamlFile(path), path, "");
+  const MergedYaml merged = loadMergedYaml(path);
+  bool vehicle_only = true;
+  for (const auto& kv : merged.root) vehicle_only = vehicle_only && kv.first.Scalar() == "vehicle";
+  // A scenario or fragment is checked whole, as `validate` would, before its vehicle is read.
+  if (!vehicle_only) validateFile(path);
+  ConfigMap root(merged.root, path, "", merged.origins);
   ConfigMap v = root.map("vehicle");
   VehicleParams p = loadVehicle(v);
-  root.finish();
+  if (vehicle_only) root.finish();
   return p;
 }
 

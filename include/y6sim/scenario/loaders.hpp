@@ -21,7 +21,8 @@ namespace y6sim {
 /// Reads `vehicle:` (the map passed in), validates it and calls `finish()`. Rejects, besides
 /// bad values, a vehicle that cannot hover with yaw balanced or hold 45 deg of tilt.
 VehicleParams loadVehicle(ConfigMap& m);
-/// Reads a file whose top level holds a `vehicle:` block.
+/// The `vehicle:` block of a file after its includes: a vehicle file (nothing else at the top
+/// level), or a scenario or fragment, which is then checked whole as `validate` checks it.
 VehicleParams loadVehicleFile(const std::string& path);
 
 /// Reads the `wind:` block (the map passed in), validates it and calls `finish()`.
