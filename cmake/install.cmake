@@ -13,7 +13,7 @@ install(TARGETS y6sim_core y6sim_plugin EXPORT y6simTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/y6sim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h"
-        PATTERN "config" EXCLUDE PATTERN "loaders.hpp" EXCLUDE)
+        PATTERN "config.hpp" EXCLUDE PATTERN "loaders.hpp" EXCLUDE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/y6sim/model/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/y6sim/model)
 install(EXPORT y6simTargets NAMESPACE y6sim:: DESTINATION ${Y6SIM_CMAKE_DIR})

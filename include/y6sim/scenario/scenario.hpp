@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "y6sim/config/drawn_value.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/scenario/simulation_setup.hpp"
 
@@ -39,6 +40,8 @@ struct ConfigOverride {
 /// Parses "key.path=value" (std::invalid_argument when there is no '=' or the key is empty).
 ConfigOverride parseOverride(const std::string& text);
 
+struct ScenarioSource;  // the merged tree of a scenario (scenario.cpp)
+
 struct Scenario {
   std::string file;                      ///< the scenario file
   std::string name;                      ///< `name:` (default: file stem)
@@ -51,13 +54,27 @@ struct Scenario {
   /// Metrics use the truth from this time on (s): the vehicle starts in trim hover without wind
   /// compensation, and the first seconds of settling into the wind are not part of the study.
   double metrics_start_s = 0.0;
+  /// Every key written as a distribution (README, "Random parameters"), with the value read: its
+  /// nominal value in a scenario as loaded, its draw in one from `scenarioForSeed`. Empty: the
+  /// scenario has no random parameters.
+  std::vector<DrawnValue> parameters;
+  bool random() const { return !parameters.empty(); }
+  /// The merged tree the scenario was read from (kept to draw it again for each seed).
+  std::shared_ptr<const ScenarioSource> source;
 };
 
-/// Loads, merges and validates a scenario file (ConfigError on any problem). `includes` (the
-/// command line's --include FILE) are merged as if they were the last entries of the scenario's
-/// own `include:` list (paths as given, relative to the working directory).
+/// Loads, merges and validates a scenario file (ConfigError on any problem). Distributions read
+/// as their nominal values.
+/// `includes` (the command line's --include FILE) are merged as if they were the last entries of
+/// the scenario's own `include:` list (paths as given, relative to the working directory).
 Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
                       const std::vector<std::string>& includes = {});
+
+/// The scenario as flown at `seed`: a random scenario read again from its tree with every
+/// distribution drawn from the seed's streams (ConfigError, naming the key and the draw, when a
+/// draw leaves its key's valid range); any other scenario unchanged. Safe to call from several
+/// threads at once.
+Scenario scenarioForSeed(const Scenario& scenario, std::uint64_t seed);
 
 /// Reads the wind, gps, estimator, rates and integrator blocks into `sc.setup` (scenario and
 /// fragment files share it); `altitude` is the default turbulence altitude (m).
@@ -68,13 +85,14 @@ void validateFragment(const std::string& path);
 
 /// What `y6sim validate` checks: a file with any scenario-level key is a scenario, loaded as
 /// `run` would load it (with `overrides`); any other is an include fragment. Returns the "ok"
-/// line; throws ConfigError (or std::invalid_argument for a bad override) otherwise.
+/// line; throws ConfigError (or std::invalid_argument for a bad override) otherwise. The random
+/// parameters of a scenario are checked at their nominal values, and drawn for each of `seeds`.
 std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
-                         const std::vector<std::string>& includes = {});
+                         const std::vector<std::uint64_t>& seeds = {}, const std::vector<std::string>& includes = {});
 
-/// The simulation setup of one controller and seed of a scenario. `controller` is one of the
-/// scenario's controller set (open_loop needs the scenario's `open_loop:` block);
-/// std::invalid_argument otherwise.
+/// The simulation setup of one controller and seed of a scenario as read (a random scenario is
+/// first drawn by scenarioForSeed). `controller` is one of the scenario's controller set
+/// (open_loop needs the scenario's `open_loop:` block); std::invalid_argument otherwise.
 SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
 
 }  // namespace y6sim
