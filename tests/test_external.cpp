@@ -139,8 +139,8 @@ TEST_P(ProcessFails, AsARunStatusWithAFreshProcessForTheNextRun) {
 INSTANTIATE_TEST_SUITE_P(
     Faults, ProcessFails,
     ::testing::Values(ProcessFault{"die", "the process closed the channel: it exited with status 3 at t = 0.6"},
-                      ProcessFault{"hang", "no reply within timeout_s = 0.5 s at t = 0.6"},
-                      ProcessFault{"garbage", "garbled reply: expected kind 'U' with 4 float64, got kind 85 with 24 bytes"},
+                      ProcessFault{"hang", "no reply within 0.5 s (timeout_s, init_timeout_s) at t = 0.6"},
+                      ProcessFault{"garbage", "garbled reply: expected kind 'U' with 5 float64, got kind 85 with 24 bytes"},
                       ProcessFault{"refuse", "init: refused: ValueError: refused on purpose at t = 0 s"}),
     [](const auto& info) { return std::string(info.param.fault); });
 
@@ -150,6 +150,41 @@ TEST(ExternalProcess, PooledProcessesEndWithTheScenario) {
     const Scenario sc = shortCircle({kPythonPd}, 11.0);
     const auto records = runBatch({{&sc, "python_pd", 1, ""}, {&sc, "python_pd", 2, ""}, {&sc, "python_pd", 3, ""}}, 2);
     for (const auto& r : records) EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  }
+  expectNoChildren();
+}
+
+/// The values of column `name` of a run's time series.
+std::vector<double> column(const RunResult& run, const std::string& name) {
+  const int c = run.series.column(name);
+  std::vector<double> out;
+  if (c < 0) return out;
+  for (const auto& row : run.series.rows) out.push_back(row[static_cast<std::size_t>(c)]);
+  return out;
+}
+
+// Runs one after another share one process, also when the scenario is random and so read again
+// for each seed (scenarioForSeed keeps the loaded external controllers); the tick counter
+// restarts with each run's init.
+TEST(ExternalProcess, OneProcessServesTheRunsOfAWorkerAlsoForRandomScenarios) {
+  for (const bool random : {false, true}) {
+    std::vector<ConfigOverride> overrides;
+    if (random) overrides.push_back({"vehicle.mass_kg", "{scale_normal: 0.01}"});
+    const Scenario sc = shortCircle({writeFragment("reuse.yaml", faultyProcess("counted", "none", 0))}, 11.0, overrides);
+    ASSERT_EQ(sc.random(), random);
+    std::vector<double> pids, first_ticks;
+    for (std::uint64_t seed : {1, 2, 3}) {
+      RunResult run;
+      const RunRecord r = runAndMeasure(sc, "counted", seed, &run, true);
+      ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+      const std::vector<double> pid = column(run, "pid"), ticks = column(run, "ticks");
+      ASSERT_GT(pid.size(), 1u);
+      pids.push_back(pid.back());
+      first_ticks.push_back(ticks.front());  // row 0 is logged after the first update
+    }
+    EXPECT_EQ(pids[0], pids[1]) << (random ? "random" : "fixed") << " scenario";
+    EXPECT_EQ(pids[1], pids[2]) << (random ? "random" : "fixed") << " scenario";
+    EXPECT_EQ(first_ticks[0], first_ticks[2]) << "each run starts from its own init";
   }
   expectNoChildren();
 }

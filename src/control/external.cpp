@@ -290,6 +290,7 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
       if (!fs::is_regular_file(exe, ec)) m.fail("process", "program not found", "'" + exe + "'");
     }
     spec.timeout_s = m.inRange("timeout_s", 1e-3, 3600.0, spec.timeout_s);
+    spec.init_timeout_s = m.inRange("init_timeout_s", 1e-3, 3600.0, spec.init_timeout_s);
     spec.json_framing = m.choice("framing", {"binary", "json"}, "binary") == "json";
   }
   m.finish();

@@ -212,7 +212,7 @@ class ControllerProcess {
   void fill(std::chrono::steady_clock::time_point deadline, double timeout_s) {
     while (true) {
       const auto left = std::chrono::duration<double, std::milli>(deadline - std::chrono::steady_clock::now()).count();
-      if (left <= 0.0) throw ChannelError{"no reply within timeout_s = " + numberText(timeout_s) + " s"};
+      if (left <= 0.0) throw ChannelError{"no reply within " + numberText(timeout_s) + " s (timeout_s, init_timeout_s)"};
       pollfd p{fd_, POLLIN, 0};
       const int rc = poll(&p, 1, static_cast<int>(std::ceil(left)));
       if (rc < 0 && errno == EINTR) continue;
@@ -318,7 +318,7 @@ class ProcessController final : public Controller {
                              {"vehicle", contextJson(ctx)}};
       const std::string text = init.dump();
       proc_->send('J', text.data(), text.size());
-      const auto [kind, body] = proc_->receive(spec_.timeout_s);
+      const auto [kind, body] = proc_->receive(spec_.init_timeout_s);
       if (kind == 'E') throw ChannelError{"refused: " + body};
       if (kind != 'J' && kind != 'L') throw ChannelError{"init: expected a JSON reply"};
       const nlohmann::json ready = nlohmann::json::parse(body, nullptr, false);

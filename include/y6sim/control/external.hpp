@@ -8,7 +8,8 @@
 //     rate: position                 # position (rates.position_hz) | inner (rates.inner_hz)
 //     config: {kp_xy: 2.0}           # any map, handed to the controller as JSON
 //     tilt_max_deg: 50               # acceleration level: tilt limit of the shared mapping (deg)
-//     timeout_s: 10                  # process: the longest wait for one reply (s)
+//     timeout_s: 10                  # process: the longest wait for one tick reply (s)
+//     init_timeout_s: 30             # process: the longest wait for the reply to `init` (s)
 //     framing: binary                # process: binary (default) or json (JSON lines)
 //
 // Paths are relative to the file that defines the block; a process runs in that file's folder.
@@ -45,7 +46,8 @@ struct ExternalControllerSpec {
   // Process
   std::vector<std::string> argv;       ///< program and arguments (argv[0] without '/': PATH lookup)
   std::string working_dir;             ///< the defining file's folder
-  double timeout_s = 10.0;             ///< longest wait for one reply (s)
+  double timeout_s = 10.0;             ///< longest wait for one tick reply (s)
+  double init_timeout_s = 30.0;        ///< longest wait for the init reply (s): start-up and imports
   bool json_framing = false;           ///< JSON lines instead of length-prefixed binary frames
 };
 

@@ -16,7 +16,7 @@ import y6sim_controller  # noqa: E402
 
 
 class Faulty:
-    internals = ("ticks",)
+    internals = ("ticks", "pid")  # the pid shows whether runs share a process
 
     def __init__(self, init):
         self.fault = init["config"].get("fault", "none")
@@ -36,8 +36,8 @@ class Faulty:
             print("a stray print", self.ticks, flush=True)
         a = [2.0 * (x.p_ref_W[i] - x.p_W[i]) + 2.2 * (x.v_ref_W[i] - x.v_W[i]) for i in range(3)]
         if late and self.fault == "garbage":
-            return a  # the internal signal is missing: one float64 short
-        return a + [float(self.ticks)]
+            return a  # the internal signals are missing: two float64 short
+        return a + [float(self.ticks), float(os.getpid())]
 
 
 y6sim_controller.serve(Faulty)
