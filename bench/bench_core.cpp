@@ -102,6 +102,7 @@ StateVector flyManoeuvre(int method, const IntegratorOptions& o, long* steps) {
   IntegratorOptions io = o;
   io.initial_step_s = tick / 20.0;  // as the closed loop
   if (method == 1) {
+    io.max_step_s = tick / 2.0;  // as the closed loop
     TruthPropagator prop(p, io, 0.0, x0);
     for (int k = 0; k < 2500; ++k) prop.advance(command(k * tick), WindRamp::constant(k * tick, (k + 1) * tick, Eigen::Vector3d::Zero()));
     *steps = prop.stats().steps;

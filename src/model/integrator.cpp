@@ -60,6 +60,7 @@ class CvodeIntegrator final : public Integrator {
     check(CVodeSStolerances(mem_.get(), options_.rel_tol, options_.abs_tol), "CVodeSStolerances", 0.0);
     check(CVodeSetMaxNumSteps(mem_.get(), options_.max_steps), "CVodeSetMaxNumSteps", 0.0);
     check(CVodeSetMaxOrd(mem_.get(), options_.max_order), "CVodeSetMaxOrd", 0.0);
+    if (options_.max_step_s > 0.0) check(CVodeSetMaxStep(mem_.get(), options_.max_step_s), "CVodeSetMaxStep", 0.0);
     solver_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_.get()));
     if (!solver_) throw IntegratorError("SUNNonlinSol_FixedPoint failed");
     check(CVodeSetNonlinearSolver(mem_.get(), solver_.get()), "CVodeSetNonlinearSolver", 0.0);

@@ -164,6 +164,7 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
 
   IntegratorOptions io = s.integrator;
   if (io.initial_step_s <= 0.0) io.initial_step_s = dt_in_ / 20.0;
+  if (io.max_step_s <= 0.0) io.max_step_s = dt_in_ / 2.0;  // IntegratorOptions::max_step_s
   truth_ = std::make_unique<TruthPropagator>(vp_, io, 0.0, x_);
   estimator_.initialize(truthInput());
   if (log_every_ > 0) {

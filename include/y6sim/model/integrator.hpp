@@ -39,6 +39,10 @@ struct IntegratorOptions {
   /// CVODE first step after each reset (s); 0 lets CVODE estimate it, which costs about three
   /// RHS evaluations per reset. The closed loop uses 1/20 of the inner-loop tick.
   double initial_step_s = 0.0;
+  /// CVODE's largest step (s); 0: no limit. The closed loop uses half the inner-loop tick: the
+  /// rotor-speed derivative jumps at every tick, and a step across a whole tick carries an error
+  /// that CVODE's estimate, built on the history before the jump, does not see (docs/models.md).
+  double max_step_s = 0.0;
   double rk4_step_s = 1e-3;   ///< RK4 step (s)
 };
 
