@@ -39,7 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
   try {
-    y6sim::validateFile(path);
+    // As `validate --seeds 1,2`: the nominal scenario, then the random parameters drawn.
+    y6sim::validateFile(path, {}, {1, 2});
   } catch (const y6sim::ConfigError&) {
   } catch (const std::invalid_argument&) {
   }
