@@ -15,12 +15,16 @@ void setupValidate(CLI::App& app, int& exit_code);
 void setupRun(CLI::App& app, int& exit_code);
 void setupCompare(CLI::App& app, int& exit_code);
 void setupSweep(CLI::App& app, int& exit_code);
+void setupMerge(CLI::App& app, int& exit_code);
+void setupCheck(CLI::App& app, int& exit_code);
 
 /// Registers every subcommand.
 inline void setupCommands(CLI::App& app, int& exit_code) {
   setupRun(app, exit_code);
   setupCompare(app, exit_code);
   setupSweep(app, exit_code);
+  setupMerge(app, exit_code);
+  setupCheck(app, exit_code);
   setupValidate(app, exit_code);
   setupVehicleInfo(app, exit_code);
   setupControllers(app, exit_code);

@@ -2,7 +2,9 @@
 // flights over controllers and seeds (and values), with tidy CSV and Markdown tables.
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -10,10 +12,13 @@
 #include <set>
 #include <thread>
 
+#include "cli/batch_outputs.hpp"
 #include "cli/commands.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/batch.hpp"
+#include "y6sim/study/design.hpp"
 #include "y6sim/study/paper.hpp"
+#include "y6sim/study/run_file.hpp"
 
 namespace y6sim::cli {
 namespace {
@@ -54,8 +59,14 @@ struct BatchOptions {
   std::string seeds;        ///< empty: each scenario's seed
   unsigned jobs = 0;        ///< 0: all cores
   std::string out = "results";
-  std::vector<std::string> sets;  ///< fixed overrides
-  std::string sweep;              ///< sweep: KEY=V1,V2,...
+  std::vector<std::string> sets;    ///< fixed overrides
+  std::vector<std::string> sweeps;  ///< sweep: KEY=V1,V2,... (repeatable: a full grid)
+  std::size_t lhs = 0;              ///< sweep: points of a Latin hypercube (0: a grid)
+  std::vector<std::string> ranges;  ///< sweep --lhs: KEY=LO:HI
+  std::uint64_t design_seed = 1;    ///< sweep --lhs: seed of the design
+  std::string shard;                ///< K/N ("" : from Slurm's variables, else the whole batch)
+  bool resume = false;              ///< skip runs whose JSON is there, complete and of the same config
+  bool list_runs = false;           ///< print the batch's runs and stop
 };
 
 /// The metrics JSON of one run, under `out/runs/`.
@@ -67,11 +78,12 @@ std::string runJsonPath(const std::string& out, const std::string& scenario, con
 }
 
 /// Writes each finished run's metrics JSON at once, so an interrupted batch keeps them.
-std::function<void(std::size_t, const RunRecord&)> perRunWriter(const std::string& out, Progress& progress) {
-  return [&out, &progress](std::size_t, const RunRecord& r) {
+std::function<void(std::size_t, const RunRecord&)> perRunWriter(const std::string& out, const BatchIdentity& batch,
+                                                                Progress& progress) {
+  return [&out, &batch, &progress](std::size_t, const RunRecord& r) {
     progress.done(r.scenario + " " + r.controller + (r.sweep_value.empty() ? "" : " " + r.sweep_value) + " seed " +
                   std::to_string(r.seed) + ": " + toString(r.status));
-    writeFileAtomic(runJsonPath(out, r.scenario, r.controller, r.sweep_value, r.seed), metricsJson(r));
+    writeFileAtomic(runJsonPath(out, r.scenario, r.controller, r.sweep_value, r.seed), metricsJson(r, &batch));
   };
 }
 
@@ -99,17 +111,98 @@ void refuseDuplicates(const std::string& what, const std::vector<std::string>& n
   }
 }
 
-/// Runs the jobs, writes the aggregate files of the finished runs through `write_aggregates`
-/// (each failure reported, the others still written), and returns the exit code: 130 when
-/// interrupted, 1 when a run failed or a file could not be written, else 0.
-int runJobs(const BatchOptions& o, const std::vector<BatchJob>& jobs, OutputLock& lock,
+/// The part of a batch this process flies: its shard, less the runs `--resume` finds done.
+struct BatchPlan {
+  BatchIdentity identity;
+  std::vector<BatchJob> to_run;
+  std::vector<RunRecord> resumed;  ///< read back from their JSON files
+  std::size_t in_shard = 0;
+  Shard shard;
+};
+
+/// Numbers the jobs in canonical order and picks this process's share (see BatchPlan).
+BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vector<BatchJob>& all,
+                    const std::vector<std::string>& sweep_keys) {
+  BatchPlan plan;
+  std::vector<std::string> hashes;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    all[i].index = i;
+    hashes.push_back(configHash(all[i].scenario->canonical_config, all[i].controller, all[i].seed));
+  }
+  BatchIdentity& id = plan.identity;
+  id.command = command;
+  id.sweep_keys = sweep_keys;
+  id.runs = all.size();
+  id.hash = batchHash(command, sweep_keys, hashes);
+  id.version = Y6SIM_VERSION;
+  for (const auto& j : all) {
+    if (std::find(id.scenarios.begin(), id.scenarios.end(), j.scenario->name) == id.scenarios.end()) {
+      id.scenarios.push_back(j.scenario->name);
+    }
+    if (std::find(id.controllers.begin(), id.controllers.end(), j.controller) == id.controllers.end()) {
+      id.controllers.push_back(j.controller);
+    }
+  }
+  if (command == "sweep" && !all.empty()) id.sweep_scenario = all.front().scenario->name;
+  plan.shard = o.shard.empty() ? shardFromSlurm([](const char* n) { return std::getenv(n); }) : parseShard(o.shard);
+  const Shard& shard = plan.shard;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const BatchJob& j = all[i];
+    if (!shard.holds(i)) continue;
+    ++plan.in_shard;
+    if (o.resume) {
+      const std::string path = runJsonPath(o.out, j.scenario->name, j.controller, j.sweep_value, j.seed);
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(path, ec)) {
+        try {
+          RunFile f = readRunFile(path);
+          if (f.record.config_hash == hashes[i] && f.version == Y6SIM_VERSION && f.has_batch &&
+              f.batch.hash == id.hash && f.record.run_index == i) {
+            f.record.controller_ms_per_update = std::nan("");  // not measured in this process
+            plan.resumed.push_back(std::move(f.record));
+            continue;
+          }
+        } catch (const std::exception&) {
+          // Incomplete or foreign: flown again (and overwritten).
+        }
+      }
+    }
+    plan.to_run.push_back(j);
+  }
+  return plan;
+}
+
+/// `--list-runs`: one line per run of the whole batch, tab-separated: index, shard-free run id
+/// fields (scenario, point or '-', controller, seed) and the run's JSON path.
+int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
+  for (const auto& j : all) {
+    std::cout << j.index << '\t' << j.scenario->name << '\t' << (j.sweep_value.empty() ? "-" : j.sweep_value) << '\t'
+              << j.controller << '\t' << j.seed << '\t'
+              << runJsonPath(o.out, j.scenario->name, j.controller, j.sweep_value, j.seed) << '\n';
+  }
+  return 0;
+}
+
+/// Runs the plan's jobs, writes the aggregate files of the finished runs (with the resumed ones,
+/// in canonical order) through `write_aggregates` (each failure reported, the others still
+/// written), and returns the exit code: 130 when interrupted, 1 when a run failed or a file
+/// could not be written, else 0.
+int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
             const std::function<void(const std::vector<RunRecord>&, std::vector<std::string>&)>& write_aggregates) {
+  const std::vector<BatchJob>& jobs = plan.to_run;
+  if (!plan.resumed.empty()) {
+    std::cerr << "resume: " << plan.resumed.size() << " of " << plan.in_shard << " runs already done\n";
+  }
   Progress progress(jobs.size());
   InterruptGuard guard;
   BatchReport report;
-  const std::vector<RunRecord> records =
-      finishedOnly(runBatch(jobs, o.jobs, perRunWriter(o.out, progress), &g_interrupted, &g_abandon, &report));
+  std::vector<RunRecord> records = finishedOnly(
+      runBatch(jobs, o.jobs, perRunWriter(o.out, plan.identity, progress), &g_interrupted, &g_abandon, &report));
   progress.finish();
+  const std::size_t flown = records.size();
+  records.insert(records.end(), plan.resumed.begin(), plan.resumed.end());
+  std::stable_sort(records.begin(), records.end(),
+                   [](const RunRecord& a, const RunRecord& b) { return a.run_index < b.run_index; });
   std::vector<std::string> errors = report.errors;
   write_aggregates(records, errors);
   const unsigned asked = o.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.jobs;
@@ -123,9 +216,9 @@ int runJobs(const BatchOptions& o, const std::vector<BatchJob>& jobs, OutputLock
   }
   if (failed > 1) std::cerr << failed << " runs failed (see status and message in their JSON files)\n";
   for (const auto& e : errors) std::cerr << "error: " << e << '\n';
-  if (records.size() < jobs.size()) {
-    std::cerr << "interrupted: " << records.size() << " of " << jobs.size()
-              << " runs finished; their files are written\n";
+  if (flown < jobs.size()) {
+    std::cerr << "interrupted: " << flown << " of " << jobs.size()
+              << " runs finished; their files are written (--resume flies the rest)\n";
     if (report.abandoned) {
       // Runs still flying on detached threads use this function's callers' scenarios: end here.
       std::cout.flush();
@@ -157,24 +250,81 @@ std::vector<std::uint64_t> seedsFor(const BatchOptions& o, const Scenario& sc) {
   return parseSeeds(o.seeds);
 }
 
-/// The manifest of a batch: what it holds, the registry and the paper's numbers (study/paper.hpp).
-ManifestBatch manifestOf(const std::string& command, const std::vector<BatchJob>& jobs) {
+}  // namespace
+
+ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord>& records,
+                         const std::vector<std::string>& sweep_keys) {
   ManifestBatch m;
   m.command = command;
   auto addOnce = [](auto& list, const auto& item) {
     if (std::find(list.begin(), list.end(), item) == list.end()) list.push_back(item);
   };
-  for (const auto& j : jobs) {
-    addOnce(m.scenarios, j.scenario->name);
-    addOnce(m.controllers, j.controller);
-    addOnce(m.seeds, j.seed);
-    if (!j.sweep_value.empty()) addOnce(m.sweep_values, j.sweep_value);
+  for (const auto& r : records) {
+    addOnce(m.scenarios, r.scenario);
+    addOnce(m.controllers, r.controller);
+    addOnce(m.seeds, r.seed);
+    if (!r.sweep_value.empty()) addOnce(m.sweep_values, sweep_keys.size() == 1 ? r.point_values.front() : r.sweep_value);
+  }
+  if (!sweep_keys.empty()) {
+    std::string k;
+    for (std::size_t i = 0; i < sweep_keys.size(); ++i) k += (i ? "," : "") + sweep_keys[i];
+    m.sweep_key = k;
   }
   return m;
 }
 
+void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
+  const std::string tables = paperTablesMarkdown(records) + pairedComparisonsMarkdown(records);
+  tryWrite(outputPath(out, {"compare.csv"}), tidyCsv(records), errors);
+  tryWrite(outputPath(out, {"tables.md"}), tables, errors);
+  std::cout << tables;
+  std::size_t not_completed = 0;
+  for (const auto& r : records) not_completed += r.status == RunStatus::kCompleted ? 0 : 1;
+  std::cout << records.size() << " runs (" << not_completed << " not completed); wrote " << out << "/compare.csv, "
+            << out << "/tables.md and " << out << "/runs/\n";
+}
+
+std::string sweepTimingRowKey(const RunRecord& r) {
+  std::string line = csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + ",";
+  for (const auto& v : r.point_values) line += csvField(v) + ",";
+  return line;
+}
+
+void writeSweepAggregates(const std::string& out, const std::string& scenario, const std::vector<std::string>& keys,
+                          const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
+  const std::string base = outputPath(out, {"sweep_" + scenario});
+  tryWrite(base + ".csv", tidyCsv(records, keys), errors);
+  // Measured compute time per position-controller update: wall-clock, so not deterministic,
+  // kept out of the CSV above (which is byte-identical run to run).
+  std::string timing = "scenario,controller,seed,";
+  for (const auto& k : keys) timing += csvField(k) + ",";
+  timing += "controller_ms_per_update\n";
+  for (const auto& r : records) timing += sweepTimingRowKey(r) + formatNumber(r.controller_ms_per_update, 4) + "\n";
+  tryWrite(base + "_timing.csv", timing, errors);
+  const std::string table = sweepTableMarkdown(records, keys);
+  tryWrite(base + ".md", table, errors);
+  std::cout << table << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
+}
+
+namespace {
+
+/// Placeholders of the runs of this process's shard, in order: what its manifest lists.
+std::vector<RunRecord> plannedRecords(const BatchPlan& plan, const std::vector<BatchJob>& jobs) {
+  std::vector<RunRecord> out;
+  for (const auto& j : jobs) {
+    if (!plan.shard.holds(j.index)) continue;
+    RunRecord r;
+    r.scenario = j.scenario->name;
+    r.controller = j.controller;
+    r.seed = j.seed;
+    r.sweep_value = j.sweep_value;
+    r.point_values = j.point_values;
+    out.push_back(r);
+  }
+  return out;
+}
+
 int runCompare(const BatchOptions& o) {
-  OutputLock lock(o.out);
   std::vector<ConfigOverride> overrides;
   for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
   std::vector<std::unique_ptr<Scenario>> scenarios;
@@ -190,67 +340,71 @@ int runCompare(const BatchOptions& o) {
     refuseDuplicates("--controllers", controllers);
     for (const auto& c : controllers) {
       setupFor(*sc, c, 0);  // unknown names fail before any flight
-      for (const auto seed : seedsFor(o, *sc)) jobs.push_back({sc.get(), c, seed, ""});
+      for (const auto seed : seedsFor(o, *sc)) jobs.push_back({sc.get(), c, seed, "", {}});
     }
   }
   checkJobs(o.out, jobs);
-  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifestOf("compare", jobs)));
-  return runJobs(o, jobs, lock, [&o](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
-    tryWrite(outputPath(o.out, {"compare.csv"}), tidyCsv(records), errors);
-    tryWrite(outputPath(o.out, {"tables.md"}), paperTablesMarkdown(records), errors);
-    std::cout << paperTablesMarkdown(records);
-    std::size_t not_completed = 0;
-    for (const auto& r : records) not_completed += r.status == RunStatus::kCompleted ? 0 : 1;
-    std::cout << records.size() << " runs (" << not_completed << " not completed); wrote " << o.out
-              << "/compare.csv, " << o.out << "/tables.md and " << o.out << "/runs/\n";
+  const BatchPlan plan = planBatch(o, "compare", jobs, {});
+  if (o.list_runs) return listRuns(o, jobs);
+  OutputLock lock(o.out);
+  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifestOf("compare", plannedRecords(plan, jobs), {})));
+  return runJobs(o, plan, lock, [&o](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
+    writeCompareAggregates(o.out, records, errors);
   });
 }
 
-int runSweep(const BatchOptions& o) {
-  OutputLock lock(o.out);
-  const ConfigOverride sweep = parseOverride(o.sweep);
-  const std::vector<std::string> values = splitList(sweep.value);
-  if (values.empty()) throw std::invalid_argument("--set " + sweep.key_path + ": no values");
-  refuseDuplicates("--set " + sweep.key_path + ": value", values);
-  for (const auto& v : values) {
-    if (const std::string problem = fileNameComponentProblem(v); !problem.empty()) {
-      throw std::invalid_argument("--set " + sweep.key_path + ": value '" + v + "' " + problem);
-    }
+/// The sweep's design: a grid of the --set axes, or a Latin hypercube of the --range ones.
+Design sweepDesign(const BatchOptions& o) {
+  if (o.lhs > 0) {
+    if (!o.sweeps.empty()) throw std::invalid_argument("sweep: --lhs takes --range KEY=LO:HI, not --set KEY=V1,V2,...");
+    std::vector<DesignRange> ranges;
+    for (const auto& r : o.ranges) ranges.push_back(parseRange(r));
+    if (o.lhs > kMaxBatchRuns) throw std::invalid_argument("--lhs: at most " + std::to_string(kMaxBatchRuns) + " points");
+    return latinHypercube(ranges, o.lhs, o.design_seed);
   }
+  if (!o.ranges.empty()) throw std::invalid_argument("sweep: --range needs --lhs N");
+  if (o.sweeps.empty()) throw std::invalid_argument("sweep: give --set KEY=V1,V2,... (repeatable) or --lhs N --range KEY=LO:HI");
+  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+  for (const auto& text : o.sweeps) {
+    const ConfigOverride sweep = parseOverride(text);
+    std::vector<std::string> values;
+    try {
+      values = splitTopLevel(sweep.value);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--set " + sweep.key_path + ": " + e.what());
+    }
+    axes.push_back({sweep.key_path, values});
+  }
+  return gridDesign(axes, kMaxBatchRuns);
+}
+
+int runSweep(const BatchOptions& o) {
+  const Design design = sweepDesign(o);
   std::vector<ConfigOverride> fixed;
   for (const auto& s : o.sets) fixed.push_back(parseOverride(s));
   std::vector<std::unique_ptr<Scenario>> scenarios;
   std::vector<BatchJob> jobs;
-  for (const auto& v : values) {
+  for (std::size_t p = 0; p < design.points.size(); ++p) {
     std::vector<ConfigOverride> ov = fixed;
-    ov.push_back({sweep.key_path, v});
+    for (std::size_t k = 0; k < design.keys.size(); ++k) ov.push_back({design.keys[k], design.points[p].values[k]});
     scenarios.push_back(std::make_unique<Scenario>(loadScenario(o.scenarios.front(), ov)));
     const Scenario& sc = *scenarios.back();
     const std::vector<std::string> controllers = controllersFor(o, sc);
     refuseDuplicates("--controllers", controllers);
     for (const auto& c : controllers) {
       setupFor(sc, c, 0);
-      for (const auto seed : seedsFor(o, sc)) jobs.push_back({&sc, c, seed, v});
+      for (const auto seed : seedsFor(o, sc)) jobs.push_back({&sc, c, seed, pointId(p), design.points[p].values});
     }
   }
   checkJobs(o.out, jobs);
-  ManifestBatch manifest = manifestOf("sweep", jobs);
-  manifest.sweep_key = sweep.key_path;
-  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifest));
-  const std::string base = outputPath(o.out, {"sweep_" + scenarios.front()->name});
-  return runJobs(o, jobs, lock, [&](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
-    tryWrite(base + ".csv", tidyCsv(records, sweep.key_path), errors);
-    // Measured compute time per position-controller update: wall-clock, so not deterministic,
-    // kept out of the CSV above (which is byte-identical run to run).
-    std::string timing = "scenario,controller,seed," + csvField(sweep.key_path) + ",controller_ms_per_update\n";
-    for (const auto& r : records) {
-      timing += csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + "," +
-                csvField(r.sweep_value) + "," + formatNumber(r.controller_ms_per_update, 4) + "\n";
-    }
-    tryWrite(base + "_timing.csv", timing, errors);
-    const std::string table = sweepTableMarkdown(records, sweep.key_path);
-    tryWrite(base + ".md", table, errors);
-    std::cout << table << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
+  const BatchPlan plan = planBatch(o, "sweep", jobs, design.keys);
+  if (o.list_runs) return listRuns(o, jobs);
+  OutputLock lock(o.out);
+  writeFileAtomic(outputPath(o.out, {"manifest.json"}),
+                  manifestJson(manifestOf("sweep", plannedRecords(plan, jobs), design.keys)));
+  const std::string name = scenarios.front()->name;
+  return runJobs(o, plan, lock, [&](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
+    writeSweepAggregates(o.out, name, design.keys, records, errors);
   });
 }
 
@@ -260,6 +414,12 @@ void addBatchOptions(CLI::App* sub, BatchOptions& o) {
   sub->add_option("--seeds", o.seeds, "seeds: N, A-B or a comma list (default: the scenario's seed)");
   sub->add_option("--jobs", o.jobs, "worker threads (default: all cores)");
   sub->add_option("--out", o.out, "output folder")->capture_default_str();
+  sub->add_option("--shard", o.shard,
+                  "fly only shard K of N: run i of the batch's order goes to shard (i mod N) + 1 (default: from "
+                  "SLURM_ARRAY_TASK_ID/MIN/STEP/COUNT when set, else the whole batch)");
+  sub->add_flag("--resume", o.resume, "skip runs whose JSON in --out is complete and of the same config hash");
+  sub->add_flag("--list-runs", o.list_runs, "print the batch's runs, one line each (index, scenario, point, "
+                                            "controller, seed, JSON path), and fly none");
 }
 
 }  // namespace
@@ -275,9 +435,13 @@ void setupCompare(CLI::App& app, int& exit_code) {
 
 void setupSweep(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<BatchOptions>();
-  CLI::App* sub = app.add_subcommand("sweep", "A scenario flown for each value of one key (e.g. Table I's neurons)");
+  CLI::App* sub = app.add_subcommand("sweep", "A scenario flown at each point of a grid or Latin hypercube of keys (e.g. Table I's neurons)");
   sub->add_option("scenario", opt->scenarios, "scenario YAML file")->required()->expected(1)->check(CLI::ExistingFile);
-  sub->add_option("--set", opt->sweep, "KEY.PATH=V1,V2,... the swept key and its values")->required();
+  sub->add_option("--set", opt->sweeps,
+                  "KEY.PATH=V1,V2,... a swept key and its values, split at top-level commas (repeatable: a full grid)");
+  sub->add_option("--lhs", opt->lhs, "a Latin hypercube of N points over the --range keys instead of a grid");
+  sub->add_option("--range", opt->ranges, "KEY.PATH=LO:HI a numeric range of the Latin hypercube (repeatable)");
+  sub->add_option("--design-seed", opt->design_seed, "seed of the Latin hypercube")->capture_default_str();
   sub->add_option("--fix", opt->sets, "a fixed override KEY.PATH=VALUE (repeatable)");
   addBatchOptions(sub, *opt);
   sub->callback([opt, &exit_code]() { exit_code = runSweep(*opt); });

@@ -1,5 +1,7 @@
 #include "y6sim/scenario/scenario.hpp"
 
+#include "y6sim/config/canonical.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -222,6 +224,7 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
   ConfigMap root(merged.root, path, "", merged.origins);
   Scenario sc;
   sc.file = path;
+  sc.canonical_config = canonicalText(merged.root);
   sc.name = root.string("name", fs::path(path).stem().string());
   if (const std::string problem = fileNameComponentProblem(sc.name); !problem.empty()) {
     root.fail("name", problem, "'" + sc.name + "'");

@@ -15,6 +15,9 @@
 
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/paper.hpp"
+#include "y6sim/study/check.hpp"
+#include "y6sim/study/run_file.hpp"
+#include "y6sim/study/stats.hpp"
 
 namespace y6sim {
 
@@ -45,23 +48,46 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.metrics = run.metrics;
   r.segments = traj.segments();
   r.metrics_start_s = scenario.metrics_start_s;
+  r.config_hash = configHash(scenario.canonical_config, controller, seed);
   if (result) *result = std::move(run);
   return r;
 }
 
-std::string metricsJson(const RunRecord& r) {
+std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
+  // Round-trip precision: `y6sim merge` rebuilds the CSV and tables from these numbers.
+  auto num = [](double x) { return formatNumber(x, 17); };
+  auto strList = [](const std::vector<std::string>& v) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + jsonString(v[i]);
+    return out + "]";
+  };
   std::ostringstream o;
-  o << "{\n  \"scenario\": " << jsonString(r.scenario) << ",\n  \"controller\": " << jsonString(r.controller)
+  o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"config_hash\": " << jsonString(r.config_hash)
+    << ",\n  \"scenario\": " << jsonString(r.scenario) << ",\n  \"controller\": " << jsonString(r.controller)
     << ",\n  \"controller_info\": " << controllerInfoJson(r.controller) << ",\n  \"seed\": " << r.seed << ",\n";
-  if (!r.sweep_value.empty()) o << "  \"sweep_value\": " << jsonString(r.sweep_value) << ",\n";
+  if (!r.sweep_value.empty()) {
+    o << "  \"sweep_point\": " << jsonString(r.sweep_value) << ",\n  \"sweep_values\": {";
+    for (std::size_t i = 0; i < r.point_values.size(); ++i) {
+      const std::string key = batch && i < batch->sweep_keys.size() ? batch->sweep_keys[i] : std::to_string(i);
+      o << (i ? ", " : "") << jsonString(key) << ": " << jsonString(r.point_values[i]);
+    }
+    o << "},\n";
+  }
+  if (batch) {
+    o << "  \"batch\": {\"command\": " << jsonString(batch->command) << ", \"run_index\": " << r.run_index
+      << ", \"runs\": " << batch->runs << ", \"hash\": " << jsonString(batch->hash)
+      << ", \"scenarios\": " << strList(batch->scenarios) << ", \"controllers\": " << strList(batch->controllers)
+      << ", \"sweep_keys\": " << strList(batch->sweep_keys) << ", \"sweep_scenario\": " << jsonString(batch->sweep_scenario)
+      << "},\n";
+  }
   o << "  \"status\": " << jsonString(toString(r.status)) << ",\n  \"message\": " << jsonString(r.message)
-    << ",\n  \"end_time_s\": " << formatNumber(r.end_time_s) << ",\n  \"integrator\": {\"steps\": "
+    << ",\n  \"end_time_s\": " << num(r.end_time_s) << ",\n  \"integrator\": {\"steps\": "
     << r.integrator_stats.steps << ", \"rhs_evals\": " << r.integrator_stats.rhs_evals << ", \"resets\": "
-    << r.integrator_stats.resets << "},\n  \"metrics_start_s\": " << formatNumber(r.metrics_start_s)
+    << r.integrator_stats.resets << "},\n  \"metrics_start_s\": " << num(r.metrics_start_s)
     << ",\n  \"trajectory_segments\": [";
   for (std::size_t i = 0; i < r.segments.size(); ++i) {
     o << (i ? ", " : "") << "{\"name\": " << jsonString(r.segments[i].name) << ", \"t_start_s\": "
-      << formatNumber(r.segments[i].t_start_s) << ", \"t_end_s\": " << formatNumber(r.segments[i].t_end_s) << "}";
+      << num(r.segments[i].t_start_s) << ", \"t_end_s\": " << num(r.segments[i].t_end_s) << "}";
   }
   o << "],\n  \"segments\": [\n";
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
@@ -69,7 +95,7 @@ std::string metricsJson(const RunRecord& r) {
     o << "    {\"segment\": " << jsonString(s.segment);
     for (const auto& d : metricDefinitions()) {
       const double v = metricValue(s.m, d.name);
-      o << ", " << jsonString(d.name) << ": " << (std::isfinite(v) ? formatNumber(v) : "null");
+      o << ", " << jsonString(d.name) << ": " << (std::isfinite(v) ? num(v) : "null");
     }
     o << "}" << (i + 1 < r.metrics.size() ? "," : "") << "\n";
   }
@@ -118,6 +144,9 @@ void batchWorker(const std::shared_ptr<BatchState>& st) {
       r.message = e.what();
     }
     r.sweep_value = job.sweep_value;
+    r.point_values = job.point_values;
+    r.config_hash = configHash(job.scenario->canonical_config, job.controller, job.seed);
+    r.run_index = job.index;
     r.finished = true;
     std::lock_guard<std::mutex> lock(st->mutex);
     if (st->abandoned) return;
@@ -202,15 +231,17 @@ std::string csvField(const std::string& s) {
   return out + "\"";
 }
 
-std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key) {
+std::string tidyCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys) {
   std::string out = "scenario,controller,seed,";
-  if (!sweep_key.empty()) out += csvField(sweep_key) + ",";
+  for (const auto& k : sweep_keys) out += csvField(k) + ",";
   out += "status,segment,metric,value\n";
   for (const auto& r : records) {
     for (const auto& s : r.metrics) {
       for (const auto& d : metricDefinitions()) {
         out += csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + ",";
-        if (!sweep_key.empty()) out += csvField(r.sweep_value) + ",";
+        for (std::size_t k = 0; k < sweep_keys.size(); ++k) {
+          out += csvField(k < r.point_values.size() ? r.point_values[k] : "") + ",";
+        }
         out += std::string(toString(r.status)) + "," + csvField(s.segment) + "," + d.name + "," +
                formatNumber(metricValue(s.m, d.name)) + "\n";
       }
@@ -300,6 +331,7 @@ namespace {
 
 /// Median (a run preempted by the OS inflates a mean of wall times).
 double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -383,11 +415,15 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
   return o.str();
 }
 
-std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::string& sweep_key) {
-  std::vector<std::string> values, controllers;
+std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys) {
+  std::vector<std::string> points, controllers;
+  std::vector<std::vector<std::string>> point_values;
   std::string scenario;
   for (const auto& r : records) {
-    if (std::find(values.begin(), values.end(), r.sweep_value) == values.end()) values.push_back(r.sweep_value);
+    if (std::find(points.begin(), points.end(), r.sweep_value) == points.end()) {
+      points.push_back(r.sweep_value);
+      point_values.push_back(r.point_values);
+    }
     if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
       controllers.push_back(r.controller);
     }
@@ -396,32 +432,44 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
   // The paper's sweep of this key (Table I for the ANN's neuron count), if it has one.
   const PaperSweep* paper_sweep = nullptr;
   for (const auto& ps : paperData().sweeps) {
-    if (ps.key == sweep_key) paper_sweep = &ps;
+    if (sweep_keys.size() == 1 && ps.key == sweep_keys.front()) paper_sweep = &ps;
   }
   const bool table1 = paper_sweep != nullptr;
+  std::string keys_text;
+  for (std::size_t k = 0; k < sweep_keys.size(); ++k) keys_text += (k ? "`, `" : "") + sweep_keys[k];
   std::ostringstream o;
-  o << "### Sweep of `" << sweep_key << "` on scenario `" << scenario << "`"
+  o << "### Sweep of `" << keys_text << "` on scenario `" << scenario << "`"
     << (table1 ? " (the paper's " + paper_sweep->title + ")" : std::string()) << "\n\n";
   o << "Cells: mean ± std [95 % interval] over seeds of the whole flight. Error columns: `contour` (mean distance "
        "to the reference path) and `euclidean` (mean |p - p_ref(t)|). Time: median over seeds of the measured "
        "wall time per position-controller update on this machine (not deterministic; the paper timed one ANN loop "
        "on an Odroid XU4).\n\n";
-  o << "| " << sweep_key << " | controller | contour (m) | euclidean (m) | time per update (ms) |";
+  o << "|";
+  for (const auto& k : sweep_keys) o << " " << k << " |";
+  o << (sweep_keys.size() > 1 ? " point |" : "") << " controller | contour (m) | euclidean (m) | time per update (ms) |";
   if (table1) o << " paper time (ms) | paper error (m) |";
-  o << "\n|---|---|---|---|---|" << (table1 ? "---|---|" : "") << "\n";
-  for (const auto& v : values) {
+  o << "\n|";
+  for (std::size_t k = 0; k < sweep_keys.size() + (sweep_keys.size() > 1 ? 1 : 0); ++k) o << "---|";
+  o << "---|---|---|---|" << (table1 ? "---|---|" : "") << "\n";
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const std::string& v = points[p];
     for (const auto& c : controllers) {
       std::vector<double> times;
       for (const auto& r : records) {
         if (r.sweep_value == v && r.controller == c) times.push_back(r.controller_ms_per_update);
       }
-      o << "| " << v << " | " << c << " | " << cell(sampleStats(valuesOf(records, scenario, c, "contour", v, true)))
+      o << "|";
+      for (std::size_t k = 0; k < sweep_keys.size(); ++k) {
+        o << " " << (k < point_values[p].size() ? point_values[p][k] : "") << " |";
+      }
+      if (sweep_keys.size() > 1) o << " " << v << " |";
+      o << " " << c << " | " << cell(sampleStats(valuesOf(records, scenario, c, "contour", v, true)))
         << " | " << cell(sampleStats(valuesOf(records, scenario, c, "euclidean", v, true))) << " | "
         << formatNumber(median(times), 3) << " |";
       if (table1) {
         const PaperSweepRow* row = nullptr;
         for (const auto& pr : paper_sweep->rows) {
-          if (pr.value == v) row = &pr;
+          if (!point_values[p].empty() && pr.value == point_values[p].front()) row = &pr;
         }
         if (row && c == paper_sweep->controller) {
           o << " " << formatNumber(row->time_ms, 3) << " | " << formatNumber(row->error_m, 3) << " |";
@@ -431,6 +479,67 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
       }
       o << "\n";
     }
+  }
+  return o.str();
+}
+
+std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records) {
+  // Groups in order of first appearance: scenario and sweep point.
+  std::vector<std::pair<std::string, std::string>> groups;
+  std::vector<std::string> controllers;
+  for (const auto& r : records) {
+    const std::pair<std::string, std::string> g{r.scenario, r.sweep_value};
+    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+      controllers.push_back(r.controller);
+    }
+  }
+  /// seed -> whole-flight metrics of the completed runs of one group and controller.
+  auto bySeed = [&](const std::pair<std::string, std::string>& g, const std::string& c) {
+    std::map<std::uint64_t, const Metrics*> out;
+    for (const auto& r : records) {
+      if (r.scenario == g.first && r.sweep_value == g.second && r.controller == c && r.status == RunStatus::kCompleted &&
+          !r.metrics.empty()) {
+        out[r.seed] = &r.metrics.front().m;
+      }
+    }
+    return out;
+  };
+  std::ostringstream o;
+  for (const auto& g : groups) {
+    std::ostringstream rows;
+    for (std::size_t a = 0; a < controllers.size(); ++a) {
+      const auto ma = bySeed(g, controllers[a]);
+      for (std::size_t b = a + 1; b < controllers.size(); ++b) {
+        const auto mb = bySeed(g, controllers[b]);
+        for (const auto& d : metricDefinitions()) {
+          if (!isGatedMetric(d)) continue;
+          std::vector<double> diff;
+          for (const auto& [seed, m] : ma) {
+            const auto it = mb.find(seed);
+            if (it == mb.end()) continue;
+            const double x = metricValue(*m, d.name) - metricValue(*it->second, d.name);
+            if (std::isfinite(x)) diff.push_back(x);
+          }
+          if (diff.empty()) continue;
+          const MeanInterval mi = meanInterval95(diff);
+          const WilcoxonResult w = wilcoxonSignedRank(diff);
+          rows << "| " << controllers[a] << " − " << controllers[b] << " | " << d.name << " | " << diff.size() << " | "
+               << formatNumber(mi.mean, 4);
+          if (diff.size() > 1) {
+            rows << " [" << formatNumber(mi.mean - mi.half_width, 4) << ", " << formatNumber(mi.mean + mi.half_width, 4) << "]";
+          }
+          rows << " | " << formatNumber(w.p_two_sided, 3) << " |\n";
+        }
+      }
+    }
+    if (rows.str().empty()) continue;
+    o << "### Paired comparisons — scenario `" << g.first << "`" << (g.second.empty() ? "" : ", point " + g.second)
+      << "\n\nPer seed, A − B of the whole-flight error metric (m; negative: A is better), over the seeds both "
+         "completed: mean [95 % t-interval] and the exact two-sided Wilcoxon signed-rank p (zero differences "
+         "dropped; fewer than 6 seeds cannot reach p < 0.05).\n\n| A − B | metric | seeds | mean difference (m) "
+         "[95 % interval] | Wilcoxon p |\n|---|---|---|---|---|\n"
+      << rows.str() << "\n";
   }
   return o.str();
 }

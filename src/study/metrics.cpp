@@ -479,4 +479,27 @@ double metricValue(const Metrics& m, const std::string& name) {
   throw std::invalid_argument(msg.str());
 }
 
+void setMetricValue(Metrics& m, const std::string& name, double value) {
+  if (name == "samples") {
+    m.samples = std::isfinite(value) && value >= 0.0 ? static_cast<std::size_t>(value) : 0;
+    return;
+  }
+  double* field = name == "euclidean"       ? &m.euclidean_m
+                  : name == "rmse"          ? &m.rmse_m
+                  : name == "mae"           ? &m.mae_m
+                  : name == "std"           ? &m.std_m
+                  : name == "contour"       ? &m.contour_m
+                  : name == "max_deviation" ? &m.max_deviation_m
+                  : name == "max_speed"     ? &m.max_speed_m_s
+                  : name == "max_accel"     ? &m.max_accel_m_s2
+                  : name == "max_tilt_deg"  ? &m.max_tilt_deg
+                  : name == "duration"      ? &m.duration_s
+                                            : nullptr;
+  if (!field) {
+    metricValue(m, name);  // throws the message naming the valid keys
+    throw std::invalid_argument("setMetricValue: metric '" + name + "' cannot be set");
+  }
+  *field = value;
+}
+
 }  // namespace y6sim

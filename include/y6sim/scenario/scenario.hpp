@@ -50,6 +50,9 @@ struct Scenario {
   /// Metrics use the truth from this time on (s): the vehicle starts in trim hover without wind
   /// compensation, and the first seconds of settling into the wind are not part of the study.
   double metrics_start_s = 0.0;
+  /// The merged tree (after includes and --set) as config/canonical.hpp's canonical text: what
+  /// the config hash of a run is taken over (never the file's path).
+  std::string canonical_config;
 };
 
 /// Loads, merges and validates a scenario file (ConfigError on any problem).

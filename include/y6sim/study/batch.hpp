@@ -25,7 +25,10 @@ struct RunRecord {
   std::string scenario;
   std::string controller;
   std::uint64_t seed = 0;
-  std::string sweep_value;  ///< value of the swept key ("" outside sweeps)
+  std::string sweep_value;  ///< id of the sweep's point, e.g. "p0007" ("" outside sweeps)
+  std::vector<std::string> point_values;  ///< the point's value of each swept key (design.hpp)
+  std::string config_hash;  ///< configHash of the run (run_file.hpp)
+  std::size_t run_index = 0;  ///< position in the batch's canonical order
   RunStatus status = RunStatus::kCompleted;
   std::string message;
   double end_time_s = 0.0;
@@ -41,14 +44,20 @@ struct RunRecord {
 RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
                         RunResult* result = nullptr, bool keep_series = false);
 
-/// Metrics JSON of one run (deterministic: no wall times).
-std::string metricsJson(const RunRecord& r);
+struct BatchIdentity;
+
+/// Metrics JSON of one run (deterministic: no wall times), its numbers at round-trip precision
+/// (17 significant digits), with the y6sim version, the config hash and, for a batch, `batch`
+/// (run_file.hpp) so that `y6sim merge` can rebuild the batch's files from the JSONs alone.
+std::string metricsJson(const RunRecord& r, const BatchIdentity* batch = nullptr);
 
 struct BatchJob {
   const Scenario* scenario = nullptr;
   std::string controller;
   std::uint64_t seed = 0;
-  std::string sweep_value;
+  std::string sweep_value;                 ///< point id ("" outside sweeps)
+  std::vector<std::string> point_values;   ///< the point's values of the swept keys
+  std::size_t index = 0;                   ///< position in the whole batch's canonical order
 };
 
 /// How a batch went besides its records.
@@ -74,15 +83,22 @@ std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned work
 /// The records of jobs that ran, in job order.
 std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records);
 
-/// Tidy CSV: scenario,controller,seed,[sweep_value,]status,segment,metric,value.
-std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sweep_key = "");
+/// Tidy CSV: scenario,controller,seed,[one column per swept key,]status,segment,metric,value.
+std::string tidyCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys = {});
 
 /// Markdown tables laid out as the paper's Tables II and III for the scenarios present, with
 /// mean, std and 95 % interval over seeds and the paper's numbers beside ours.
 std::string paperTablesMarkdown(const std::vector<RunRecord>& records);
 
-/// Markdown table of a sweep (Table I layout when the key is the ANN's neuron count).
-std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::string& sweep_key);
+/// Markdown table of a sweep, one row per point and controller, one column per swept key
+/// (Table I layout when the only key is the ANN's neuron count).
+std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys);
+
+/// Markdown of the paired comparisons of each scenario (and sweep point): for every pair of
+/// controllers A, B flown on the same seeds, the per-seed difference A - B of each gated error
+/// metric of the whole flight as mean [95 % t-interval] with the exact Wilcoxon signed-rank p
+/// (stats.hpp). Empty when no scenario has two controllers with common completed seeds.
+std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records);
 
 /// "1-20", "1,3,5" or "7" -> seeds: decimal, no leading zeros, no seed twice, at most
 /// kMaxBatchRuns seeds (std::invalid_argument naming the fault).

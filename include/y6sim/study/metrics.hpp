@@ -160,6 +160,9 @@ const std::vector<MetricDefinition>& metricDefinitions();
 /// The value of the metric with key `name` (samples as a double). Throws std::invalid_argument
 /// naming the key and the valid keys when it is unknown.
 double metricValue(const Metrics& m, const std::string& name);
+/// Sets the metric with key `name` (reading a run JSON back); std::invalid_argument as
+/// metricValue. Every key of metricDefinitions() must be settable (tests/test_run_file.cpp).
+void setMetricValue(Metrics& m, const std::string& name, double value);
 
 /// Exact distance from points to a polyline (m), in O(log M) per query for a query near the
 /// path: a bounding-volume hierarchy of axis-aligned boxes over runs of consecutive polyline

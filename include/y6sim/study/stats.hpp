@@ -1,0 +1,41 @@
+// Paired statistics of a study: the 95 % t-interval of a mean, the exact Wilcoxon signed-rank
+// test and Holm's step-down correction (docs/metrics.md, "Paired comparisons and the regression
+// gate").
+//
+// Inputs are plain vectors of finite numbers (paired differences, p-values); outputs are plain
+// structs. The Student t quantile comes from Boost.Math; the Wilcoxon null distribution is
+// counted exactly by dynamic programming over the (mid)ranks, so ties are handled exactly too.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace y6sim {
+
+/// Mean of `values` and the half-width of its two-sided 95 % Student t-interval
+/// (t_{0.975, n-1} * s / sqrt(n)); NaN half-width for fewer than two values, NaN mean for none.
+struct MeanInterval {
+  double mean = 0.0;
+  double half_width = 0.0;
+  std::size_t n = 0;
+};
+MeanInterval meanInterval95(const std::vector<double>& values);
+
+/// The two-sided 97.5 % quantile of Student's t with `dof` >= 1 degrees of freedom.
+double studentT975(std::size_t dof);
+
+/// Wilcoxon signed-rank test of paired differences against a symmetric distribution about 0.
+struct WilcoxonResult {
+  std::size_t n = 0;        ///< non-zero differences used (zeros are dropped)
+  double w_plus = 0.0;      ///< sum of the (mid)ranks of |d| over the positive differences
+  double p_two_sided = 1.0; ///< exact: 2 min(P(W+ <= w), P(W+ >= w)), at most 1; 1 when n = 0
+  bool exact = true;        ///< false above kWilcoxonExactMax: normal approximation with tie correction
+};
+constexpr std::size_t kWilcoxonExactMax = 1000;  ///< largest n counted exactly (O(n^3) work)
+WilcoxonResult wilcoxonSignedRank(const std::vector<double>& differences);
+
+/// Holm's step-down adjustment of `p` (same order): the i-th smallest p times (m - i + 1),
+/// made non-decreasing in that order and capped at 1.
+std::vector<double> holmAdjust(const std::vector<double>& p);
+
+}  // namespace y6sim

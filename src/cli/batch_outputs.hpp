@@ -1,0 +1,29 @@
+// The aggregate files of a batch (compare.csv and tables.md; a sweep's CSV, timing CSV and
+// table) and its manifest, written by `compare`/`sweep` after their runs and by `merge` from
+// the per-run JSONs, with the same functions so that both give the same bytes.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "y6sim/study/batch.hpp"
+#include "y6sim/study/paper.hpp"
+
+namespace y6sim::cli {
+
+/// What the manifest lists for these records (order of first appearance).
+ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord>& records,
+                         const std::vector<std::string>& sweep_keys);
+
+/// compare.csv and tables.md (paper tables, then paired comparisons); printed too. Write
+/// failures are added to `errors`.
+void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, std::vector<std::string>& errors);
+
+/// sweep_<scenario>.csv, _timing.csv (wall-clock: not deterministic) and .md.
+void writeSweepAggregates(const std::string& out, const std::string& scenario, const std::vector<std::string>& keys,
+                          const std::vector<RunRecord>& records, std::vector<std::string>& errors);
+
+/// The leading fields of a run's row in the sweep timing CSV ("scenario,controller,seed,values...,").
+std::string sweepTimingRowKey(const RunRecord& r);
+
+}  // namespace y6sim::cli

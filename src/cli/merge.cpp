@@ -1,0 +1,145 @@
+// `y6sim merge DIR... --out DIR`: the folders of a batch's shards (compare/sweep --shard K/N)
+// joined into one, with compare.csv and the tables rebuilt from the per-run JSONs: byte-identical
+// to the same batch flown in one process, wall-clock timing excepted (README, "Running a study on
+// a cluster").
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "cli/batch_outputs.hpp"
+#include "cli/commands.hpp"
+#include "y6sim/study/output.hpp"
+#include "y6sim/study/run_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace y6sim::cli {
+namespace {
+
+struct MergeOptions {
+  std::vector<std::string> dirs;
+  std::string out;
+};
+
+std::string readWhole(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (!in) throw std::runtime_error("cannot read " + path);
+  return ss.str();
+}
+
+/// The measured time per update of each run, from the shards' sweep timing CSVs.
+std::map<std::string, double> sweepTimings(const std::vector<std::string>& dirs, const std::string& scenario) {
+  std::map<std::string, double> out;
+  for (const auto& d : dirs) {
+    std::ifstream in(fs::path(d) / ("sweep_" + scenario + "_timing.csv"));
+    std::string line;
+    if (!std::getline(in, line)) continue;  // a shard without the file (interrupted): no times
+    while (std::getline(in, line)) {
+      const std::size_t comma = line.rfind(',');
+      if (comma == std::string::npos) continue;
+      try {
+        out[line.substr(0, comma + 1)] = std::stod(line.substr(comma + 1));
+      } catch (const std::exception&) {
+        // "nan" or damaged: no time for that run
+      }
+    }
+  }
+  return out;
+}
+
+int runMerge(const MergeOptions& o) {
+  const fs::path out_canonical = fs::weakly_canonical(o.out);
+  struct Entry {
+    RunFile file;
+    std::string path;
+    std::vector<std::string> components;  ///< below runs/
+  };
+  std::vector<Entry> entries;
+  for (const auto& d : o.dirs) {
+    if (fs::weakly_canonical(d) == out_canonical) {
+      throw std::invalid_argument("merge: --out " + o.out + " is also an input folder");
+    }
+    const std::vector<std::string> files = runFilesUnder(d);
+    if (files.empty()) throw std::invalid_argument("merge: " + d + " holds no run JSON under runs/");
+    for (const auto& f : files) {
+      Entry e{readRunFile(f), f, {}};
+      if (!e.file.has_batch) throw std::invalid_argument("merge: " + f + " is not part of a compare or sweep batch");
+      for (const auto& c : fs::path(f).lexically_relative(fs::path(d) / "runs")) e.components.push_back(c.string());
+      entries.push_back(std::move(e));
+    }
+  }
+  const Entry& first = entries.front();
+  for (const auto& e : entries) {
+    if (e.file.version != first.file.version) {
+      throw std::invalid_argument("merge: refusing a mix of y6sim versions: " + first.path + " was written by y6sim " +
+                                  first.file.version + ", " + e.path + " by y6sim " + e.file.version);
+    }
+    if (e.file.batch.hash != first.file.batch.hash) {
+      throw std::invalid_argument("merge: refusing a mix of batches: " + first.path + " belongs to batch " +
+                                  first.file.batch.hash + ", " + e.path + " to batch " + e.file.batch.hash +
+                                  " (other scenarios, --set, controllers, seeds or sweep points)");
+    }
+  }
+  const BatchIdentity& batch = first.file.batch;
+  std::vector<const Entry*> by_index(batch.runs, nullptr);
+  for (const auto& e : entries) {
+    const std::size_t i = e.file.record.run_index;
+    if (i >= batch.runs) throw std::invalid_argument("merge: " + e.path + ": run index " + std::to_string(i) + " out of range");
+    if (by_index[i] && by_index[i]->file.record.config_hash != e.file.record.config_hash) {
+      throw std::invalid_argument("merge: run " + std::to_string(i) + " differs between " + by_index[i]->path + " and " + e.path);
+    }
+    if (!by_index[i]) by_index[i] = &e;
+  }
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < batch.runs; ++i) {
+    if (!by_index[i]) missing.push_back(i);
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < std::min<std::size_t>(missing.size(), 20); ++k) list += (k ? ", " : "") + std::to_string(missing[k]);
+    throw std::invalid_argument("merge: " + std::to_string(missing.size()) + " of " + std::to_string(batch.runs) +
+                                " runs of the batch are missing (run indices " + list +
+                                (missing.size() > 20 ? ", ..." : "") + "; see --list-runs; fly them with --resume)");
+  }
+  OutputLock lock(o.out);
+  std::vector<RunRecord> records;
+  for (const Entry* e : by_index) {
+    std::vector<std::string> components = {"runs"};
+    components.insert(components.end(), e->components.begin(), e->components.end());
+    writeFileAtomic(outputPath(o.out, components), readWhole(e->path));
+    records.push_back(e->file.record);
+  }
+  std::vector<std::string> errors;
+  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifestOf(batch.command, records, batch.sweep_keys)));
+  if (batch.command == "sweep") {
+    const std::map<std::string, double> times = sweepTimings(o.dirs, batch.sweep_scenario);
+    for (auto& r : records) {
+      const auto it = times.find(sweepTimingRowKey(r));
+      r.controller_ms_per_update = it != times.end() ? it->second : std::nan("");
+    }
+    writeSweepAggregates(o.out, batch.sweep_scenario, batch.sweep_keys, records, errors);
+  } else {
+    writeCompareAggregates(o.out, records, errors);
+  }
+  for (const auto& e : errors) std::cerr << "error: " << e << '\n';
+  std::cerr << "merged " << records.size() << " runs from " << o.dirs.size() << " folders into " << o.out << '\n';
+  return errors.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+void setupMerge(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<MergeOptions>();
+  CLI::App* sub = app.add_subcommand("merge", "Join the shard folders of one batch and rebuild its CSV and tables");
+  sub->add_option("dirs", opt->dirs, "the shards' --out folders")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--out", opt->out, "the merged folder")->required();
+  sub->callback([opt, &exit_code]() { exit_code = runMerge(*opt); });
+}
+
+}  // namespace y6sim::cli

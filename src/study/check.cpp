@@ -1,0 +1,285 @@
+#include "y6sim/study/check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "y6sim/model/number_format.hpp"
+#include "y6sim/study/stats.hpp"
+
+namespace y6sim {
+
+bool isGatedMetric(const MetricDefinition& d) { return d.unit == "m"; }
+
+const char* toString(CheckVerdict v) {
+  switch (v) {
+    case CheckVerdict::kWorse: return "worse";
+    case CheckVerdict::kBetter: return "better";
+    case CheckVerdict::kReported: return "reported";
+    case CheckVerdict::kSame: break;
+  }
+  return "same";
+}
+
+bool CheckResult::worse() const {
+  if (!status_changes.empty()) return true;
+  return std::any_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.verdict == CheckVerdict::kWorse; });
+}
+
+namespace {
+
+using PairKey = std::tuple<std::string, std::string, std::string, std::uint64_t>;  // scenario, point, controller, seed
+
+std::string describe(const PairKey& k) {
+  return std::get<0>(k) + (std::get<1>(k).empty() ? "" : " " + std::get<1>(k)) + " / " + std::get<2>(k) + " / seed " +
+         std::to_string(std::get<3>(k));
+}
+
+std::map<PairKey, const RunRecord*> index(const std::vector<RunRecord>& records, const std::string& what) {
+  std::map<PairKey, const RunRecord*> out;
+  for (const auto& r : records) {
+    if (!out.emplace(PairKey{r.scenario, r.sweep_value, r.controller, r.seed}, &r).second) {
+      throw std::invalid_argument(what + ": run " + describe({r.scenario, r.sweep_value, r.controller, r.seed}) +
+                                  " appears twice");
+    }
+  }
+  return out;
+}
+
+std::string missingList(const std::vector<PairKey>& keys) {
+  std::string out;
+  const std::size_t shown = std::min<std::size_t>(keys.size(), 20);
+  for (std::size_t i = 0; i < shown; ++i) out += (i ? ", " : "") + describe(keys[i]);
+  if (keys.size() > shown) out += " and " + std::to_string(keys.size() - shown) + " more";
+  return out;
+}
+
+const Metrics* segmentOf(const RunRecord& r, const std::string& name) {
+  for (const auto& s : r.metrics) {
+    if (s.segment == name) return &s.m;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vector<RunRecord>& current,
+                         const CheckOptions& o) {
+  const auto base = index(baseline, "baseline"), cur = index(current, "current");
+  std::vector<PairKey> only_base, only_cur;
+  for (const auto& [k, r] : base) {
+    if (!cur.count(k)) only_base.push_back(k);
+  }
+  for (const auto& [k, r] : cur) {
+    if (!base.count(k)) only_cur.push_back(k);
+  }
+  if (!only_base.empty() || !only_cur.empty()) {
+    std::string msg = "the baseline and the current batch do not hold the same runs (scenario, point, controller, seed)";
+    if (!only_base.empty()) msg += "; missing in the current batch: " + missingList(only_base);
+    if (!only_cur.empty()) msg += "; missing in the baseline: " + missingList(only_cur);
+    throw std::invalid_argument(msg);
+  }
+  CheckResult res;
+  res.pairs = base.size();
+  // Groups (scenario, point, controller) in key order, each with its seeds' pairs.
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::pair<const RunRecord*, const RunRecord*>>>
+      groups;
+  for (const auto& [k, b] : base) {
+    const RunRecord* c = cur.at(k);
+    if (b->status == RunStatus::kCompleted && c->status != RunStatus::kCompleted) {
+      res.status_changes.push_back(describe(k) + ": " + toString(c->status) + " (baseline completed)" +
+                                   (c->message.empty() ? "" : ": " + c->message));
+    }
+    if (b->status != RunStatus::kCompleted || c->status != RunStatus::kCompleted) continue;
+    groups[{std::get<0>(k), std::get<1>(k), std::get<2>(k)}].push_back({b, c});
+  }
+  for (const auto& [g, pairs] : groups) {
+    std::vector<std::string> segment_names = {"whole"};
+    if (o.segments) {
+      for (const auto& s : pairs.front().first->metrics) {
+        if (s.segment != "whole") segment_names.push_back(s.segment);
+      }
+    }
+    for (const auto& seg : segment_names) {
+      for (const auto& d : metricDefinitions()) {
+        if (d.name == "samples") continue;
+        CheckRow row;
+        row.scenario = std::get<0>(g);
+        row.point = std::get<1>(g);
+        row.controller = std::get<2>(g);
+        row.segment = seg;
+        row.metric = d.name;
+        row.gated = isGatedMetric(d);
+        std::vector<double> diff, bvals, cvals;
+        bool all_worse = true, all_better = true;
+        for (const auto& [b, c] : pairs) {
+          const Metrics* mb = segmentOf(*b, seg);
+          const Metrics* mc = segmentOf(*c, seg);
+          if (!mb || !mc) continue;
+          const double vb = metricValue(*mb, d.name), vc = metricValue(*mc, d.name);
+          if (!std::isfinite(vb) || !std::isfinite(vc)) continue;
+          bvals.push_back(vb);
+          cvals.push_back(vc);
+          diff.push_back(vc - vb);
+          const double threshold = o.tolerance * std::fabs(vb);
+          all_worse = all_worse && vc - vb > threshold;
+          all_better = all_better && vb - vc > threshold;
+        }
+        row.n = diff.size();
+        if (row.n == 0) continue;
+        row.baseline_mean = meanInterval95(bvals).mean;
+        row.current_mean = meanInterval95(cvals).mean;
+        const MeanInterval mi = meanInterval95(diff);
+        row.mean_diff = mi.mean;
+        row.half_width = mi.half_width;
+        row.relative = row.baseline_mean != 0.0 ? row.mean_diff / std::fabs(row.baseline_mean)
+                                                : (row.mean_diff == 0.0 ? 0.0 : std::copysign(INFINITY, row.mean_diff));
+        const WilcoxonResult w = wilcoxonSignedRank(diff);
+        row.p = row.p_holm = w.p_two_sided;
+        if (!row.gated) {
+          row.verdict = CheckVerdict::kReported;
+        } else if (w.n == 0) {
+          row.verdict = CheckVerdict::kSame;  // every difference is zero
+        } else if (row.n < kMinSeedsForTest) {
+          row.tolerance_only = true;
+          row.verdict = all_worse ? CheckVerdict::kWorse : all_better ? CheckVerdict::kBetter : CheckVerdict::kSame;
+        } else {
+          row.tested = true;
+        }
+        res.rows.push_back(row);
+      }
+    }
+  }
+  std::vector<double> p;
+  for (const auto& r : res.rows) {
+    if (r.tested) p.push_back(r.p);
+  }
+  const std::vector<double> adj = holmAdjust(p);
+  std::size_t k = 0;
+  for (auto& r : res.rows) {
+    if (!r.tested) continue;
+    r.p_holm = adj[k++];
+    const bool significant = r.p_holm < o.alpha;
+    r.verdict = significant && r.relative > o.tolerance    ? CheckVerdict::kWorse
+                : significant && r.relative < -o.tolerance ? CheckVerdict::kBetter
+                                                           : CheckVerdict::kSame;
+  }
+  return res;
+}
+
+namespace {
+
+std::string xmlEscape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string rowName(const CheckRow& r) {
+  return r.scenario + (r.point.empty() ? "" : "/" + r.point) + "/" + r.controller + "/" + r.segment + "/" + r.metric;
+}
+
+std::string summaryLine(const CheckRow& r) {
+  std::string s = "mean " + formatNumber(r.baseline_mean, 6) + " -> " + formatNumber(r.current_mean, 6) + ", difference " +
+                  formatNumber(r.mean_diff, 4);
+  if (r.n > 1) {
+    s += " [" + formatNumber(r.mean_diff - r.half_width, 4) + ", " + formatNumber(r.mean_diff + r.half_width, 4) + "]";
+  }
+  s += " (" + formatNumber(100.0 * r.relative, 3) + " %) over " + std::to_string(r.n) + " seeds";
+  if (r.tolerance_only) {
+    s += "; fewer than " + std::to_string(kMinSeedsForTest) + " seeds: judged by the tolerance alone";
+  } else {
+    s += "; Wilcoxon p " + formatNumber(r.p, 3) + ", Holm " + formatNumber(r.p_holm, 3);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std::string& baseline_dir,
+                          const std::string& current_dir) {
+  std::size_t worse = 0, better = 0, gated = 0, few = 0;
+  for (const auto& row : r.rows) {
+    if (!row.gated) continue;
+    ++gated;
+    worse += row.verdict == CheckVerdict::kWorse;
+    better += row.verdict == CheckVerdict::kBetter;
+    few += row.tolerance_only;
+  }
+  std::ostringstream s;
+  s << "# y6sim check: " << (r.worse() ? "WORSE" : "pass") << "\n\nBaseline `" << baseline_dir << "`, current `"
+    << current_dir << "`: " << r.pairs << " paired runs, " << gated << " gated tests (" << worse << " worse, " << better
+    << " better). Tolerance " << formatNumber(100.0 * o.tolerance, 4) << " % of the baseline mean, alpha "
+    << formatNumber(o.alpha, 4) << " after Holm's correction.\n\n";
+  s << "Difference = current − baseline (positive: worse for the error metrics). Interval: 95 % t-interval of the "
+       "mean paired difference. p: exact two-sided Wilcoxon signed-rank over the paired seeds (zero differences "
+       "dropped). Error metrics (m) are gated; speed, acceleration, tilt and duration are reported only.\n\n";
+  if (few > 0) {
+    s << "Note: " << few << " gated tests have fewer than " << kMinSeedsForTest
+      << " paired seeds, where no difference can reach p < 0.05; they are judged by the tolerance alone (worse "
+         "when every paired difference is worse by more than the tolerance).\n\n";
+  }
+  if (!r.status_changes.empty()) {
+    s << "Runs that completed in the baseline and not in the current batch (worse):\n\n";
+    for (const auto& c : r.status_changes) s << "- " << c << "\n";
+    s << "\n";
+  }
+  s << "| scenario | controller | segment | metric | seeds | baseline | current | difference [95 % interval] | relative "
+       "| p | Holm p | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& row : r.rows) {
+    s << "| " << row.scenario << (row.point.empty() ? "" : " " + row.point) << " | " << row.controller << " | "
+      << row.segment << " | " << row.metric << " | " << row.n << " | " << formatNumber(row.baseline_mean, 6) << " | "
+      << formatNumber(row.current_mean, 6) << " | " << formatNumber(row.mean_diff, 4);
+    if (row.n > 1) {
+      s << " [" << formatNumber(row.mean_diff - row.half_width, 4) << ", " << formatNumber(row.mean_diff + row.half_width, 4)
+        << "]";
+    }
+    s << " | " << formatNumber(100.0 * row.relative, 3) << " % | " << formatNumber(row.p, 3) << " | "
+      << (row.tested ? formatNumber(row.p_holm, 3) : row.tolerance_only ? std::string("(< 6 seeds)") : std::string("-"))
+      << " | " << toString(row.verdict) << " |\n";
+  }
+  return s.str();
+}
+
+std::string checkJunitXml(const CheckResult& r, const CheckOptions& o) {
+  std::size_t tests = r.status_changes.size(), failures = r.status_changes.size();
+  for (const auto& row : r.rows) {
+    if (!row.gated) continue;
+    ++tests;
+    failures += row.verdict == CheckVerdict::kWorse;
+  }
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n<testsuite name=\"y6sim check\" tests=\"" << tests
+    << "\" failures=\"" << failures << "\" errors=\"0\">\n";
+  s << "  <properties><property name=\"tolerance\" value=\"" << formatNumber(o.tolerance) << "\"/><property name=\"alpha\" value=\""
+    << formatNumber(o.alpha) << "\"/></properties>\n";
+  for (const auto& c : r.status_changes) {
+    s << "  <testcase classname=\"status\" name=\"" << xmlEscape(c) << "\"><failure message=\"run no longer completes\"/></testcase>\n";
+  }
+  for (const auto& row : r.rows) {
+    if (!row.gated) continue;
+    s << "  <testcase classname=\"" << xmlEscape(row.scenario + "." + row.controller) << "\" name=\""
+      << xmlEscape(rowName(row)) << "\">";
+    if (row.verdict == CheckVerdict::kWorse) {
+      s << "<failure message=\"worse\">" << xmlEscape(summaryLine(row)) << "</failure>";
+    } else {
+      s << "<system-out>" << toString(row.verdict) << ": " << xmlEscape(summaryLine(row)) << "</system-out>";
+    }
+    s << "</testcase>\n";
+  }
+  s << "</testsuite>\n</testsuites>\n";
+  return s.str();
+}
+
+}  // namespace y6sim
