@@ -56,7 +56,7 @@ struct BatchJob {
   std::string controller;
   std::uint64_t seed = 0;
   std::string sweep_value;                 ///< point id ("" outside sweeps)
-  std::vector<std::string> point_values;   ///< the point's values of the swept keys
+  std::vector<std::string> point_values = {};  ///< the point's values of the swept keys
   std::size_t index = 0;                   ///< position in the whole batch's canonical order
 };
 
