@@ -106,6 +106,7 @@ endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/plots.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm.cmake)
 
 if(Y6SIM_FUZZ)
   enable_testing()

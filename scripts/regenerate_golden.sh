@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates tests/golden/paper_metrics.csv on purpose (after a deliberate model or controller
+# Regenerates tests/golden/paper_metrics.csv and tests/golden/check_baseline/ on purpose (after a deliberate model or controller
 # change): the paper scenarios, every controller of the registry that flies a reference
 # (`y6sim controllers --names`), seeds 1-2, selected metrics per segment, each
 # with its tolerance band (0.1 % of the value plus 0.0005 in the metric's unit): wide enough for
@@ -28,3 +28,9 @@ controllers=$("$bin" controllers --names | paste -sd, -)
 } > tests/golden/paper_metrics.csv.tmp
 mv tests/golden/paper_metrics.csv.tmp tests/golden/paper_metrics.csv
 echo "wrote tests/golden/paper_metrics.csv ($(($(wc -l < tests/golden/paper_metrics.csv) - 1)) rows)"
+# The baseline of the golden regression gate (tests/test_check.cpp, Golden.CheckGate...): the
+# shortest paper scenario, 12 seeds, its per-run JSONs and CSV.
+"$bin" compare scenarios/zigzag_line.yaml --controllers "$controllers" --seeds 1-12 --out "$tmp/check" > /dev/null
+rm -rf tests/golden/check_baseline
+"$bin" check --baseline tests/golden/check_baseline --current "$tmp/check" --update > /dev/null
+echo "wrote tests/golden/check_baseline ($(find tests/golden/check_baseline/runs -name '*.json' | wc -l) runs)"

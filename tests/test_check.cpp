@@ -1,0 +1,190 @@
+// The regression gate: verdicts on synthetic batches (a real shift flagged, noise and a change
+// below the tolerance passed, the fewer-than-6-seeds rule, Holm's correction, refused seed sets),
+// and `y6sim check` on flown batches: a deliberately worsened gain is flagged (exit 1) and an
+// unchanged one passes; the golden check of a paper scenario against tests/golden/check_baseline.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "test_helpers.hpp"
+#include "y6sim/study/check.hpp"
+
+namespace y6sim {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+/// One completed run whose every error metric of the whole flight is `error_m`.
+RunRecord run(const std::string& controller, std::uint64_t seed, double error_m) {
+  RunRecord r;
+  r.scenario = "s";
+  r.controller = controller;
+  r.seed = seed;
+  SegmentMetrics whole;
+  whole.segment = "whole";
+  for (const auto& d : metricDefinitions()) {
+    if (d.name != "samples") setMetricValue(whole.m, d.name, isGatedMetric(d) ? error_m : 1.0);
+  }
+  r.metrics.push_back(whole);
+  return r;
+}
+
+/// Baseline errors 1 + 0.01 (seed mod 5); current = baseline * factor + jitter(seed).
+std::pair<std::vector<RunRecord>, std::vector<RunRecord>> batches(std::size_t seeds, double factor, double jitter) {
+  std::vector<RunRecord> b, c;
+  for (std::uint64_t s = 1; s <= seeds; ++s) {
+    const double base = 1.0 + 0.01 * static_cast<double>(s % 5);
+    b.push_back(run("x", s, base));
+    c.push_back(run("x", s, base * factor + jitter * ((s % 2) ? 1.0 : -1.0) * static_cast<double>(s % 3)));
+  }
+  return {b, c};
+}
+
+CheckVerdict verdictOf(const CheckResult& r, const std::string& metric) {
+  for (const auto& row : r.rows) {
+    if (row.metric == metric) return row.verdict;
+  }
+  return CheckVerdict::kReported;
+}
+
+TEST(Check, FlagsAShiftBeyondTheToleranceAndPassesNoise) {
+  const CheckOptions o;
+  // 5 % worse on every seed, 10 seeds: significant after Holm over the 6 error metrics.
+  auto [b, c] = batches(10, 1.05, 0.0);
+  CheckResult r = checkBatches(b, c, o);
+  EXPECT_TRUE(r.worse());
+  EXPECT_EQ(verdictOf(r, "contour"), CheckVerdict::kWorse);
+  EXPECT_EQ(verdictOf(r, "max_speed"), CheckVerdict::kReported);
+  // 1 % worse (below the 2 % tolerance): same, however significant.
+  std::tie(b, c) = batches(10, 1.01, 0.0);
+  EXPECT_FALSE(checkBatches(b, c, o).worse());
+  // 5 % better: better, exit code 0.
+  std::tie(b, c) = batches(10, 0.95, 0.0);
+  r = checkBatches(b, c, o);
+  EXPECT_EQ(verdictOf(r, "rmse"), CheckVerdict::kBetter);
+  EXPECT_FALSE(r.worse());
+  // Zero-mean noise of +-10 %: not significant, same.
+  std::tie(b, c) = batches(10, 1.0, 0.1);
+  EXPECT_FALSE(checkBatches(b, c, o).worse());
+  // Identical batches: every difference zero, same.
+  std::tie(b, c) = batches(10, 1.0, 0.0);
+  EXPECT_EQ(verdictOf(checkBatches(b, c, o), "euclidean"), CheckVerdict::kSame);
+}
+
+TEST(Check, HolmCorrectionNeedsMoreSeedsThanOneTest) {
+  // 6 seeds all worse: p = 2 / 64 = 0.03125 per test, but 6 gated metrics make Holm's smallest
+  // 6 x 0.03125 > 0.05: not significant, so same (and the table says why).
+  auto [b, c] = batches(6, 1.05, 0.0);
+  const CheckResult r = checkBatches(b, c, CheckOptions{});
+  EXPECT_FALSE(r.worse());
+  for (const auto& row : r.rows) {
+    if (!row.gated) continue;
+    EXPECT_NEAR(row.p, 0.03125, 1e-12);
+    EXPECT_NEAR(row.p_holm, 0.1875, 1e-12);
+  }
+}
+
+TEST(Check, FewerThanSixSeedsJudgeByTheToleranceAlone) {
+  auto [b, c] = batches(5, 1.05, 0.0);
+  CheckResult r = checkBatches(b, c, CheckOptions{});
+  EXPECT_TRUE(r.worse());
+  for (const auto& row : r.rows) EXPECT_TRUE(!row.gated || row.tolerance_only);
+  EXPECT_THAT(checkMarkdown(r, CheckOptions{}, "b", "c"), HasSubstr("judged by the tolerance alone"));
+  // One seed of the five within the tolerance: not every pair is worse, so same.
+  c[2] = run("x", 3, b[2].metrics.front().m.contour_m * 1.01);
+  EXPECT_FALSE(checkBatches(b, c, CheckOptions{}).worse());
+}
+
+TEST(Check, RefusesSeedSetsThatDoNotMatchNamingTheMissingPairs) {
+  auto [b, c] = batches(6, 1.0, 0.0);
+  c.pop_back();
+  c.push_back(run("x", 99, 1.0));
+  try {
+    checkBatches(b, c, CheckOptions{});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("missing in the current batch: s / x / seed 6"));
+    EXPECT_THAT(e.what(), HasSubstr("missing in the baseline: s / x / seed 99"));
+  }
+}
+
+TEST(Check, ARunThatNoLongerCompletesIsWorse) {
+  auto [b, c] = batches(6, 1.0, 0.0);
+  c[0].status = RunStatus::kDiverged;
+  const CheckResult r = checkBatches(b, c, CheckOptions{});
+  EXPECT_TRUE(r.worse());
+  ASSERT_EQ(r.status_changes.size(), 1u);
+  EXPECT_THAT(checkJunitXml(r, CheckOptions{}), HasSubstr("<failure message=\"run no longer completes\"/>"));
+}
+
+int runBinary(const std::string& args) {
+  const std::string cmd = std::string(Y6SIM_BINARY) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CheckCli, FlagsAWorsenedGainAndPassesAnUnchangedOne) {
+  const fs::path work = fs::temp_directory_path() / ("y6sim_check_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  // 10 seeds: the smallest exact p, 2 / 1024, survives Holm over the 6 error metrics.
+  const std::string batch = "compare " + test::sourcePath("tests/data/scenarios/ok_base.yaml") +
+                            " --controllers pid_pos --seeds 1-10 --jobs 2 --out ";
+  ASSERT_EQ(runBinary(batch + (work / "baseline").string()), 0);
+  ASSERT_EQ(runBinary(batch + (work / "same").string()), 0);
+  // Half the position gain kp_xy (2.0 in scenarios/controllers/paper_gains.yaml).
+  ASSERT_EQ(runBinary(batch + (work / "worse").string() + " --set pid_pos.kp_xy=1.0"), 0);
+  const std::string check = "check --baseline " + (work / "baseline").string() + " --current ";
+  EXPECT_EQ(runBinary(check + (work / "same").string()), 0);
+  EXPECT_THAT(test::readFile((work / "same" / "check.md").string()), HasSubstr("# y6sim check: pass"));
+  EXPECT_EQ(runBinary(check + (work / "worse").string() + " --out " + (work / "report").string()), 1);
+  const std::string md = test::readFile((work / "report" / "check.md").string());
+  EXPECT_THAT(md, HasSubstr("# y6sim check: WORSE"));
+  EXPECT_THAT(md, HasSubstr("| base | pid_pos | whole | euclidean | 10 |"));
+  EXPECT_THAT(test::readFile((work / "report" / "check.junit.xml").string()), HasSubstr("<failure message=\"worse\">"));
+  // --update makes the worse batch the baseline: then it passes against itself.
+  EXPECT_EQ(runBinary(check + (work / "worse").string() + " --update"), 0);
+  EXPECT_EQ(runBinary(check + (work / "worse").string()), 0);
+  fs::remove_all(work);
+}
+
+/// The golden check: the shortest paper scenario, every controller that flies a reference, 12
+/// seeds (Holm over 4 controllers x 6 error metrics needs 2 / 2^n x 24 < 0.05), against the
+/// batch stored by scripts/regenerate_golden.sh. The per-value bands of
+/// tests/golden/paper_metrics.csv catch any change; this gate says whether it is a regression.
+TEST(Golden, CheckGatePassesAgainstTheStoredBaseline) {
+  const fs::path work = fs::temp_directory_path() / ("y6sim_golden_check_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  // The controllers scripts/regenerate_golden.sh flew: the registry's that fly a reference.
+  std::string names;
+  if (FILE* p = popen((std::string(Y6SIM_BINARY) + " controllers --names").c_str(), "r")) {
+    char buf[256];
+    while (fgets(buf, sizeof buf, p)) names += buf;
+    pclose(p);
+  }
+  std::size_t controllers = 0;
+  for (char& ch : names) {
+    if (ch == '\n') {
+      ch = ',';
+      ++controllers;
+    }
+  }
+  if (!names.empty()) names.pop_back();
+  ASSERT_GT(controllers, 1u);
+  ASSERT_EQ(runBinary("compare " + test::sourcePath("scenarios/zigzag_line.yaml") + " --controllers " + names +
+                      " --seeds 1-12 --out " + (work / "current").string()),
+            0);
+  EXPECT_EQ(runBinary("check --baseline " + test::sourcePath("tests/golden/check_baseline") + " --current " +
+                      (work / "current").string()),
+            0)
+      << test::readFile((work / "current" / "check.md").string());
+  EXPECT_THAT(test::readFile((work / "current" / "check.md").string()),
+              HasSubstr(std::to_string(12 * controllers) + " paired runs, " + std::to_string(6 * controllers) + " gated tests"));
+  fs::remove_all(work);
+}
+
+}  // namespace
+}  // namespace y6sim
