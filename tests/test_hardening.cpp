@@ -90,7 +90,8 @@ TEST(CliHardening, BatchesRefuseDuplicatesAndOutputsOutsideOut) {
   EXPECT_EQ(r.err, "error: --set name: value: 'a' is listed twice\n");
   r = runCli("sweep " + kBase + " --set name=..,b" + out, dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "error: --set name: value '..' must not be '.' or '..' (it names output files)\n");
+  // Points name their files by index (p0000), so a value is no file name; the scenario name is.
+  EXPECT_EQ(r.err, "error: --set name=..: name: must not be '.' or '..' (it names output files), got '..'\n");
   r = runCli("compare " + kBase + " --out \"\"", dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "error: --out: must not be empty\n");

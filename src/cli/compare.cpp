@@ -218,7 +218,7 @@ int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
   for (const auto& e : errors) std::cerr << "error: " << e << '\n';
   if (flown < jobs.size()) {
     std::cerr << "interrupted: " << flown << " of " << jobs.size()
-              << " runs finished; their files are written (--resume flies the rest)\n";
+              << " runs finished; their files are written\n";
     if (report.abandoned) {
       // Runs still flying on detached threads use this function's callers' scenarios: end here.
       std::cout.flush();
@@ -344,8 +344,9 @@ int runCompare(const BatchOptions& o) {
     }
   }
   checkJobs(o.out, jobs);
-  const BatchPlan plan = planBatch(o, "compare", jobs, {});
+  for (std::size_t i = 0; i < jobs.size(); ++i) jobs[i].index = i;
   if (o.list_runs) return listRuns(o, jobs);
+  const BatchPlan plan = planBatch(o, "compare", jobs, {});
   OutputLock lock(o.out);
   writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifestOf("compare", plannedRecords(plan, jobs), {})));
   return runJobs(o, plan, lock, [&o](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
@@ -397,8 +398,9 @@ int runSweep(const BatchOptions& o) {
     }
   }
   checkJobs(o.out, jobs);
-  const BatchPlan plan = planBatch(o, "sweep", jobs, design.keys);
+  for (std::size_t i = 0; i < jobs.size(); ++i) jobs[i].index = i;
   if (o.list_runs) return listRuns(o, jobs);
+  const BatchPlan plan = planBatch(o, "sweep", jobs, design.keys);
   OutputLock lock(o.out);
   writeFileAtomic(outputPath(o.out, {"manifest.json"}),
                   manifestJson(manifestOf("sweep", plannedRecords(plan, jobs), design.keys)));

@@ -62,7 +62,7 @@ Design gridDesign(const std::vector<std::pair<std::string, std::vector<std::stri
     if (values.empty()) throw std::invalid_argument("--set " + key + ": no values");
     std::set<std::string> seen;
     for (const auto& v : values) {
-      if (!seen.insert(v).second) throw std::invalid_argument("--set " + key + ": value '" + v + "' is listed twice");
+      if (!seen.insert(v).second) throw std::invalid_argument("--set " + key + ": value: '" + v + "' is listed twice");
     }
     d.keys.push_back(key);
     if (count > max_points / values.size()) {
