@@ -127,6 +127,14 @@ RunFile readRunFile(const std::string& path) {
   r.integrator_stats.rhs_evals = as<decltype(r.integrator_stats.rhs_evals)>(path, integ, "rhs_evals");
   r.integrator_stats.resets = as<decltype(r.integrator_stats.resets)>(path, integ, "resets");
   r.metrics_start_s = number(path, root, "metrics_start_s");
+  if (root["parameters"]) {
+    const YAML::Node params = root["parameters"];
+    if (!params.IsMap()) bad(path, "'parameters' is not an object");
+    for (const auto& kv : params) {  // yaml-cpp keeps the file's key order
+      const std::string key = kv.first.Scalar();
+      r.parameters.push_back({key, number(path, params, key)});
+    }
+  }
   for (const auto& seg : need(path, root, "trajectory_segments")) {
     TrajectorySegment t;
     t.name = as<std::string>(path, seg, "name");
