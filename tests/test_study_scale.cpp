@@ -153,7 +153,8 @@ TEST(Merge, ShardsMergeByteIdenticalToOneProcessAndAMixIsRefused) {
   const fs::path work = fs::temp_directory_path() / ("y6sim_merge_" + std::to_string(::getpid()));
   fs::remove_all(work);
   const std::string batch = "compare " + test::sourcePath("tests/data/scenarios/ok_base.yaml") +
-                            " --controllers pid_pos,ann_pd --seeds 1-3 --set wind.speed_m_s=3 --jobs 1";
+                            " --controllers pid_pos,ann_pd --seeds 1-3 --set wind.speed_m_s=3 --jobs 1"
+                            " --set 'vehicle.mass_kg={scale_normal: 0.05}'";  // drawn values: compare.csv columns
   ASSERT_EQ(runBinary(batch + " --out " + (work / "local").string()), 0);
   std::string dirs;
   for (int k = 1; k <= 3; ++k) {
@@ -165,6 +166,7 @@ TEST(Merge, ShardsMergeByteIdenticalToOneProcessAndAMixIsRefused) {
   ASSERT_EQ(runBinary("merge" + dirs + " --out " + (work / "merged").string()), 0);
   const auto local = readTree(work / "local"), merged = readTree(work / "merged");
   EXPECT_EQ(local.size(), 3u + 6u);
+  EXPECT_THAT(local.at("compare.csv"), HasSubstr("seed,vehicle.mass_kg,status"));
   ASSERT_EQ(local.size(), merged.size());
   for (const auto& [name, content] : local) EXPECT_TRUE(merged.count(name) && merged.at(name) == content) << name;
   // A shard missing, and a shard of another batch (other --set): refused.
