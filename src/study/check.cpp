@@ -38,13 +38,20 @@ std::string describe(const PairKey& k) {
          std::to_string(std::get<3>(k));
 }
 
+/// A sweep point by its id and its values ("p0001 (2.5, rtk)"): two grids pair only where they
+/// hold the same values under the same id.
+std::string pointOf(const RunRecord& r) {
+  if (r.sweep_value.empty()) return "";
+  std::string out = r.sweep_value + " (";
+  for (std::size_t i = 0; i < r.point_values.size(); ++i) out += (i ? ", " : "") + r.point_values[i];
+  return out + ")";
+}
+
 std::map<PairKey, const RunRecord*> index(const std::vector<RunRecord>& records, const std::string& what) {
   std::map<PairKey, const RunRecord*> out;
   for (const auto& r : records) {
-    if (!out.emplace(PairKey{r.scenario, r.sweep_value, r.controller, r.seed}, &r).second) {
-      throw std::invalid_argument(what + ": run " + describe({r.scenario, r.sweep_value, r.controller, r.seed}) +
-                                  " appears twice");
-    }
+    const PairKey key{r.scenario, pointOf(r), r.controller, r.seed};
+    if (!out.emplace(key, &r).second) throw std::invalid_argument(what + ": run " + describe(key) + " appears twice");
   }
   return out;
 }
