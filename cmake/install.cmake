@@ -1,8 +1,8 @@
 # `cmake --install`: the y6sim executable, liby6sim.a, the headers a consumer may use and the
 # CMake package y6sim (find_package(y6sim) -> y6sim::core, y6sim::plugin). Included from the
-# top-level CMakeLists.txt. The installed headers never include yaml-cpp: config/config.hpp and
-# scenario/loaders.hpp (the YAML readers) stay in the tree, and tests/install.cmake compiles
-# every installed header alone against the installed package to keep it that way. The library
+# top-level CMakeLists.txt. The installed headers never include yaml-cpp: config/config.hpp,
+# config/canonical.hpp and scenario/loaders.hpp (the YAML readers) stay in the tree, and
+# tests/install.cmake checks the installed headers and compiles them all against the package. The library
 # is static, so the package config finds the libraries it links (find_dependency).
 include(CMakePackageConfigHelpers)
 
@@ -13,7 +13,7 @@ install(TARGETS y6sim_core y6sim_plugin EXPORT y6simTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/y6sim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h"
-        PATTERN "config.hpp" EXCLUDE PATTERN "loaders.hpp" EXCLUDE)
+        PATTERN "config.hpp" EXCLUDE PATTERN "canonical.hpp" EXCLUDE PATTERN "loaders.hpp" EXCLUDE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/y6sim/model/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/y6sim/model)
 install(EXPORT y6simTargets NAMESPACE y6sim:: DESTINATION ${Y6SIM_CMAKE_DIR})

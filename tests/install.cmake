@@ -7,8 +7,10 @@ if(Y6SIM_BUILD_TESTS AND NOT Y6SIM_SANITIZE AND NOT Y6SIM_FUZZ)
   set(prefix ${CMAKE_BINARY_DIR}/test-install)
   set(build_args -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
                  -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER} -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+  # Into an emptied prefix, so that a header no longer installed does not linger.
   add_test(NAME InstallPackage
-           COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${prefix})
+           COMMAND sh -c "\"$0\" -E rm -rf \"$1\" && \"$0\" --install \"$2\" --prefix \"$1\""
+                   ${CMAKE_COMMAND} ${prefix} ${CMAKE_BINARY_DIR})
   add_test(NAME InstalledHeadersKeepYamlPrivate
            COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_installed_headers.cmake)
   add_test(NAME BuildCustomController

@@ -1,5 +1,7 @@
 #include "y6sim/scenario/scenario.hpp"
 
+#include "y6sim/config/canonical.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -361,6 +363,7 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
   ConfigMap root(merged.root, path, "", merged.origins, draws);
   Scenario sc;
   sc.file = path;
+  sc.canonical_config = canonicalText(merged.root);
   sc.name = root.string("name", fs::path(path).stem().string());
   if (const std::string problem = fileNameComponentProblem(sc.name); !problem.empty()) {
     root.fail("name", problem, "'" + sc.name + "'");

@@ -61,6 +61,9 @@ struct Scenario {
   bool random() const { return !parameters.empty(); }
   /// The merged tree the scenario was read from (kept to draw it again for each seed).
   std::shared_ptr<const ScenarioSource> source;
+  /// The merged tree (after includes and --set) as config/canonical.hpp's canonical text: what
+  /// the config hash of a run is taken over (never the file's path).
+  std::string canonical_config;
 };
 
 /// Loads, merges and validates a scenario file (ConfigError on any problem). Distributions read
