@@ -409,8 +409,10 @@ TEST(MetricsNames, EveryDefinitionReadsItsOwnField) {
   m.max_tilt_deg = 9;
   m.duration_s = 10;
   m.samples = 11;
+  m.mae_axis_m = Eigen::Vector3d(12, 13, 14);
+  m.max_tangential_accel_m_s2 = 15;
   const auto& defs = metricDefinitions();
-  ASSERT_EQ(defs.size(), 11u);
+  ASSERT_EQ(defs.size(), 15u);
   for (std::size_t k = 0; k < defs.size(); ++k) {
     EXPECT_EQ(metricValue(m, defs[k].name), static_cast<double>(k + 1)) << defs[k].name;
     EXPECT_FALSE(defs[k].definition.empty()) << defs[k].name;
@@ -431,7 +433,8 @@ TEST(MetricsErrors, MessagesNameTheProblem) {
   };
   EXPECT_EQ(messageOf([&] { metricValue(Metrics{}, "euclidian"); }),
             "metricValue: unknown metric 'euclidian', expected one of euclidean rmse mae std contour "
-            "max_deviation max_speed max_accel max_tilt_deg duration samples");
+            "max_deviation max_speed max_accel max_tilt_deg duration samples mae_x mae_y mae_z max_tangential_accel "
+            "est_euclidean est_rmse est_mae est_std est_contour est_max_deviation est_mae_x est_mae_y est_mae_z");
   EXPECT_EQ(messageOf([&] { computeMetrics(good.samples(), {}, {}, 0.0); }),
             "computeMetrics: sample_rate_hz must be finite and > 0, got 0");
 

@@ -27,7 +27,7 @@ pid_fcu:                    # PX4 mc_pos_control, offboard position setpoints on
   MPC_Z_VEL_MAX_DN: 1.5
   MPC_TILTMAX_AIR_deg: 50.0  # the authors' Y6 setting; PX4 default 45
   MPC_VELD_LP: 5.0
-  velocity_feedforward: false
+  feedforward: none
 
 pid_pos:                    # a_des = kp e + ki int(e) + kd de/dt, de/dt = v_ref - v
   kp_xy: 2.0                 # 1/s^2 (starting point, kept; shared with ann_pd)

@@ -89,6 +89,14 @@ AnnParams loadAnnParams(ConfigMap& m) {
     }
   }
 
+  const std::string time_base = m.choice("time_base", {"continuous", "per_update"}, "continuous");
+  p.time_base = time_base == "per_update" ? AnnTimeBase::kPerUpdate : AnnTimeBase::kContinuous;
+  if (m.has("dt_s") && p.time_base != AnnTimeBase::kPerUpdate) {
+    m.failConflict("dt_s", "time_base", "only used with time_base: per_update");
+  }
+  p.dt_s = m.inRange("dt_s", 1e-9, 1.0, p.dt_s);
+  p.alpha_rate_factor = m.nonNegative("alpha_rate_factor", p.alpha_rate_factor);
+  p.freeze_on_saturation = m.boolean("freeze_on_saturation", p.freeze_on_saturation);
   p.alpha0 = m.nonNegative("alpha0", p.alpha0);
   p.gamma = m.nonNegative("gamma", p.gamma);
   p.nu = m.nonNegative("nu", p.nu);
@@ -179,7 +187,8 @@ void AnnAxis::reset() {
   held_ = false;
 }
 
-double AnnAxis::update(double u_pd, double e, double de_dt, double dt) {
+double AnnAxis::update(double u_pd, double e, double de_dt, double dt_real, bool learn) {
+  const double dt = params_.time_base == AnnTimeBase::kPerUpdate && dt_real > 0.0 ? params_.dt_s : dt_real;
   const std::size_t n = w_.size();
   const double x1 = std::clamp(e / params_.e_scale_m, -1.0, 1.0);
   const double x2 = std::clamp(de_dt / params_.de_scale_m_s, -1.0, 1.0);
@@ -223,6 +232,7 @@ double AnnAxis::update(double u_pd, double e, double de_dt, double dt) {
     hh += hb[i] * hb[i];
   }
   u_ann_ = u;
+  if (!learn) return u_ann_;
 
   const double sign_upd = signOf(u_pd);
   // Extension first: its gradient uses the start-of-step weights w_i and output u_ANN.
@@ -235,7 +245,7 @@ double AnnAxis::update(double u_pd, double e, double de_dt, double dt) {
   for (std::size_t i = 0; i < n; ++i) w[i] = std::clamp(w[i] + step * hb[i], -bw, bw);
 
   // dalpha/dt = gamma |u_PD| - nu gamma alpha, clipped to [0, alpha_max].
-  alpha_ += dt * params_.gamma * (std::abs(u_pd) - params_.nu * alpha_);
+  alpha_ += dt * params_.gamma * (params_.alpha_rate_factor * std::abs(u_pd) - params_.nu * alpha_);
   alpha_ = std::clamp(alpha_, 0.0, params_.alpha_max);
   return u_ann_;
 }

@@ -62,14 +62,58 @@ const ControllerDefinition& ControllerSet::get(const std::string& name) const {
   throw std::invalid_argument("unknown controller '" + name + "' (expected " + controllerNameList() + ")");
 }
 
-ControllerSet loadControllerSet(ConfigMap& root) {
+namespace {
+
+/// The shared keys of one controller's block: read, then removed from the tree so that the
+/// controller's own strict loader does not see them.
+struct SharedKeys {
+  SetpointOptions setpoint;
+  std::optional<ControllerModel> model;
+};
+
+SharedKeys readSharedKeys(ConfigMap& root, const ControllerSpec& spec, const ControllerModel& top, bool keep_model) {
+  SharedKeys k;
+  k.setpoint.feedforward = spec.default_feedforward;
+  if (keep_model) k.model = top;
+  if (!spec.flies_reference || !root.has(spec.name)) return k;
+  ConfigMap block = root.map(spec.name);
+  k.setpoint = loadSetpointOptions(block, k.setpoint);
+  if (block.has("controller_model")) {
+    ConfigMap cm = block.map("controller_model");
+    const ControllerModel m = loadControllerModel(cm, top);
+    if (keep_model) k.model = m;
+  }
+  YAML::Node node = root.node(spec.name);
+  for (const char* key : {"feedforward", "feedforward_cutoff_hz", "controller_model"}) node.remove(key);
+  return k;
+}
+
+}  // namespace
+
+ControllerSet loadControllerSet(ConfigMap& root, const VehicleParams* nominal) {
   ControllerSet set;
   if (root.has("inner_loop")) {
     ConfigMap m = root.map("inner_loop");
     set.inner_loop = loadInnerLoop(m);
   }
-  for (const auto& spec : controllerRegistry()) {
-    if (auto make = spec.load(root)) set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make)});
+  // A placeholder vehicle lets a fragment's controller_model be checked without a vehicle.
+  VehicleParams placeholder;
+  placeholder.mass_kg = 1.0;
+  const ControllerModel nominal_model = nominalControllerModel(nominal ? *nominal : placeholder);
+  ControllerModel top = nominal_model;
+  const bool has_top = root.has("controller_model");
+  if (has_top) {
+    ConfigMap cm = root.map("controller_model");
+    top = loadControllerModel(cm, nominal_model);
+  }
+  std::vector<SharedKeys> shared;
+  for (const auto& spec : controllerRegistry()) shared.push_back(readSharedKeys(root, spec, top, nominal != nullptr));
+  const auto& table = controllerRegistry();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const ControllerSpec& spec = table[i];
+    if (auto make = spec.load(root)) {
+      set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make), shared[i].setpoint, shared[i].model});
+    }
   }
   return set;
 }

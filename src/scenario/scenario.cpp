@@ -233,7 +233,7 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
     ConfigMap v = root.map("vehicle");
     sc.setup.vehicle = loadVehicle(v);
   }
-  sc.controller_set = loadControllerSet(root);
+  sc.controller_set = loadControllerSet(root, &sc.setup.vehicle);
   sc.setup.inner_loop = sc.controller_set.inner_loop;
   if (root.has("controllers")) {
     const YAML::Node list = root.node("controllers");

@@ -56,18 +56,66 @@ struct LegGeometry {
   }
 };
 
+/// A jerk-limited speed ramp from 0 to dv (> 0) at acceleration limit a and jerk limit j: the
+/// acceleration rises at j, holds at a (or at the peak sqrt(dv j) when dv < a^2 / j), and falls
+/// at j. Symmetric, so it covers (v_start + v_end) / 2 * duration.
+struct JerkRamp {
+  double a_peak = 0.0, j = 0.0, t1 = 0.0, t2 = 0.0;  ///< peak accel, jerk, rise time, hold time
+
+  JerkRamp() = default;
+  JerkRamp(double dv, double a, double jerk) : j(jerk) {
+    if (dv >= a * a / jerk) {
+      a_peak = a;
+      t1 = a / jerk;
+      t2 = dv / a - t1;
+    } else {
+      a_peak = std::sqrt(dv * jerk);
+      t1 = a_peak / jerk;
+    }
+  }
+  double duration() const { return 2.0 * t1 + t2; }
+
+  /// Distance, speed gained and acceleration at tau in [0, duration()] (starting at speed 0).
+  void at(double tau, double& s, double& v, double& acc) const {
+    const double v1 = 0.5 * j * t1 * t1, s1 = j * t1 * t1 * t1 / 6.0;
+    if (tau < t1) {
+      acc = j * tau;
+      v = 0.5 * j * tau * tau;
+      s = j * tau * tau * tau / 6.0;
+      return;
+    }
+    const double tb = std::min(tau - t1, t2);
+    const double v2 = v1 + a_peak * t2, s2 = s1 + v1 * t2 + 0.5 * a_peak * t2 * t2;
+    if (tau < t1 + t2) {
+      acc = a_peak;
+      v = v1 + a_peak * tb;
+      s = s1 + v1 * tb + 0.5 * a_peak * tb * tb;
+      return;
+    }
+    const double tc = std::min(tau - t1 - t2, t1);
+    acc = a_peak - j * tc;
+    v = v2 + a_peak * tc - 0.5 * j * tc * tc;
+    s = s2 + v2 * tc + 0.5 * a_peak * tc * tc - j * tc * tc * tc / 6.0;
+  }
+};
+
 /// Trapezoid: accelerate at `accel` from v_in to v, cruise, decelerate to v_out. An infinite
-/// accel flies the whole leg at v (the speed steps at its ends).
+/// accel flies the whole leg at v (the speed steps at its ends). A finite `jerk` replaces each
+/// ramp by a JerkRamp (speed_profile: jerk_limited).
 struct SpeedProfile {
   double v_m_s = 0.0, v_in_m_s = 0.0, v_out_m_s = 0.0, accel_m_s2 = 0.0;
+  double jerk_m_s3 = std::numeric_limits<double>::infinity();
   double t_acc_s = 0.0, t_cruise_s = 0.0, t_dec_s = 0.0;
   double d_acc_m = 0.0, d_cruise_m = 0.0;
+  JerkRamp up, down;  ///< jerk-limited ramps (finite jerk only)
 
   double duration() const { return t_acc_s + t_cruise_s + t_dec_s; }
 
   /// Distance, speed and tangential acceleration at local time tau in [0, duration()].
   void at(double tau, double length_m, double& s, double& sd, double& sdd) const {
-    if (tau < t_acc_s) {
+    if (!std::isinf(jerk_m_s3)) {
+      atJerkLimited(tau, s, sd, sdd);
+    } else if (tau < t_acc_s) {
       s = v_in_m_s * tau + 0.5 * accel_m_s2 * tau * tau;
       sd = v_in_m_s + accel_m_s2 * tau;
       sdd = accel_m_s2;
@@ -83,6 +131,27 @@ struct SpeedProfile {
     }
     s = std::clamp(s, 0.0, length_m);
   }
+
+ private:
+  void atJerkLimited(double tau, double& s, double& sd, double& sdd) const {
+    double rs = 0.0, rv = 0.0, ra = 0.0;
+    if (tau < t_acc_s) {
+      up.at(tau, rs, rv, ra);
+      s = v_in_m_s * tau + rs;
+      sd = v_in_m_s + rv;
+      sdd = ra;
+    } else if (tau < t_acc_s + t_cruise_s || t_dec_s <= 0.0) {
+      s = d_acc_m + v_m_s * (tau - t_acc_s);
+      sd = v_m_s;
+      sdd = 0.0;
+    } else {
+      const double td = std::min(tau - t_acc_s - t_cruise_s, t_dec_s);
+      down.at(td, rs, rv, ra);
+      s = d_acc_m + d_cruise_m + v_m_s * td - rs;
+      sd = v_m_s - rv;
+      sdd = -ra;
+    }
+  }
 };
 
 /// A hold (hover) or a leg, placed in time.
@@ -97,6 +166,7 @@ struct Piece {
   LegGeometry geometry;
   SpeedProfile profile;
   double accel_m_s2 = kDefaultAccelLimit_m_s2;
+  double jerk_m_s3 = std::numeric_limits<double>::infinity();  ///< finite: jerk-limited ramps
 
   ReferenceSample at(double tau) const {
     ReferenceSample r;
@@ -204,7 +274,8 @@ class FunctionTrajectory final : public Trajectory {
 
 class SequenceBuilder {
  public:
-  explicit SequenceBuilder(double accel_limit_m_s2) : default_accel_(accel_limit_m_s2) {}
+  SequenceBuilder(double accel_limit_m_s2, const SpeedProfileOptions& profile)
+      : default_accel_(accel_limit_m_s2), default_profile_(profile) {}
 
   void add(std::size_t index, const TrajectoryElement& e) {
     index_ = index;
@@ -212,6 +283,14 @@ class SequenceBuilder {
     names_.push_back(name_);
     accel_ = e.accel_limit_m_s2.value_or(default_accel_);
     if (!(accel_ > 0.0)) fail("accel_limit_m_s2", "must be positive", fmt(accel_));
+    const SpeedProfileKind kind = e.speed_profile.value_or(default_profile_.kind);
+    jerk_ = std::numeric_limits<double>::infinity();
+    if (kind == SpeedProfileKind::kStep) accel_ = std::numeric_limits<double>::infinity();
+    if (kind == SpeedProfileKind::kJerkLimited) {
+      jerk_ = e.jerk_limit_m_s3.value_or(default_profile_.jerk_limit_m_s3);
+      if (!(jerk_ > 0.0) || !std::isfinite(jerk_)) fail("jerk_limit_m_s3", "must be positive and finite", fmt(jerk_));
+      if (std::isinf(accel_)) fail("accel_limit_m_s2", "must be finite with speed_profile jerk_limited", fmt(accel_));
+    }
     if (e.yaw_rad) {
       if (!std::isfinite(*e.yaw_rad)) fail("yaw_deg", "must be a finite number", fmt(*e.yaw_rad));
       yaw_ = *e.yaw_rad;
@@ -269,6 +348,7 @@ class SequenceBuilder {
     p.label = label;
     p.yaw_rad = yaw_;
     p.accel_m_s2 = accel_;
+    p.jerk_m_s3 = jerk_;
     return p;
   }
 
@@ -401,8 +481,17 @@ class SequenceBuilder {
         const bool prev_moving = k > 0 && pieces_[k - 1].moving;
         const bool next_moving = k + 1 < pieces_.size() && pieces_[k + 1].moving;
         f.accel_m_s2 = a;
+        f.jerk_m_s3 = p.jerk_m_s3;
         if (std::isinf(a)) {
           f.v_in_m_s = f.v_out_m_s = v;
+        } else if (!std::isinf(p.jerk_m_s3)) {
+          f.v_in_m_s = prev_moving ? std::min(v, pieces_[k - 1].profile.v_m_s) : 0.0;
+          f.v_out_m_s = next_moving ? std::min(v, pieces_[k + 1].profile.v_m_s) : 0.0;
+          if (v > f.v_in_m_s) f.up = JerkRamp(v - f.v_in_m_s, a, p.jerk_m_s3);
+          if (v > f.v_out_m_s) f.down = JerkRamp(v - f.v_out_m_s, a, p.jerk_m_s3);
+          f.t_acc_s = v > f.v_in_m_s ? f.up.duration() : 0.0;
+          f.t_dec_s = v > f.v_out_m_s ? f.down.duration() : 0.0;
+          f.d_acc_m = 0.5 * (v + f.v_in_m_s) * f.t_acc_s;
         } else {
           f.v_in_m_s = prev_moving ? std::min(v, pieces_[k - 1].profile.v_m_s) : 0.0;
           f.v_out_m_s = next_moving ? std::min(v, pieces_[k + 1].profile.v_m_s) : 0.0;
@@ -410,7 +499,9 @@ class SequenceBuilder {
           f.t_dec_s = (v - f.v_out_m_s) / a;
           f.d_acc_m = (v * v - f.v_in_m_s * f.v_in_m_s) / (2.0 * a);
         }
-        const double d_dec = std::isinf(a) ? 0.0 : (v * v - f.v_out_m_s * f.v_out_m_s) / (2.0 * a);
+        const double d_dec = std::isinf(a)                ? 0.0
+                             : !std::isinf(p.jerk_m_s3) ? 0.5 * (v + f.v_out_m_s) * f.t_dec_s
+                                                        : (v * v - f.v_out_m_s * f.v_out_m_s) / (2.0 * a);
         const double length = p.geometry.length_m;
         if (f.d_acc_m + d_dec > length * (1.0 + 1e-12)) {
           const double need = (2.0 * v * v - f.v_in_m_s * f.v_in_m_s - f.v_out_m_s * f.v_out_m_s) / (2.0 * length);
@@ -458,12 +549,28 @@ class SequenceBuilder {
   std::size_t index_ = 0;                  ///< element being added
   std::string name_;
   double accel_ = kDefaultAccelLimit_m_s2;
+  double jerk_ = std::numeric_limits<double>::infinity();
+  SpeedProfileOptions default_profile_;
   double yaw_ = 0.0;
 };
 
 // ---- YAML -----------------------------------------------------------------------------------
 
 const std::vector<std::string> kElementKinds{"hover", "line", "polyline", "zigzag", "circle"};
+const std::vector<std::string> kSpeedProfiles{"trapezoid", "step", "jerk_limited"};
+
+SpeedProfileKind parseSpeedProfile(const std::string& name) {
+  return name == "step" ? SpeedProfileKind::kStep
+                        : name == "jerk_limited" ? SpeedProfileKind::kJerkLimited : SpeedProfileKind::kTrapezoid;
+}
+
+/// Sequence-level (or single-element) speed_profile and jerk_limit_m_s3.
+SpeedProfileOptions readProfileOptions(ConfigMap& m) {
+  SpeedProfileOptions o;
+  o.kind = parseSpeedProfile(m.choice("speed_profile", kSpeedProfiles, "trapezoid"));
+  o.jerk_limit_m_s3 = m.positive("jerk_limit_m_s3", o.jerk_limit_m_s3);
+  return o;
+}
 
 /// A list of [x, y, z] points.
 std::vector<Eigen::Vector3d> points(ConfigMap& m, const std::string& key, std::size_t min_size) {
@@ -501,6 +608,8 @@ TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_seq
   e.name = m.string("name", "");
   if (m.has("yaw_deg")) e.yaw_rad = kDegToRad * m.number("yaw_deg");
   if (m.has("accel_limit_m_s2")) e.accel_limit_m_s2 = m.positive("accel_limit_m_s2");
+  if (m.has("speed_profile")) e.speed_profile = parseSpeedProfile(m.choice("speed_profile", kSpeedProfiles));
+  if (m.has("jerk_limit_m_s3")) e.jerk_limit_m_s3 = m.positive("jerk_limit_m_s3");
   auto startPoint = [&](const std::string& key) {
     return in_sequence ? optionalVec3(m, key) : std::optional<Eigen::Vector3d>(m.vec3(key));
   };
@@ -572,9 +681,9 @@ TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_seq
 
 /// makeSequence, with its errors located at the element (or the key) they concern.
 std::unique_ptr<Trajectory> build(const std::vector<TrajectoryElement>& elements, double accel,
-                                  std::vector<ConfigMap*> maps) {
+                                  const SpeedProfileOptions& profile, std::vector<ConfigMap*> maps) {
   try {
-    return makeSequence(elements, accel);
+    return makeSequence(elements, accel, profile);
   } catch (const TrajectoryError& e) {
     const ConfigMap& at = *maps.at(e.element());
     if (!e.key().empty() && at.has(e.key())) at.fail(e.key(), e.reason(), e.got());
@@ -594,9 +703,10 @@ TrajectoryError::TrajectoryError(std::size_t element, std::string key, const std
       reason_(what),
       got_(std::move(got)) {}
 
-std::unique_ptr<Trajectory> makeSequence(const std::vector<TrajectoryElement>& elements, double accel_limit_m_s2) {
+std::unique_ptr<Trajectory> makeSequence(const std::vector<TrajectoryElement>& elements, double accel_limit_m_s2,
+                                         const SpeedProfileOptions& profile) {
   if (elements.empty()) throw TrajectoryError(0, "elements", "a trajectory needs at least one element", "none");
-  SequenceBuilder b(accel_limit_m_s2);
+  SequenceBuilder b(accel_limit_m_s2, profile);
   for (std::size_t i = 0; i < elements.size(); ++i) b.add(i, elements[i]);
   return b.finish();
 }
@@ -610,9 +720,10 @@ std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m) {
     if (e.name.empty()) e.name = kind;
     const double accel = e.accel_limit_m_s2.value_or(kDefaultAccelLimit_m_s2);
     m.finish();
-    return build({e}, accel, {&m});
+    return build({e}, accel, SpeedProfileOptions{}, {&m});
   }
   const double accel = m.positive("accel_limit_m_s2", kDefaultAccelLimit_m_s2);
+  const SpeedProfileOptions profile = readProfileOptions(m);
   std::vector<ConfigMap> items = m.mapList("elements", 1);
   m.finish();
   std::vector<TrajectoryElement> elements;
@@ -622,7 +733,7 @@ std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m) {
     item.finish();
     maps.push_back(&item);
   }
-  return build(elements, accel, maps);
+  return build(elements, accel, profile, maps);
 }
 
 std::unique_ptr<Trajectory> makeHover(const Eigen::Vector3d& p_W, double duration_s, double yaw_rad) {

@@ -67,7 +67,7 @@ std::string metricsJson(const RunRecord& r) {
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const SegmentMetrics& s = r.metrics[i];
     o << "    {\"segment\": " << jsonString(s.segment);
-    for (const auto& d : metricDefinitions()) {
+    for (const auto& d : reportedMetricDefinitions()) {
       const double v = metricValue(s.m, d.name);
       o << ", " << jsonString(d.name) << ": " << (std::isfinite(v) ? formatNumber(v) : "null");
     }
@@ -208,7 +208,7 @@ std::string tidyCsv(const std::vector<RunRecord>& records, const std::string& sw
   out += "status,segment,metric,value\n";
   for (const auto& r : records) {
     for (const auto& s : r.metrics) {
-      for (const auto& d : metricDefinitions()) {
+      for (const auto& d : reportedMetricDefinitions()) {
         out += csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + ",";
         if (!sweep_key.empty()) out += csvField(r.sweep_value) + ",";
         out += std::string(toString(r.status)) + "," + csvField(s.segment) + "," + d.name + "," +

@@ -46,6 +46,11 @@ double gridAccel(const Eigen::Vector3d& v_lo, const Eigen::Vector3d& v_hi, std::
   return (v_hi - v_lo).norm() * rate_hz / static_cast<double>(steps);
 }
 
+/// ||v_hi| - |v_lo|| / ((hi - lo) / rate): the grid tangential acceleration (m/s^2).
+double gridTangential(const Eigen::Vector3d& v_lo, const Eigen::Vector3d& v_hi, std::size_t steps, double rate_hz) {
+  return std::abs(v_hi.norm() - v_lo.norm()) * rate_hz / static_cast<double>(steps);
+}
+
 /// Number of grid points t_first + j / rate up to t_last; the 1e-9 of a grid step keeps the last
 /// sample when the span is a whole number of steps.
 std::size_t gridSize(double t_first_s, double t_last_s, double rate_hz) {
@@ -78,7 +83,7 @@ struct Grid {
   std::vector<double> t_s;                 ///< grid times t_0 + j / rate (s)
   std::vector<Eigen::Vector3d> e_W;        ///< p - p_ref (m)
   std::vector<double> contour_m;           ///< distance to the path (m), NaN without a path
-  std::vector<double> speed_m_s, accel_m_s2, tilt_deg;
+  std::vector<double> speed_m_s, accel_m_s2, tangential_m_s2, tilt_deg;
 };
 
 /// Number of leading samples whose time and values are all finite.
@@ -159,11 +164,13 @@ Grid resample(const FlightSamples& f, std::size_t n, const std::vector<Eigen::Ve
   // Acceleration: central difference of the grid velocity over 2 / rate, the mean of dv/dt over
   // [t - h, t + h]; one-sided over h at the two ends. NaN with a single grid point.
   g.accel_m_s2.assign(n_grid, kNaN);
+  g.tangential_m_s2.assign(n_grid, kNaN);
   if (n_grid >= 2) {
     for (std::size_t j = 0; j < n_grid; ++j) {
       const std::size_t lo = j == 0 ? 0 : j - 1;
       const std::size_t hi = j + 1 < n_grid ? j + 1 : j;
       g.accel_m_s2[j] = gridAccel(v_W[lo], v_W[hi], hi - lo, rate_hz);
+      g.tangential_m_s2[j] = gridTangential(v_W[lo], v_W[hi], hi - lo, rate_hz);
     }
   }
   return g;
@@ -172,8 +179,9 @@ Grid resample(const FlightSamples& f, std::size_t n, const std::vector<Eigen::Ve
 Metrics emptyMetrics(double duration_s) {
   Metrics m;
   m.euclidean_m = m.rmse_m = m.mae_m = m.std_m = kNaN;
+  m.mae_axis_m = Eigen::Vector3d::Constant(kNaN);
   m.contour_m = m.max_deviation_m = kNaN;
-  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tilt_deg = kNaN;
+  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tangential_accel_m_s2 = m.max_tilt_deg = kNaN;
   m.duration_s = duration_s;
   m.samples = 0;
   return m;
@@ -184,14 +192,17 @@ Metrics metricsOver(const Grid& g, std::size_t j0, std::size_t j1, double durati
   if (j1 <= j0) return emptyMetrics(duration_s);
   const double count = static_cast<double>(j1 - j0);
   double sum_norm = 0.0, sum_sq = 0.0, sum_l1 = 0.0, sum_contour = 0.0;
+  Eigen::Vector3d sum_abs = Eigen::Vector3d::Zero();
   Metrics m;
   m.max_deviation_m = -kInf;
-  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tilt_deg = -kInf;
+  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tangential_accel_m_s2 = m.max_tilt_deg = -kInf;
   for (std::size_t j = j0; j < j1; ++j) {
     const Eigen::Vector3d& e = g.e_W[j];
     sum_norm += e.norm();
     sum_sq += e.squaredNorm();
     sum_l1 += e.lpNorm<1>();
+    sum_abs += e.cwiseAbs();
+    m.max_tangential_accel_m_s2 = std::max(m.max_tangential_accel_m_s2, g.tangential_m_s2[j]);
     sum_contour += g.contour_m[j];
     m.max_deviation_m = std::max(m.max_deviation_m, g.contour_m[j]);
     m.max_speed_m_s = std::max(m.max_speed_m_s, g.speed_m_s[j]);
@@ -201,6 +212,7 @@ Metrics metricsOver(const Grid& g, std::size_t j0, std::size_t j1, double durati
   m.euclidean_m = sum_norm / count;
   m.rmse_m = std::sqrt(sum_sq / count);
   m.mae_m = sum_l1 / count;
+  m.mae_axis_m = sum_abs / count;
   // Population standard deviation by Welford's update (one pass, so that OnlineMetrics can do
   // the same; a constant error gives exactly 0).
   double mean = 0.0, m2 = 0.0;
@@ -209,7 +221,7 @@ Metrics metricsOver(const Grid& g, std::size_t j0, std::size_t j1, double durati
   m.contour_m = sum_contour / count;
   // std::max keeps its first argument against NaN: restore NaN where there is no path/accel.
   if (std::isnan(m.contour_m)) m.max_deviation_m = kNaN;
-  if (std::isnan(g.accel_m_s2[j0])) m.max_accel_m_s2 = kNaN;
+  if (std::isnan(g.accel_m_s2[j0])) m.max_accel_m_s2 = m.max_tangential_accel_m_s2 = kNaN;
   m.duration_s = duration_s;
   m.samples = j1 - j0;
   return m;
@@ -366,7 +378,8 @@ void OnlineMetrics::emitGridPoint(const Sample& a, const Sample& b, double t_que
   // The pending point's acceleration: central difference, one-sided at the start of the run.
   if (has_pending_) {
     const Eigen::Vector3d& v_lo = has_before_ ? before_v_W_ : pending_v_W_;
-    fold(pending_, gridAccel(v_lo, v_W, has_before_ ? 2 : 1, rate_hz_));
+    const std::size_t steps = has_before_ ? 2 : 1;
+    fold(pending_, {gridAccel(v_lo, v_W, steps, rate_hz_), gridTangential(v_lo, v_W, steps, rate_hz_)});
     before_v_W_ = pending_v_W_;
     has_before_ = true;
   }
@@ -375,10 +388,11 @@ void OnlineMetrics::emitGridPoint(const Sample& a, const Sample& b, double t_que
   has_pending_ = true;
 }
 
-void OnlineMetrics::fold(const GridPoint& g, double accel_m_s2) {
+void OnlineMetrics::fold(const GridPoint& g, const GridAccel& ga) {
+  const double accel_m_s2 = ga.accel_m_s2;
   auto take = [&](Accumulator& a) {
     if (a.count == 0) {
-      a.max_contour = a.max_speed = a.max_accel = a.max_tilt = -kInf;
+      a.max_contour = a.max_speed = a.max_accel = a.max_tilt = a.max_tangential = -kInf;
       a.first_accel_nan = std::isnan(accel_m_s2);
     }
     ++a.count;
@@ -386,6 +400,8 @@ void OnlineMetrics::fold(const GridPoint& g, double accel_m_s2) {
     a.sum_norm += norm;
     a.sum_sq += g.e_W.squaredNorm();
     a.sum_l1 += g.e_W.lpNorm<1>();
+    a.sum_abs += g.e_W.cwiseAbs();
+    a.max_tangential = std::max(a.max_tangential, ga.tangential_m_s2);
     a.sum_contour += g.contour_m;
     a.max_contour = std::max(a.max_contour, g.contour_m);
     a.max_speed = std::max(a.max_speed, g.speed_m_s);
@@ -406,7 +422,9 @@ void OnlineMetrics::finish() {
   const std::size_t n_grid = gridSize(t_first_s_, last_.t_s, rate_hz_);
   while (next_j_ < n_grid) emitGridPoint(last_, last_, last_.t_s);
   if (has_pending_) {
-    fold(pending_, has_before_ ? gridAccel(before_v_W_, pending_v_W_, 1, rate_hz_) : kNaN);
+    fold(pending_, has_before_ ? GridAccel{gridAccel(before_v_W_, pending_v_W_, 1, rate_hz_),
+                                           gridTangential(before_v_W_, pending_v_W_, 1, rate_hz_)}
+                               : GridAccel{kNaN, kNaN});
     has_pending_ = false;
   }
 }
@@ -421,11 +439,13 @@ std::vector<SegmentMetrics> OnlineMetrics::result() const {
     m.euclidean_m = a.sum_norm / count;
     m.rmse_m = std::sqrt(a.sum_sq / count);
     m.mae_m = a.sum_l1 / count;
+    m.mae_axis_m = a.sum_abs / count;
     m.std_m = std::sqrt(a.m2_norm / count);
     m.contour_m = a.sum_contour / count;
     m.max_deviation_m = std::isnan(m.contour_m) ? kNaN : a.max_contour;
     m.max_speed_m_s = a.max_speed;
     m.max_accel_m_s2 = a.first_accel_nan ? kNaN : a.max_accel;
+    m.max_tangential_accel_m_s2 = a.first_accel_nan ? kNaN : a.max_tangential;
     m.max_tilt_deg = a.max_tilt;
     m.duration_s = duration_s;
     m.samples = a.count;
@@ -457,14 +477,65 @@ const std::vector<MetricDefinition>& metricDefinitions() {
       {"max_tilt_deg", "deg", "maximum over t of the angle between z_B and z_W"},
       {"duration", "s", "flown time inside the segment"},
       {"samples", "", "number of fixed-rate samples in the segment"},
+      {"mae_x", "m", "mean over t of |e_x| (time-indexed)"},
+      {"mae_y", "m", "mean over t of |e_y| (time-indexed)"},
+      {"mae_z", "m", "mean over t of |e_z| (time-indexed)"},
+      {"max_tangential_accel", "m/s^2",
+       "maximum over t of |d|v|/dt|, the same central difference applied to the speed |v| (no turn acceleration)"},
   };
   return defs;
 }
+
+const std::vector<MetricDefinition>& estimateMetricDefinitions() {
+  static const std::vector<MetricDefinition> defs = [] {
+    std::vector<MetricDefinition> out;
+    for (const char* name : {"euclidean", "rmse", "mae", "std", "contour", "max_deviation", "mae_x", "mae_y", "mae_z"}) {
+      for (const MetricDefinition& d : metricDefinitions()) {
+        if (d.name == name) out.push_back({"est_" + d.name, d.unit, d.definition + ", with the estimate the controller saw as p"});
+      }
+    }
+    return out;
+  }();
+  return defs;
+}
+
+const std::vector<MetricDefinition>& reportedMetricDefinitions() {
+  static const std::vector<MetricDefinition> defs = [] {
+    std::vector<MetricDefinition> out = metricDefinitions();
+    for (const MetricDefinition& d : estimateMetricDefinitions()) out.push_back(d);
+    return out;
+  }();
+  return defs;
+}
+
+void setEstimateErrors(Metrics& truth, const Metrics& e) {
+  truth.est.euclidean_m = e.euclidean_m;
+  truth.est.rmse_m = e.rmse_m;
+  truth.est.mae_m = e.mae_m;
+  truth.est.std_m = e.std_m;
+  truth.est.contour_m = e.contour_m;
+  truth.est.max_deviation_m = e.max_deviation_m;
+  truth.est.mae_axis_m = e.mae_axis_m;
+}
+
 
 double metricValue(const Metrics& m, const std::string& name) {
   if (name == "euclidean") return m.euclidean_m;
   if (name == "rmse") return m.rmse_m;
   if (name == "mae") return m.mae_m;
+  if (name == "mae_x") return m.mae_axis_m.x();
+  if (name == "mae_y") return m.mae_axis_m.y();
+  if (name == "mae_z") return m.mae_axis_m.z();
+  if (name == "max_tangential_accel") return m.max_tangential_accel_m_s2;
+  if (name == "est_euclidean") return m.est.euclidean_m;
+  if (name == "est_rmse") return m.est.rmse_m;
+  if (name == "est_mae") return m.est.mae_m;
+  if (name == "est_mae_x") return m.est.mae_axis_m.x();
+  if (name == "est_mae_y") return m.est.mae_axis_m.y();
+  if (name == "est_mae_z") return m.est.mae_axis_m.z();
+  if (name == "est_std") return m.est.std_m;
+  if (name == "est_contour") return m.est.contour_m;
+  if (name == "est_max_deviation") return m.est.max_deviation_m;
   if (name == "std") return m.std_m;
   if (name == "contour") return m.contour_m;
   if (name == "max_deviation") return m.max_deviation_m;
@@ -475,7 +546,7 @@ double metricValue(const Metrics& m, const std::string& name) {
   if (name == "samples") return static_cast<double>(m.samples);
   std::ostringstream msg;
   msg << "metricValue: unknown metric '" << name << "', expected one of";
-  for (const MetricDefinition& d : metricDefinitions()) msg << ' ' << d.name;
+  for (const MetricDefinition& d : reportedMetricDefinitions()) msg << ' ' << d.name;
   throw std::invalid_argument(msg.str());
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "y6sim/control/controller_model.hpp"
+#include "y6sim/control/derivative_filter.hpp"
 #include "y6sim/control/inner_loop.hpp"
 #include "y6sim/model/mixer.hpp"
 #include "y6sim/model/propagator.hpp"
@@ -53,10 +55,13 @@ long wholeHz(double hz, const char* what) {
   return n;
 }
 
-ControllerContext contextFor(const SimulationSetup& s, const Mixer& mixer) {
-  const VehicleParams& vp = s.vehicle;
+/// The controller's context from the vehicle it believes in (the model vehicle, the truth by
+/// default) and that vehicle's mixer. A hover-thrust estimate sets the mass the thrust is
+/// computed with (hover thrust / g).
+ControllerContext contextFor(const SimulationSetup& s, const VehicleParams& vp, const ControllerModel& model,
+                             const Mixer& mixer) {
   ControllerContext ctx;
-  ctx.mass_kg = vp.mass_kg;
+  ctx.mass_kg = model.hover_thrust_N ? *model.hover_thrust_N / vp.gravity_m_s2 : vp.mass_kg;
   ctx.gravity_m_s2 = vp.gravity_m_s2;
   ctx.inertia_kg_m2 = vp.inertia_kg_m2;
   ctx.geometry = mixer.geometry();
@@ -95,7 +100,9 @@ class ClosedLoop {
   const SimulationSetup& s_;
   const VehicleParams& vp_;
   const RotorGeometry geometry_;
-  const Mixer mixer_;
+  const ControllerModel model_;   ///< what the controller believes (nominal vehicle by default)
+  const VehicleParams model_vp_;  ///< the vehicle of that belief: the controller's mixer and context
+  const Mixer model_mixer_;
   const Trajectory& traj_;
   const ControllerContext ctx_;
   std::unique_ptr<Controller> controller_;
@@ -123,9 +130,12 @@ class ClosedLoop {
   Eigen::Vector3d last_fix_ = Eigen::Vector3d::Constant(std::nan(""));
   Eigen::Vector3d last_fix_error_ = Eigen::Vector3d::Constant(std::nan(""));
   double tilt_deg_ = 0.0;
+  // Feed-forward `differentiated`: filtered derivatives of the position setpoint and of that
+  DerivativeFilter<3> ff_v_, ff_a_;
   std::vector<Column> columns_;
   std::vector<double> internals_;
   std::optional<OnlineMetrics> metrics_;
+  std::optional<OnlineMetrics> est_metrics_;  ///< the same metrics with the estimate as p (est_ keys)
   RunResult r_;
 };
 
@@ -133,11 +143,13 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
     : s_(s),
       vp_(s.vehicle),
       geometry_(makeGeometry(s.vehicle)),
-      mixer_(s.vehicle),
+      model_(s.controller.model.value_or(nominalControllerModel(s.vehicle))),
+      model_vp_(modelVehicle(s.vehicle, model_)),
+      model_mixer_(model_vp_),
       traj_(*s.trajectory),
-      ctx_(contextFor(s, mixer_)),
+      ctx_(contextFor(s, model_vp_, model_, model_mixer_)),
       controller_(s.controller.make(ctx_)),
-      inner_(s.inner_loop, mixer_),
+      inner_(s.inner_loop, model_mixer_),
       // Each noise model has its own stream: the block's `seed` if given, else derived from the
       // scenario seed, so the same seed gives every controller the same wind and sensor noise.
       wind_(s.wind, s.wind.seed.value_or(deriveSeed(s.seed, "wind"))),
@@ -147,7 +159,9 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
       position_hz_(wholeHz(s.rates.position_hz, "rates.position_hz")),
       dt_in_(1.0 / s.rates.inner_hz),
       n_ticks_(std::lround((s.duration_s >= 0.0 ? s.duration_s : s.trajectory->duration_s()) * s.rates.inner_hz)),
-      log_every_(s.rates.log_hz > 0.0 ? std::max(1L, std::lround(s.rates.inner_hz / s.rates.log_hz)) : 0) {
+      log_every_(s.rates.log_hz > 0.0 ? std::max(1L, std::lround(s.rates.inner_hz / s.rates.log_hz)) : 0),
+      ff_v_(s.controller.setpoint.cutoff_hz),
+      ff_a_(s.controller.setpoint.cutoff_hz) {
   const ReferenceSample ref0 = traj_.sample(0.0);
   x_ = hoverState(vp_, ref0.p_W, ref0.yaw_rad);
   cmd_ = trimRotorSpeeds(vp_);
@@ -168,6 +182,7 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
   if (s.metrics) {
     std::vector<MetricSegment> segments;
     for (const auto& seg : s.metrics->segments) segments.push_back({seg.name, seg.t_start_s, seg.t_end_s});
+    est_metrics_.emplace(segments, s.metrics->path_polyline, s.metrics->sample_rate_hz);
     metrics_.emplace(std::move(segments), s.metrics->path_polyline, s.metrics->sample_rate_hz);
   }
   if (s.record_truth) {
@@ -189,7 +204,11 @@ RunResult ClosedLoop::run() {
     if (k_ == n_ticks_ || !integrate()) break;
   }
   r_.integrator_stats = truth_->stats();
-  if (metrics_) r_.metrics = metrics_->result();
+  if (metrics_) {
+    r_.metrics = metrics_->result();
+    const std::vector<SegmentMetrics> est = est_metrics_->result();
+    for (std::size_t i = 0; i < r_.metrics.size(); ++i) setEstimateErrors(r_.metrics[i].m, est[i].m);
+  }
   return std::move(r_);
 }
 
@@ -227,6 +246,8 @@ bool ClosedLoop::endReached() {
   // 1e-9 s: the start time is a tick time up to the rounding of k / inner_hz.
   if (metrics_ && t_ >= s_.metrics->start_s - 1e-9) {
     metrics_->add(t_, x_.segment<3>(sx::kP), ref_.p_W, x_.segment<3>(sx::kV), tilt_deg_);
+    const EstimatedState& est = estimator_.state();
+    est_metrics_->add(t_, est.p_W, ref_.p_W, est.v_W, tilt_deg_);
   }
   if (s_.record_truth) {
     r_.t_s.push_back(t_);
@@ -271,13 +292,24 @@ void ClosedLoop::controllerStep() {
   in.q_WB = est.q_WB;
   in.omega_B = est.omega_B;
   in.p_ref_W = ref_.p_W;
-  in.v_ref_W = ref_.v_W;
-  in.a_ref_W = ref_.a_W;
+  switch (s_.controller.setpoint.feedforward) {
+    case Feedforward::kReference:
+      in.v_ref_W = ref_.v_W;
+      in.a_ref_W = ref_.a_W;
+      break;
+    case Feedforward::kNone: break;  // v_ref = a_ref = 0
+    case Feedforward::kDifferentiated:
+      in.v_ref_W = ff_v_.update(ref_.p_W, dt);
+      in.a_ref_W = ff_a_.update(in.v_ref_W, dt);
+      break;
+  }
   in.yaw_ref_rad = ref_.yaw_rad;
   const auto t0 = std::chrono::steady_clock::now();
   out_ = controller_->update(in, dt);
   if (s_.controller.level == ControlLevel::kAcceleration) {
-    mapped_ = accelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, controller_->mappingLimits());
+    mapped_ = model_.mapping == AttitudeMapping::kAuthors
+                  ? authorsAccelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, model_)
+                  : accelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, controller_->mappingLimits());
     controller_->mapped(mapped_);
   }
   r_.controller_wall_ns += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();

@@ -7,7 +7,10 @@
 //   h_i    = v_i . x  (linear, i = 1..N2)        hbar_i = h_i / sum_j h_j
 //   u_ANN  = sum_i hbar_i w_i
 //   w_i   += dt * (-alpha hbar_i / (hbar . hbar) sign(u_PD)),   w_i clipped to [-B_w, B_w]
-//   alpha += dt * (gamma |u_PD| - nu gamma alpha),              alpha clipped to [0, alpha_max]
+//   alpha += dt * gamma (k |u_PD| - nu alpha),                  alpha clipped to [0, alpha_max]
+// with k = alpha_rate_factor (1; the authors' code has 2) and dt the real interval
+// (time_base: continuous) or the fixed dt_s of every update (time_base: per_update, the authors'
+// convention: 1 ms per call at about 30 calls per second).
 // Order within a step (explicit Euler of the continuous law, zero-order hold): the output is
 // computed from the weights and alpha of the start of the step, then weights and alpha advance
 // with that step's u_PD and hbar. So u_ANN(t_k) never depends on u_PD(t_k), and
@@ -53,7 +56,18 @@ struct AnnAdaptiveHidden {
   double eps = 1e-4;      ///< eps_v in |g|^2 + eps_v ((m/s^2)^2), > 0
 };
 
+/// Which step length the learning law integrates with (docs/ann.md, "Time base").
+enum class AnnTimeBase {
+  kContinuous,  ///< the real interval between controller updates (the continuous-time law)
+  kPerUpdate,   ///< a fixed dt_s per update, whatever the real interval (the authors' code: 1 ms)
+};
+
 struct AnnParams {
+  // Time base
+  AnnTimeBase time_base = AnnTimeBase::kContinuous;
+  double dt_s = 1e-3;             ///< per_update: the step of every update (s)
+  double alpha_rate_factor = 1.0;  ///< k in dalpha/dt = k gamma |u_PD| - ...; the authors' code has 2
+  bool freeze_on_saturation = false;  ///< no learning at updates whose mapping saturated (tilt or thrust)
   // Structure
   int hidden_neurons = 3;  ///< N2, 1..5000
   /// Hidden weights v_i = (v_i1 on e/e_s, v_i2 on de/dt/de_s), dimensionless. Empty: every
@@ -87,8 +101,9 @@ class AnnAxis final {
   /// so the x, y and z axes of one controller can share one AnnParams and still differ.
   explicit AnnAxis(const AnnParams& p, std::string_view stream = {});
 
-  /// One controller step; returns u_ANN (m/s^2). Never throws, never allocates.
-  double update(double u_pd, double e, double de_dt, double dt);
+  /// One controller step; returns u_ANN (m/s^2). With `learn` false the output is computed but
+  /// the weights and alpha stay (freeze_on_saturation). Never throws, never allocates.
+  double update(double u_pd, double e, double de_dt, double dt, bool learn = true);
 
   /// Back to the initial weights, hidden weights and alpha_0, with the held output 0.
   void reset();

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "y6sim/control/controller.hpp"
+#include "y6sim/control/controller_model.hpp"
 #include "y6sim/control/inner_loop.hpp"
 
 namespace y6sim {
@@ -32,6 +33,8 @@ struct ControllerDefinition {
   ControlLevel level = ControlLevel::kAcceleration;
   ControlRate rate = ControlRate::kPosition;
   ControllerFactory make;
+  SetpointOptions setpoint;              ///< the feed-forward it sees (controller_model.hpp)
+  std::optional<ControllerModel> model;  ///< the vehicle it assumes; absent: the nominal vehicle
 };
 
 /// One built-in controller.
@@ -43,6 +46,8 @@ struct ControllerSpec {
   ControlLevel level = ControlLevel::kAcceleration;  ///< where its output enters the cascade
   ControlRate rate = ControlRate::kPosition;         ///< when it runs
   bool flies_reference = true;  ///< false: ignores the reference (open_loop); not in default lists
+  /// `feedforward:` when the block does not say (pid_fcu: none, the others: reference).
+  Feedforward default_feedforward = Feedforward::kReference;
   /// Reads the controller's block of the scenario root (absent: its defaults) and returns a
   /// factory holding the config, or nothing when it cannot fly this scenario (open_loop
   /// without commands). ConfigError on bad input.
@@ -69,7 +74,12 @@ struct ControllerSet {
   const ControllerDefinition& get(const std::string& name) const;
 };
 
-/// Reads `inner_loop:` and every registered controller's block of `root` (each optional).
-ControllerSet loadControllerSet(ConfigMap& root);
+/// Reads `inner_loop:`, the top-level `controller_model:` and every registered controller's
+/// block of `root` (each optional). The keys every reference-flying controller's block shares
+/// (`feedforward`, `feedforward_cutoff_hz`, `controller_model`) are read here, before the
+/// controller's own loader. `nominal` is the scenario's vehicle, the fallback of every
+/// controller_model key (null when validating a fragment without a vehicle: the models are then
+/// checked against a placeholder and left absent).
+ControllerSet loadControllerSet(ConfigMap& root, const VehicleParams* nominal = nullptr);
 
 }  // namespace y6sim

@@ -73,6 +73,17 @@ class Trajectory {
 /// profile".
 constexpr double kDefaultAccelLimit_m_s2 = 4.0;
 
+/// How a leg changes speed (docs/trajectories.md): `trapezoid` at the acceleration limit,
+/// `step` instantly (the authors' generator: the leg is flown at its speed from end to end), or
+/// `jerk_limited` (S-curve ramps: the acceleration itself rises and falls at the jerk limit).
+enum class SpeedProfileKind { kTrapezoid, kStep, kJerkLimited };
+
+/// Sequence-level speed profile (an element's own keys override it).
+struct SpeedProfileOptions {
+  SpeedProfileKind kind = SpeedProfileKind::kTrapezoid;
+  double jerk_limit_m_s3 = 20.0;  ///< jerk_limited: |d^3 s / dt^3| limit (m/s^3)
+};
+
 // ---- Element specs (data in; `makeSequence` validates them) --------------------------------
 // A start point that is `std::nullopt` means "where the previous element ended"; the first
 // element of a sequence must give it. A start point that is given inside a sequence must equal
@@ -121,6 +132,8 @@ struct TrajectoryElement {
   std::optional<double> yaw_rad;           ///< constant yaw (rad); absent: the previous element's (0 first)
   std::optional<double> accel_limit_m_s2;  ///< speed-change limit of this element's legs (m/s^2),
                                            ///< > 0 or +infinity (speed steps); absent: the sequence's
+  std::optional<SpeedProfileKind> speed_profile;  ///< absent: the sequence's
+  std::optional<double> jerk_limit_m_s3;          ///< jerk_limited only (m/s^3); absent: the sequence's
 };
 
 /// A spec that makeSequence cannot fly. `element()` is its index, `key()` the YAML key it
@@ -144,7 +157,8 @@ class TrajectoryError : public std::invalid_argument {
 /// value, a gap between elements, or a leg too short for its speed profile (the message names
 /// the leg and the acceleration it would need).
 std::unique_ptr<Trajectory> makeSequence(const std::vector<TrajectoryElement>& elements,
-                                         double accel_limit_m_s2 = kDefaultAccelLimit_m_s2);
+                                         double accel_limit_m_s2 = kDefaultAccelLimit_m_s2,
+                                         const SpeedProfileOptions& profile = {});
 
 /// Reads a `trajectory:` block (the map passed in) and calls `finish()` on it and every element.
 /// `kind:` is hover, line, polyline, zigzag, circle or sequence; keys per kind in

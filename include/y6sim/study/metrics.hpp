@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -53,6 +54,7 @@ struct Metrics {
   double euclidean_m = 0.0;        ///< mean_t |e|_2 (m)
   double rmse_m = 0.0;             ///< sqrt(mean_t |e|_2^2) (m)
   double mae_m = 0.0;              ///< mean_t (|e_x| + |e_y| + |e_z|) (m)
+  Eigen::Vector3d mae_axis_m = Eigen::Vector3d::Zero();  ///< mean_t |e_x|, |e_y|, |e_z| (m)
   double std_m = 0.0;              ///< population standard deviation over t of |e|_2 (m)
   // Path errors
   double contour_m = 0.0;          ///< mean_t distance from p(t) to the whole reference polyline (m)
@@ -60,12 +62,24 @@ struct Metrics {
   // Extremes
   double max_speed_m_s = 0.0;      ///< max_t |v| (m/s)
   double max_accel_m_s2 = 0.0;     ///< max_t |dv/dt|, central difference at the grid rate (m/s^2)
+  double max_tangential_accel_m_s2 = 0.0;  ///< max_t |d|v|/dt|, the same central difference of |v| (m/s^2)
   double max_tilt_deg = 0.0;       ///< max_t tilt (deg)
   // Extent
   double duration_s = 0.0;         ///< flown time inside the segment (s): the overlap of
                                    ///< [t_start, t_end) with the run's sample span; 0 if none
   std::size_t samples = 0;         ///< grid points in the segment
+  /// The error metrics (euclidean .. max_deviation, mae_x/y/z) on the estimate the controller
+  /// saw instead of the truth (`est_` keys); NaN when not measured (setEstimateErrors).
+  struct EstimateErrors {
+    double euclidean_m = std::nan(""), rmse_m = std::nan(""), mae_m = std::nan(""), std_m = std::nan("");
+    double contour_m = std::nan(""), max_deviation_m = std::nan("");
+    Eigen::Vector3d mae_axis_m = Eigen::Vector3d::Constant(std::nan(""));
+  } est;
 };
+
+/// Copies the error metrics of `on_estimate` (metrics computed with the estimate as p) into
+/// `truth.est`.
+void setEstimateErrors(Metrics& truth, const Metrics& on_estimate);
 
 struct SegmentMetrics {
   std::string segment;  ///< "whole" or the segment's name
@@ -116,17 +130,22 @@ class OnlineMetrics {
     Eigen::Vector3d e_W = Eigen::Vector3d::Zero();
     double contour_m = 0.0, speed_m_s = 0.0, tilt_deg = 0.0;
   };
+  /// Both accelerations of one grid point.
+  struct GridAccel {
+    double accel_m_s2 = 0.0, tangential_m_s2 = 0.0;
+  };
   /// Running sums and extremes of one segment (the first is "whole").
   struct Accumulator {
     std::size_t count = 0;
     double sum_norm = 0.0, sum_sq = 0.0, sum_l1 = 0.0, sum_contour = 0.0;
+    Eigen::Vector3d sum_abs = Eigen::Vector3d::Zero();
     double mean_norm = 0.0, m2_norm = 0.0;  ///< Welford's running mean and squared deviations of |e|
-    double max_contour = 0.0, max_speed = 0.0, max_accel = 0.0, max_tilt = 0.0;
+    double max_contour = 0.0, max_speed = 0.0, max_accel = 0.0, max_tilt = 0.0, max_tangential = 0.0;
     bool first_accel_nan = false;           ///< the segment's first point has no acceleration
   };
 
   void emitGridPoint(const Sample& a, const Sample& b, double t_query);
-  void fold(const GridPoint& g, double accel_m_s2);
+  void fold(const GridPoint& g, const GridAccel& a);
   void finish();
 
   std::vector<MetricSegment> segments_;
@@ -153,9 +172,15 @@ struct MetricDefinition {
   std::string definition;  ///< one line
 };
 
-/// All metrics in table order: euclidean, rmse, mae, std, contour, max_deviation, max_speed,
-/// max_accel, max_tilt_deg, duration, samples.
+/// The truth metrics in table order: euclidean, rmse, mae, std, contour, max_deviation,
+/// max_speed, max_accel, max_tilt_deg, duration, samples, mae_x, mae_y, mae_z,
+/// max_tangential_accel (the later ones appended so that older files keep their row order).
 const std::vector<MetricDefinition>& metricDefinitions();
+/// The error metrics on the estimate: est_euclidean, est_rmse, est_mae, est_std, est_contour,
+/// est_max_deviation, est_mae_x, est_mae_y, est_mae_z (Metrics::est).
+const std::vector<MetricDefinition>& estimateMetricDefinitions();
+/// What the run JSONs and compare.csv report: metricDefinitions() then estimateMetricDefinitions().
+const std::vector<MetricDefinition>& reportedMetricDefinitions();
 
 /// The value of the metric with key `name` (samples as a double). Throws std::invalid_argument
 /// naming the key and the valid keys when it is unknown.

@@ -22,6 +22,7 @@ class AnnPd final : public Controller {
       : pd_{Pid(axisGains(c.pd, 0, false)), Pid(axisGains(c.pd, 1, false)), Pid(axisGains(c.pd, 2, false))},
         ann_{AnnAxis(c.ann, "ann_x"), AnnAxis(c.ann, "ann_y"), AnnAxis(c.ann, "ann_z")} {
     limits_.tilt_max_rad = c.pd.tilt_max_deg * kDegToRad;
+    freeze_ = c.ann.freeze_on_saturation;
   }
 
   ControllerOutput update(const ControllerInput& in, double dt) override {
@@ -29,13 +30,15 @@ class AnnPd final : public Controller {
     ControllerOutput out;
     for (int i = 0; i < 3; ++i) {
       u_pd_[i] = pd_[i].update(e[i], de[i], dt, false);
-      u_ann_[i] = ann_[i].update(u_pd_[i], e[i], de[i], dt);
+      u_ann_[i] = ann_[i].update(u_pd_[i], e[i], de[i], dt, !(freeze_ && saturated_));
       out.a_des_W[i] = u_pd_[i] - u_ann_[i];  // eq. (7)
     }
     return out;
   }
 
   AttitudeMappingLimits mappingLimits() const override { return limits_; }
+  /// freeze_on_saturation: the next update does not learn while this one saturated.
+  void mapped(const AttitudeThrustSetpoint& sp) override { saturated_ = sp.tilt_limited || sp.thrust_limited; }
 
   std::vector<std::string> internalNames() const override {
     return {"u_pd_x", "u_pd_y", "u_pd_z", "u_ann_x", "u_ann_y", "u_ann_z", "alpha_x", "alpha_y", "alpha_z"};
@@ -49,6 +52,8 @@ class AnnPd final : public Controller {
   AttitudeMappingLimits limits_;
   Pid pd_[3];
   AnnAxis ann_[3];
+  bool freeze_ = false;      ///< ann.freeze_on_saturation
+  bool saturated_ = false;   ///< the previous update's mapping saturated
   Eigen::Vector3d u_pd_ = Eigen::Vector3d::Zero(), u_ann_ = Eigen::Vector3d::Zero();
 };
 

@@ -1,13 +1,15 @@
 // pid_fcu: the PX4 multicopter position cascade fed with position setpoints only (PX4 offboard
 // position mode, as the paper's PID_FCU; docs/controllers.md, "pid_fcu").
 //
-// v_sp = MPC_XY_P / MPC_Z_P (p_sp - p) [+ v_ref if feed-forward is on], horizontal norm limited
+// v_sp = MPC_XY_P / MPC_Z_P (p_sp - p) + v_ref, horizontal norm limited
 // to MPC_XY_VEL_MAX, vertical to [-MPC_Z_VEL_MAX_DN, MPC_Z_VEL_MAX_UP];
 // a_sp = K_v (v_sp - v) + I - K_d dv/dt (dv/dt differenced and low-passed at MPC_VELD_LP), at the
 // acceleration level (the shared mapping with MPC_TILTMAX_AIR). PX4's anti-windup, from the
 // mapping's result: tracking anti-windup horizontally (the integral is fed
 // v_err - 2/K_v (a_sp - a_produced) while the output saturates), conditional integration
-// vertically, vertical integral bounded by g. Parameter names mirror PX4's.
+// vertically, vertical integral bounded by g. Parameter names mirror PX4's. Its default
+// `feedforward: none` (controller_model.hpp) makes v_ref = 0: position setpoints only, as the
+// paper's PID_FCU; `feedforward: reference` adds the trajectory's velocity.
 #include <algorithm>
 #include <cmath>
 
@@ -35,7 +37,6 @@ struct PidFcuConfig {
   double MPC_Z_VEL_MAX_DN = 1.5;   ///< descent speed setpoint limit (m/s)
   double MPC_TILTMAX_AIR_deg = 45.0;  ///< tilt limit (deg); PX4 default 45
   double MPC_VELD_LP = 5.0;        ///< low-pass cutoff of the velocity derivative (Hz)
-  bool velocity_feedforward = false;  ///< add v_ref to v_sp (off: position setpoints only, as the paper's PID_FCU)
 };
 
 class PidFcu final : public Controller {
@@ -51,7 +52,7 @@ class PidFcu final : public Controller {
   ControllerOutput update(const ControllerInput& in, double dt) override {
     // Position P -> velocity setpoint, limited as PX4 limits it.
     v_sp_ = kp_.cwiseProduct(in.p_ref_W - in.p_W);
-    if (c_.velocity_feedforward) v_sp_ += in.v_ref_W;
+    v_sp_ += in.v_ref_W;  // zero unless feedforward is reference or differentiated
     const double xy = v_sp_.head<2>().norm();
     if (xy > c_.MPC_XY_VEL_MAX) v_sp_.head<2>() *= c_.MPC_XY_VEL_MAX / xy;
     v_sp_.z() = std::clamp(v_sp_.z(), -c_.MPC_Z_VEL_MAX_DN, c_.MPC_Z_VEL_MAX_UP);
@@ -123,7 +124,6 @@ PidFcuConfig loadPidFcu(ConfigMap& m) {
   c.MPC_Z_VEL_MAX_DN = m.positive("MPC_Z_VEL_MAX_DN", c.MPC_Z_VEL_MAX_DN);
   c.MPC_TILTMAX_AIR_deg = m.inRange("MPC_TILTMAX_AIR_deg", 1.0, 89.0, c.MPC_TILTMAX_AIR_deg);
   c.MPC_VELD_LP = m.positive("MPC_VELD_LP", c.MPC_VELD_LP);
-  c.velocity_feedforward = m.boolean("velocity_feedforward", c.velocity_feedforward);
   m.finish();
   return c;
 }
@@ -140,6 +140,7 @@ const ControllerSpec& pid_fcu() {
     s.level = ControlLevel::kAcceleration;
     s.rate = ControlRate::kPosition;
     s.order = 10;
+    s.default_feedforward = Feedforward::kNone;
     s.load = [](ConfigMap& root) -> std::optional<ControllerFactory> {
       ConfigMap m = root.mapOrEmpty("pid_fcu");
       const PidFcuConfig c = loadPidFcu(m);

@@ -1,0 +1,37 @@
+# The authors' pipeline on the circle of Table I (the hidden-neuron sweep), built from their public controller code
+# (GitHub andriyukr/controllers, first upload 2020; docs/controllers.md, "The authors'
+# pipeline"). Everything else, gains included, is circle_5m's (the tuning protocol's).
+# Overrides and the fact behind each:
+#   trajectory.speed_profile: step      their circle mode (src/trajectory.cpp, case 5) advances the
+#                                       angle at the set speed from the first step on: the speed
+#                                       steps from 0 to its value and back
+#   (feedforward kept: reference)       that mode publishes the analytic velocity of the circle
+#   pid_pos/ann_pd controller_model.mapping: authors
+#                                       their Y6 interface (src/safeY6.cpp, attitude mode) turns u
+#                                       into roll/pitch = u / pi rotated by yaw, clipped at 5 pi / 18,
+#                                       and throttle (1 / thrust_multiplier + u_z / 7)
+#                                       (1 / cos roll + 1 / cos pitch - 1); thrust_multiplier's GUI
+#                                       default is 4 (cfg/setSafeY6.cfg); pid_fcu flies PX4's own
+#                                       position mode there, so it keeps the shared mapping
+#   ann_pd.ann.time_base: per_update, dt_s: 0.001
+#                                       their ANN node integrates with a fixed dt = 1/1000 s per call
+#                                       and is called once per odometry message
+#   ann_pd.ann.alpha_rate_factor: 2     their rate law is alpha_d = 2 gamma |u_c|
+#   ann_pd.ann.alpha0: 0.1, gamma: 1.0  their GUI defaults (cfg/setANN.cfg); they only mean
+#                                       something under their time base, hence set together
+include:
+  - ../circle_5m.yaml
+name: authors_circle_5m
+description: circle_5m through the authors' pipeline (speed steps, their Y6 mapping and ANN time base)
+trajectory:
+  speed_profile: step
+pid_pos:
+  controller_model: {mapping: authors}
+ann_pd:
+  controller_model: {mapping: authors}
+  ann:
+    time_base: per_update
+    dt_s: 0.001
+    alpha_rate_factor: 2
+    alpha0: 0.1
+    gamma: 1.0
