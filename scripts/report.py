@@ -183,14 +183,15 @@ def compare_orders(ours, paper, higher):
     return o_ours, o_paper, ("best agrees" if o_ours[0] == o_paper[0] else "disagrees")
 
 
-def reading_tables(mf, values, counts):
+def reading_tables(mf, values, counts, tables=None):
     """Markdown lines of the per-table, per-metric ordering comparison, the notes, the tallies
-    and the relative differences of each pair of controllers the paper flew."""
+    and the relative differences of each pair of controllers the paper flew. `tables`: the
+    manifest's paper tables (default), or the same with other scenarios (authors_tables)."""
     lines = []
     rows = []
     tally = {"full": 0, "best": 0, "total": 0}
     pairs = []
-    for table in mf.tables:
+    for table in (mf.tables if tables is None else tables):
         scen, title = table["scenario"], table["title"]
         present = scenario_controllers(mf, counts, scen)
         if not present:
@@ -303,24 +304,30 @@ def reading_max_deviation(mf, values, counts):
     return out
 
 
-def reading_other_definition(mf, values, counts):
-    """Each paper column read as `contour` or `euclidean`, read again as the other one."""
+OTHER_DEFINITION = {"contour": "euclidean", "euclidean": "contour", "max_accel": "max_tangential_accel"}
+
+
+def reading_other_definition(mf, values, counts, tables=None):
+    """Each paper column read as `contour` or `euclidean`, read again as the other one, and the
+    maximum acceleration |dv/dt| read again as the tangential d|v|/dt."""
     alt = []
-    for table in mf.tables:
+    for table in (mf.tables if tables is None else tables):
         scen = table["scenario"]
         present = scenario_controllers(mf, counts, scen)
         for col in table["columns"]:
             metric, paper = col["metric"], paper_values(col)
-            if metric not in ("contour", "euclidean") or not paper:
+            if metric not in OTHER_DEFINITION or not paper:
                 continue
-            other = "euclidean" if metric == "contour" else "contour"
+            other = OTHER_DEFINITION[metric]
+            higher = bool(col.get("higher_is_better"))
             means = {c: Stat(values.get((scen, c, "whole", other), [])).mean for c in present
                      if values.get((scen, c, "whole", other))}
             if len(means) < 2:
                 continue
-            _, o_p, verdict = compare_orders(means, paper, False)
-            text = (f"- {table['title']}, \"{col['title']}\" read as `{other}` instead of "
-                    f"`{metric}`: {order_text(mf, ordering(means, False), means)} m")
+            _, o_p, verdict = compare_orders(means, paper, higher)
+            unit = "m/s^2" if other == "max_tangential_accel" else "m"
+            text = (f"- {table['title']} (`{scen}`), \"{col['title']}\" read as `{other}` instead of "
+                    f"`{metric}`: {order_text(mf, ordering(means, higher), means)} {unit}")
             if verdict:
                 same = "the paper's order" if verdict == "agrees" else "not the paper's order"
                 text += f", {same} ({order_text(mf, o_p)})"
@@ -524,6 +531,96 @@ def read_text(path):
     return None
 
 
+AUTHORS_PREFIX = "authors_"
+KI0_SUFFIX = "_pid_ki0"
+
+
+def authors_tables(mf, counts):
+    """The manifest's paper tables with each scenario replaced by its authors' variant
+    (`authors_<scenario>`, scenarios/authors/), for the tables whose variant has runs."""
+    flown = {s for s, _ in counts}
+    out = []
+    for table in mf.tables:
+        scen = AUTHORS_PREFIX + table["scenario"]
+        if scen in flown:
+            out.append(dict(table, scenario=scen, title=table["title"] + ", authors' pipeline"))
+    return out
+
+
+def authors_table_md(mf, values, counts, table):
+    """A table laid out as tables.md for an authors_ scenario, with the pid_pos k_i = 0
+    sensitivity row (`authors_<scenario>_pid_ki0`) when it was flown."""
+    scen = table["scenario"]
+    rows = [(c, scen, mf.display(c)) for c in scenario_controllers(mf, counts, scen)]
+    ki0 = scen + KI0_SUFFIX
+    rows += [(c, ki0, f"{mf.display(c)} (k_i = 0)") for c in scenario_controllers(mf, counts, ki0)]
+    head = "| Controller | runs | " + " | ".join(f"{c['title']} | paper" for c in table["columns"]) + " |"
+    md = [f"### {table['title']} — scenario `{scen}`", "", head,
+          "|---|---|" + "---|---|" * len(table["columns"])]
+    for c, sc, name in rows:
+        done, total, _ = counts[(sc, c)]
+        cells = []
+        for col in table["columns"]:
+            paper = paper_values(col)
+            cells += [Stat(values.get((sc, c, "whole", col["metric"]), [])).text(),
+                      fmt(paper[c]) if c in paper else NOT_IN_PAPER]
+        md.append(f"| {name} | {done}/{total} | " + " | ".join(cells) + " |")
+    md += ["", "Columns:"]
+    md += [f"- {c['title']} (`{c['metric']}`): {c['note']}" for c in table["columns"]]
+    return md + [""]
+
+
+def authors_why(mf, values, counts, tables):
+    """Measured reasons for the authors' pipeline's disagreements: ANN-PD against PID_pos with
+    and without its integral, per column (relative difference of the means)."""
+    out = []
+    for table in tables:
+        scen, ki0 = table["scenario"], table["scenario"] + KI0_SUFFIX
+        if (scen, "ann_pd") not in counts or (ki0, "pid_pos") not in counts or (scen, "pid_pos") not in counts:
+            continue
+        parts = []
+        for col in table["columns"]:
+            m = col["metric"]
+            ann = Stat(values.get((scen, "ann_pd", "whole", m), [])).mean
+            pd0 = Stat(values.get((ki0, "pid_pos", "whole", m), [])).mean
+            pid = Stat(values.get((scen, "pid_pos", "whole", m), [])).mean
+            if any(math.isnan(x) for x in (ann, pd0, pid)) or not pd0 or not pid:
+                continue
+            parts.append(f"{col['title']}: ANN-PD vs PID_pos (k_i = 0) {pct((ann - pd0) / pd0)}, "
+                         f"vs PID_pos {pct((ann - pid) / pid)}")
+        if parts:
+            out.append(f"- {table['title']} (`{scen}`): " + "; ".join(parts) + ".")
+    if out:
+        out = ["Under the authors' time base (1 ms per update at 30 updates per second) the "
+               "effective learning rates are 0.03 times the nominal ones (docs/ann.md, \"Time "
+               "base\"), so ANN-PD is measured here against the PD it assists, i.e. PID_pos "
+               "without its integral (same k_p, k_d), and against PID_pos with it. Relative "
+               "differences of the means (negative: ANN-PD lower):", ""] + out
+    return out
+
+
+def agreement_md(mf, values, counts, tables, out_dir, compare_csv, heading):
+    """The ordering table, its tally and the pair comparison for `tables` (section 4)."""
+    md = []
+    table_lines, notes, tally, pairs = reading_tables(mf, values, counts, tables)
+    md += table_lines + [""] + (notes + [""] if notes else [])
+    if tally["total"]:
+        md += [f"{heading}: of {tally['total']} paper columns, our ordering of the controllers the "
+               f"paper flew matches the paper's in {tally['full']} and names the same best "
+               f"controller in {tally['best']}.", ""]
+        for verdict, text in (("agrees", "Same order as the paper"),
+                              ("best agrees", "Same best controller, different order"),
+                              ("disagrees", "Different best controller")):
+            items = tally.get(verdict, [])
+            md += [f"- {text} ({len(items)}): {'; '.join(items) if items else 'none'}."]
+        md += [""]
+    if pairs:
+        lines, agree = reading_pairs(mf, pairs)
+        md += lines + ["", f"The sign of the difference agrees in {agree} of {len(pairs)} "
+                       "comparisons.", ""]
+    return md
+
+
 def build_report(mf, results, scen_dir, series_dir, out_path):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     md = ["# y6sim: reproduction of Patel et al., *An ANN-Assisted Controller for Fast and "
@@ -533,8 +630,10 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
 
     md += ["## 1. Scenarios and their assumptions", ""]
     headers = scenario_headers(scen_dir) if os.path.isdir(scen_dir) else []
-    top = [(p, h) for p, h in headers if os.sep not in p]
-    shared = [(p, h) for p, h in headers if os.sep in p]
+    # scenarios/authors/ holds scenarios too (the authors' pipeline), not include fragments.
+    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep)
+    top = [(p, h) for p, h in headers if is_top(p)]
+    shared = [(p, h) for p, h in headers if not is_top(p)]
     for p, h in top:
         md += [f"### `{os.path.splitext(os.path.basename(p))[0]}` (scenarios/{p})", "",
                h or "(no comment header)", ""]
@@ -554,6 +653,23 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
         md += [read_text(path), ""]
     if not sweep_mds:
         md += ["(no sweep_*.md found: run `y6sim sweep` for Table I)", ""]
+    compare_csv = os.path.join(results, "compare.csv")
+    if os.path.exists(compare_csv):
+        a_values, a_counts = read_compare(compare_csv)
+        a_tables = authors_tables(mf, a_counts)
+        if a_tables:
+            md += ["### The same tables through the authors' pipeline (scenarios/authors/)", "",
+                   "Each `authors_<scenario>` flies its paper scenario with what the authors' "
+                   "public code shows (docs/controllers.md, \"The authors' pipeline\"): step speed "
+                   "changes, no reference velocity on the zig-zags, their Y6 attitude and throttle "
+                   "mapping for PID_pos and ANN-PD, their ANN time base, rate factor and "
+                   "learning rates. Gains are ours. The k_i = 0 rows are PID_pos at the authors' "
+                   "GUI default (`authors_<scenario>_pid_ki0`). Cells as above: mean ± standard "
+                   "deviation [95 % interval of the mean] over seeds, whole flight, completed runs. "
+                   "Table I through the authors' pipeline is the `sweep_authors_circle_5m` table "
+                   "above.", ""]
+            for t in a_tables:
+                md += authors_table_md(mf, a_values, a_counts, t)
 
     md += ["## 3. Figures", ""]
     fig_dir = os.path.join(results, "figures")
@@ -589,7 +705,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
                    f"the manifest does not list: left out.", ""]
         md += table_lines + [""] + (notes + [""] if notes else [])
         if tally["total"]:
-            md += [f"Of {tally['total']} paper columns, our ordering of the controllers the "
+            md += [f"Our pipeline: of {tally['total']} paper columns, our ordering of the controllers the "
                    f"paper flew matches the paper's in {tally['full']} and names the same best "
                    f"controller in {tally['best']}.", ""]
             for verdict, text in (("agrees", "Same order as the paper"),
@@ -621,9 +737,18 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
                        + ", ".join(mf.display(c) for c in missing)
                        + "; its values are in the table above."]
             md += [""]
-        alt = reading_other_definition(mf, values, counts)
+        a_tables = authors_tables(mf, counts)
+        if a_tables:
+            md += ["### The authors' pipeline: agreement", "",
+                   "The same reading for the `authors_` scenarios (the k_i = 0 rows are not part "
+                   "of it: they are a sensitivity row of one controller).", ""]
+            md += agreement_md(mf, values, counts, a_tables, out_dir, compare_csv, "Authors' pipeline")
+            why = authors_why(mf, values, counts, a_tables)
+            if why:
+                md += ["#### Why columns disagree there, as measured", ""] + why + [""]
+        alt = reading_other_definition(mf, values, counts) + reading_other_definition(mf, values, counts, a_tables)
         if alt:
-            md += ["### The other error definition", ""] + alt + [""]
+            md += ["### The other definition of a column", ""] + alt + [""]
         maxdev = reading_max_deviation(mf, values, counts)
         if maxdev:
             md += ["### Maximum deviation from the path (the paper's text on Fig. 6)", "",

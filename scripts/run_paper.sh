@@ -12,14 +12,22 @@ y6sim="$bin/y6sim"
 seeds=${Y6SIM_SEEDS:-1-20}
 mkdir -p results
 "$y6sim" vehicle-info scenarios/vehicles/y6_default.yaml > results/vehicle.txt
+# The paper scenarios and their authors' pipeline variants (scenarios/authors/: authors_<name>,
+# and the pid_pos k_i = 0 sensitivity rows authors_<name>_pid_ki0), in one compare.csv.
 "$y6sim" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
+  scenarios/authors/authors_zigzag_line.yaml scenarios/authors/authors_zigzag.yaml \
+  scenarios/authors/authors_circle.yaml scenarios/authors/authors_zigzag_line_pid_ki0.yaml \
+  scenarios/authors/authors_zigzag_pid_ki0.yaml scenarios/authors/authors_circle_pid_ki0.yaml \
   --seeds "$seeds" --out results
 # Table I: the paper's sweeps (scenario, key, controller, values) as compare's manifest gives
 # them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured.
 /usr/bin/python3 scripts/manifest.py sweeps results/manifest.json |
   while read -r scen key ctrl values; do
-    "$y6sim" sweep "scenarios/$scen.yaml" --set "$key=$values" --controllers "$ctrl" \
-      --seeds 1-5 --jobs 1 --out results < /dev/null
+    for file in "scenarios/$scen.yaml" "scenarios/authors/authors_$scen.yaml"; do
+      [ -f "$file" ] || continue
+      "$y6sim" sweep "$file" --set "$key=$values" --controllers "$ctrl" \
+        --seeds 1-5 --jobs 1 --out results < /dev/null
+    done
   done
 # The registry's controllers that fly a reference, one per line, in registry order: a controller
 # added to the registry gets its time series (and so its curves in every figure) with no change
