@@ -2,7 +2,11 @@
 // profiles of the trajectory and the ANN time base: each option does what it says.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -12,6 +16,8 @@
 #include "y6sim/control/controller_model.hpp"
 #include "y6sim/scenario/scenario.hpp"
 #include "y6sim/scenario/trajectory.hpp"
+#include "y6sim/study/batch.hpp"
+#include "y6sim/study/output.hpp"
 #include "y6sim/study/simulation.hpp"
 
 namespace y6sim {
@@ -249,6 +255,56 @@ TEST(ScenarioKeys, PipelineKeysLoadAndBadOnesAreLocated) {
       EXPECT_THAT(e.what(), ::testing::HasSubstr(what)) << key;
     }
   }
+}
+
+}  // namespace
+}  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+/// A scenario in a temporary folder over the source tree's circle_5m, with `body` appended.
+std::string writeScenario(const std::string& name, const std::string& body) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("y6sim_pipeline_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path p = dir / (name + ".yaml");
+  std::ofstream(p) << "include: [" << test::sourcePath("scenarios/circle_5m.yaml") << "]\nname: " << name << "\n" << body;
+  return p.string();
+}
+
+TEST(ControllerModelUncertainty, TheSameSeedGivesEveryControllerTheSameDraw) {
+  const Scenario sc = loadScenario(writeScenario("uncertain", "duration_s: 3\ncontroller_model:\n  mass_kg: {scale_normal: 0.1}\n"
+                                                              "  k_f_scale: {uniform: [0.9, 1.1]}\n"));
+  ASSERT_TRUE(sc.random());
+  // Nominal read: the vehicle's own mass and scale 1.
+  EXPECT_DOUBLE_EQ(sc.controller_set.get("pid_pos").model->mass_kg, sc.setup.vehicle.mass_kg);
+  const Scenario a = scenarioForSeed(sc, 7), b = scenarioForSeed(sc, 7), c = scenarioForSeed(sc, 8);
+  const double m7 = a.controller_set.get("pid_fcu").model->mass_kg;
+  const double k7 = a.controller_set.get("pid_fcu").model->k_f_scale;
+  EXPECT_NE(m7, sc.setup.vehicle.mass_kg);
+  EXPECT_NE(m7, c.controller_set.get("pid_fcu").model->mass_kg);
+  for (const std::string& name : referenceControllerNames()) {
+    EXPECT_EQ(a.controller_set.get(name).model->mass_kg, m7) << name;
+    EXPECT_EQ(b.controller_set.get(name).model->mass_kg, m7) << name;
+    EXPECT_EQ(a.controller_set.get(name).model->k_f_scale, k7) << name;
+  }
+  EXPECT_EQ(a.setup.vehicle.mass_kg, sc.setup.vehicle.mass_kg);  // the truth is not drawn
+  // The draws reach the records of every controller: run JSON and compare.csv columns.
+  const RunRecord p = runAndMeasure(sc, "pid_pos", 7);
+  const RunRecord q = runAndMeasure(sc, "ann_pd", 7);
+  ASSERT_EQ(p.parameters.size(), 2u);
+  EXPECT_EQ(p.parameters[0].key_path, "controller_model.mass_kg");
+  EXPECT_EQ(p.parameters[0].value, m7);
+  EXPECT_EQ(q.parameters[0].value, m7);
+  EXPECT_THAT(metricsJson(p), ::testing::HasSubstr("\"controller_model.mass_kg\": " + formatNumber(m7, 17)));
+  EXPECT_THAT(tidyCsv({p, q}), ::testing::HasSubstr("scenario,controller,seed,controller_model.k_f_scale,controller_model.mass_kg,"));
+}
+
+TEST(ControllerModelUncertainty, ADrawnTruthLeavesTheControllerOnTheNominalVehicle) {
+  const Scenario sc = loadScenario(writeScenario("truth_drawn", "vehicle:\n  mass_kg: {normal: [2.2, 0.2]}\n"));
+  const Scenario a = scenarioForSeed(sc, 3);
+  EXPECT_NE(a.setup.vehicle.mass_kg, 2.2);
+  for (const std::string& name : referenceControllerNames()) EXPECT_DOUBLE_EQ(a.controller_set.get(name).model->mass_kg, 2.2) << name;
 }
 
 }  // namespace

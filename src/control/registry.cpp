@@ -64,8 +64,9 @@ const ControllerDefinition& ControllerSet::get(const std::string& name) const {
 
 namespace {
 
-/// The shared keys of one controller's block: read, then removed from the tree so that the
-/// controller's own strict loader does not see them.
+/// The shared keys of one controller's block, read here; the controller's own strict loader
+/// counts them as read (ConfigMap::readElsewhere; the tree is not changed, so a scenario read
+/// again for another seed still has them).
 struct SharedKeys {
   SetpointOptions setpoint;
   std::optional<ControllerModel> model;
@@ -83,8 +84,7 @@ SharedKeys readSharedKeys(ConfigMap& root, const ControllerSpec& spec, const Con
     const ControllerModel m = loadControllerModel(cm, top);
     if (keep_model) k.model = m;
   }
-  YAML::Node node = root.node(spec.name);
-  for (const char* key : {"feedforward", "feedforward_cutoff_hz", "controller_model"}) node.remove(key);
+  root.readElsewhere(spec.name, {"feedforward", "feedforward_cutoff_hz", "controller_model"});
   return k;
 }
 

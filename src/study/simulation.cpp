@@ -55,9 +55,14 @@ long wholeHz(double hz, const char* what) {
   return n;
 }
 
-/// The controller's context from the vehicle it believes in (the model vehicle, the truth by
-/// default) and that vehicle's mixer. A hover-thrust estimate sets the mass the thrust is
-/// computed with (hover thrust / g).
+/// The vehicle the flight controller is built for (SimulationSetup::nominal_vehicle).
+const VehicleParams& controllerVehicle(const SimulationSetup& s) {
+  return s.nominal_vehicle ? *s.nominal_vehicle : s.vehicle;
+}
+
+/// The controller's context from the vehicle it believes in (the model vehicle: the nominal one
+/// with the controller_model's values) and that vehicle's mixer. A hover-thrust estimate sets the
+/// mass the thrust is computed with (hover thrust / g).
 ControllerContext contextFor(const SimulationSetup& s, const VehicleParams& vp, const ControllerModel& model,
                              const Mixer& mixer) {
   ControllerContext ctx;
@@ -100,7 +105,7 @@ class ClosedLoop {
   const SimulationSetup& s_;
   const VehicleParams& vp_;
   const RotorGeometry geometry_;
-  const ControllerModel model_;   ///< what the controller believes (nominal vehicle by default)
+  const ControllerModel model_;   ///< what the controller believes (the nominal vehicle by default)
   const VehicleParams model_vp_;  ///< the vehicle of that belief: the controller's mixer and context
   const Mixer model_mixer_;
   const Trajectory& traj_;
@@ -143,8 +148,8 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
     : s_(s),
       vp_(s.vehicle),
       geometry_(makeGeometry(s.vehicle)),
-      model_(s.controller.model.value_or(nominalControllerModel(s.vehicle))),
-      model_vp_(modelVehicle(s.vehicle, model_)),
+      model_(s.controller.model.value_or(nominalControllerModel(controllerVehicle(s)))),
+      model_vp_(modelVehicle(controllerVehicle(s), model_)),
       model_mixer_(model_vp_),
       traj_(*s.trajectory),
       ctx_(contextFor(s, model_vp_, model_, model_mixer_)),

@@ -34,7 +34,8 @@ const ControllerSpec& open_loop();
 ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedule> schedule) {
   const ControllerSpec& spec = registered::open_loop();
   return ControllerDefinition{spec.name, spec.level, spec.rate,
-                              [schedule](const ControllerContext&) { return std::make_unique<OpenLoop>(schedule); }};
+                              [schedule](const ControllerContext&) { return std::make_unique<OpenLoop>(schedule); },
+                              SetpointOptions{}, std::nullopt};
 }
 
 namespace registered {
