@@ -17,6 +17,7 @@
 #include "y6sim/scenario/scenario.hpp"
 #include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/study/batch.hpp"
+#include "y6sim/study/metrics.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/simulation.hpp"
 
@@ -305,6 +306,44 @@ TEST(ControllerModelUncertainty, ADrawnTruthLeavesTheControllerOnTheNominalVehic
   const Scenario a = scenarioForSeed(sc, 3);
   EXPECT_NE(a.setup.vehicle.mass_kg, 2.2);
   for (const std::string& name : referenceControllerNames()) EXPECT_DOUBLE_EQ(a.controller_set.get(name).model->mass_kg, 2.2) << name;
+}
+
+}  // namespace
+}  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(CornerBlending, ZigzagCornersBecomeTangentArcsFlownAtConstantSpeed) {
+  ZigzagSpec z;
+  z.start_W = Eigen::Vector3d(0, -5, 10);
+  z.length_m = 30.0;
+  z.amplitude_m = 5.0;
+  z.legs = 6;
+  z.speed_m_s = 5.0;
+  std::vector<TrajectoryElement> sharp(1), round(1);
+  sharp[0].spec = z;
+  z.blend_radius_m = 1.0;
+  round[0].spec = z;
+  const auto a = makeSequence(sharp, kDefaultAccelLimit_m_s2, {SpeedProfileKind::kStep, 20.0});
+  const auto b = makeSequence(round, kDefaultAccelLimit_m_s2, {SpeedProfileKind::kStep, 20.0});
+  // Legs (5, 10) m turn by theta = 2 atan(2) at each of the 5 corners: each blend replaces
+  // 2 r tan(theta / 2) = 4 m of straight path by r theta of arc.
+  const double theta = 2.0 * std::atan(2.0);
+  EXPECT_NEAR(a->pathLength_m() - b->pathLength_m(), 5 * (4.0 - theta), 1e-9);
+  EXPECT_EQ(a->corners().size(), 7u);  // 5 corners and the speed steps at both ends
+  EXPECT_EQ(b->corners().size(), 2u);  // only the speed steps at both ends
+  // Constant speed along the whole blended path, and the velocity never jumps.
+  Eigen::Vector3d v_prev = b->sample(1e-6).v_W;
+  for (double t = 1e-6; t < b->duration_s() - 1e-3; t += 1e-3) {
+    const ReferenceSample r = b->sample(t);
+    EXPECT_NEAR(r.v_W.norm(), 5.0, 1e-9) << t;
+    EXPECT_LT((r.v_W - v_prev).norm(), 5.0 * 1e-3 * 25.0 + 1e-9) << t;  // |dv| <= v^2 / r dt (25 m/s^2)
+    v_prev = r.v_W;
+  }
+  // A corner point is passed at r / cos(theta / 2) - r from the arc.
+  const PolylineDistance to_arc(b->pathPolyline(0.01));
+  EXPECT_NEAR(to_arc(Eigen::Vector3d(5, 5, 10)), 1.0 / std::cos(0.5 * theta) - 1.0, 1e-3);
 }
 
 }  // namespace

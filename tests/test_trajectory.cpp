@@ -448,11 +448,11 @@ INSTANTIATE_TEST_SUITE_P(
                       "  leg_speeds_m_s: [1, 2, 3]\n",
                       "4:19: trajectory.leg_speeds_m_s: expected 2 speeds (one per leg) or 1 (all legs), got a "
                       "list of 3"},
-        BadTrajectory{"BlendRadius",
+        BadTrajectory{"BlendRadiusTooLarge",
                       "trajectory:\n  kind: polyline\n  waypoints_m: [[0, 0, 1], [5, 0, 1], [5, 5, 1]]\n"
-                      "  speed_m_s: 2\n  blend_radius_m: 0.5\n",
-                      "5:19: trajectory.blend_radius_m: blend radius is not supported yet: corners are flown sharp "
-                      "(set 0 or remove the key), got '0.5'"},
+                      "  speed_m_s: 2\n  blend_radius_m: 6\n",
+                      "5:19: trajectory.blend_radius_m: leg 1 (5 m) is too short for its blends (6 m); lower the "
+                      "radius, got 6"},
         BadTrajectory{"ZeroRadius",
                       "trajectory:\n  kind: circle\n  centre_m: [0, 0, 10]\n  radius_m: 0\n  speed_m_s: 1\n"
                       "  turns: 3\n",

@@ -387,7 +387,7 @@ class SequenceBuilder {
   }
 
   void addPolyline(const std::vector<Eigen::Vector3d>& w, const std::vector<double>& speeds, const std::string& kind,
-                   const std::string& points_key, const std::string& speeds_key) {
+                   const std::string& points_key, const std::string& speeds_key, double blend_radius_m = 0.0) {
     const std::size_t legs = w.size() - 1;
     for (std::size_t k = 0; k < w.size(); ++k) requirePoint(w[k], points_key);
     if (speeds.size() != 1 && speeds.size() != legs) {
@@ -395,13 +395,59 @@ class SequenceBuilder {
            "a list of " + std::to_string(speeds.size()));
     }
     for (double v : speeds) requirePositive(v, speeds_key);
+    if (!(blend_radius_m >= 0.0) || !std::isfinite(blend_radius_m)) fail("blend_radius_m", "must not be negative", fmt(blend_radius_m));
     for (std::size_t k = 0; k < legs; ++k) {
       if ((w[k + 1] - w[k]).norm() <= kJoinTolerance_m) {
         fail(points_key, "waypoints " + std::to_string(k) + " and " + std::to_string(k + 1) + " coincide", fmt(w[k]));
       }
+    }
+    auto speedOf = [&](std::size_t k) { return speeds.size() == 1 ? speeds[0] : speeds[k]; };
+    auto dirOf = [&](std::size_t k) -> Eigen::Vector3d { return (w[k + 1] - w[k]).normalized(); };
+    // Corner blending: at interior waypoint k the arc of radius r tangent to both legs starts
+    // d_k = r tan(theta / 2) before the corner and ends d_k after it (theta the turn angle).
+    std::vector<double> d(w.size(), 0.0);
+    if (blend_radius_m > 0.0) {
+      for (std::size_t k = 1; k < legs; ++k) {
+        const Eigen::Vector3d u1 = dirOf(k - 1), u2 = dirOf(k);
+        const double turn = std::acos(std::clamp(u1.dot(u2), -1.0, 1.0));
+        if (turn < 1e-9) continue;
+        if (std::abs(u1.z()) > 1e-9 || std::abs(u2.z()) > 1e-9) {
+          fail("blend_radius_m", "corners can be blended only between horizontal legs (corner " + std::to_string(k) + ")",
+               fmt(blend_radius_m));
+        }
+        if (turn > M_PI - 1e-6) fail("blend_radius_m", "cannot blend a reversal (corner " + std::to_string(k) + ")", fmt(blend_radius_m));
+        d[k] = blend_radius_m * std::tan(0.5 * turn);
+      }
+      for (std::size_t k = 0; k < legs; ++k) {
+        const double length = (w[k + 1] - w[k]).norm();
+        if (d[k] + d[k + 1] > length - kJoinTolerance_m) {
+          fail("blend_radius_m",
+               "leg " + std::to_string(k + 1) + " (" + fmt(length) + " m) is too short for its blends (" + fmt(d[k] + d[k + 1]) +
+                   " m); lower the radius",
+               fmt(blend_radius_m));
+        }
+      }
+    }
+    for (std::size_t k = 0; k < legs; ++k) {
       const std::string label = kind + " '" + name_ + "'" +
                                 (legs > 1 ? " leg " + std::to_string(k + 1) + " of " + std::to_string(legs) : "");
-      addLine(w[k], w[k + 1], speeds.size() == 1 ? speeds[0] : speeds[k], label);
+      const Eigen::Vector3d u = dirOf(k);
+      addLine(w[k] + d[k] * u, w[k + 1] - d[k + 1] * u, speedOf(k), label);
+      if (k + 1 < legs && d[k + 1] > 0.0) {
+        const Eigen::Vector3d u2 = dirOf(k + 1);
+        const Eigen::Vector3d a = w[k + 1] - d[k + 1] * u;
+        const double turn = std::acos(std::clamp(u.dot(u2), -1.0, 1.0));
+        LegGeometry g;
+        g.arc = true;
+        g.radius_m = blend_radius_m;
+        g.sense = u.x() * u2.y() - u.y() * u2.x() > 0.0 ? 1.0 : -1.0;  // turn to the left: counter-clockwise
+        // The centre is r to the inside of the incoming leg at the arc's start.
+        const Eigen::Vector3d inward = g.sense * Eigen::Vector3d(-u.y(), u.x(), 0.0);
+        g.centre_W = a + blend_radius_m * inward;
+        g.theta0_rad = std::atan2(a.y() - g.centre_W.y(), a.x() - g.centre_W.x());
+        g.length_m = blend_radius_m * turn;
+        addLeg(g, std::min(speedOf(k), speedOf(k + 1)), kind + " '" + name_ + "' blend " + std::to_string(k + 1));
+      }
     }
   }
 
@@ -410,7 +456,7 @@ class SequenceBuilder {
       fail("waypoints_m", "expected at least 2 waypoints", "a list of " + std::to_string(s.waypoints_W.size()));
     }
     start(s.waypoints_W.front(), "waypoints_m");
-    addPolyline(s.waypoints_W, s.leg_speeds_m_s, "polyline", "waypoints_m", "leg_speeds_m_s");
+    addPolyline(s.waypoints_W, s.leg_speeds_m_s, "polyline", "waypoints_m", "leg_speeds_m_s", s.blend_radius_m);
   }
 
   void addSpec(const ZigzagSpec& s) {
@@ -436,7 +482,7 @@ class SequenceBuilder {
       const double sign = (k % 2 == 1) ? -edge : edge;
       w.emplace_back(p0.x() + s.length_m * k / s.legs, c + sign * s.amplitude_m, p0.z());
     }
-    addPolyline(w, {s.speed_m_s}, "zigzag", "start_m", "speed_m_s");
+    addPolyline(w, {s.speed_m_s}, "zigzag", "start_m", "speed_m_s", s.blend_radius_m);
   }
 
   void addSpec(const CircleSpec& s) {
@@ -611,13 +657,6 @@ TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_seq
   auto startPoint = [&](const std::string& key) {
     return in_sequence ? optionalVec3(m, key) : std::optional<Eigen::Vector3d>(m.vec3(key));
   };
-  auto noBlend = [&] {
-    // Corners are sharp (the velocity jumps); rounding them is not implemented yet.
-    if (m.has("blend_radius_m") && m.nonNegative("blend_radius_m") > 0.0) {
-      m.fail("blend_radius_m", "blend radius is not supported yet: corners are flown sharp (set 0 or remove the key)",
-             describeNode(m.node("blend_radius_m")));
-    }
-  };
   if (kind == "hover") {
     HoverSpec s;
     s.point_W = startPoint("point_m");
@@ -652,7 +691,7 @@ TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_seq
         }
       }
     }
-    noBlend();
+    s.blend_radius_m = m.nonNegative("blend_radius_m", 0.0);
     e.spec = s;
   } else if (kind == "zigzag") {
     ZigzagSpec s;
@@ -662,7 +701,7 @@ TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_seq
     if (m.has("centre_y_m")) s.centre_y_m = m.number("centre_y_m");
     s.legs = m.integer("legs", 1, 10000);
     s.speed_m_s = m.positive("speed_m_s");
-    noBlend();
+    s.blend_radius_m = m.nonNegative("blend_radius_m", 0.0);
     e.spec = s;
   } else {  // circle
     CircleSpec s;

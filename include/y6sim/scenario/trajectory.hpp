@@ -104,6 +104,7 @@ struct PolylineSpec {
   std::vector<Eigen::Vector3d> waypoints_W;  ///< >= 2 points (m); the first is the start (in a
                                              ///< sequence it must be the previous end)
   std::vector<double> leg_speeds_m_s;        ///< one cruise speed per leg (m/s), or one for all
+  double blend_radius_m = 0.0;               ///< > 0: every corner rounded by an arc of this radius (m)
 };
 
 /// A polyline along +x whose corners alternate between the two edges y = c - A and y = c + A.
@@ -114,6 +115,7 @@ struct ZigzagSpec {
   std::optional<double> centre_y_m;        ///< c (m); absent: start y + A (start on the low edge)
   int legs = 0;                            ///< edge-to-edge legs, >= 1, each length_m / legs along x
   double speed_m_s = 0.0;                  ///< cruise speed of every leg (m/s), > 0
+  double blend_radius_m = 0.0;             ///< > 0: every corner rounded by an arc of this radius (m)
 };
 
 /// A horizontal circle at the centre's altitude.
