@@ -328,7 +328,7 @@ def main():
         names = re.findall(r"([^,]+) [-+0-9.e]+(?:,|$)", row.group(1))
         c.check(sorted(n.strip() for n in names) == sorted(mf.display(x) for x in controllers),
                 f"Table III MAE row orders our controllers {controllers}, got {row.group(1)!r}")
-    c.check(re.search(r"Of \d+ paper columns, our ordering", text) is not None,
+    c.check(re.search(r"Our pipeline: of \d+ paper columns, our ordering", text) is not None,
             "REPORT.md reading has the agreement tally")
     c.check("### Table I (hidden neurons)" in text and "fold from N2 = 3 to 20" in text,
             "REPORT.md reading has the Table I time growth from the sweep")
