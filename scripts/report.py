@@ -111,18 +111,24 @@ def pct(x):
 
 def read_compare(path):
     """{(scenario, controller, segment, metric): [values of completed runs]} and the run counts
-    {(scenario, controller): (completed, total, {status: count})}."""
+    {(scenario, controller): (completed, total, {status: count})}. The authors' pipeline's
+    compare.csv (`authors/compare.csv` beside `path`, written by the main job) is read with it."""
     values = defaultdict(list)
     runs = defaultdict(dict)
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            runs[(row["scenario"], row["controller"])][row["seed"]] = row["status"]
-            if row["status"] != "completed" or row["value"] in ("", "nan", "null"):
-                continue
-            v = float(row["value"])
-            if math.isfinite(v):
-                key = (row["scenario"], row["controller"], row["segment"], row["metric"])
-                values[key].append(v)
+    paths = [path]
+    extra = os.path.join(os.path.dirname(path), "authors", "compare.csv")
+    if os.path.exists(extra):
+        paths.append(extra)
+    for p in paths:
+        with open(p, newline="") as f:
+            for row in csv.DictReader(f):
+                runs[(row["scenario"], row["controller"])][row["seed"]] = row["status"]
+                if row["status"] != "completed" or row["value"] in ("", "nan", "null"):
+                    continue
+                v = float(row["value"])
+                if math.isfinite(v):
+                    key = (row["scenario"], row["controller"], row["segment"], row["metric"])
+                    values[key].append(v)
     counts = {}
     for key, seeds in runs.items():
         statuses = defaultdict(int)

@@ -10,15 +10,20 @@ cd "$(dirname "$0")/.."
 bin=${BUILD_DIR:-build}
 y6sim="$bin/y6sim"
 seeds=${Y6SIM_SEEDS:-1-20}
+# The authors' pipeline (scenarios/authors/) with 10 seeds by default: it doubles the main job's
+# runs otherwise (measured: 56 s for its 300 runs at 20 seeds on two shared cores).
+authors_seeds=${Y6SIM_AUTHORS_SEEDS:-1-10}
 mkdir -p results
 "$y6sim" vehicle-info scenarios/vehicles/y6_default.yaml > results/vehicle.txt
-# The paper scenarios and their authors' pipeline variants (scenarios/authors/: authors_<name>,
-# and the pid_pos k_i = 0 sensitivity rows authors_<name>_pid_ki0), in one compare.csv.
 "$y6sim" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
-  scenarios/authors/authors_zigzag_line.yaml scenarios/authors/authors_zigzag.yaml \
+  --seeds "$seeds" --out results
+# Their authors' pipeline variants (scenarios/authors/: authors_<name>, and the pid_pos k_i = 0
+# sensitivity rows authors_<name>_pid_ki0), into results/authors/, whose compare.csv the report
+# reads beside the main one.
+"$y6sim" compare scenarios/authors/authors_zigzag_line.yaml scenarios/authors/authors_zigzag.yaml \
   scenarios/authors/authors_circle.yaml scenarios/authors/authors_zigzag_line_pid_ki0.yaml \
   scenarios/authors/authors_zigzag_pid_ki0.yaml scenarios/authors/authors_circle_pid_ki0.yaml \
-  --seeds "$seeds" --out results
+  --seeds "$authors_seeds" --out results/authors
 # Table I: the paper's sweeps (scenario, key, controller, values) as compare's manifest gives
 # them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured.
 /usr/bin/python3 scripts/manifest.py sweeps results/manifest.json |
