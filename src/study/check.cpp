@@ -12,7 +12,11 @@
 
 namespace y6sim {
 
-bool isGatedMetric(const MetricDefinition& d) { return d.unit == "m"; }
+// The per-axis MAE are the parts of `mae`, which is gated: gating them too would only widen
+// Holm's correction.
+bool isGatedMetric(const MetricDefinition& d) {
+  return d.unit == "m" && d.name != "mae_x" && d.name != "mae_y" && d.name != "mae_z";
+}
 
 const char* toString(CheckVerdict v) {
   switch (v) {

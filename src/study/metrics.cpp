@@ -565,6 +565,19 @@ void setMetricValue(Metrics& m, const std::string& name, double value) {
                   : name == "max_accel"     ? &m.max_accel_m_s2
                   : name == "max_tilt_deg"  ? &m.max_tilt_deg
                   : name == "duration"      ? &m.duration_s
+                  : name == "mae_x"         ? &m.mae_axis_m.x()
+                  : name == "mae_y"         ? &m.mae_axis_m.y()
+                  : name == "mae_z"         ? &m.mae_axis_m.z()
+                  : name == "max_tangential_accel" ? &m.max_tangential_accel_m_s2
+                  : name == "est_euclidean" ? &m.est.euclidean_m
+                  : name == "est_rmse"      ? &m.est.rmse_m
+                  : name == "est_mae"       ? &m.est.mae_m
+                  : name == "est_std"       ? &m.est.std_m
+                  : name == "est_contour"   ? &m.est.contour_m
+                  : name == "est_max_deviation" ? &m.est.max_deviation_m
+                  : name == "est_mae_x"     ? &m.est.mae_axis_m.x()
+                  : name == "est_mae_y"     ? &m.est.mae_axis_m.y()
+                  : name == "est_mae_z"     ? &m.est.mae_axis_m.z()
                                             : nullptr;
   if (!field) {
     metricValue(m, name);  // throws the message naming the valid keys

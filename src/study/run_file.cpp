@@ -49,6 +49,10 @@ T as(const std::string& path, const YAML::Node& parent, const std::string& key) 
   }
 }
 
+/// How many of the reported metrics existed before mae_x/y/z, max_tangential_accel and the est_
+/// metrics: files written earlier lack the later ones.
+constexpr std::size_t kMetricsBeforeIssue10 = 11;
+
 /// A metric value: a number, or null for NaN.
 double number(const std::string& path, const YAML::Node& parent, const std::string& key) {
   const YAML::Node n = need(path, parent, key);
@@ -147,7 +151,14 @@ RunFile readRunFile(const std::string& path) {
   for (const auto& seg : segments) {
     SegmentMetrics s;
     s.segment = as<std::string>(path, seg, "segment");
-    for (const auto& d : metricDefinitions()) setMetricValue(s.m, d.name, number(path, seg, d.name));
+    // The metrics added by issue 10 (after the first 11: mae_x/y/z, max_tangential_accel, est_*)
+    // read as NaN from a file written before them.
+    const auto& defs = reportedMetricDefinitions();
+    for (std::size_t i = 0; i < defs.size(); ++i) {
+      const std::string& name = defs[i].name;
+      const bool optional = i >= kMetricsBeforeIssue10;
+      setMetricValue(s.m, name, optional && !seg[name] ? std::nan("") : number(path, seg, name));
+    }
     r.metrics.push_back(s);
   }
   r.finished = true;
