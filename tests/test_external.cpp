@@ -194,7 +194,7 @@ TEST(ExternalPlugin, FliesTheCircleAsTheBuiltInPd) {
   Scenario sc = loadScenario(kCircle, {}, {writeFragment("plugin.yaml", faultPlugin("plugin_pd", "none", 0))});
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
   const ControllerSpec& spec = registered::my_pd();
-  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}});
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt});
   expectSameFlight(runAndMeasure(sc, "plugin_pd", 1), runAndMeasure(sc, "my_pd", 1), 1e-9);
 }
 
@@ -202,7 +202,7 @@ TEST(InTree, ExampleControllerFliesTheCircle) {
   Scenario sc = loadScenario(kCircle);
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
   const ControllerSpec& spec = registered::my_pd();
-  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}});
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt});
   const RunRecord r = runAndMeasure(sc, "my_pd", 1);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
   // A PD without integral lags the 1 m/s circle in the paper's wind, but stays within 1.5 m.

@@ -727,13 +727,22 @@ Eigen::Vector3d ConfigMap::vec3Positive(const std::string& key) {
 }
 
 ConfigMap ConfigMap::map(const std::string& key) {
-  return ConfigMap(required(key), file_, keyPath(key), origins_, draws_);
+  ConfigMap child(required(key), file_, keyPath(key), origins_, draws_);
+  if (const auto it = read_elsewhere_.find(key); it != read_elsewhere_.end()) {
+    child.used_.insert(it->second.begin(), it->second.end());
+  }
+  return child;
 }
 
 ConfigMap ConfigMap::mapOrEmpty(const std::string& key) {
   if (has(key)) return map(key);
   YAML::Node empty(YAML::NodeType::Map);
   return ConfigMap(empty, file_, keyPath(key), origins_, draws_);
+}
+
+void ConfigMap::readElsewhere(const std::string& child, const std::vector<std::string>& keys) {
+  auto& list = read_elsewhere_[child];
+  list.insert(list.end(), keys.begin(), keys.end());
 }
 
 const std::string& ConfigMap::fileOf(const std::string& key_path) const {

@@ -375,7 +375,17 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
     ConfigMap v = root.map("vehicle");
     sc.setup.vehicle = loadVehicle(v);
   }
-  sc.controller_set = loadControllerSet(root);
+  // The controller-side model defaults to the nominal vehicle: the vehicle block read with every
+  // distribution at its nominal value, whatever this read draws for the truth.
+  VehicleParams nominal = sc.setup.vehicle;
+  if (draws->seeded()) {
+    auto nominal_draws = std::make_shared<ParameterDraws>();
+    nominal_draws->beneath = draws->beneath;
+    ConfigMap nominal_root(merged.root, path, "", merged.origins, nominal_draws);
+    ConfigMap v = nominal_root.map("vehicle");
+    nominal = loadVehicle(v);
+  }
+  sc.controller_set = loadControllerSet(root, &nominal);
   sc.setup.inner_loop = sc.controller_set.inner_loop;
   if (root.has("controllers")) {
     const YAML::Node list = root.node("controllers");

@@ -106,7 +106,7 @@ std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const SegmentMetrics& s = r.metrics[i];
     o << "    {\"segment\": " << jsonString(s.segment);
-    for (const auto& d : metricDefinitions()) {
+    for (const auto& d : reportedMetricDefinitions()) {
       const double v = metricValue(s.m, d.name);
       o << ", " << jsonString(d.name) << ": " << (std::isfinite(v) ? num(v) : "null");
     }
@@ -261,7 +261,7 @@ std::string tidyCsv(const std::vector<RunRecord>& records, const std::vector<std
       parameters += (it == r.parameters.end() ? "" : formatNumber(it->value, 17)) + ",";
     }
     for (const auto& s : r.metrics) {
-      for (const auto& d : metricDefinitions()) {
+      for (const auto& d : reportedMetricDefinitions()) {
         out += csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + ",";
         for (std::size_t k = 0; k < sweep_keys.size(); ++k) {
           out += csvField(k < r.point_values.size() ? r.point_values[k] : "") + ",";

@@ -155,6 +155,10 @@ class ConfigMap {
   ConfigMap map(const std::string& key);
   /// Nested map or an empty one if absent (reported, if ever needed, at this map's mark).
   ConfigMap mapOrEmpty(const std::string& key);
+  /// `keys` of the nested map `child` are read by another reader (the keys every controller
+  /// block shares): every later map(child) / mapOrEmpty(child) reader counts them as read, so
+  /// its finish() does not refuse them. The tree is not changed.
+  void readElsewhere(const std::string& child, const std::vector<std::string>& keys);
   /// The raw node of a key (marked as used); throws if missing.
   YAML::Node node(const std::string& key);
 
@@ -206,6 +210,7 @@ class ConfigMap {
   std::string file_;
   std::string path_;
   std::set<std::string> used_;
+  std::map<std::string, std::vector<std::string>> read_elsewhere_;  ///< child key -> its keys read elsewhere
   std::shared_ptr<const ConfigOrigins> origins_;
   std::shared_ptr<ParameterDraws> draws_;
 };

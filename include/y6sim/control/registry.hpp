@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "y6sim/control/controller.hpp"
+#include "y6sim/control/controller_model.hpp"
 #include "y6sim/control/inner_loop.hpp"
 
 namespace y6sim {
@@ -35,6 +36,8 @@ struct ControllerDefinition {
   /// External controllers only (control/external.hpp): what runs it ("process: ..." or
   /// "plugin: ..."); empty for a registered one.
   std::string external;
+  SetpointOptions setpoint;              ///< the feed-forward it sees (controller_model.hpp)
+  std::optional<ControllerModel> model;  ///< the vehicle it assumes; absent: the nominal vehicle
 };
 
 /// One built-in controller.
@@ -46,6 +49,8 @@ struct ControllerSpec {
   ControlLevel level = ControlLevel::kAcceleration;  ///< where its output enters the cascade
   ControlRate rate = ControlRate::kPosition;         ///< when it runs
   bool flies_reference = true;  ///< false: ignores the reference (open_loop); not in default lists
+  /// `feedforward:` when the block does not say (pid_fcu: none, the others: reference).
+  Feedforward default_feedforward = Feedforward::kReference;
   /// Reads the controller's block of the scenario root (absent: its defaults) and returns a
   /// factory holding the config, or nothing when it cannot fly this scenario (open_loop
   /// without commands). ConfigError on bad input.
@@ -72,8 +77,13 @@ struct ControllerSet {
   const ControllerDefinition& get(const std::string& name) const;
 };
 
-/// Reads `inner_loop:`, every registered controller's block of `root` (each optional) and every
-/// external controller block (a map with `process:` or `plugin:`; control/external.hpp).
-ControllerSet loadControllerSet(ConfigMap& root);
+/// Reads `inner_loop:`, the top-level `controller_model:`, every registered controller's block
+/// of `root` (each optional) and every external controller block (a map with `process:` or
+/// `plugin:`; control/external.hpp). The keys every reference-flying controller's block shares
+/// (`feedforward`, `feedforward_cutoff_hz`, `controller_model`) are read here, before the
+/// controller's own loader. `nominal` is the scenario's vehicle, the fallback of every
+/// controller_model key (null when validating a fragment without a vehicle: the models are then
+/// checked against a placeholder and left absent).
+ControllerSet loadControllerSet(ConfigMap& root, const VehicleParams* nominal = nullptr);
 
 }  // namespace y6sim
