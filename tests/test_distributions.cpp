@@ -235,3 +235,19 @@ TEST(Distribution, ValidateDrawsTheSeedsItIsGiven) {
 
 }  // namespace
 }  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(ValidateInclude, AFragmentIsMergedAsRunMergesIt) {
+  // `validate --include`: the external controller's block is checked with the scenario.
+  const std::string scenario = test::sourcePath("scenarios/circle.yaml");
+  const std::string fragment = test::sourcePath("examples/python_pd/controller.yaml");
+  EXPECT_THAT(validateFile(scenario, {}, {}, {fragment}), ::testing::HasSubstr("ok (scenario 'circle'"));
+  const std::string bad = ::testing::TempDir() + "/y6sim_bad_fragment.yaml";
+  std::ofstream(bad) << "python_pd:\n  process: [/usr/bin/python3, pd.py]\n  level: sideways\n";
+  EXPECT_THROW(validateFile(scenario, {}, {}, {bad}), ConfigError);
+}
+
+}  // namespace
+}  // namespace y6sim

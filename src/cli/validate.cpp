@@ -13,6 +13,7 @@ struct ValidateOptions {
   std::vector<std::string> files;
   std::vector<std::string> sets;  ///< KEY.PATH=VALUE overrides, as `run --set` applies them
   std::string seeds;              ///< seeds whose draws of the random parameters are checked too
+  std::vector<std::string> includes;  ///< --include FILE, merged into every scenario as run does
 };
 
 int runValidate(const ValidateOptions& o) {
@@ -22,7 +23,7 @@ int runValidate(const ValidateOptions& o) {
   const std::vector<std::uint64_t> seeds = o.seeds.empty() ? std::vector<std::uint64_t>{} : parseSeeds(o.seeds);
   for (const auto& f : o.files) {
     try {
-      std::cout << validateFile(f, overrides, seeds) << '\n';
+      std::cout << validateFile(f, overrides, seeds, o.includes) << '\n';
     } catch (const std::exception& e) {
       std::cerr << e.what() << '\n';
       ++failures;
@@ -38,6 +39,9 @@ void setupValidate(CLI::App& app, int& exit_code) {
   CLI::App* sub = app.add_subcommand("validate", "Check scenario, vehicle or gains files without flying");
   sub->add_option("files", opt->files, "YAML files")->required();
   sub->add_option("--set", opt->sets, "override a scenario key as run does: KEY.PATH=VALUE (repeatable)");
+  sub->add_option("--include", opt->includes,
+                  "a YAML fragment merged into every scenario, as run, compare and sweep merge it (repeatable)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--seeds", opt->seeds,
                   "also draw the random parameters for these seeds (1-20, 1,3,5) and check every draw");
   sub->callback([opt, &exit_code]() { exit_code = runValidate(*opt); });

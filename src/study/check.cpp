@@ -15,7 +15,12 @@ namespace y6sim {
 // The per-axis MAE are the parts of `mae`, which is gated: gating them too would only widen
 // Holm's correction.
 bool isGatedMetric(const MetricDefinition& d) {
-  return d.unit == "m" && d.name != "mae_x" && d.name != "mae_y" && d.name != "mae_z";
+  // The per-axis MAE (of the truth or of the estimate) is a part of the gated mae: gating both
+  // would count the same error twice in the Holm correction.
+  const std::string& n = d.name;
+  const bool per_axis = n.size() >= 5 && n.compare(n.size() - 5, 4, "mae_") == 0 &&
+                        (n.back() == 'x' || n.back() == 'y' || n.back() == 'z');
+  return d.unit == "m" && !per_axis;
 }
 
 const char* toString(CheckVerdict v) {

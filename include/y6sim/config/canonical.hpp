@@ -1,5 +1,5 @@
 // The canonical text of a YAML tree and a hash of it, for the config hash of a run (README,
-// "Shards, resume and merge").
+// "Running a study on a cluster").
 //
 // The canonical text is one line of JSON-like text: maps with their keys sorted, sequences in
 // order, every scalar as a quoted string of its YAML text, so two trees give the same text

@@ -1,9 +1,9 @@
 // Batches of runs: one scenario x controller x seed per job, run by a worker pool, with metrics,
 // per-run files, tidy CSV and the paper's tables.
 //
-// Jobs are numbered in a fixed order (scenario, then controller, then seed) and every output is
-// assembled in that order after the runs, so files are byte-identical whatever the number of
-// workers. Each run is independent (its own controller, noise streams and integrator). Each
+// Jobs are numbered in a fixed order (scenario, then sweep point, then controller, then seed) and
+// every output is assembled in that order after the runs, so files are byte-identical whatever
+// the number of workers. Each run is independent (its own controller, noise streams and integrator). Each
 // finished run writes its own metrics JSON at once (atomically), so an interrupted batch keeps
 // every finished run.
 #pragma once

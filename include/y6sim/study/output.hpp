@@ -2,7 +2,8 @@
 //
 // `writeFileAtomic` writes to `path.tmp.<pid>` and renames over `path`, so an interrupted run
 // never leaves a half-written file. Numbers are formatted by `formatNumber` (number_format.hpp:
-// "%.10g", C locale, "nan" for NaN) so outputs do not depend on the locale or the thread count.
+// "%.10g" in tables and CSVs, 17 significant digits in run JSONs and drawn values, C locale,
+// "nan" for NaN) so outputs do not depend on the locale or the thread count.
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
 // Per-run JSON files of a batch and what `y6sim merge`, `--resume` and `y6sim check` need from
-// them (README, "Shards, resume and merge").
+// them (README, "Running a study on a cluster").
 //
 // A batch's canonical order is scenario, then sweep point, then controller, then seed; run i
 // of it goes to shard (i mod N) + 1. Each run's JSON names its place in that order and the
