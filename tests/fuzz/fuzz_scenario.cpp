@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "y6sim/config/config.hpp"
 #include "y6sim/scenario/scenario.hpp"
 
 namespace {
