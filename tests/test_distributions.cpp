@@ -19,11 +19,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-/// Reads `key` of `text` (a map {key: ...}) as a positive number with `draws`.
+/// Reads `key` of `text` (a map {key: ...}) as a number (any value valid) with `draws`.
 double readPositive(const std::string& text, const std::shared_ptr<ParameterDraws>& draws,
                     const std::string& key = "x") {
   ConfigMap m(YAML::Load(text), "test.yaml", "", nullptr, draws);
-  return m.positive(key);  // other keys of the text are left unread
+  return m.number(key);  // other keys of the text are left unread
 }
 
 double nominal(const std::string& text) { return readPositive(text, std::make_shared<ParameterDraws>()); }
@@ -37,7 +37,7 @@ TEST(Distribution, NominalValueOfEachKind) {
   EXPECT_DOUBLE_EQ(nominal("x: {lognormal: [0.5, 0.2]}"), std::exp(0.5));
   EXPECT_DOUBLE_EQ(nominal("x: {choice: [4, 5, 6]}"), 4.0);
   ConfigMap m(YAML::Load("x: {scale_normal: 0.2}"), "test.yaml", "", nullptr, std::make_shared<ParameterDraws>());
-  EXPECT_DOUBLE_EQ(m.positive("x", 7.5), 7.5);  // the fallback is what a scale_normal scales
+  EXPECT_DOUBLE_EQ(m.number("x", 7.5), 7.5);  // the fallback is what a scale_normal scales
 }
 
 TEST(Distribution, DrawsFollowTheirLaws) {
@@ -62,7 +62,7 @@ TEST(Distribution, DrawsFollowTheirLaws) {
   for (int k = 1; k <= n; ++k) {
     ConfigMap c(YAML::Load("x: {scale_normal: 0.1}"), "test.yaml", "", nullptr,
                 std::make_shared<ParameterDraws>(static_cast<std::uint64_t>(k)));
-    s += c.positive("x", 3.0);
+    s += c.number("x", 3.0);
   }
   EXPECT_NEAR(s / n, 3.0, 4 * 0.3 / std::sqrt(n));
   // Truncation is respected on every draw, and a choice only gives its listed values.
@@ -120,20 +120,29 @@ TEST(Distribution, BadSpecsAreLocatedErrors) {
   }
 }
 
-TEST(Distribution, OutOfRangeDrawNamesKeyAndDraw) {
-  // A nominal value that is fine, with draws that go negative for some seeds.
-  EXPECT_DOUBLE_EQ(nominal("x: {normal: [0.5, 2]}"), 0.5);
-  int failures = 0;
-  for (std::uint64_t k = 1; k <= 20; ++k) {
-    try {
-      drawn("x: {normal: [0.5, 2]}", k);
-    } catch (const ConfigError& e) {
-      ++failures;
-      EXPECT_THAT(e.what(), HasSubstr("test.yaml:1:4: x: must be positive, got -"));
-      EXPECT_THAT(e.what(), HasSubstr("(drawn from {normal: [0.5, 2]} for seed " + std::to_string(k) + ")"));
-    }
+TEST(Distribution, ValuesOutsideTheKeysRangeAreRefusedUnlessTruncated) {
+  // A positive key: a normal can draw any value, so it is refused until truncated.
+  auto positive = [](const std::string& text, std::uint64_t seed) {
+    ConfigMap m(YAML::Load(text), "test.yaml", "", nullptr, std::make_shared<ParameterDraws>(seed));
+    return m.positive("x");
+  };
+  try {
+    positive("x: {normal: [0.5, 2]}", 1);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml:1:4: x: can draw values outside the key's valid range (0, inf]"));
+    EXPECT_THAT(e.what(), HasSubstr("add truncate: [lo, hi]"));
   }
-  EXPECT_GT(failures, 0);
+  EXPECT_THROW(positive("x: {uniform: [0, 1]}", 1), ConfigError);     // 0 is not positive
+  EXPECT_THROW(positive("x: {choice: [1, -1]}", 1), ConfigError);
+  for (std::uint64_t k = 1; k <= 50; ++k) {
+    const double x = positive("x: {normal: [0.5, 2], truncate: [0.1, 3]}", k);
+    EXPECT_GE(x, 0.1);
+    EXPECT_LE(x, 3.0);
+    EXPECT_GT(positive("x: {lognormal: [0, 1]}", k), 0.0);  // (0, inf): inside
+  }
+  ConfigMap m(YAML::Load("x: {uniform: [0, 20]}"), "test.yaml", "");
+  EXPECT_THROW(m.inRange("x", 1.0, 10.0), ConfigError);
 }
 
 /// A scenario file in a temporary folder that includes the source tree's circle and overrides.
@@ -153,7 +162,7 @@ class RandomScenario : public ::testing::Test {
 };
 
 TEST_F(RandomScenario, ScaleNormalScalesTheIncludedValueAndControllersKeepTheNominalVehicle) {
-  const Scenario sc = loadScenario(write("vehicle:\n  mass_kg: {scale_normal: 0.1}\n"));
+  const Scenario sc = loadScenario(write("vehicle:\n  mass_kg: {scale_normal: 0.1, truncate: [1.5, 3]}\n"));
   ASSERT_TRUE(sc.random());
   ASSERT_EQ(sc.parameters.size(), 1u);
   EXPECT_EQ(sc.parameters[0].key_path, "vehicle.mass_kg");
@@ -184,7 +193,7 @@ TEST_F(RandomScenario, ListElementsAndSetOverridesAreReachable) {
 
 TEST_F(RandomScenario, EveryControllerMeetsTheSameDrawAndTheRecordsCarryIt) {
   const Scenario sc = loadScenario(write("duration_s: 4\n"), {{"wind.speed_m_s", "{uniform: [0, 5]}"},
-                                                              {"vehicle.mass_kg", "{normal: [2.2, 0.1]}"}});
+                                                              {"vehicle.mass_kg", "{normal: [2.2, 0.1], truncate: [1.8, 2.6]}"}});
   const RunRecord p = runAndMeasure(sc, "pid_pos", 9);
   const RunRecord a = runAndMeasure(sc, "ann_pd", 9);
   ASSERT_EQ(p.parameters.size(), 2u);
@@ -200,7 +209,9 @@ TEST_F(RandomScenario, EveryControllerMeetsTheSameDrawAndTheRecordsCarryIt) {
 }
 
 TEST_F(RandomScenario, ABadDrawIsAFailedRunNotACrash) {
-  const Scenario sc = loadScenario(write("duration_s: 2\n"), {{"vehicle.mass_kg", "{normal: [2.2, 40]}"}});
+  // Every mass in [1, 4.4] kg is a valid mass; above about 3.35 kg the vehicle cannot hold 45 deg
+  // of tilt (a check on the vehicle as a whole, made when the run is drawn).
+  const Scenario sc = loadScenario(write("duration_s: 2\n"), {{"vehicle.mass_kg", "{uniform: [1, 4.4]}"}});
   std::vector<BatchJob> jobs;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) jobs.push_back({&sc, "pid_pos", seed, ""});
   const std::vector<RunRecord> records = runBatch(jobs, 2);
@@ -208,13 +219,13 @@ TEST_F(RandomScenario, ABadDrawIsAFailedRunNotACrash) {
   for (const auto& r : records) {
     if (r.status != RunStatus::kFailed) continue;
     ++failed;
-    EXPECT_THAT(r.message, ::testing::AnyOf(HasSubstr("vehicle.mass_kg"), HasSubstr("random parameters drawn for seed")));
+    EXPECT_THAT(r.message, HasSubstr("random parameters drawn for seed " + std::to_string(r.seed) + ": vehicle.mass_kg = "));
   }
   EXPECT_GT(failed, 0);
 }
 
 TEST_F(RandomScenario, BatchOutputIsTheSameForAnyNumberOfWorkers) {
-  const Scenario sc = loadScenario(write("duration_s: 4\n"), {{"vehicle.mass_kg", "{scale_normal: 0.05}"},
+  const Scenario sc = loadScenario(write("duration_s: 4\n"), {{"vehicle.mass_kg", "{scale_normal: 0.05, truncate: [1.8, 2.6]}"},
                                                               {"wind.speed_m_s", "{uniform: [0, 4]}"}});
   std::vector<BatchJob> jobs;
   for (const char* c : {"pid_pos", "ann_pd"}) {
@@ -225,12 +236,14 @@ TEST_F(RandomScenario, BatchOutputIsTheSameForAnyNumberOfWorkers) {
 
 TEST(Distribution, ValidateDrawsTheSeedsItIsGiven) {
   const std::string path = test::sourcePath("scenarios/circle_5m.yaml");
-  const std::vector<ConfigOverride> wide = {{"vehicle.mass_kg", "{normal: [2.2, 0.8]}"}};
+  const std::vector<ConfigOverride> wide = {{"vehicle.mass_kg", "{uniform: [1.5, 4.5]}"}};
   EXPECT_THAT(validateFile(path, wide), HasSubstr("1 random parameter"));
   std::vector<std::uint64_t> seeds;
   for (std::uint64_t k = 1; k <= 30; ++k) seeds.push_back(k);
   EXPECT_THROW(validateFile(path, wide, seeds), ConfigError);
-  EXPECT_THAT(validateFile(path, {{"vehicle.mass_kg", "{normal: [2.2, 0.05]}"}}, seeds), HasSubstr("drawn for 30 seeds"));
+  EXPECT_THAT(validateFile(path, {{"vehicle.mass_kg", "{normal: [2.2, 0.05], truncate: [2, 2.4]}"}}, seeds),
+              HasSubstr("drawn for 30 seeds"));
+  EXPECT_THROW(validateFile(path, {{"vehicle.mass_kg", "{normal: [2.2, 0.05]}"}}), ConfigError);  // untruncated
 }
 
 }  // namespace

@@ -169,7 +169,7 @@ std::vector<double> column(const RunResult& run, const std::string& name) {
 TEST(ExternalProcess, OneProcessServesTheRunsOfAWorkerAlsoForRandomScenarios) {
   for (const bool random : {false, true}) {
     std::vector<ConfigOverride> overrides;
-    if (random) overrides.push_back({"vehicle.mass_kg", "{scale_normal: 0.01}"});
+    if (random) overrides.push_back({"vehicle.mass_kg", "{scale_normal: 0.01, truncate: [1.5, 3]}"});
     const Scenario sc = shortCircle({writeFragment("reuse.yaml", faultyProcess("counted", "none", 0))}, 11.0, overrides);
     ASSERT_EQ(sc.random(), random);
     std::vector<double> pids, first_ticks;

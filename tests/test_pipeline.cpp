@@ -274,7 +274,7 @@ std::string writeScenario(const std::string& name, const std::string& body) {
 }
 
 TEST(ControllerModelUncertainty, TheSameSeedGivesEveryControllerTheSameDraw) {
-  const Scenario sc = loadScenario(writeScenario("uncertain", "duration_s: 3\ncontroller_model:\n  mass_kg: {scale_normal: 0.1}\n"
+  const Scenario sc = loadScenario(writeScenario("uncertain", "duration_s: 3\ncontroller_model:\n  mass_kg: {scale_normal: 0.1, truncate: [1.5, 3]}\n"
                                                               "  k_f_scale: {uniform: [0.9, 1.1]}\n"));
   ASSERT_TRUE(sc.random());
   // Nominal read: the vehicle's own mass and scale 1.
@@ -302,7 +302,7 @@ TEST(ControllerModelUncertainty, TheSameSeedGivesEveryControllerTheSameDraw) {
 }
 
 TEST(ControllerModelUncertainty, ADrawnTruthLeavesTheControllerOnTheNominalVehicle) {
-  const Scenario sc = loadScenario(writeScenario("truth_drawn", "vehicle:\n  mass_kg: {normal: [2.2, 0.2]}\n"));
+  const Scenario sc = loadScenario(writeScenario("truth_drawn", "vehicle:\n  mass_kg: {normal: [2.2, 0.2], truncate: [1.5, 3]}\n"));
   const Scenario a = scenarioForSeed(sc, 3);
   EXPECT_NE(a.setup.vehicle.mass_kg, 2.2);
   for (const std::string& name : referenceControllerNames()) EXPECT_DOUBLE_EQ(a.controller_set.get(name).model->mass_kg, 2.2) << name;

@@ -154,7 +154,7 @@ TEST(Merge, ShardsMergeByteIdenticalToOneProcessAndAMixIsRefused) {
   fs::remove_all(work);
   const std::string batch = "compare " + test::sourcePath("tests/data/scenarios/ok_base.yaml") +
                             " --controllers pid_pos,ann_pd --seeds 1-3 --set wind.speed_m_s=3 --jobs 1"
-                            " --set 'vehicle.mass_kg={scale_normal: 0.05}'";  // drawn values: compare.csv columns
+                            " --set 'vehicle.mass_kg={scale_normal: 0.05, truncate: [1.5, 3]}'";  // drawn values: compare.csv columns
   ASSERT_EQ(runBinary(batch + " --out " + (work / "local").string()), 0);
   std::string dirs;
   for (int k = 1; k <= 3; ++k) {

@@ -383,8 +383,8 @@ double ConfigMap::plainNumber(const YAML::Node& value, const std::string& key) c
 }
 
 double ConfigMap::finiteNumber(const YAML::Node& value, const std::string& key, const double* fallback,
-                               bool integer) const {
-  if (value.IsMap()) return distributionValue(value, key, fallback, integer);
+                               bool integer, const ValidRange& range) const {
+  if (value.IsMap()) return distributionValue(value, key, fallback, integer, range);
   if (integer) return static_cast<double>(decimalInteger(value, key, "expected an integer"));
   return plainNumber(value, key);
 }
@@ -412,7 +412,7 @@ constexpr int kMaxRejections = 100000;
 }  // namespace
 
 double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key, const double* fallback,
-                                    bool integer) const {
+                                    bool integer, const ValidRange& range) const {
   const std::string path = keyPath(key);
   std::string kind;
   YAML::Node params, truncate;
@@ -509,6 +509,38 @@ double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key,
              "keeps only " + numberText(100.0 * mass) + " % of the distribution (at least 1 % is needed)", flowText(truncate));
     }
   }
+  // Every value the distribution can give (after truncation) must lie in the key's valid range,
+  // so that a scenario `validate` accepts never draws an invalid value for this key.
+  {
+    const double inf = std::numeric_limits<double>::infinity();
+    double s_lo = -inf, s_hi = inf;
+    bool open_at_zero = false;
+    if (kind == "normal") {
+      if (b == 0.0) s_lo = s_hi = a;
+    } else if (kind == "uniform") {
+      s_lo = a, s_hi = b;
+    } else if (kind == "lognormal") {
+      s_lo = b == 0.0 ? std::exp(a) : 0.0, s_hi = b == 0.0 ? std::exp(a) : inf;
+      open_at_zero = b != 0.0;
+    } else if (kind == "scale_normal") {
+      if (a == 0.0) s_lo = s_hi = nominal;
+    } else {
+      s_lo = *std::min_element(choices.begin(), choices.end());
+      s_hi = *std::max_element(choices.begin(), choices.end());
+    }
+    if (truncated) {
+      if (lo > s_lo) s_lo = lo, open_at_zero = false;
+      s_hi = std::min(s_hi, hi);
+    }
+    const bool below = s_lo < range.lo || (range.lo_open && s_lo == range.lo && !(open_at_zero && s_lo == 0.0));
+    if (below || s_hi > range.hi) {
+      std::ostringstream what;
+      what << "can draw values outside the key's valid range " << (range.lo_open ? "(" : "[") << range.lo << ", "
+           << range.hi << "] (the distribution's values span [" << s_lo << ", " << s_hi
+           << "]): narrow it or add truncate: [lo, hi]";
+      failAt(v, key, what.str(), flowText(v));
+    }
+  }
   double x = nominal;
   if (draws_ && draws_->seeded()) {
     Rng rng(deriveSeed(draws_->seed(), "parameter " + path));
@@ -563,7 +595,7 @@ double ConfigMap::number(const std::string& key, double fallback) {
 
 double ConfigMap::positive(const std::string& key) {
   const YAML::Node v = required(key);
-  const double x = finiteNumber(v, key);
+  const double x = finiteNumber(v, key, nullptr, false, {0.0, std::numeric_limits<double>::infinity(), true});
   if (!(x > 0.0)) failAt(v, key, "must be positive", gotNumber(v, x));
   return x;
 }
@@ -571,14 +603,14 @@ double ConfigMap::positive(const std::string& key) {
 double ConfigMap::positive(const std::string& key, double fallback) {
   if (!has(key)) return fallback;
   const YAML::Node v = required(key);
-  const double x = finiteNumber(v, key, &fallback);
+  const double x = finiteNumber(v, key, &fallback, false, {0.0, std::numeric_limits<double>::infinity(), true});
   if (!(x > 0.0)) failAt(v, key, "must be positive", gotNumber(v, x));
   return x;
 }
 
 double ConfigMap::nonNegative(const std::string& key) {
   const YAML::Node v = required(key);
-  const double x = finiteNumber(v, key);
+  const double x = finiteNumber(v, key, nullptr, false, {0.0, std::numeric_limits<double>::infinity(), false});
   if (x < 0.0) failAt(v, key, "must not be negative", gotNumber(v, x));
   return x;
 }
@@ -586,7 +618,7 @@ double ConfigMap::nonNegative(const std::string& key) {
 double ConfigMap::nonNegative(const std::string& key, double fallback) {
   if (!has(key)) return fallback;
   const YAML::Node v = required(key);
-  const double x = finiteNumber(v, key, &fallback);
+  const double x = finiteNumber(v, key, &fallback, false, {0.0, std::numeric_limits<double>::infinity(), false});
   if (x < 0.0) failAt(v, key, "must not be negative", gotNumber(v, x));
   return x;
 }
@@ -601,7 +633,7 @@ std::string rangeText(double lo, double hi) {
 
 double ConfigMap::inRange(const std::string& key, double lo, double hi) {
   const YAML::Node v = required(key);
-  const double x = finiteNumber(v, key);
+  const double x = finiteNumber(v, key, nullptr, false, {lo, hi, false});
   if (x < lo || x > hi) failAt(v, key, rangeText(lo, hi), gotNumber(v, x));
   return x;
 }
@@ -609,14 +641,14 @@ double ConfigMap::inRange(const std::string& key, double lo, double hi) {
 double ConfigMap::inRange(const std::string& key, double lo, double hi, double fallback) {
   if (!has(key)) return fallback;
   const YAML::Node v = required(key);
-  const double x = finiteNumber(v, key, &fallback);
+  const double x = finiteNumber(v, key, &fallback, false, {lo, hi, false});
   if (x < lo || x > hi) failAt(v, key, rangeText(lo, hi), gotNumber(v, x));
   return x;
 }
 
 int ConfigMap::integer(const std::string& key, long lo, long hi) {
   const YAML::Node v = required(key);
-  const double x = finiteNumber(v, key, nullptr, true);
+  const double x = finiteNumber(v, key, nullptr, true, {static_cast<double>(lo), static_cast<double>(hi), false});
   if (x < static_cast<double>(lo) || x > static_cast<double>(hi)) {
     failAt(v, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", gotNumber(v, x));
   }

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -102,6 +103,14 @@ class ParameterDraws {
   bool seeded_ = false;
   std::uint64_t seed_ = 0;
   std::vector<DrawnValue> values_;
+};
+
+/// The values a numeric key accepts, which the support of a distribution in its place must lie
+/// in: [lo, hi], open at lo when `lo_open` (a `positive` key).
+struct ValidRange {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
 };
 
 /// One YAML mapping being read strictly. Not copyable into two readers of the same keys.
@@ -195,10 +204,10 @@ class ConfigMap {
   /// A plain number (a scalar), or the value of a distribution (`fallback`: nominal of a
   /// scale_normal with nothing beneath; `integer`: only choice and whole-number uniform).
   double finiteNumber(const YAML::Node& value, const std::string& key, const double* fallback = nullptr,
-                      bool integer = false) const;
+                      bool integer = false, const ValidRange& range = {}) const;
   double plainNumber(const YAML::Node& value, const std::string& key) const;
   double distributionValue(const YAML::Node& value, const std::string& key, const double* fallback,
-                           bool integer) const;
+                           bool integer, const ValidRange& range) const;
   /// "got" text of a number that failed a range check: the scalar, or the value drawn and the
   /// distribution it came from.
   std::string gotNumber(const YAML::Node& value, double x) const;
