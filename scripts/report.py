@@ -605,21 +605,27 @@ def authors_why(mf, values, counts, tables):
     return out
 
 
+def tally_md(tally, heading):
+    """The count of paper columns whose ordering agrees, and the columns of each verdict."""
+    if not tally["total"]:
+        return []
+    md = [f"{heading}: of {tally['total']} paper columns, our ordering of the controllers the "
+          f"paper flew matches the paper's in {tally['full']} and names the same best "
+          f"controller in {tally['best']}.", ""]
+    for verdict, text in (("agrees", "Same order as the paper"),
+                          ("best agrees", "Same best controller, different order"),
+                          ("disagrees", "Different best controller")):
+        items = tally.get(verdict, [])
+        md += [f"- {text} ({len(items)}): {'; '.join(items) if items else 'none'}."]
+    return md + [""]
+
+
 def agreement_md(mf, values, counts, tables, out_dir, compare_csv, heading):
     """The ordering table, its tally and the pair comparison for `tables` (section 4)."""
     md = []
     table_lines, notes, tally, pairs = reading_tables(mf, values, counts, tables)
     md += table_lines + [""] + (notes + [""] if notes else [])
-    if tally["total"]:
-        md += [f"{heading}: of {tally['total']} paper columns, our ordering of the controllers the "
-               f"paper flew matches the paper's in {tally['full']} and names the same best "
-               f"controller in {tally['best']}.", ""]
-        for verdict, text in (("agrees", "Same order as the paper"),
-                              ("best agrees", "Same best controller, different order"),
-                              ("disagrees", "Different best controller")):
-            items = tally.get(verdict, [])
-            md += [f"- {text} ({len(items)}): {'; '.join(items) if items else 'none'}."]
-        md += [""]
+    md += tally_md(tally, heading)
     if pairs:
         lines, agree = reading_pairs(mf, pairs)
         md += lines + ["", f"The sign of the difference agrees in {agree} of {len(pairs)} "
@@ -710,16 +716,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
             md += [f"compare.csv also has runs of {', '.join(f'`{c}`' for c in unknown)}, which "
                    f"the manifest does not list: left out.", ""]
         md += table_lines + [""] + (notes + [""] if notes else [])
-        if tally["total"]:
-            md += [f"Our pipeline: of {tally['total']} paper columns, our ordering of the controllers the "
-                   f"paper flew matches the paper's in {tally['full']} and names the same best "
-                   f"controller in {tally['best']}.", ""]
-            for verdict, text in (("agrees", "Same order as the paper"),
-                                  ("best agrees", "Same best controller, different order"),
-                                  ("disagrees", "Different best controller")):
-                items = tally.get(verdict, [])
-                md += [f"- {text} ({len(items)}): {'; '.join(items) if items else 'none'}."]
-            md += [""]
+        md += tally_md(tally, "Our pipeline")
         if bad:
             parts = []
             for (scen, ctrl), (done, total, statuses) in sorted(bad.items()):

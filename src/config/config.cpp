@@ -459,8 +459,11 @@ double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key,
     std::tie(a, b) = pair(params, pkey, "[lo, hi]");
     if (b < a) failAt(params, pkey, "lo must not exceed hi", flowText(params));
     if (integer) {
-      if (a != std::floor(a) || b != std::floor(b) || std::abs(a) > 1e9 || std::abs(b) > 1e9) {
+      if (a != std::floor(a) || b != std::floor(b)) {
         failAt(params, pkey, "the bounds of an integer key must be whole numbers", flowText(params));
+      }
+      if (std::abs(a) > 1e9 || std::abs(b) > 1e9) {
+        failAt(params, pkey, "the bounds of an integer key must be at most 1e9 in magnitude", flowText(params));
       }
       nominal = std::floor(0.5 * (a + b) + 0.5);
     } else {
@@ -551,7 +554,8 @@ double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key,
         x = cl + std::floor(rng.uniform() * (ch - cl + 1.0));
         x = std::min(x, ch);
       } else {
-        x = l + (h - l) * rng.uniform();
+        const double u = rng.uniform();
+        x = l * (1.0 - u) + h * u;  // not l + (h - l) u, which overflows for [-1e308, 1e308]
       }
     } else if (kind == "choice") {
       std::vector<double> kept;
