@@ -2,6 +2,10 @@
 // function, src/cli/); the chosen one runs from its CLI11 callback during parsing.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 
@@ -14,6 +18,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   y6sim::cli::setupCommands(app, exit_code);
+  // A closed pipe on stdout (`y6sim compare ... | head`) is a write error reported below, not a
+  // SIGPIPE that would end a batch before its files are written. External processes get the
+  // default dispositions back (control/external_process.cpp).
+  std::signal(SIGPIPE, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -21,6 +29,14 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
+  }
+  // What a command printed (a list of runs, the controllers' names) must not be lost silently
+  // on a full disk or a closed pipe.
+  errno = 0;
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0) {
+    std::cerr << "error: cannot write standard output" << (errno ? std::string(": ") + std::strerror(errno) : "") << '\n';
+    return exit_code != 0 ? exit_code : 1;
   }
   return exit_code;
 }

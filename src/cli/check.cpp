@@ -1,5 +1,7 @@
 // `y6sim check --baseline DIR --current DIR`: the regression gate (study/check.hpp), with
 // check.md and check.junit.xml in --out; exit 1 when a gated metric is worse.
+#include <unistd.h>
+
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -28,14 +30,46 @@ std::vector<RunRecord> readBatch(const std::string& dir, const std::string& what
   return out;
 }
 
-/// The current batch's runs/ and top-level CSV files replace the baseline's.
+/// Whether `a` and `b` name the same folder, or one lies inside the other (after symlinks).
+bool nested(const fs::path& a, const fs::path& b) {
+  const fs::path ca = fs::weakly_canonical(a), cb = fs::weakly_canonical(b);
+  const auto inside = [](const fs::path& outer, const fs::path& inner) {
+    auto o = outer.begin(), i = inner.begin();
+    for (; o != outer.end() && i != inner.end(); ++o, ++i) {
+      if (o->empty()) break;  // a trailing '/' of outer
+      if (*o != *i) return false;
+    }
+    return o == outer.end() || o->empty();
+  };
+  return inside(ca, cb) || inside(cb, ca);
+}
+
+/// The current batch's runs/ and top-level CSV files replace the baseline's. The new runs/ is
+/// copied beside the old one first and swapped in by renames, so a copy that fails (a full
+/// disk) leaves the baseline as it was.
 void updateBaseline(const std::string& baseline, const std::string& current) {
-  fs::create_directories(baseline);
-  fs::remove_all(fs::path(baseline) / "runs");
-  fs::copy(fs::path(current) / "runs", fs::path(baseline) / "runs", fs::copy_options::recursive);
+  const OutputLock lock(baseline);  // no batch may be writing into the baseline meanwhile
+  const fs::path runs = fs::path(baseline) / "runs";
+  const std::string pid = std::to_string(::getpid());
+  const fs::path fresh = fs::path(baseline) / (".runs.new." + pid), old = fs::path(baseline) / (".runs.old." + pid);
+  try {
+    fs::remove_all(fresh);
+    fs::copy(fs::path(current) / "runs", fresh, fs::copy_options::recursive);
+  } catch (const fs::filesystem_error& e) {
+    std::error_code ec;
+    fs::remove_all(fresh, ec);
+    throw std::runtime_error("check: cannot copy " + current + "/runs into " + baseline + ": " + e.code().message() +
+                             " (the baseline is unchanged)");
+  }
+  if (fs::exists(runs)) fs::rename(runs, old);
+  fs::rename(fresh, runs);
+  fs::remove_all(old);
   for (const auto& e : fs::directory_iterator(current)) {
     if (e.is_regular_file() && (e.path().extension() == ".csv" || e.path().filename() == "manifest.json")) {
-      fs::copy_file(e.path(), fs::path(baseline) / e.path().filename(), fs::copy_options::overwrite_existing);
+      const fs::path to = fs::path(baseline) / e.path().filename();
+      const fs::path tmp = to.string() + ".tmp." + pid;
+      fs::copy_file(e.path(), tmp, fs::copy_options::overwrite_existing);
+      fs::rename(tmp, to);
     }
   }
 }
@@ -43,6 +77,10 @@ void updateBaseline(const std::string& baseline, const std::string& current) {
 int runCheck(const CheckCliOptions& o) {
   if (!(o.check.tolerance >= 0.0)) throw std::invalid_argument("check: --tolerance must be >= 0");
   if (!(o.check.alpha > 0.0 && o.check.alpha < 1.0)) throw std::invalid_argument("check: --alpha must be in (0, 1)");
+  if (o.update && nested(o.baseline, o.current)) {
+    throw std::invalid_argument("check: --update needs two different folders, got --baseline " + o.baseline +
+                                " and --current " + o.current + " (one is the other or lies inside it)");
+  }
   const std::vector<RunRecord> current = readBatch(o.current, "current batch");
   if (o.update && runFilesUnder(o.baseline).empty()) {
     updateBaseline(o.baseline, o.current);

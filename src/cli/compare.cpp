@@ -25,7 +25,7 @@
 namespace y6sim::cli {
 namespace {
 
-// Set by SIGINT/SIGTERM: the batch starts no new run, finishes the running ones and writes the
+// Set by SIGINT/SIGTERM/SIGHUP (a closed terminal or ssh session): the batch starts no new run, finishes the running ones and writes the
 // aggregate files of the finished runs. A second signal abandons the running ones at once (the
 // finished ones are still written). Lock-free atomics are async-signal-safe.
 std::atomic<bool> g_interrupted{false};
@@ -42,10 +42,12 @@ class InterruptGuard {
     g_abandon.store(false);
     old_int_ = std::signal(SIGINT, onInterrupt);
     old_term_ = std::signal(SIGTERM, onInterrupt);
+    old_hup_ = std::signal(SIGHUP, onInterrupt);
   }
   ~InterruptGuard() {
     std::signal(SIGINT, old_int_);
     std::signal(SIGTERM, old_term_);
+    std::signal(SIGHUP, old_hup_);
   }
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
@@ -53,6 +55,7 @@ class InterruptGuard {
  private:
   void (*old_int_)(int) = SIG_DFL;
   void (*old_term_)(int) = SIG_DFL;
+  void (*old_hup_)(int) = SIG_DFL;
 };
 
 struct BatchOptions {
@@ -64,9 +67,9 @@ struct BatchOptions {
   std::vector<std::string> sets;    ///< fixed overrides
   std::vector<std::string> includes;  ///< --include FILE: fragments merged into every scenario
   std::vector<std::string> sweeps;  ///< sweep: KEY=V1,V2,... (repeatable: a full grid)
-  std::size_t lhs = 0;              ///< sweep: points of a Latin hypercube (0: a grid)
+  std::string lhs;                  ///< sweep: points of a Latin hypercube ("": a grid)
   std::vector<std::string> ranges;  ///< sweep --lhs: KEY=LO:HI
-  std::uint64_t design_seed = 1;    ///< sweep --lhs: seed of the design
+  std::string design_seed = "1";    ///< sweep --lhs: seed of the design (decimal, as --seed)
   std::string shard;                ///< K/N ("" : from Slurm's variables, else the whole batch)
   bool resume = false;              ///< skip runs whose JSON is there, complete and of the same config
   bool list_runs = false;           ///< print the batch's runs and stop
@@ -365,12 +368,23 @@ int runCompare(const BatchOptions& o) {
 
 /// The sweep's design: a grid of the --set axes, or a Latin hypercube of the --range ones.
 Design sweepDesign(const BatchOptions& o) {
-  if (o.lhs > 0) {
+  if (!o.lhs.empty()) {
     if (!o.sweeps.empty()) throw std::invalid_argument("sweep: --lhs takes --range KEY=LO:HI, not --set KEY=V1,V2,...");
+    const std::string& n = o.lhs;
+    if (n.find_first_not_of("0123456789") != std::string::npos || n[0] == '0' || n.size() > 6 ||
+        std::stoul(n) > kMaxBatchRuns) {
+      throw std::invalid_argument("--lhs: expected a number of points from 1 to " + std::to_string(kMaxBatchRuns) +
+                                  " in decimal, got '" + n + "'");
+    }
+    std::uint64_t design_seed = 0;
+    try {
+      design_seed = parseSeed(o.design_seed);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--design-seed" + std::string(e.what()).substr(std::string("seed").size()));
+    }
     std::vector<DesignRange> ranges;
     for (const auto& r : o.ranges) ranges.push_back(parseRange(r));
-    if (o.lhs > kMaxBatchRuns) throw std::invalid_argument("--lhs: at most " + std::to_string(kMaxBatchRuns) + " points");
-    return latinHypercube(ranges, o.lhs, o.design_seed);
+    return latinHypercube(ranges, std::stoul(n), design_seed);
   }
   if (!o.ranges.empty()) throw std::invalid_argument("sweep: --range needs --lhs N");
   if (o.sweeps.empty()) throw std::invalid_argument("sweep: give --set KEY=V1,V2,... (repeatable) or --lhs N --range KEY=LO:HI");

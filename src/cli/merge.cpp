@@ -12,6 +12,7 @@
 
 #include "cli/batch_outputs.hpp"
 #include "cli/commands.hpp"
+#include "y6sim/study/batch.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/run_file.hpp"
 
@@ -87,9 +88,29 @@ int runMerge(const MergeOptions& o) {
     }
   }
   const BatchIdentity& batch = first.file.batch;
+  if (batch.runs > kMaxBatchRuns) {
+    throw std::invalid_argument("merge: " + first.path + ": a batch holds at most " + std::to_string(kMaxBatchRuns) +
+                                " runs, got " + std::to_string(batch.runs));
+  }
   std::vector<const Entry*> by_index(batch.runs, nullptr);
   for (const auto& e : entries) {
     const std::size_t i = e.file.record.run_index;
+    // A run file names its batch's run: its folder and name must be those of its scenario,
+    // controller and seed, and both must be the batch's (a tampered or misplaced file is refused).
+    const RunRecord& r = e.file.record;
+    const std::string name = e.components.empty() ? "" : e.components.back();
+    const std::string suffix = "_seed" + std::to_string(r.seed) + ".json";
+    const auto listed = [](const std::vector<std::string>& list, const std::string& x) {
+      return std::find(list.begin(), list.end(), x) != list.end();
+    };
+    if (e.file.batch.runs != batch.runs || e.components.size() != 2 || e.components[0] != r.scenario ||
+        name.rfind(r.controller + "_", 0) != 0 || name.size() < suffix.size() ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0 ||
+        !listed(batch.scenarios, r.scenario) || !listed(batch.controllers, r.controller)) {
+      throw std::invalid_argument("merge: " + e.path + ": not the run file of its batch's run " + std::to_string(i) +
+                                  " (scenario '" + r.scenario + "', controller '" + r.controller + "', seed " +
+                                  std::to_string(r.seed) + ")");
+    }
     if (i >= batch.runs) throw std::invalid_argument("merge: " + e.path + ": run index " + std::to_string(i) + " out of range");
     if (by_index[i] && by_index[i]->file.record.config_hash != e.file.record.config_hash) {
       throw std::invalid_argument("merge: run " + std::to_string(i) + " differs between " + by_index[i]->path + " and " + e.path);

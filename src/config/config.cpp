@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +28,26 @@ std::string formatConfigError(const std::string& file, const YAML::Mark& mark, c
   if (!key.empty()) out << key << ": ";
   out << what;
   if (!got.empty()) out << ", got " << got;
-  return out.str();
+  // A message is one line of text: control characters that a key or a value may hold (a NUL
+  // would end the message early) are written as escapes.
+  std::string text;
+  for (const char ch : out.str()) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c != 0x7F) {
+      text += ch;
+    } else if (c == '\n') {
+      text += "\\n";
+    } else if (c == '\t') {
+      text += "\\t";
+    } else if (c == '\r') {
+      text += "\\r";
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      text += buf;
+    }
+  }
+  return text;
 }
 
 std::string describeNode(const YAML::Node& node) {
@@ -81,6 +101,24 @@ std::string fileNameComponentProblem(const std::string& name) {
     if (c == ',') return "must not contain a comma (it is a CSV field)";
     if (c < 0x20 || c == 0x7F) return "must not contain control characters";
   }
+  // The C1 controls U+0080..U+009F (UTF-8 C2 80..C2 9F), e.g. NEL, are control characters too.
+  for (std::size_t i = 0; i + 1 < name.size(); ++i) {
+    if (static_cast<unsigned char>(name[i]) == 0xC2 && static_cast<unsigned char>(name[i + 1]) <= 0x9F) {
+      return "must not contain control characters";
+    }
+  }
+  return "";
+}
+
+std::string outputNameProblem(const std::string& name) {
+  if (name.size() > kMaxNameBytes) {
+    return "is " + std::to_string(name.size()) + " bytes long, at most " + std::to_string(kMaxNameBytes) +
+           " are allowed (it names output files, with suffixes such as _p0000_seed<N>.json)";
+  }
+  if (std::string problem = fileNameComponentProblem(name); !problem.empty()) return problem;
+  for (const char* reserved : {".y6sim.lock", "manifest.json", "compare.csv", "tables.md", "check.md", "check.junit.xml"}) {
+    if (name == reserved) return std::string("must not be '") + reserved + "' (y6sim writes a file of that name into --out)";
+  }
   return "";
 }
 
@@ -101,7 +139,8 @@ class YamlScan final : public YAML::EventHandler {
   }
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, "~", false); }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string& value) override {
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor, const std::string& value) override {
+    untagged(mark, tag);
     leaf(mark, anchor, value, true);
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
@@ -112,11 +151,13 @@ class YamlScan final : public YAML::EventHandler {
     aliases_ = true;
     count(mark, path, anchor_nodes_[anchor]);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    untagged(mark, tag);
     open(mark, anchor, false);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    untagged(mark, tag);
     open(mark, anchor, true);
   }
   void OnMapEnd() override { close(); }
@@ -148,6 +189,28 @@ class YamlScan final : public YAML::EventHandler {
     if (!f.keys.insert(f.key).second) throw ConfigError(formatConfigError(file_, mark, path, "duplicate key"));
     if (is_key) *is_key = true;
     return path;
+  }
+
+  /// An explicit tag (`!!str 2.0`, `!!float "2"`, `!custom x`) would make the type of a value
+  /// depend on a tag the readers ignore: refused. yaml-cpp gives plain nodes "?" and quoted
+  /// scalars "!" (a quoted scalar is a string).
+  void untagged(const YAML::Mark& mark, const std::string& tag) const {
+    if (tag.empty() || tag == "?" || tag == "!") return;
+    std::string where = root_path_;  // the path of the node about to be read
+    if (!stack_.empty()) {
+      const Frame& f = stack_.back();
+      if (!f.map) {
+        where = f.path + "[" + std::to_string(f.items) + "]";
+      } else if (f.items % 2 == 1) {
+        where = f.path.empty() ? f.key : f.path + "." + f.key;
+      } else {
+        where = f.path.empty() ? "(top level)" : f.path;
+      }
+    }
+    const std::string core = "tag:yaml.org,2002:";  // `!!str` as yaml-cpp resolves it
+    const std::string shown = tag.rfind(core, 0) == 0 ? "!!" + tag.substr(core.size()) : tag;
+    throw ConfigError(formatConfigError(file_, mark, where, "YAML tags are not accepted (write the value plainly)",
+                                        "'" + shown + "'"));
   }
 
   void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string& value, bool scalar) {
@@ -375,6 +438,19 @@ long long ConfigMap::decimalInteger(const YAML::Node& v, const std::string& key,
 double ConfigMap::plainNumber(const YAML::Node& value, const std::string& key) const {
   if (!value.IsScalar()) failAt(value, key, "expected a number", describeNode(value));
   if (quoted(value)) failAt(value, key, "expected a number, not a quoted string", describeNode(value));
+  // A whole number with a leading zero (`0250`) is octal to YAML 1.1 readers and decimal to
+  // yaml-cpp: refused as for integer keys, and so are the 0x and 0o forms.
+  const std::string& text = value.Scalar();
+  const std::string digits = text.substr((!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0);
+  if (digits.size() > 1 && digits[0] == '0') {
+    if (digits[1] == 'x' || digits[1] == 'X' || digits[1] == 'o' || digits[1] == 'O') {
+      failAt(value, key, "expected a number in decimal (hexadecimal and octal forms are not accepted)", describeNode(value));
+    }
+    if (digits.find_first_not_of("0123456789") == std::string::npos) {
+      failAt(value, key, "expected a number in decimal without a leading zero (a leading zero reads as octal elsewhere)",
+             describeNode(value));
+    }
+  }
   double x = 0.0;
   // yaml-cpp accepts ".nan"/".inf" as doubles: parse, then reject non-finite values explicitly.
   if (!YAML::convert<double>::decode(value, x)) failAt(value, key, "expected a number", describeNode(value));

@@ -3,11 +3,13 @@
 #include "y6sim/control/external.hpp"
 
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "y6sim/config/config.hpp"
@@ -288,6 +290,18 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
       std::error_code ec;
       const std::string exe = relativeTo(file, spec.argv[0]);
       if (!fs::is_regular_file(exe, ec)) m.fail("process", "program not found", "'" + exe + "'");
+    } else {
+      // Looked up in PATH as posix_spawnp will: found now, or every run would fail.
+      const char* path_env = std::getenv("PATH");
+      std::stringstream dirs(path_env ? path_env : "/usr/local/bin:/usr/bin:/bin");
+      std::string dir;
+      bool found = false;
+      while (!found && std::getline(dirs, dir, ':')) {
+        const fs::path candidate = fs::path(dir.empty() ? "." : dir) / spec.argv[0];
+        std::error_code ec;
+        found = fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0;
+      }
+      if (!found) m.fail("process", "program not found in PATH", "'" + spec.argv[0] + "'");
     }
     spec.timeout_s = m.inRange("timeout_s", 1e-3, 3600.0, spec.timeout_s);
     spec.init_timeout_s = m.inRange("init_timeout_s", 1e-3, 3600.0, spec.init_timeout_s);
@@ -310,7 +324,7 @@ std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root) {
     const YAML::Node block = root.peek(key);  // not marked read: other keys stay the strict reader's
     if (!block.IsMap() || !(block["plugin"] || block["process"])) continue;
     if (findController(key)) root.fail(key, "is a registered controller's name; give the external controller another");
-    if (const std::string problem = fileNameComponentProblem(key); !problem.empty()) {
+    if (const std::string problem = outputNameProblem(key); !problem.empty()) {
       root.fail(key, "external controller name: " + problem, "'" + key + "'");
     }
     const ExternalControllerSpec spec = readSpec(root, key);

@@ -23,6 +23,10 @@ RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
     // A first row of numbers would be silently dropped as the header.
     throw ConfigError(path + ":1: expected a header line (t,omega_1,...,omega_6), got '" + line.substr(0, 60) + "'");
   }
+  if (std::count(line.begin(), line.end(), ',') != kNumRotors) {
+    throw ConfigError(path + ":1: expected a header line of 7 columns (t,omega_1,...,omega_6), got '" +
+                      line.substr(0, 60) + "'");
+  }
   std::vector<double> t;
   std::vector<RotorArray> w;
   int line_no = 1;
@@ -32,14 +36,23 @@ RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
     std::stringstream ss(line);
     std::string cell;
     std::vector<double> v;
+    std::vector<std::size_t> columns;  ///< 1-based column of each cell, for messages
+    std::size_t column = 1;
     while (std::getline(ss, cell, ',')) {
+      const std::string where = path + ":" + std::to_string(line_no) + ":" + std::to_string(column);
+      column += cell.size() + 1;
+      // Decimal only: strtod would also read hexadecimal (0x10), inf and nan.
+      const std::size_t first = cell.find_first_not_of(" \t");
+      const std::size_t last = cell.find_last_not_of(" \t\r");
+      const std::string number = first == std::string::npos ? "" : cell.substr(first, last - first + 1);
       char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
-      if (end == cell.c_str() || *end != '\0' || !std::isfinite(x)) {
-        throw ConfigError(path + ":" + std::to_string(line_no) + ": expected a finite number, got '" + cell + "'");
+      const double x = std::strtod(number.c_str(), &end);
+      if (number.empty() || number.find_first_not_of("0123456789.+-eE") != std::string::npos || *end != '\0' ||
+          !std::isfinite(x)) {
+        throw ConfigError(where + ": expected a finite decimal number, got '" + cell + "'");
       }
       v.push_back(x);
+      columns.push_back(column - cell.size() - 1);
     }
     if (v.size() != 7) {
       throw ConfigError(path + ":" + std::to_string(line_no) + ": expected 7 columns (t, Omega_1..6), got " +
@@ -51,8 +64,8 @@ RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
     RotorArray r;
     for (int i = 0; i < kNumRotors; ++i) {
       if (v[1 + i] < 0.0) {
-        throw ConfigError(path + ":" + std::to_string(line_no) + ": rotor speed must not be negative, got " +
-                          std::to_string(v[1 + i]));
+        throw ConfigError(path + ":" + std::to_string(line_no) + ":" + std::to_string(columns[1 + i]) +
+                          ": rotor speed must not be negative, got " + numberText(v[1 + i]));
       }
       r[i] = v[1 + i];
     }

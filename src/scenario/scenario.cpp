@@ -150,6 +150,11 @@ MergedYaml loadRecursive(const std::string& path, std::vector<std::string>& stac
   // Later includes override earlier ones; the including file overrides all.
   for (auto it = items.rbegin(); it != items.rend(); ++it) {
     checkIncludeFile(path, *it);
+    const std::string target = fs::weakly_canonical(it->path).string();
+    if (std::find(stack.begin(), stack.end(), target) != stack.end()) {
+      if (it->command_line) throw ConfigError("--include " + it->text + ": circular include of " + target);
+      throw ConfigError(formatConfigError(path, it->mark, "include", "circular include of " + target, "'" + it->text + "'"));
+    }
     const MergedYaml sub = loadRecursive(it->path.string(), stack);
     mergeUnder(out.root, sub.root, "", *sub.origins, *out.origins, *sub.beneath, *out.beneath);
   }
@@ -217,6 +222,7 @@ void applyOverride(MergedYaml& m, const ConfigOverride& o) {
     if (!cnode[step.key]) {
       if (!step.indices.empty()) throw ConfigError(origin + ": '" + walked + "': no such list to index");
       node[step.key] = YAML::Node(YAML::NodeType::Map);
+      (*m.origins)[walked] = origin;  // a map the --set made: an unknown key there is the --set's
     }
     YAML::Node child = node[step.key];
     for (std::size_t k = 0; k < step.indices.size(); ++k) {
@@ -239,21 +245,45 @@ void applyOverride(MergedYaml& m, const ConfigOverride& o) {
     if (!child.IsMap()) throw ConfigError(origin + ": '" + walked + "' is not a map");
     node.reset(child);  // rebind the handle (operator= would overwrite the node's content)
   }
+  // The value replaces what was there: keys of the old subtree no longer name their files.
+  for (auto it = m.origins->upper_bound(o.key_path); it != m.origins->end();) {
+    const std::string& k = it->first;
+    if (k.compare(0, o.key_path.size(), o.key_path) != 0) break;
+    const char next = k.size() > o.key_path.size() ? k[o.key_path.size()] : '\0';
+    it = (next == '.' || next == '[') ? m.origins->erase(it) : std::next(it);
+  }
   (*m.origins)[o.key_path] = origin;
 }
 
 /// The flight must have a length, stay within kMaxFlight_s and kMaxPathLength_m, and keep every
 /// reference point above the ground (z > 0 m). The reference is checked every 10 ms and at
 /// every element's ends (lines between points are straight, so a corner below ground is found).
-void checkFlight(ConfigMap& root, const Trajectory& traj, double flown_s) {
-  if (!(flown_s > 0.0)) root.fail("trajectory", "the flight must last longer than 0 s", numberText(flown_s) + " s");
+/// A check of the trajectory as a whole is reported at the `trajectory` block, or at a `--set`
+/// of a key inside it when there is one (that is what changed the file's trajectory).
+void checkFlight(ConfigMap& root, const ConfigOrigins& origins, const Trajectory& traj, double flown_s, double tick_s) {
+  std::string set_origin;
+  for (auto it = origins.lower_bound("trajectory"); it != origins.end() && it->first.rfind("trajectory", 0) == 0; ++it) {
+    if (it->second.rfind("--set ", 0) == 0) set_origin = it->second;
+  }
+  const auto failTrajectory = [&](const std::string& what, const std::string& got) {
+    if (set_origin.empty()) root.fail("trajectory", what, got);
+    throw ConfigError(formatConfigError(set_origin, YAML::Mark::null_mark(), "trajectory", what, got));
+  };
+  if (!(flown_s > 0.0)) failTrajectory("the flight must last longer than 0 s", numberText(flown_s) + " s");
+  if (flown_s < tick_s) {
+    const std::string what = "the flight must last at least one inner-loop tick (" + numberText(tick_s) + " s)";
+    if (root.has("duration_s")) root.fail("duration_s", what, numberText(flown_s) + " s");
+    failTrajectory(what, numberText(flown_s) + " s");
+  }
   if (flown_s > kMaxFlight_s) {
-    root.fail(root.has("duration_s") ? "duration_s" : "trajectory",
-              "the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s");
+    if (root.has("duration_s")) {
+      root.fail("duration_s", "the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s");
+    }
+    failTrajectory("the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s");
   }
   if (traj.pathLength_m() > kMaxPathLength_m) {
-    root.fail("trajectory", "the reference path must be at most " + numberText(kMaxPathLength_m) + " m long",
-              numberText(traj.pathLength_m()) + " m");
+    failTrajectory("the reference path must be at most " + numberText(kMaxPathLength_m) + " m long",
+                   numberText(traj.pathLength_m()) + " m");
   }
   const std::vector<TrajectorySegment> segments = traj.segments();
   std::vector<double> times;
@@ -269,8 +299,8 @@ void checkFlight(ConfigMap& root, const Trajectory& traj, double flown_s) {
     for (const auto& seg : segments) {
       if (t >= seg.t_start_s && t <= seg.t_end_s) element = seg.name;
     }
-    root.fail("trajectory", "every reference point must be above the ground (z > 0 m)",
-              "z = " + numberText(z) + " m at t = " + numberText(t) + " s" + (element.empty() ? "" : " in '" + element + "'"));
+    failTrajectory("every reference point must be above the ground (z > 0 m)",
+                   "z = " + numberText(z) + " m at t = " + numberText(t) + " s" + (element.empty() ? "" : " in '" + element + "'"));
   }
 }
 
@@ -365,7 +395,7 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
   sc.file = path;
   sc.canonical_config = canonicalText(merged.root);
   sc.name = root.string("name", fs::path(path).stem().string());
-  if (const std::string problem = fileNameComponentProblem(sc.name); !problem.empty()) {
+  if (const std::string problem = outputNameProblem(sc.name); !problem.empty()) {
     root.fail("name", problem, "'" + sc.name + "'");
   }
   sc.description = root.string("description", "");
@@ -415,7 +445,7 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
   loadEnvironmentBlocks(root, trajectoryAltitude(*sc.setup.trajectory), sc);
   sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
   const double flown_s = sc.setup.duration_s > 0.0 ? sc.setup.duration_s : sc.setup.trajectory->duration_s();
-  checkFlight(root, *sc.setup.trajectory, flown_s);
+  checkFlight(root, *merged.origins, *sc.setup.trajectory, flown_s, 1.0 / sc.setup.rates.inner_hz);
   {
     ConfigMap mm = root.mapOrEmpty("metrics");
     sc.metrics_rate_hz = mm.inRange("sample_rate_hz", 1.0, sc.setup.rates.inner_hz, sc.metrics_rate_hz);
@@ -500,8 +530,15 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
   {
     ConfigMap r = root.mapOrEmpty("rates");
     SimulationRates& rates = sc.setup.rates;
-    rates.inner_hz = r.inRange("inner_hz", 50.0, kMaxRate_hz, rates.inner_hz);
-    rates.position_hz = r.inRange("position_hz", 1.0, rates.inner_hz, rates.position_hz);
+    // A distribution on a rate must draw whole numbers only (a choice of whole numbers, or a
+    // uniform with whole bounds), so that validate sees what every run will fly.
+    const auto wholeHz = [&r](const char* key, double lo, double hi, double fallback) {
+      const YAML::Node v = r.peek(key);
+      if (v && v.IsMap()) return static_cast<double>(r.integer(key, std::lround(lo), std::lround(hi)));
+      return r.inRange(key, lo, hi, fallback);
+    };
+    rates.inner_hz = wholeHz("inner_hz", 50.0, kMaxRate_hz, rates.inner_hz);
+    rates.position_hz = wholeHz("position_hz", 1.0, rates.inner_hz, rates.position_hz);
     // The closed loop counts whole inner ticks: a controller's j-th update is at the first tick
     // k with k * position_hz >= j * inner_hz, in integers (study/simulation.hpp).
     for (const auto& [key, hz] : {std::pair<const char*, double>{"inner_hz", rates.inner_hz},
@@ -516,6 +553,13 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
     if (rates.log_hz > 0.0) {
       const double ratio = rates.inner_hz / rates.log_hz;
       if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+        // Blame the rate that was changed: inner_hz when log_hz is its default or when only
+        // inner_hz came from a --set.
+        const auto fromSet = [&r](const char* key) { return r.fileOf(r.keyPath(key)).rfind("--set ", 0) == 0; };
+        if (!r.has("log_hz") || (fromSet("inner_hz") && !fromSet("log_hz"))) {
+          r.fail("inner_hz", "must be a whole multiple of rates.log_hz (" + formatNumber(rates.log_hz) + " Hz)",
+                 formatNumber(rates.inner_hz));
+        }
         r.fail("log_hz", "must divide inner_hz (" + formatNumber(rates.inner_hz) + " Hz) evenly",
                formatNumber(rates.log_hz));
       }

@@ -4,8 +4,35 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace y6sim {
+
+namespace {
+
+/// Fails a feasibility check of the vehicle as a whole (`what`, reported at `motor` with `got`),
+/// unless one of its inputs `keys` (paths below `vehicle`) was changed over the file that holds
+/// the motor block: a --set first, then the scenario's own file. That input is blamed instead.
+[[noreturn]] void failFeasibility(const ConfigMap& m, const std::vector<std::string>& keys, const std::string& what,
+                                  const std::string& got) {
+  const std::string& motor_file = m.fileOf(m.keyPath("motor.omega_max_rad_s"));
+  for (const bool set_only : {true, false}) {
+    for (const auto& key : keys) {
+      const std::string& origin = m.fileOf(m.keyPath(key));
+      const bool from_set = origin.rfind("--set ", 0) == 0;
+      if (set_only ? !from_set : (from_set || origin != m.file() || origin == motor_file)) continue;
+      // The value node of `key` (one level of nesting at most: motor.x, coaxial.x).
+      const std::size_t dot = key.find('.');
+      YAML::Node value = dot == std::string::npos ? m.peek(key) : m.peek(key.substr(0, dot));
+      if (value && dot != std::string::npos) value = value.IsMap() ? value[key.substr(dot + 1)] : YAML::Node();
+      if (!value || !value.IsDefined()) continue;
+      m.failAt(value, key, what, describeNode(value));
+    }
+  }
+  m.fail("motor", what, got);
+}
+
+}  // namespace
 
 VehicleParams loadVehicle(ConfigMap& m) {
   VehicleParams p;
@@ -55,21 +82,26 @@ VehicleParams loadVehicle(ConfigMap& m) {
   // altitude (m g / cos 45 deg) within the yaw-balanced thrust limit.
   const double weight = p.mass_kg * p.gravity_m_s2;
   const double t_max = yawBalancedThrustLimit(p);
+  const std::vector<std::string> thrust_inputs = {"mass_kg", "gravity_m_s2", "k_f", "coaxial.lower_efficiency",
+                                                   "motor.omega_max_rad_s"};
   if (t_max <= weight) {
-    m.fail("motor", "vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = " + numberText(t_max) +
+    failFeasibility(m, thrust_inputs,
+                    "vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = " + numberText(t_max) +
                         " N is not above the weight " + numberText(weight) + " N",
-           "omega_max_rad_s " + numberText(p.omega_max_rad_s));
+                    "omega_max_rad_s " + numberText(p.omega_max_rad_s));
   }
   const double needed = weight / std::cos(M_PI / 4.0);
   if (t_max < needed) {
-    m.fail("motor", "yaw-balanced thrust limit " + numberText(t_max) + " N cannot hold 45 deg tilt (needs " +
+    failFeasibility(m, thrust_inputs,
+                    "yaw-balanced thrust limit " + numberText(t_max) + " N cannot hold 45 deg tilt (needs " +
                         numberText(needed) + " N)",
-           "omega_max_rad_s " + numberText(p.omega_max_rad_s));
+                    "omega_max_rad_s " + numberText(p.omega_max_rad_s));
   }
   const double hover_top = std::sqrt(weight / (6.0 * p.k_f));
   if (hover_top <= p.omega_min_rad_s) {
-    m.fail("motor", "omega_min_rad_s is not below the hover speed of the top rotors (" + numberText(hover_top) + " rad/s)",
-           numberText(p.omega_min_rad_s));
+    failFeasibility(m, {"mass_kg", "gravity_m_s2", "k_f", "motor.omega_min_rad_s"},
+                    "omega_min_rad_s is not below the hover speed of the top rotors (" + numberText(hover_top) + " rad/s)",
+                    numberText(p.omega_min_rad_s));
   }
   return p;
 }

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <stdexcept>
 
+
+#include "y6sim/config/canonical.hpp"
+#include "y6sim/config/config.hpp"
 #include "y6sim/model/number_format.hpp"
 #include "y6sim/model/random.hpp"
 
@@ -16,6 +20,22 @@ std::string trim(const std::string& s) {
   const std::size_t a = s.find_first_not_of(" \t");
   if (a == std::string::npos) return "";
   return s.substr(a, s.find_last_not_of(" \t") - a + 1);
+}
+
+/// What a swept value means, so that two spellings of one value (`1` and `1.0`) are one point:
+/// a plain number by its value, anything else by its canonical YAML text (its own text when it
+/// does not parse; loading the point reports that).
+std::string valueIdentity(const std::string& text) {
+  try {
+    const YAML::Node node = loadYamlText(text, "--set");  // bounded: no alias bombs or cycles
+    double x = 0.0;
+    if (node.IsScalar() && node.Tag() != "!" && YAML::convert<double>::decode(node, x) && std::isfinite(x)) {
+      return "number " + formatNumber(x, 17);
+    }
+    return "yaml " + canonicalText(node);
+  } catch (const std::exception&) {
+    return "text " + text;
+  }
 }
 }  // namespace
 
@@ -60,9 +80,13 @@ Design gridDesign(const std::vector<std::pair<std::string, std::vector<std::stri
       throw std::invalid_argument("--set " + key + ": the key is swept twice");
     }
     if (values.empty()) throw std::invalid_argument("--set " + key + ": no values");
-    std::set<std::string> seen;
+    std::map<std::string, std::string> seen;  ///< by the value's identity: its first spelling
     for (const auto& v : values) {
-      if (!seen.insert(v).second) throw std::invalid_argument("--set " + key + ": value: '" + v + "' is listed twice");
+      const auto [it, fresh] = seen.emplace(valueIdentity(v), v);
+      if (!fresh) {
+        throw std::invalid_argument("--set " + key + ": value: '" + v + "' is listed twice" +
+                                    (it->second == v ? "" : " (as '" + it->second + "')"));
+      }
     }
     d.keys.push_back(key);
     if (count > max_points / values.size()) {

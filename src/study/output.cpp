@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "y6sim/config/config.hpp"
@@ -79,7 +82,9 @@ OutputLock::OutputLock(const std::string& dir) {
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
   const std::string mine = std::to_string(::getpid()) + " " + host + "\n";
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  long pid = 0;
+  std::string their_host;
+  for (int attempt = 0; attempt < 4; ++attempt) {
     const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd >= 0) {
       const bool ok = ::write(fd, mine.data(), mine.size()) == static_cast<ssize_t>(mine.size());
@@ -91,20 +96,37 @@ OutputLock::OutputLock(const std::string& dir) {
       return;
     }
     if (errno != EEXIST) throw std::runtime_error("cannot write " + path_ + ": " + errnoText(errno));
-    std::ifstream in(path_);
-    long pid = 0;
-    std::string their_host;
+    // An existing lock is read and, when stale, removed under an flock of that very file, so
+    // that two writers that both find it stale do not both replace it: the second one finds
+    // that the file it holds is no longer the lock (another inode, or none) and looks again.
+    const int rfd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (rfd < 0) {
+      if (errno == ENOENT) continue;  // released meanwhile
+      throw std::runtime_error("cannot read " + path_ + ": " + errnoText(errno));
+    }
+    ::flock(rfd, LOCK_EX);
+    struct stat held {}, now {};
+    if (::fstat(rfd, &held) != 0 || ::stat(path_.c_str(), &now) != 0 || held.st_ino != now.st_ino ||
+        held.st_dev != now.st_dev) {
+      ::close(rfd);
+      continue;
+    }
+    char buf[512] = {};
+    const ssize_t n = ::read(rfd, buf, sizeof buf - 1);
+    std::istringstream in(std::string(buf, n > 0 ? static_cast<std::size_t>(n) : 0));
+    pid = 0;
+    their_host.clear();
     in >> pid >> their_host;
     const bool stale = in && their_host == host && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
-    if (!stale || attempt > 0) {
-      path_.clear();
-      throw std::runtime_error(dir + " is in use by another y6sim (pid " + std::to_string(pid) + " on " +
-                               (their_host.empty() ? "?" : their_host) + ", lock file " + dir +
-                               "/.y6sim.lock): two writers would mix their results; use another --out, or remove "
-                               "the lock file if that process is gone");
-    }
-    ::unlink(path_.c_str());  // stale: its process is gone
+    if (stale) ::unlink(path_.c_str());  // its process is gone
+    ::close(rfd);
+    if (!stale) break;
   }
+  path_.clear();
+  throw std::runtime_error(dir + " is in use by another y6sim (pid " + std::to_string(pid) + " on " +
+                           (their_host.empty() ? "?" : their_host) + ", lock file " + dir +
+                           "/.y6sim.lock): two writers would mix their results; use another --out, or remove "
+                           "the lock file if that process is gone");
 }
 
 OutputLock::~OutputLock() { release(); }

@@ -59,8 +59,17 @@ YAML::Node loadYamlText(const std::string& text, const std::string& file, const 
 YAML::Node loadYamlFile(const std::string& path);
 
 /// Why `name` cannot be one component of a file name, or "" when it can: it must be valid UTF-8,
-/// 1 to 255 bytes, not "." or "..", with no '/', no control character and no comma.
+/// 1 to 255 bytes, not "." or "..", with no '/', no control character (C0, DEL or C1) and no comma.
 std::string fileNameComponentProblem(const std::string& name);
+
+/// Longest name that becomes part of output file names (bytes): 255 less room for the longest
+/// suffix y6sim adds (`_p99999_seed18446744073709551615.json.tmp.4194304`, `sweep_..._timing.csv`).
+constexpr std::size_t kMaxNameBytes = 200;
+
+/// Why `name` cannot name outputs, or "": a scenario's or an external controller's name must be
+/// a file-name component (fileNameComponentProblem) of at most kMaxNameBytes bytes, and not the
+/// name of a file y6sim writes into --out (`.y6sim.lock`, `manifest.json`, ...).
+std::string outputNameProblem(const std::string& name);
 
 /// Whether `text` is valid UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
 bool isValidUtf8(const std::string& text);
