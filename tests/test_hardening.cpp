@@ -125,6 +125,84 @@ TEST(CliHardening, ASecondWriterIntoTheSameOutIsRefusedAndAStaleLockIsReplaced) 
   fs::remove_all(dir);
 }
 
+TEST(CliHardening, SweepsRefuseTwoSpellingsOfOneValueAndParseDesignNumbersAsSeeds) {
+  const fs::path dir = workDir("sweep_spellings");
+  const std::string out = " --controllers pid_pos --out " + (dir / "out").string();
+  CliResult r = runCli("sweep " + kBase + " --set wind.speed_m_s=1,1.0" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --set wind.speed_m_s: value: '1.0' is listed twice (as '1')\n");
+  r = runCli("sweep " + kBase + " --lhs -1 --range wind.speed_m_s=0:1" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 100000 in decimal, got '-1'\n");
+  r = runCli("sweep " + kBase + " --lhs 0 --range wind.speed_m_s=0:1" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 100000 in decimal, got '0'\n");
+  r = runCli("sweep " + kBase + " --lhs 3 --range wind.speed_m_s=0:1 --design-seed -1" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --design-seed: expected a non-negative decimal integer, got '-1'\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, CheckUpdateRefusesOneFolderAsBothBatches) {
+  const fs::path dir = workDir("check_update_same");
+  const fs::path base = dir / "base";
+  ASSERT_EQ(runCli("compare " + kBase + " --controllers pid_pos --seeds 1-2 --out " + base.string(), dir).exit_code, 0);
+  // Given one batch named twice (through a symlink), when --update would copy it over itself
+  fs::create_directory_symlink(base, dir / "link");
+  const CliResult r = runCli("check --baseline " + (dir / "link").string() + " --current " + base.string() + " --update", dir);
+  // Then it is refused before anything is written, and the batch keeps its runs.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: check: --update needs two different folders, got --baseline " + (dir / "link").string() +
+                       " and --current " + base.string() + " (one is the other or lies inside it)\n");
+  EXPECT_TRUE(fs::exists(base / "runs/base/pid_pos_seed1.json"));
+  EXPECT_TRUE(fs::exists(base / "runs/base/pid_pos_seed2.json"));
+  EXPECT_FALSE(fs::exists(base / "check.md"));
+  fs::remove_all(dir);
+}
+
+/// `text` with its first `from` replaced by `to` (the test fails when there is none).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(CliHardening, MergeRefusesTamperedRunFiles) {
+  const fs::path dir = workDir("merge_tampered");
+  const std::string batch = "compare " + kBase + " --controllers pid_pos --seeds 1-2 --shard ";
+  ASSERT_EQ(runCli(batch + "1/2 --out " + (dir / "s1").string(), dir).exit_code, 0);
+  ASSERT_EQ(runCli(batch + "2/2 --out " + (dir / "s2").string(), dir).exit_code, 0);
+  const fs::path run = dir / "s1/runs/base/pid_pos_seed1.json";
+  const std::string original = readFile(run);
+  const std::string merge = "merge " + (dir / "s1").string() + " " + (dir / "s2").string() + " --out " + (dir / "m").string();
+  // Given a run file claiming a batch of 10^12 runs: refused, not an allocation of that size
+  std::ofstream(run) << replaced(original, "\"runs\": 2,", "\"runs\": 1000000000000,");
+  CliResult r = runCli(merge, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: merge: " + run.string() + ": a batch holds at most 100000 runs, got 1000000000000\n");
+  // Given a run file whose scenario was changed: it is not the file of its run
+  std::ofstream(run) << replaced(original, "\"scenario\": \"base\"", "\"scenario\": \"../../evil\"");
+  r = runCli(merge, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: merge: " + run.string() +
+                       ": not the run file of its batch's run 0 (scenario '../../evil', controller 'pid_pos', seed 1)\n");
+  EXPECT_FALSE(fs::exists(dir / "m"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, WhatACommandPrintsIsNotLostSilently) {
+  const fs::path dir = workDir("stdout_full");
+  // Given standard output on a full device, when a command prints its list
+  const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " controllers --names > /dev/full 2> " +
+                          (dir / "err").string() + "; echo $? > " + (dir / "rc").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Then it says so and exits non-zero.
+  EXPECT_EQ(readFile(dir / "rc"), "1\n");
+  EXPECT_EQ(readFile(dir / "err"), "error: cannot write standard output: No space left on device\n");
+  fs::remove_all(dir);
+}
+
 TEST(CliHardening, AFailedWriteRemovesItsTemporaryFileAndSaysWhy) {
   const fs::path dir = workDir("full");
   // Given a file-size limit below the batch's manifest (the shell ignores SIGXFSZ, so the write
@@ -183,6 +261,23 @@ TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
   EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n");
   EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n");
   EXPECT_TRUE(fs::exists(out / "tables.md"));
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, AHangupIsAnInterruptThatStillWritesTheFinishedRuns) {
+  const fs::path dir = workDir("sighup");
+  const fs::path out = dir / "out";
+  // Given a compare of hour-long flights, when its terminal goes away (SIGHUP), then twice
+  const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " + kBase +
+                          " --set duration_s=3600 --controllers pid_pos,ann_pd --jobs 2 --out " + out.string() +
+                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; sleep 2; kill -HUP $p; sleep 1; " +
+                          "kill -HUP $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Then it behaves as on SIGINT: exit 130, the aggregate files written, the lock released.
+  EXPECT_EQ(readFile(dir / "rc"), "130\n");
+  EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n");
+  EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n");
   EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
   fs::remove_all(dir);
 }

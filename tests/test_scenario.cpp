@@ -1,6 +1,8 @@
 // Scenario files: includes, overrides, and malformed files each rejected with file, line and key.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -8,12 +10,16 @@
 #include <sstream>
 
 #include "test_helpers.hpp"
+#include "y6sim/config/config.hpp"
+#include "y6sim/control/open_loop.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/scenario/scenario.hpp"
 #include "y6sim/study/batch.hpp"
 
 namespace y6sim {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::string dataPath(const std::string& file) { return test::sourcePath("tests/data/scenarios/" + file); }
 
@@ -165,7 +171,12 @@ INSTANTIATE_TEST_SUITE_P(
         // Hardening: values checked at validate.
         BadScenario{"bad_name_slash.yaml", "5:7: name: must not contain '/' (it names output files), got '../escape'"},
         BadScenario{"bad_reference_below_ground.yaml", "14:3: trajectory: every reference point must be above the ground (z > 0 m), got z = -1 m at t = 5.6373 s in 'line_1'"},
-        BadScenario{"bad_zero_flight.yaml", "14:3: trajectory: the flight must last longer than 0 s, got 0 s"}),
+        BadScenario{"bad_zero_flight.yaml", "14:3: trajectory: the flight must last longer than 0 s, got 0 s"},
+        // Hardening, second pass.
+        BadScenario{"bad_tagged_number.yaml", "9:14: wind.speed_m_s: YAML tags are not accepted (write the value plainly), got '!!str'"},
+        BadScenario{"bad_rate_leading_zero.yaml", "23:13: rates.inner_hz: expected a number in decimal without a leading zero (a leading zero reads as octal elsewhere), got '0250'"},
+        BadScenario{"bad_vehicle_too_heavy.yaml", "9:12: vehicle.mass_kg: vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = 46.547 N is not above the weight 49.0332 N, got '5.0'"},
+        BadScenario{"bad_name_reserved.yaml", "5:7: name: must not be 'manifest.json' (y6sim writes a file of that name into --out), got 'manifest.json'"}),
     [](const ::testing::TestParamInfo<BadScenario>& info) {
       std::string name = info.param.file;
       name = name.substr(4, name.find('.') - 4);
@@ -246,6 +257,118 @@ TEST(ScenarioHardening, OpenLoopCsvNeedsAHeaderAndARegularFile) {
             dir + "no_header.csv:1: expected a header line (t,omega_1,...,omega_6), got '0,0,0,0,0,0,0'");
   EXPECT_EQ(errorOf([&] { loadScenario(dir + "csv_directory.yaml"); }),
             dir + "csv_directory.yaml:9:17: open_loop.commands_csv: not a regular file, got '.' (" + dir + ".)");
+}
+
+TEST(ScenarioHardening, ChecksOfSeveralKeysBlameTheSetThatChangedOne) {
+  const std::string base = dataPath("ok_base.yaml");
+  const auto withSet = [&](const std::string& set) { return errorOf([&] { loadScenario(base, {parseOverride(set)}); }); };
+  // An unknown key under a map that only the --set made.
+  EXPECT_EQ(withSet("bogus.key=1"), "--set bogus.key=1: bogus: unknown key");
+  // A rate that no longer divides by the (default) log rate: the --set rate, not log_hz.
+  EXPECT_EQ(withSet("rates.inner_hz=375"),
+            "--set rates.inner_hz=375: rates.inner_hz: must be a whole multiple of rates.log_hz (50 Hz), got 375");
+  // The vehicle's feasibility: the --set mass, not the included file's motor block.
+  EXPECT_EQ(withSet("vehicle.mass_kg=5"),
+            "--set vehicle.mass_kg=5: vehicle.mass_kg: vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F "
+            "Omega_max^2 = 46.547 N is not above the weight 49.0332 N, got '5'");
+  // A check of the whole trajectory: the --set inside it.
+  EXPECT_EQ(withSet("trajectory.elements[0].point_m[2]=-1"),
+            "--set trajectory.elements[0].point_m[2]=-1: trajectory: every reference point must be above the ground "
+            "(z > 0 m), got z = -1 m at t = 0 s in 'hover_0'");
+}
+
+TEST(ScenarioHardening, TagsAndLeadingZerosAreRefusedInEveryNumber) {
+  const std::string base = dataPath("ok_base.yaml");
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("vehicle.mass_kg=!!str 2.0")}); }),
+            "--set vehicle.mass_kg=!!str 2.0: vehicle.mass_kg: YAML tags are not accepted (write the value plainly), "
+            "got '!!str'");
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("gps.rate_hz=010")}); }),
+            "--set gps.rate_hz=010: gps.rate_hz: expected a number in decimal without a leading zero (a leading zero "
+            "reads as octal elsewhere), got '010'");
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("wind.speed_m_s=0x2")}); }),
+            "--set wind.speed_m_s=0x2: wind.speed_m_s: expected a number in decimal (hexadecimal and octal forms are "
+            "not accepted), got '0x2'");
+  // A leading zero before a decimal point is not an octal form.
+  EXPECT_DOUBLE_EQ(loadScenario(base, {parseOverride("wind.speed_m_s=02.5")}).setup.wind.speed_m_s, 2.5);
+}
+
+TEST(ScenarioHardening, NamesLeaveRoomForFileSuffixesAndAvoidReservedFiles) {
+  const std::string base = dataPath("ok_base.yaml");
+  // 200 bytes leave room for `_p0000_seed<20 digits>.json` and a temporary suffix within 255.
+  const std::string longest(kMaxNameBytes, 'n');
+  EXPECT_EQ(loadScenario(base, {parseOverride("name=" + longest)}).name, longest);
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("name=" + longest + "n")}); }),
+            "--set name=" + longest + "n: name: is 201 bytes long, at most 200 are allowed (it names output files, "
+            "with suffixes such as _p0000_seed<N>.json), got '" + longest + "n'");
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("name=.y6sim.lock")}); }),
+            "--set name=.y6sim.lock: name: must not be '.y6sim.lock' (y6sim writes a file of that name into --out), "
+            "got '.y6sim.lock'");
+  // NEL (U+0085) is a C1 control character.
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("name=\"a\\u0085b\"")}); }),
+            "--set name=\"a\\u0085b\": name: must not contain control characters, got 'a\u0085b'");
+}
+
+TEST(ScenarioHardening, WholeNumberRatesTakeWholeNumberDistributionsOnly) {
+  const std::string base = dataPath("ok_base.yaml");
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("rates.inner_hz={choice: [250, 250.5]}")}); }),
+            "--set rates.inner_hz={choice: [250, 250.5]}: rates.inner_hz.choice[1]: expected an integer, got '250.5'");
+  EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("rates.position_hz={uniform: [20, 30.5]}")}); }),
+            "--set rates.position_hz={uniform: [20, 30.5]}: rates.position_hz.uniform: the bounds of an integer key "
+            "must be whole numbers, got [20, 30.5]");
+  // Whole-number draws are flown as they are.
+  const Scenario sc = loadScenario(base, {parseOverride("rates.position_hz={choice: [25, 50]}")});
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const double hz = scenarioForSeed(sc, seed).setup.rates.position_hz;
+    EXPECT_TRUE(hz == 25.0 || hz == 50.0) << hz;
+  }
+}
+
+TEST(ScenarioHardening, ACircularIncludeIsLocatedAtTheIncludeThatClosesIt) {
+  const std::string a = fs::weakly_canonical(dataPath("include_cycle_a.yaml")).string();
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("include_cycle_a.yaml")); }),
+            dataPath("include_cycle_b.yaml") + ":3:5: include: circular include of " + a + ", got 'include_cycle_a.yaml'");
+}
+
+TEST(ScenarioHardening, MessagesEscapeControlCharacters) {
+  // A NUL inside a key would otherwise end the message (what() is a C string) before "unknown key".
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("wind={\"speed\\x00x\": 1}")}); }),
+            "--set wind={\"speed\\x00x\": 1}: wind.speed\\x00x: unknown key");
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("name=\"a\\rb\"")}); }),
+            "--set name=\"a\\rb\": name: must not contain control characters, got 'a\\rb'");
+}
+
+TEST(ScenarioHardening, AFlightLastsAtLeastOneInnerTick) {
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("duration_s=1e-300")}); }),
+            "--set duration_s=1e-300: duration_s: the flight must last at least one inner-loop tick (0.004 s), got "
+            "1e-300 s");
+}
+
+TEST(ScenarioHardening, OpenLoopCsvIsDecimalWithAHeaderOfSevenColumns) {
+  const fs::path dir = fs::temp_directory_path() / ("y6sim_open_loop_csv_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string csv = (dir / "c.csv").string();
+  const auto errorFor = [&](const std::string& text) {
+    std::ofstream(csv) << text;
+    return errorOf([&] { RotorCommandSchedule::fromCsv(csv); });
+  };
+  const std::string header = "t,omega_1,omega_2,omega_3,omega_4,omega_5,omega_6\n";
+  // strtod alone would read 0x10 as 16.
+  EXPECT_EQ(errorFor(header + "0,0x10,1,1,1,1,1\n"), csv + ":2:3: expected a finite decimal number, got '0x10'");
+  EXPECT_EQ(errorFor(header + "0,1,1,-1e-7,1,1,1\n"), csv + ":2:7: rotor speed must not be negative, got -1e-07");
+  EXPECT_EQ(errorFor("t,a,b\n0,1,1,1,1,1,1\n"),
+            csv + ":1: expected a header line of 7 columns (t,omega_1,...,omega_6), got 't,a,b'");
+  EXPECT_EQ(errorFor(header + "0, 1,1,1,1,1,1\r\n"), "");  // spaces and CRLF are fine
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioHardening, AnExternalProgramWithoutASlashMustBeInPath) {
+  const fs::path dir = fs::temp_directory_path() / ("y6sim_external_path_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string fragment = (dir / "c.yaml").string();
+  std::ofstream(fragment) << "x:\n  process: [y6sim_no_such_program]\n  level: acceleration\n";
+  EXPECT_EQ(errorOf([&] { loadScenario(dataPath("ok_base.yaml"), {}, {fragment}); }),
+            fragment + ":2:12: x.process: program not found in PATH, got 'y6sim_no_such_program'");
+  fs::remove_all(dir);
 }
 
 TEST(ScenarioHardening, ScenarioFilesMustBeRegularFiles) {

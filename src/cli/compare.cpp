@@ -292,8 +292,12 @@ void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>
   std::cout << tables;
   std::size_t not_completed = 0;
   for (const auto& r : records) not_completed += r.status == RunStatus::kCompleted ? 0 : 1;
-  std::cout << records.size() << " runs (" << not_completed << " not completed); wrote " << out << "/compare.csv, "
-            << out << "/tables.md and " << out << "/runs/\n";
+  std::cout << records.size() << " runs (" << not_completed << " not completed); ";
+  if (errors.empty()) {
+    std::cout << "wrote " << out << "/compare.csv, " << out << "/tables.md and " << out << "/runs/\n";
+  } else {
+    std::cout << "not every file could be written (the errors follow)\n";
+  }
 }
 
 std::string sweepTimingRowKey(const RunRecord& r) {
@@ -315,7 +319,12 @@ void writeSweepAggregates(const std::string& out, const std::string& scenario, c
   tryWrite(base + "_timing.csv", timing, errors);
   const std::string table = sweepTableMarkdown(records, keys);
   tryWrite(base + ".md", table, errors);
-  std::cout << table << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
+  std::cout << table;
+  if (errors.empty()) {
+    std::cout << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
+  } else {
+    std::cout << "not every file could be written (the errors follow)\n";
+  }
 }
 
 namespace {
