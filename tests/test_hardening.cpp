@@ -144,6 +144,23 @@ TEST(CliHardening, SweepsRefuseTwoSpellingsOfOneValueAndParseDesignNumbersAsSeed
   fs::remove_all(dir);
 }
 
+TEST(CliHardening, ABatchWhoseTablesWouldNotFitInMemoryIsRefusedBeforeFlying) {
+  const fs::path dir = workDir("batch_segments");
+  // Given 50001 runs of a trajectory of 10 elements (11 segments with the whole flight)
+  std::string elements = "trajectory.elements=[{kind: hover, point_m: [0, 0, 5], duration_s: 1}";
+  for (int i = 0; i < 9; ++i) elements += ", {kind: hover, duration_s: 1}";
+  elements += "]";
+  const CliResult r = runCli("compare " + kBase + " --controllers pid_pos --seeds 1-50001 --set \"" + elements +
+                                 "\" --out " + (dir / "out").string(),
+                             dir);
+  // Then the batch is refused before any flight, with the count.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: a batch holds at most 500000 run segments (runs x trajectory segments, the whole flight "
+                   "included), got 550011\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
 TEST(CliHardening, CheckUpdateRefusesOneFolderAsBothBatches) {
   const fs::path dir = workDir("check_update_same");
   const fs::path base = dir / "base";

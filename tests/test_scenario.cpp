@@ -14,6 +14,7 @@
 #include "y6sim/control/open_loop.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/scenario/scenario.hpp"
+#include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/study/batch.hpp"
 
 namespace y6sim {
@@ -335,6 +336,17 @@ TEST(ScenarioHardening, MessagesEscapeControlCharacters) {
             "--set wind={\"speed\\x00x\": 1}: wind.speed\\x00x: unknown key");
   EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("name=\"a\\rb\"")}); }),
             "--set name=\"a\\rb\": name: must not contain control characters, got 'a\\rb'");
+}
+
+TEST(ScenarioHardening, ASequenceHoldsAtMostAThousandElements) {
+  // Each element is a segment of every run's metrics and tables: 60000 of them would make a
+  // batch's compare.csv gigabytes long.
+  std::string elements = "trajectory.elements=[{kind: hover, point_m: [0, 0, 5], duration_s: 1}";
+  for (std::size_t i = 0; i < kMaxTrajectoryElements; ++i) elements += ", {kind: hover, duration_s: 0.01}";
+  elements += "]";
+  EXPECT_EQ(errorOf([&] { loadScenario(dataPath("ok_base.yaml"), {parseOverride(elements)}); }),
+            "--set " + elements + ": trajectory.elements: at most 1000 elements (each is a segment of every run's "
+            "metrics), got a list of 1001");
 }
 
 TEST(ScenarioHardening, AFlightLastsAtLeastOneInnerTick) {

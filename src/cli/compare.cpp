@@ -99,6 +99,15 @@ void checkJobs(const std::string& out, const std::vector<BatchJob>& jobs) {
     throw std::invalid_argument("a batch holds at most " + std::to_string(kMaxBatchRuns) + " runs, got " +
                                 std::to_string(jobs.size()));
   }
+  // The batch keeps every run's metrics per segment (whole flight included) for its tables, and
+  // compare.csv holds a row per segment and metric: bounded so that it fits in memory.
+  std::size_t segment_rows = 0;
+  for (const auto& j : jobs) segment_rows += j.scenario->setup.trajectory->segments().size() + 1;
+  if (segment_rows > kMaxBatchSegmentRuns) {
+    throw std::invalid_argument("a batch holds at most " + std::to_string(kMaxBatchSegmentRuns) +
+                                " run segments (runs x trajectory segments, the whole flight included), got " +
+                                std::to_string(segment_rows));
+  }
   std::set<std::string> paths;
   for (const auto& j : jobs) {
     if (!paths.insert(runJsonPath(out, j.scenario->name, j.controller, j.sweep_value, j.seed)).second) {

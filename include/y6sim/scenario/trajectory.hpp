@@ -73,6 +73,9 @@ class Trajectory {
 /// Default limit on speed changes along a leg (m/s^2); docs/trajectories.md, "Legs and the speed
 /// profile".
 constexpr double kDefaultAccelLimit_m_s2 = 4.0;
+/// Elements of a sequence (each is a segment of every run's metrics, a row group of the batch's
+/// tables; README, "What validate guarantees").
+constexpr std::size_t kMaxTrajectoryElements = 1000;
 
 /// How a leg changes speed (docs/trajectories.md): `trapezoid` at the acceleration limit,
 /// `step` instantly (the authors' generator: the leg is flown at its speed from end to end), or

@@ -105,6 +105,9 @@ std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records);
 /// "1-20", "1,3,5" or "7" -> seeds: decimal, no leading zeros, no seed twice, at most
 /// kMaxBatchRuns seeds (std::invalid_argument naming the fault).
 constexpr std::size_t kMaxBatchRuns = 100000;
+/// Runs times their segments (whole flight included) in one batch: its metrics and tables in
+/// memory (about 2 KB each), e.g. 100000 runs of a trajectory of 4 elements.
+constexpr std::size_t kMaxBatchSegmentRuns = 500000;
 std::vector<std::uint64_t> parseSeeds(const std::string& text);
 /// One seed, as `parseSeeds` reads each number ("seed: ..." in messages).
 std::uint64_t parseSeed(const std::string& text);
