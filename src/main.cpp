@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   // on a full disk or a closed pipe.
   errno = 0;
   std::cout.flush();
-  if (!std::cout || std::fflush(stdout) != 0) {
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
     std::cerr << "error: cannot write standard output" << (errno ? std::string(": ") + std::strerror(errno) : "") << '\n';
     return exit_code != 0 ? exit_code : 1;
   }

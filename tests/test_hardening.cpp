@@ -161,6 +161,24 @@ TEST(CliHardening, ABatchWhoseTablesWouldNotFitInMemoryIsRefusedBeforeFlying) {
   fs::remove_all(dir);
 }
 
+TEST(CliHardening, ARunFolderThatCannotBeMadeIsRefusedBeforeFlying) {
+  const fs::path dir = workDir("run_folder");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "runs") << "a file where the batch needs a folder\n";
+  // Given hour-long flights (minutes each), when their folder cannot be made
+  CliResult r = runCli("compare " + kBase + " --set duration_s=3600 --controllers pid_pos --out " + out.string(), dir);
+  // Then the batch stops at once with the reason, instead of flying runs whose files are lost.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: cannot create folder " + (out / "runs/base").string() + ": Not a directory\n");
+  std::ofstream(out / "base") << "a file\n";
+  r = runCli("run " + kBase + " --set duration_s=3600 --controller pid_pos --out " + out.string(), dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: cannot create folder " + (out / "base").string() + ": Not a directory\n");
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  fs::remove_all(dir);
+}
+
 TEST(CliHardening, CheckUpdateRefusesOneFolderAsBothBatches) {
   const fs::path dir = workDir("check_update_same");
   const fs::path base = dir / "base";

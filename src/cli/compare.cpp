@@ -205,6 +205,7 @@ int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
 int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
             const std::function<void(const std::vector<RunRecord>&, std::vector<std::string>&)>& write_aggregates) {
   const std::vector<BatchJob>& jobs = plan.to_run;
+  for (const auto& j : jobs) makeFolder(outputPath(o.out, {"runs", j.scenario->name}));
   if (!plan.resumed.empty()) {
     std::cerr << "resume: " << plan.resumed.size() << " of " << plan.in_shard << " runs already done\n";
   }

@@ -85,6 +85,7 @@ int runRun(const RunOptions& o) {
   setupFor(sc, controller, 0);  // rejects an unknown name before flying
   const std::uint64_t seed = o.seed.empty() ? sc.seed : parseSeed(o.seed);
   const OutputLock lock(o.out);
+  makeFolder(outputPath(o.out, {sc.name}));  // before flying: a folder that cannot be made costs no flight
 
   RunResult run;
   const RunRecord r = runAndMeasure(sc, controller, seed, &run, true);

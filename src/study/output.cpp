@@ -61,6 +61,13 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   }
 }
 
+void makeFolder(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (!ec && !std::filesystem::is_directory(path, ec)) ec = std::make_error_code(std::errc::not_a_directory);
+  if (ec) throw std::runtime_error("cannot create folder " + path + ": " + ec.message());
+}
+
 std::string outputPath(const std::string& out, const std::vector<std::string>& components) {
   if (out.empty()) throw std::invalid_argument("--out: must not be empty");
   std::string path = out;

@@ -18,6 +18,11 @@ namespace y6sim {
 /// the std::runtime_error says why ("cannot write PATH: No space left on device").
 void writeFileAtomic(const std::string& path, const std::string& content);
 
+/// Makes the folder `path` (and its parents) unless it is one already; std::runtime_error
+/// "cannot create folder PATH: why" otherwise. A batch makes its run folders before flying, so
+/// that a folder that cannot be made costs no flight.
+void makeFolder(const std::string& path);
+
 /// `out/c1/c2/...`, refusing an empty `out` and any component that is not a plain file-name
 /// component (fileNameComponentProblem), so that no output leaves `out`.
 std::string outputPath(const std::string& out, const std::vector<std::string>& components);
