@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace y6sim {
@@ -13,11 +14,12 @@ namespace {
 /// Fails a feasibility check of the vehicle as a whole (`what`, reported at `motor` with `got`),
 /// unless one of its inputs `keys` (paths below `vehicle`) was changed over the file that holds
 /// the motor block: a --set first, then the scenario's own file. That input is blamed instead.
-[[noreturn]] void failFeasibility(const ConfigMap& m, const std::vector<std::string>& keys, const std::string& what,
-                                  const std::string& got) {
+/// `keys` pairs each input with the value it was read as (a draw, when it is a distribution).
+[[noreturn]] void failFeasibility(const ConfigMap& m, const std::vector<std::pair<std::string, double>>& keys,
+                                  const std::string& what, const std::string& got) {
   const std::string& motor_file = m.fileOf(m.keyPath("motor.omega_max_rad_s"));
   for (const bool set_only : {true, false}) {
-    for (const auto& key : keys) {
+    for (const auto& [key, read] : keys) {
       const std::string& origin = m.fileOf(m.keyPath(key));
       const bool from_set = origin.rfind("--set ", 0) == 0;
       if (set_only ? !from_set : (from_set || origin != m.file() || origin == motor_file)) continue;
@@ -26,7 +28,7 @@ namespace {
       YAML::Node value = dot == std::string::npos ? m.peek(key) : m.peek(key.substr(0, dot));
       if (value && dot != std::string::npos) value = value.IsMap() ? value[key.substr(dot + 1)] : YAML::Node();
       if (!value || !value.IsDefined()) continue;
-      m.failAt(value, key, what, describeNode(value));
+      m.failAt(value, key, what, value.IsMap() ? numberText(read) : describeNode(value));
     }
   }
   m.fail("motor", what, got);
@@ -82,8 +84,9 @@ VehicleParams loadVehicle(ConfigMap& m) {
   // altitude (m g / cos 45 deg) within the yaw-balanced thrust limit.
   const double weight = p.mass_kg * p.gravity_m_s2;
   const double t_max = yawBalancedThrustLimit(p);
-  const std::vector<std::string> thrust_inputs = {"mass_kg", "gravity_m_s2", "k_f", "coaxial.lower_efficiency",
-                                                   "motor.omega_max_rad_s"};
+  const std::vector<std::pair<std::string, double>> thrust_inputs = {
+      {"mass_kg", p.mass_kg}, {"gravity_m_s2", p.gravity_m_s2}, {"k_f", p.k_f},
+      {"coaxial.lower_efficiency", p.lower_efficiency}, {"motor.omega_max_rad_s", p.omega_max_rad_s}};
   if (t_max <= weight) {
     failFeasibility(m, thrust_inputs,
                     "vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = " + numberText(t_max) +
@@ -99,7 +102,9 @@ VehicleParams loadVehicle(ConfigMap& m) {
   }
   const double hover_top = std::sqrt(weight / (6.0 * p.k_f));
   if (hover_top <= p.omega_min_rad_s) {
-    failFeasibility(m, {"mass_kg", "gravity_m_s2", "k_f", "motor.omega_min_rad_s"},
+    failFeasibility(m,
+                    {{"mass_kg", p.mass_kg}, {"gravity_m_s2", p.gravity_m_s2}, {"k_f", p.k_f},
+                     {"motor.omega_min_rad_s", p.omega_min_rad_s}},
                     "omega_min_rad_s is not below the hover speed of the top rotors (" + numberText(hover_top) + " rad/s)",
                     numberText(p.omega_min_rad_s));
   }
