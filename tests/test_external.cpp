@@ -141,7 +141,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ProcessFault{"die", "the process closed the channel: it exited with status 3 at t = 0.6"},
                       ProcessFault{"hang", "no reply within 0.5 s (timeout_s, init_timeout_s) at t = 0.6"},
                       ProcessFault{"garbage", "garbled reply: expected kind 'U' with 5 float64, got kind 85 with 24 bytes"},
-                      ProcessFault{"refuse", "init: refused: ValueError: refused on purpose at t = 0 s"}),
+                      ProcessFault{"refuse", "init: refused: ValueError: refused on purpose at t = 0 s"},
+                      ProcessFault{"bad_internals", "init: internals: a name of 1 to 64 letters, digits, '_', "
+                                                    "'.' or '-' is expected (it is a column of the time series), got "
+                                                    "'a,b' at t = 0 s"}),
     [](const auto& info) { return std::string(info.param.fault); });
 
 // A healthy process serves every run of its worker: after a batch, no process is left running.

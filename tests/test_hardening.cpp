@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -131,6 +132,9 @@ TEST(CliHardening, SweepsRefuseTwoSpellingsOfOneValueAndParseDesignNumbersAsSeed
   CliResult r = runCli("sweep " + kBase + " --set wind.speed_m_s=1,1.0" + out, dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "error: --set wind.speed_m_s: value: '1.0' is listed twice (as '1')\n");
+  r = runCli("sweep " + kBase + " --set wind.speed_m_s=1,2 --fix wind.speed_m_s=3" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --fix wind.speed_m_s: the key is swept (wind.speed_m_s), so the sweep's values would replace it\n");
   r = runCli("sweep " + kBase + " --lhs -1 --range wind.speed_m_s=0:1" + out, dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 100000 in decimal, got '-1'\n");
@@ -235,6 +239,24 @@ TEST(CliHardening, WhatACommandPrintsIsNotLostSilently) {
   // Then it says so and exits non-zero.
   EXPECT_EQ(readFile(dir / "rc"), "1\n");
   EXPECT_EQ(readFile(dir / "err"), "error: cannot write standard output: No space left on device\n");
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, AnEmptyLockLeftByAKilledWriterIsReplacedOnceOld) {
+  const fs::path dir = workDir("empty_lock");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  // Given an empty lock (a writer killed between creating and writing it), a minute old
+  std::ofstream(out / ".y6sim.lock").close();
+  fs::last_write_time(out / ".y6sim.lock", fs::file_time_type::clock::now() - std::chrono::minutes(1));
+  const CliResult r = runCli("compare " + kBase + " --controllers pid_pos --out " + out.string(), dir);
+  // Then it is stale: the batch runs and releases its own lock.
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "compare.csv"));
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  // An empty lock of this instant is a writer starting: refused.
+  std::ofstream(out / ".y6sim.lock").close();
+  EXPECT_EQ(runCli("compare " + kBase + " --controllers pid_pos --out " + out.string(), dir).exit_code, 1);
   fs::remove_all(dir);
 }
 

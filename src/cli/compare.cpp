@@ -425,6 +425,17 @@ int runSweep(const BatchOptions& o) {
   const Design design = sweepDesign(o);
   std::vector<ConfigOverride> fixed;
   for (const auto& s : o.sets) fixed.push_back(parseOverride(s));
+  // A swept key is applied after the fixed ones: a --fix of it, or of a key inside it, would be
+  // silently lost at every point.
+  for (const auto& f : fixed) {
+    for (const auto& k : design.keys) {
+      const bool inside = f.key_path.size() > k.size() && f.key_path.compare(0, k.size(), k) == 0 &&
+                          (f.key_path[k.size()] == '.' || f.key_path[k.size()] == '[');
+      if (f.key_path == k || inside) {
+        throw std::invalid_argument("--fix " + f.key_path + ": the key is swept (" + k + "), so the sweep's values would replace it");
+      }
+    }
+  }
   std::vector<std::unique_ptr<Scenario>> scenarios;
   std::vector<BatchJob> jobs;
   for (std::size_t p = 0; p < design.points.size(); ++p) {

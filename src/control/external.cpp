@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -145,9 +146,18 @@ class PluginController final : public Controller {
       return;
     }
     const std::size_t n = api_.internal_count(instance_);
+    if (n > kMaxExternalInternals) {
+      fail("internal_count: at most " + std::to_string(kMaxExternalInternals) + " internal signals, got " + std::to_string(n));
+      return;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const char* s = api_.internal_name(instance_, i);
       names_.push_back(s ? s : "internal_" + std::to_string(i));
+    }
+    if (const std::string problem = internalNamesProblem(names_); !problem.empty()) {
+      fail("internal_name: " + problem);
+      names_.clear();
+      return;
     }
     values_.assign(n, std::nan(""));
     out_c_.struct_version = Y6SIM_PLUGIN_OUTPUT_VERSION;
@@ -312,6 +322,24 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
 }
 
 }  // namespace
+
+std::string internalNamesProblem(const std::vector<std::string>& names) {
+  if (names.size() > kMaxExternalInternals) {
+    return "at most " + std::to_string(kMaxExternalInternals) + " internal signals, got " + std::to_string(names.size());
+  }
+  std::set<std::string> seen;
+  for (const auto& n : names) {
+    const bool plain = !n.empty() && n.size() <= 64 &&
+                       n.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") ==
+                           std::string::npos;
+    if (!plain) {
+      return "a name of 1 to 64 letters, digits, '_', '.' or '-' is expected (it is a column of the time series), got '" +
+             n.substr(0, 80) + "'";
+    }
+    if (!seen.insert(n).second) return "'" + n + "' is named twice";
+  }
+  return "";
+}
 
 ControllerFactory makePluginFactory(const ExternalControllerSpec& spec) {
   auto lib = std::make_shared<const PluginLibrary>(spec.plugin_path);

@@ -331,9 +331,17 @@ class ProcessController final : public Controller {
       }
       if (ready.contains("internals")) {
         if (!ready["internals"].is_array()) throw ChannelError{"init: internals must be a list of names"};
+        if (ready["internals"].size() > kMaxExternalInternals) {
+          throw ChannelError{"internals: at most " + std::to_string(kMaxExternalInternals) +
+                             " internal signals, got " + std::to_string(ready["internals"].size())};
+        }
         for (const auto& n : ready["internals"]) {
           if (!n.is_string()) throw ChannelError{"init: internals must be a list of names"};
           names_.push_back(n.get<std::string>());
+        }
+        if (const std::string problem = internalNamesProblem(names_); !problem.empty()) {
+          names_.clear();
+          throw ChannelError{"internals: " + problem};
         }
       }
       values_.assign(names_.size(), std::nan(""));

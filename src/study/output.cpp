@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -22,6 +23,7 @@ namespace y6sim {
 
 namespace {
 std::string errnoText(int err) { return std::strerror(err); }
+constexpr long kUnwrittenLockAge_s = 10;  ///< an empty lock older than this was left by a killed writer (s)
 }  // namespace
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
@@ -124,7 +126,11 @@ OutputLock::OutputLock(const std::string& dir) {
     pid = 0;
     their_host.clear();
     in >> pid >> their_host;
-    const bool stale = in && their_host == host && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+    // A lock without its "PID HOST" line is being written this instant, or was left by a writer
+    // killed between creating and writing it: the latter once it is a few seconds old.
+    const bool unwritten = !in && ::time(nullptr) - held.st_mtime > kUnwrittenLockAge_s;
+    const bool stale = unwritten || (in && their_host == host && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 &&
+                                     errno == ESRCH);
     if (stale) ::unlink(path_.c_str());  // its process is gone
     ::close(rfd);
     if (!stale) break;

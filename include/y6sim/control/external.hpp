@@ -51,6 +51,15 @@ struct ExternalControllerSpec {
   bool json_framing = false;           ///< JSON lines instead of length-prefixed binary frames
 };
 
+/// Most internal signals an external controller may log: each is a column of every time-series
+/// row, so a hostile count would exhaust memory.
+constexpr std::size_t kMaxExternalInternals = 64;
+
+/// Why `names` cannot be an external controller's internal signals (the time series' column
+/// names), or "": at most kMaxExternalInternals, each 1 to 64 characters of letters, digits,
+/// '_', '.' and '-', none twice.
+std::string internalNamesProblem(const std::vector<std::string>& names);
+
 /// A factory flying a plugin: loads the library now (ConfigError-free: std::runtime_error with
 /// the dlopen message, or a version mismatch), one instance per run.
 ControllerFactory makePluginFactory(const ExternalControllerSpec& spec);

@@ -29,7 +29,9 @@ std::string outputPath(const std::string& out, const std::vector<std::string>& c
 
 /// `DIR/.y6sim.lock`, holding "PID HOST", for the lifetime of a writer into DIR: a second
 /// concurrent writer is refused (std::runtime_error naming the holder). A lock left by a process
-/// of this host that no longer exists is stale and replaced. Removed by the destructor.
+/// of this host that no longer exists, or an empty one more than 10 s old, is stale and replaced
+/// (under an flock of the stale file, so that two writers cannot both replace it). Removed by the
+/// destructor.
 class OutputLock {
  public:
   explicit OutputLock(const std::string& dir);

@@ -2,8 +2,8 @@
 
 A PD on position (k_p 2, k_d 2.2 per axis) that, after `after` ticks, does what config `fault`
 says: none, die (exits with status 3), hang (sleeps for an hour), garbage (a reply of the wrong
-length), print (prints to stdout at every tick, which must not disturb the channel) or
-refuse (init fails). The run count goes to stderr so that tests can see processes reused.
+length), print (prints to stdout at every tick, which must not disturb the channel),
+refuse (init fails) or bad_internals (names that cannot be time-series columns). The run count goes to stderr so that tests can see processes reused.
 """
 
 import os
@@ -23,6 +23,8 @@ class Faulty:
         self.after = init["config"].get("after", 0)
         if self.fault == "refuse":
             raise ValueError("refused on purpose")
+        if self.fault == "bad_internals":
+            self.internals = ("a,b", "pid")  # a comma would split a column of the series CSV
         self.ticks = 0
 
     def update(self, x):
