@@ -185,14 +185,18 @@ namespace y6sim {
 namespace {
 
 TEST(Interrupt, CompareKeepsEveryFinishedRunAndWritesTheirTables) {
-  // Given a batch far longer than 3 s (600 runs), when it receives SIGINT after 3 s
+  // Given a batch of 600 runs, when it receives SIGINT once its first run file is written (polled
+  // for at most 120 s: a sanitizer build under load is slow; a background job of `sh` ignores
+  // SIGINT until the batch installs its handler, which it does before the first run)
   const fs::path work = fs::temp_directory_path() / ("y6sim_interrupt_" + std::to_string(::getpid()));
   fs::remove_all(work);
   fs::create_directories(work);
+  const std::string runs_dir = (work / "out" / "runs").string();
   const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " +
                           test::sourcePath("scenarios/zigzag_line.yaml") + " --seeds 1-200 --out " +
-                          (work / "out").string() + " > /dev/null 2>&1 & p=$!; sleep 3; kill -INT $p; wait $p; " +
-                          "echo $? > " + (work / "rc").string() + "'";
+                          (work / "out").string() + " > /dev/null 2>&1 & p=$!; i=0; until find " + runs_dir +
+                          " -name \"*.json\" 2> /dev/null | grep -q . || [ $i -ge 1200 ]; do sleep 0.1; i=$((i+1)); " +
+                          "done; kill -INT $p; wait $p; echo $? > " + (work / "rc").string() + "'";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   // Then it exits with 130, and the aggregate CSV holds exactly the runs whose JSON was written
   EXPECT_EQ(readFile(work / "rc"), "130\n");

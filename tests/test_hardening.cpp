@@ -172,10 +172,14 @@ TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
   const fs::path dir = workDir("second_sigint");
   const fs::path out = dir / "out";
   // Given a compare of hour-long flights (minutes of compute each), when it gets SIGINT twice
+  // once its runs have started. A background job of `sh` starts with SIGINT ignored until the
+  // batch installs its handler (just after it writes manifest.json), so the signals wait for the
+  // manifest (at most 120 s: a sanitizer build under load is slow to start), then 1 s more.
   const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " + kBase +
                           " --set duration_s=3600 --controllers pid_pos,ann_pd --jobs 2 --out " + out.string() +
-                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; sleep 2; kill -INT $p; sleep 1; " +
-                          "kill -INT $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
+                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; i=0; while [ ! -e " +
+                          (out / "manifest.json").string() + " ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done; " +
+                          "sleep 1; kill -INT $p; sleep 1; kill -INT $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   // Then it exits 130 without waiting for the flights, with the (empty) aggregate files written
   // and its lock released.
