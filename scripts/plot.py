@@ -17,7 +17,7 @@ that has a run is drawn, in registry order. Writes PNGs at print resolution:
 
 Usage:
   /usr/bin/python3 scripts/plot.py --series DIR --scenario zigzag_line --out results/figures \
-      [--seed N] [--sweep results/sweep_circle_5m.csv|.md]
+      [--seed N] [--sweep results/table1/circle_5m/sweep_circle_5m.csv|.md]
 
 DIR holds `<scenario>/<controller>_seed<N>.csv` (the layout of `y6sim run --out DIR`) or the
 CSVs directly, and manifest.json (in DIR or beside the CSVs); the sweep's manifest.json is beside

@@ -9,8 +9,10 @@ Reads, under the results folder (default `results/`):
   compare.csv           tidy metrics of `y6sim compare` (scenario,controller,seed,status,segment,
                         metric,value): the source of every number of the reading
   tables.md             Tables II and III with the paper's numbers beside ours (included as is)
-  sweep_*.md, .csv      the Table I sweep of `y6sim sweep` (.md included; .csv and _timing.csv
-                        read for the reading)
+  table1/*/sweep_*.md, .csv
+                        the Table I sweeps of `y6sim sweep`, each in its own folder (also
+                        sweep_*.md, .csv directly under the results folder); .md included, .csv
+                        and _timing.csv read for the reading
   figures/*.png         the figures of scripts/plot.py (linked, relative to the report)
   series/<scenario>/    optional 50 Hz time series of the figures' flights (`--series`): checks
                         of the paper's statements about Figures 5-7
@@ -530,6 +532,14 @@ def scenario_headers(scen_dir):
     return out
 
 
+def sweep_files(results, ext):
+    """The sweep outputs (sweep_<scenario><ext>) under the results folder and its table1/*/
+    folders (one per sweep, scripts/run_paper.sh), sorted by file name."""
+    paths = (glob.glob(os.path.join(results, "sweep_*" + ext))
+             + glob.glob(os.path.join(results, "table1", "*", "sweep_*" + ext)))
+    return sorted(paths, key=lambda p: (os.path.basename(p), p))
+
+
 def read_text(path):
     if os.path.exists(path):
         with open(path) as f:
@@ -660,7 +670,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     md += ["## 2. Tables: the paper's numbers beside ours", ""]
     tables_md = read_text(os.path.join(results, "tables.md"))
     md += [tables_md if tables_md else "(tables.md not found: run `y6sim compare`)", ""]
-    sweep_mds = sorted(glob.glob(os.path.join(results, "sweep_*.md")))
+    sweep_mds = sweep_files(results, ".md")
     for path in sweep_mds:
         md += [read_text(path), ""]
     if not sweep_mds:
@@ -762,8 +772,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     else:
         md += [f"(compare.csv not found under {results}: no reading of Tables II and III)", ""]
 
-    sweep_csvs = sorted(p for p in glob.glob(os.path.join(results, "sweep_*.csv"))
-                        if not p.endswith("_timing.csv"))
+    sweep_csvs = [p for p in sweep_files(results, ".csv") if not p.endswith("_timing.csv")]
     sweep_lines = reading_sweep(mf, sweep_csvs or sweep_mds)
     if sweep_lines:
         md += ["### Table I (hidden neurons)", ""] + sweep_lines + [""]

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: the paper's comparisons, written to results/.
 #   results/compare.csv, results/tables.md   Tables II and III (20 seeds per controller)
-#   results/sweep_circle_5m.{csv,md}         Table I (hidden-neuron sweep, 5 seeds)
+#   results/table1/circle_5m/sweep_circle_5m.{csv,md}  Table I (hidden-neuron sweep, 5 seeds; each
+#                                            sweep in a folder of its own, with its manifest)
 #   results/series/<scenario>/...            time series of one seed per controller (figures)
 #   results/figures/*.png, results/REPORT.md  figures and the reproduction report
 #   results/vehicle.txt, results/bench.json  the vehicle's derived figures, the benchmarks
@@ -25,13 +26,15 @@ mkdir -p results
   scenarios/authors/authors_zigzag_pid_ki0.yaml scenarios/authors/authors_circle_pid_ki0.yaml \
   --seeds "$authors_seeds" --out results/authors
 # Table I: the paper's sweeps (scenario, key, controller, values) as compare's manifest gives
-# them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured.
+# them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured. Each sweep
+# writes into results/table1/<scenario file>/, so that results/manifest.json and results/runs/
+# stay those of the comparison.
 /usr/bin/python3 scripts/manifest.py sweeps results/manifest.json |
   while read -r scen key ctrl values; do
     for file in "scenarios/$scen.yaml" "scenarios/authors/authors_$scen.yaml"; do
       [ -f "$file" ] || continue
       "$y6sim" sweep "$file" --set "$key=$values" --controllers "$ctrl" \
-        --seeds 1-5 --jobs 1 --out results < /dev/null
+        --seeds 1-5 --jobs 1 --out "results/table1/$(basename "$file" .yaml)" < /dev/null
     done
   done
 # The registry's controllers that fly a reference, one per line, in registry order: a controller
@@ -53,7 +56,7 @@ if [ -x "$bin/y6sim_bench" ]; then
 fi
 if [ -f scripts/plot.py ]; then
   /usr/bin/python3 scripts/plot.py --series results/series --scenario zigzag_line \
-    --sweep results/sweep_circle_5m.csv --out results/figures
+    --sweep results/table1/circle_5m/sweep_circle_5m.csv --out results/figures
 fi
 if [ -f scripts/report.py ]; then
   /usr/bin/python3 scripts/report.py --results results --scenarios scenarios

@@ -246,9 +246,15 @@ def main():
             f"the manifest lists {controllers} in registry order, got {mf.controllers}")
     # The paper's sweep (Table I) as the manifest gives it: key and controller.
     paper_sweep = mf.sweeps[0]
+    # As in scripts/run_paper.sh, the sweep writes into a folder of its own under the results, so
+    # the comparison's manifest stays in place.
+    sweep_dir = os.path.join(results, "table1", "plot_smoke")
     run([y6sim, "sweep", scenario, "--set", f"{paper_sweep['key']}=3,20",
-         "--controllers", paper_sweep["controller"], "--seeds", "1", "--out", results])
-    sweep_csv = os.path.join(results, "sweep_plot_smoke.csv")
+         "--controllers", paper_sweep["controller"], "--seeds", "1", "--out", sweep_dir])
+    sweep_csv = os.path.join(sweep_dir, "sweep_plot_smoke.csv")
+    with open(os.path.join(results, "manifest.json"), encoding="utf-8") as f:
+        batch_command = json.load(f)["batch"]["command"]
+    c.check(batch_command == "compare", f"results/manifest.json is the comparison's, got {batch_command}")
     colours = {ctrl: rgb_of(mf.colour(ctrl)) for ctrl in controllers}
     for i, ctrl in enumerate(mf.controllers):
         c.check(mf.colour(ctrl) == manifest_mod.PALETTE[i % len(manifest_mod.PALETTE)],
@@ -274,7 +280,7 @@ def main():
     # The sweep's .md alone is enough for Table I (time per update parsed from the table).
     md_only = os.path.join(work, "md_only")
     os.makedirs(md_only)
-    shutil.copy(os.path.join(results, "sweep_plot_smoke.md"), md_only)
+    shutil.copy(os.path.join(sweep_dir, "sweep_plot_smoke.md"), md_only)
     run([py, plot_py, "--series", series,
          "--scenario", "zigzag_line", "--out", os.path.join(md_only, "figures"),
          "--sweep", os.path.join(md_only, "sweep_plot_smoke.md")])

@@ -185,6 +185,33 @@ TEST(Merge, ShardsMergeByteIdenticalToOneProcessAndAMixIsRefused) {
   fs::remove_all(work);
 }
 
+// An external controller (a Python process) in a sharded batch: each run file says what ran
+// it, so the merged manifest lists it as the one-machine batch's does, and the tables' legend
+// gives its level and rate.
+TEST(Merge, ExternalControllersKeepTheirManifestEntry) {
+  const fs::path work = fs::temp_directory_path() / ("y6sim_merge_ext_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  const std::string batch = "compare " + test::sourcePath("tests/data/scenarios/ok_base.yaml") + " --include " +
+                            test::sourcePath("examples/python_pd/controller.yaml") +
+                            " --controllers pid_pos,python_pd --seeds 1 --jobs 1";
+  ASSERT_EQ(runBinary(batch + " --out " + (work / "local").string()), 0);
+  for (int k = 1; k <= 2; ++k) {
+    ASSERT_EQ(runBinary(batch + " --shard " + std::to_string(k) + "/2 --out " + (work / ("s" + std::to_string(k))).string()), 0);
+  }
+  ASSERT_EQ(runBinary("merge " + (work / "s1").string() + " " + (work / "s2").string() + " --out " +
+                      (work / "merged").string()), 0);
+  const auto local = readTree(work / "local"), merged = readTree(work / "merged");
+  EXPECT_THAT(local.at("manifest.json"), HasSubstr("{\"name\": \"python_pd\", \"display_name\": \"python_pd\", "
+                                                   "\"summary\": \"external controller (process: "));
+  EXPECT_EQ(merged.at("manifest.json"), local.at("manifest.json"));
+  EXPECT_EQ(merged.at("tables.md"), local.at("tables.md"));
+  EXPECT_THAT(local.at("tables.md"), HasSubstr("; python_pd (acceleration, position rate, external)"));
+  EXPECT_THAT(local.at("runs/base/python_pd_seed1.json"),
+              HasSubstr("\"controller_info\": {\"name\": \"python_pd\", \"display_name\": \"python_pd\", \"level\": "
+                        "\"acceleration\", \"rate\": \"position\", \"external\": \"process: "));
+  fs::remove_all(work);
+}
+
 TEST(Resume, SkipsCompleteRunsAndFliesMissingOrDamagedOnes) {
   const fs::path work = fs::temp_directory_path() / ("y6sim_resume_" + std::to_string(::getpid()));
   fs::remove_all(work);

@@ -272,6 +272,7 @@ ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord
     addOnce(m.scenarios, r.scenario);
     addOnce(m.controllers, r.controller);
     addOnce(m.seeds, r.seed);
+    addExternal(m, r);
     if (!r.sweep_value.empty()) addOnce(m.sweep_values, sweep_keys.size() == 1 ? r.point_values.front() : r.sweep_value);
   }
   if (!sweep_keys.empty()) {

@@ -22,6 +22,12 @@
 
 namespace y6sim {
 
+void describeController(RunRecord& r, const ControllerDefinition& d) {
+  r.controller_level = d.level;
+  r.controller_rate = d.rate;
+  r.controller_external = d.external;
+}
+
 RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
                         RunResult* result, bool keep_series) {
   // A random scenario is drawn for the seed first (a draw out of its key's range throws).
@@ -42,6 +48,7 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.scenario = scenario.name;
   r.controller = controller;
+  describeController(r, setup.controller);
   r.seed = seed;
   r.status = run.status;
   r.message = run.message;
@@ -68,7 +75,7 @@ std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
   std::ostringstream o;
   o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"config_hash\": " << jsonString(r.config_hash)
     << ",\n  \"scenario\": " << jsonString(r.scenario) << ",\n  \"controller\": " << jsonString(r.controller)
-    << ",\n  \"controller_info\": " << controllerInfoJson(r.controller) << ",\n  \"seed\": " << r.seed << ",\n";
+    << ",\n  \"controller_info\": " << controllerInfoJson(r) << ",\n  \"seed\": " << r.seed << ",\n";
   if (!r.sweep_value.empty()) {
     o << "  \"sweep_point\": " << jsonString(r.sweep_value) << ",\n  \"sweep_values\": {";
     for (std::size_t i = 0; i < r.point_values.size(); ++i) {
@@ -152,6 +159,7 @@ void batchWorker(const std::shared_ptr<BatchState>& st) {
       r = RunRecord{};
       r.scenario = job.scenario->name;
       r.controller = job.controller;
+      if (const ControllerDefinition* d = job.scenario->controller_set.find(job.controller)) describeController(r, *d);
       r.seed = job.seed;
       r.status = RunStatus::kFailed;
       r.message = e.what();
@@ -408,9 +416,17 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
        "see the reference velocity through de/dt = v_ref - v.\n\n";
   o << "Controllers (level of the output, rate):";
   for (std::size_t i = 0; i < controllers.size(); ++i) {
-    const ControllerSpec* spec = findController(controllers[i]);
     o << (i ? "; " : " ") << controllers[i];
-    if (spec) o << " (" << toString(spec->level) << ", " << toString(spec->rate) << " rate)";
+    if (const ControllerSpec* spec = findController(controllers[i])) {
+      o << " (" << toString(spec->level) << ", " << toString(spec->rate) << " rate)";
+      continue;
+    }
+    const auto r = std::find_if(records.begin(), records.end(), [&](const RunRecord& x) {
+      return x.controller == controllers[i] && !x.controller_external.empty();
+    });
+    if (r != records.end()) {
+      o << " (" << toString(r->controller_level) << ", " << toString(r->controller_rate) << " rate, external)";
+    }
   }
   o << ".\n\n";
   for (const auto& t : paperData().tables) {

@@ -5,6 +5,7 @@
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/version.hpp"
+#include "y6sim/study/batch.hpp"
 #include "y6sim/study/output.hpp"
 
 namespace y6sim {
@@ -151,11 +152,25 @@ const PaperData& paperData() {
   return data;
 }
 
-std::string controllerInfoJson(const std::string& controller) {
-  const ControllerSpec* s = findController(controller);
-  if (!s) return "null";
-  return std::string("{\"name\": ") + jsonString(s->name) + ", \"display_name\": " + jsonString(s->display_name) +
-         ", \"level\": " + jsonString(toString(s->level)) + ", \"rate\": " + jsonString(toString(s->rate)) + "}";
+std::string controllerInfoJson(const RunRecord& r) {
+  if (const ControllerSpec* s = findController(r.controller)) {
+    return std::string("{\"name\": ") + jsonString(s->name) + ", \"display_name\": " + jsonString(s->display_name) +
+           ", \"level\": " + jsonString(toString(s->level)) + ", \"rate\": " + jsonString(toString(s->rate)) + "}";
+  }
+  if (r.controller_external.empty()) return "null";
+  return std::string("{\"name\": ") + jsonString(r.controller) + ", \"display_name\": " + jsonString(r.controller) +
+         ", \"level\": " + jsonString(toString(r.controller_level)) + ", \"rate\": " +
+         jsonString(toString(r.controller_rate)) + ", \"external\": " + jsonString(r.controller_external) + "}";
+}
+
+void addExternal(ManifestBatch& batch, const RunRecord& r) {
+  if (r.controller_external.empty()) return;
+  ControllerDefinition d;
+  d.name = r.controller;
+  d.level = r.controller_level;
+  d.rate = r.controller_rate;
+  d.external = r.controller_external;
+  addExternal(batch, d);
 }
 
 void addExternal(ManifestBatch& batch, const ControllerDefinition& d) {

@@ -100,6 +100,15 @@ RunFile readRunFile(const std::string& path) {
   r.scenario = as<std::string>(path, root, "scenario");
   r.controller = as<std::string>(path, root, "controller");
   r.seed = as<std::uint64_t>(path, root, "seed");
+  const YAML::Node info = root["controller_info"];
+  if (info && info.IsMap() && info["external"]) {  // an external controller: what merge's manifest lists
+    r.controller_external = as<std::string>(path, info, "external");
+    const auto level = parseControlLevel(as<std::string>(path, info, "level"));
+    const auto rate = parseControlRate(as<std::string>(path, info, "rate"));
+    if (!level || !rate) bad(path, "'controller_info' has an unknown level or rate");
+    r.controller_level = *level;
+    r.controller_rate = *rate;
+  }
   if (root["batch"]) {
     const YAML::Node b = root["batch"];
     f.has_batch = true;

@@ -24,6 +24,9 @@ struct RunRecord {
   bool finished = false;  ///< false: the job never ran (the batch was stopped first)
   std::string scenario;
   std::string controller;
+  ControlLevel controller_level = ControlLevel::kAcceleration;  ///< where its output enters the cascade
+  ControlRate controller_rate = ControlRate::kPosition;         ///< when it runs
+  std::string controller_external;  ///< what runs an external controller ("process: ..."), "" when built in
   std::uint64_t seed = 0;
   std::string sweep_value;  ///< id of the sweep's point, e.g. "p0007" ("" outside sweeps)
   std::vector<std::string> point_values;  ///< the point's value of each swept key (design.hpp)
@@ -40,6 +43,9 @@ struct RunRecord {
   double wall_s = 0.0;                    ///< wall time of the run (not deterministic)
   IntegratorStats integrator_stats;
 };
+
+/// Copies what the record says of its controller (level, rate, external route) from `d`.
+void describeController(RunRecord& r, const ControllerDefinition& d);
 
 /// Runs one flight and computes its metrics; `result` (optional) receives the full run.
 RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,

@@ -19,6 +19,8 @@
 
 namespace y6sim {
 
+struct RunRecord;  // study/batch.hpp
+
 /// One column of a paper table: its heading, our metric, and the paper's value per controller.
 struct PaperColumn {
   std::string title;              ///< heading as the paper prints it, with its unit
@@ -74,7 +76,13 @@ void addExternal(ManifestBatch& batch, const ControllerDefinition& d);
 
 std::string manifestJson(const ManifestBatch& batch);
 
-/// The JSON object of one controller's registry entry ({"name", "display_name", "level", "rate"}).
-std::string controllerInfoJson(const std::string& controller);
+/// Adds the external controller a run record names (its route, level and rate; merge.cpp
+/// rebuilds a manifest from run files this way); nothing for a registered controller.
+void addExternal(ManifestBatch& batch, const RunRecord& r);
+
+/// The JSON object of a run's controller: its registry entry ({"name", "display_name", "level",
+/// "rate"}), or for an external controller the same keys from the record plus "external" (what
+/// runs it); null when neither is known.
+std::string controllerInfoJson(const RunRecord& r);
 
 }  // namespace y6sim
