@@ -130,7 +130,7 @@ TEST(Distribution, ValuesOutsideTheKeysRangeAreRefusedUnlessTruncated) {
     positive("x: {normal: [0.5, 2]}", 1);
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("test.yaml:1:4: x: can draw values outside the key's valid range (0, inf]"));
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml:1:4: x: can draw values outside the key's valid range (0, inf) (the distribution's values span (-inf, inf))"));
     EXPECT_THAT(e.what(), HasSubstr("add truncate: [lo, hi]"));
   }
   EXPECT_THROW(positive("x: {uniform: [0, 1]}", 1), ConfigError);     // 0 is not positive

@@ -538,9 +538,15 @@ double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key,
     const bool below = s_lo < range.lo || (range.lo_open && s_lo == range.lo && !(open_at_zero && s_lo == 0.0));
     if (below || s_hi > range.hi) {
       std::ostringstream what;
-      what << "can draw values outside the key's valid range " << (range.lo_open ? "(" : "[") << range.lo << ", "
-           << range.hi << "] (the distribution's values span [" << s_lo << ", " << s_hi
-           << "]): narrow it or add truncate: [lo, hi]";
+      // An infinite end is open: (0, inf), (-inf, inf).
+      auto interval = [](double lo, bool lo_open, double hi) {
+        std::ostringstream o;
+        o << (lo_open || std::isinf(lo) ? "(" : "[") << lo << ", " << hi << (std::isinf(hi) ? ")" : "]");
+        return o.str();
+      };
+      what << "can draw values outside the key's valid range " << interval(range.lo, range.lo_open, range.hi)
+           << " (the distribution's values span " << interval(s_lo, false, s_hi)
+           << "): narrow it or add truncate: [lo, hi]";
       failAt(v, key, what.str(), flowText(v));
     }
   }
