@@ -329,11 +329,14 @@ TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
 TEST(CliHardening, AHangupIsAnInterruptThatStillWritesTheFinishedRuns) {
   const fs::path dir = workDir("sighup");
   const fs::path out = dir / "out";
-  // Given a compare of hour-long flights, when its terminal goes away (SIGHUP), then twice
+  // Given a compare of hour-long flights, when its terminal goes away (SIGHUP), then twice, once
+  // its handler is installed (just after manifest.json is written; waited for as in the SIGINT
+  // test above)
   const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " + kBase +
                           " --set duration_s=3600 --controllers pid_pos,ann_pd --jobs 2 --out " + out.string() +
-                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; sleep 2; kill -HUP $p; sleep 1; " +
-                          "kill -HUP $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
+                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; i=0; while [ ! -e " +
+                          (out / "manifest.json").string() + " ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done; " +
+                          "sleep 1; kill -HUP $p; sleep 1; kill -HUP $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   // Then it behaves as on SIGINT: exit 130, the aggregate files written, the lock released.
   EXPECT_EQ(readFile(dir / "rc"), "130\n");
