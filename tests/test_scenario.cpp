@@ -347,6 +347,12 @@ TEST(ScenarioHardening, ASequenceHoldsAtMostAThousandElements) {
   EXPECT_EQ(errorOf([&] { loadScenario(dataPath("ok_base.yaml"), {parseOverride(elements)}); }),
             "--set " + elements + ": trajectory.elements: at most 1000 elements (each is a segment of every run's "
             "metrics), got a list of 1001");
+  // The bound is checked before the list is read: a misspelt or missing list is still the
+  // located error it was (the fuzzer found the first one crashing an early version of the bound).
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("trajectory={kind: sequence, elemtens: []}")}); }),
+            "--set trajectory={kind: sequence, elemtens: []}: trajectory.elemtens: unknown key (did you mean 'elements'?)");
+  EXPECT_EQ(errorOf([] { loadScenario(dataPath("ok_base.yaml"), {parseOverride("trajectory={kind: sequence}")}); }),
+            "--set trajectory={kind: sequence}: trajectory.elements: required key is missing");
 }
 
 TEST(ScenarioHardening, AFlightLastsAtLeastOneInnerTick) {

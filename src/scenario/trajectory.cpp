@@ -763,7 +763,7 @@ std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m) {
   const double accel = m.positive("accel_limit_m_s2", kDefaultAccelLimit_m_s2);
   const SpeedProfileOptions profile = readProfileOptions(m);
   const YAML::Node listed = m.peek("elements");
-  if (listed.IsSequence() && listed.size() > kMaxTrajectoryElements) {
+  if (listed.IsDefined() && listed.IsSequence() && listed.size() > kMaxTrajectoryElements) {
     m.fail("elements",
            "at most " + std::to_string(kMaxTrajectoryElements) + " elements (each is a segment of every run's metrics)",
            "a list of " + std::to_string(listed.size()));

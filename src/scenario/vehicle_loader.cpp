@@ -25,9 +25,10 @@ namespace {
       if (set_only ? !from_set : (from_set || origin != m.file() || origin == motor_file)) continue;
       // The value node of `key` (one level of nesting at most: motor.x, coaxial.x).
       const std::size_t dot = key.find('.');
-      YAML::Node value = dot == std::string::npos ? m.peek(key) : m.peek(key.substr(0, dot));
-      if (value && dot != std::string::npos) value = value.IsMap() ? value[key.substr(dot + 1)] : YAML::Node();
-      if (!value || !value.IsDefined()) continue;
+      const YAML::Node block = dot == std::string::npos ? m.peek(key) : m.peek(key.substr(0, dot));
+      if (!block.IsDefined()) continue;
+      const YAML::Node value = dot == std::string::npos ? block : (block.IsMap() ? block[key.substr(dot + 1)] : YAML::Node());
+      if (!value.IsDefined() || value.IsNull()) continue;
       m.failAt(value, key, what, value.IsMap() ? numberText(read) : describeNode(value));
     }
   }
