@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -125,6 +126,140 @@ TEST(CliHardening, ASecondWriterIntoTheSameOutIsRefusedAndAStaleLockIsReplaced) 
   fs::remove_all(dir);
 }
 
+TEST(CliHardening, SweepsRefuseTwoSpellingsOfOneValueAndParseDesignNumbersAsSeeds) {
+  const fs::path dir = workDir("sweep_spellings");
+  const std::string out = " --controllers pid_pos --out " + (dir / "out").string();
+  CliResult r = runCli("sweep " + kBase + " --set wind.speed_m_s=1,1.0" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --set wind.speed_m_s: value: '1.0' is listed twice (as '1')\n");
+  r = runCli("sweep " + kBase + " --set wind.speed_m_s=1,2 --fix wind.speed_m_s=3" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --fix wind.speed_m_s: the key is swept (wind.speed_m_s), so the sweep's values would replace it\n");
+  r = runCli("sweep " + kBase + " --lhs -1 --range wind.speed_m_s=0:1" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 100000 in decimal, got '-1'\n");
+  r = runCli("sweep " + kBase + " --lhs 0 --range wind.speed_m_s=0:1" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 100000 in decimal, got '0'\n");
+  r = runCli("sweep " + kBase + " --lhs 3 --range wind.speed_m_s=0:1 --design-seed -1" + out, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: --design-seed: expected a non-negative decimal integer, got '-1'\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, ABatchWhoseTablesWouldNotFitInMemoryIsRefusedBeforeFlying) {
+  const fs::path dir = workDir("batch_segments");
+  // Given 50001 runs of a trajectory of 10 elements (11 segments with the whole flight)
+  std::string elements = "trajectory.elements=[{kind: hover, point_m: [0, 0, 5], duration_s: 1}";
+  for (int i = 0; i < 9; ++i) elements += ", {kind: hover, duration_s: 1}";
+  elements += "]";
+  const CliResult r = runCli("compare " + kBase + " --controllers pid_pos --seeds 1-50001 --set \"" + elements +
+                                 "\" --out " + (dir / "out").string(),
+                             dir);
+  // Then the batch is refused before any flight, with the count.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: a batch holds at most 500000 run segments (runs x trajectory segments, the whole flight "
+                   "included), got 550011\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, ARunFolderThatCannotBeMadeIsRefusedBeforeFlying) {
+  const fs::path dir = workDir("run_folder");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "runs") << "a file where the batch needs a folder\n";
+  // Given hour-long flights (minutes each), when their folder cannot be made
+  CliResult r = runCli("compare " + kBase + " --set duration_s=3600 --controllers pid_pos --out " + out.string(), dir);
+  // Then the batch stops at once with the reason, instead of flying runs whose files are lost.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: cannot create folder " + (out / "runs/base").string() + ": Not a directory\n");
+  std::ofstream(out / "base") << "a file\n";
+  r = runCli("run " + kBase + " --set duration_s=3600 --controller pid_pos --out " + out.string(), dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: cannot create folder " + (out / "base").string() + ": Not a directory\n");
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, CheckUpdateRefusesOneFolderAsBothBatches) {
+  const fs::path dir = workDir("check_update_same");
+  const fs::path base = dir / "base";
+  ASSERT_EQ(runCli("compare " + kBase + " --controllers pid_pos --seeds 1-2 --out " + base.string(), dir).exit_code, 0);
+  // Given one batch named twice (through a symlink), when --update would copy it over itself
+  fs::create_directory_symlink(base, dir / "link");
+  const CliResult r = runCli("check --baseline " + (dir / "link").string() + " --current " + base.string() + " --update", dir);
+  // Then it is refused before anything is written, and the batch keeps its runs.
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: check: --update needs two different folders, got --baseline " + (dir / "link").string() +
+                       " and --current " + base.string() + " (one is the other or lies inside it)\n");
+  EXPECT_TRUE(fs::exists(base / "runs/base/pid_pos_seed1.json"));
+  EXPECT_TRUE(fs::exists(base / "runs/base/pid_pos_seed2.json"));
+  EXPECT_FALSE(fs::exists(base / "check.md"));
+  fs::remove_all(dir);
+}
+
+/// `text` with its first `from` replaced by `to` (the test fails when there is none).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(CliHardening, MergeRefusesTamperedRunFiles) {
+  const fs::path dir = workDir("merge_tampered");
+  const std::string batch = "compare " + kBase + " --controllers pid_pos --seeds 1-2 --shard ";
+  ASSERT_EQ(runCli(batch + "1/2 --out " + (dir / "s1").string(), dir).exit_code, 0);
+  ASSERT_EQ(runCli(batch + "2/2 --out " + (dir / "s2").string(), dir).exit_code, 0);
+  const fs::path run = dir / "s1/runs/base/pid_pos_seed1.json";
+  const std::string original = readFile(run);
+  const std::string merge = "merge " + (dir / "s1").string() + " " + (dir / "s2").string() + " --out " + (dir / "m").string();
+  // Given a run file claiming a batch of 10^12 runs: refused, not an allocation of that size
+  std::ofstream(run) << replaced(original, "\"runs\": 2,", "\"runs\": 1000000000000,");
+  CliResult r = runCli(merge, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: merge: " + run.string() + ": a batch holds at most 100000 runs, got 1000000000000\n");
+  // Given a run file whose scenario was changed: it is not the file of its run
+  std::ofstream(run) << replaced(original, "\"scenario\": \"base\"", "\"scenario\": \"../../evil\"");
+  r = runCli(merge, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "error: merge: " + run.string() +
+                       ": not the run file of its batch's run 0 (scenario '../../evil', controller 'pid_pos', seed 1)\n");
+  EXPECT_FALSE(fs::exists(dir / "m"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, WhatACommandPrintsIsNotLostSilently) {
+  const fs::path dir = workDir("stdout_full");
+  // Given standard output on a full device, when a command prints its list
+  const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " controllers --names > /dev/full 2> " +
+                          (dir / "err").string() + "; echo $? > " + (dir / "rc").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Then it says so and exits non-zero.
+  EXPECT_EQ(readFile(dir / "rc"), "1\n");
+  EXPECT_EQ(readFile(dir / "err"), "error: cannot write standard output: No space left on device\n");
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, AnEmptyLockLeftByAKilledWriterIsReplacedOnceOld) {
+  const fs::path dir = workDir("empty_lock");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  // Given an empty lock (a writer killed between creating and writing it), a minute old
+  std::ofstream(out / ".y6sim.lock").close();
+  fs::last_write_time(out / ".y6sim.lock", fs::file_time_type::clock::now() - std::chrono::minutes(1));
+  const CliResult r = runCli("compare " + kBase + " --controllers pid_pos --out " + out.string(), dir);
+  // Then it is stale: the batch runs and releases its own lock.
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "compare.csv"));
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  // An empty lock of this instant is a writer starting: refused.
+  std::ofstream(out / ".y6sim.lock").close();
+  EXPECT_EQ(runCli("compare " + kBase + " --controllers pid_pos --out " + out.string(), dir).exit_code, 1);
+  fs::remove_all(dir);
+}
+
 TEST(CliHardening, AFailedWriteRemovesItsTemporaryFileAndSaysWhy) {
   const fs::path dir = workDir("full");
   // Given a file-size limit below the batch's manifest (the shell ignores SIGXFSZ, so the write
@@ -187,6 +322,26 @@ TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
   EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n");
   EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n");
   EXPECT_TRUE(fs::exists(out / "tables.md"));
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  fs::remove_all(dir);
+}
+
+TEST(CliHardening, AHangupIsAnInterruptThatStillWritesTheFinishedRuns) {
+  const fs::path dir = workDir("sighup");
+  const fs::path out = dir / "out";
+  // Given a compare of hour-long flights, when its terminal goes away (SIGHUP), then twice, once
+  // its handler is installed (just after manifest.json is written; waited for as in the SIGINT
+  // test above)
+  const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " + kBase +
+                          " --set duration_s=3600 --controllers pid_pos,ann_pd --jobs 2 --out " + out.string() +
+                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; i=0; while [ ! -e " +
+                          (out / "manifest.json").string() + " ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done; " +
+                          "sleep 1; kill -HUP $p; sleep 1; kill -HUP $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Then it behaves as on SIGINT: exit 130, the aggregate files written, the lock released.
+  EXPECT_EQ(readFile(dir / "rc"), "130\n");
+  EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n");
+  EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n");
   EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
   fs::remove_all(dir);
 }

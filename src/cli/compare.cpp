@@ -25,7 +25,7 @@
 namespace y6sim::cli {
 namespace {
 
-// Set by SIGINT/SIGTERM: the batch starts no new run, finishes the running ones and writes the
+// Set by SIGINT/SIGTERM/SIGHUP (a closed terminal or ssh session): the batch starts no new run, finishes the running ones and writes the
 // aggregate files of the finished runs. A second signal abandons the running ones at once (the
 // finished ones are still written). Lock-free atomics are async-signal-safe.
 std::atomic<bool> g_interrupted{false};
@@ -42,10 +42,12 @@ class InterruptGuard {
     g_abandon.store(false);
     old_int_ = std::signal(SIGINT, onInterrupt);
     old_term_ = std::signal(SIGTERM, onInterrupt);
+    old_hup_ = std::signal(SIGHUP, onInterrupt);
   }
   ~InterruptGuard() {
     std::signal(SIGINT, old_int_);
     std::signal(SIGTERM, old_term_);
+    std::signal(SIGHUP, old_hup_);
   }
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
@@ -53,6 +55,7 @@ class InterruptGuard {
  private:
   void (*old_int_)(int) = SIG_DFL;
   void (*old_term_)(int) = SIG_DFL;
+  void (*old_hup_)(int) = SIG_DFL;
 };
 
 struct BatchOptions {
@@ -64,9 +67,9 @@ struct BatchOptions {
   std::vector<std::string> sets;    ///< fixed overrides
   std::vector<std::string> includes;  ///< --include FILE: fragments merged into every scenario
   std::vector<std::string> sweeps;  ///< sweep: KEY=V1,V2,... (repeatable: a full grid)
-  std::size_t lhs = 0;              ///< sweep: points of a Latin hypercube (0: a grid)
+  std::string lhs;                  ///< sweep: points of a Latin hypercube ("": a grid)
   std::vector<std::string> ranges;  ///< sweep --lhs: KEY=LO:HI
-  std::uint64_t design_seed = 1;    ///< sweep --lhs: seed of the design
+  std::string design_seed = "1";    ///< sweep --lhs: seed of the design (decimal, as --seed)
   std::string shard;                ///< K/N ("" : from Slurm's variables, else the whole batch)
   bool resume = false;              ///< skip runs whose JSON is there, complete and of the same config
   bool list_runs = false;           ///< print the batch's runs and stop
@@ -95,6 +98,15 @@ void checkJobs(const std::string& out, const std::vector<BatchJob>& jobs) {
   if (jobs.size() > kMaxBatchRuns) {
     throw std::invalid_argument("a batch holds at most " + std::to_string(kMaxBatchRuns) + " runs, got " +
                                 std::to_string(jobs.size()));
+  }
+  // The batch keeps every run's metrics per segment (whole flight included) for its tables, and
+  // compare.csv holds a row per segment and metric: bounded so that it fits in memory.
+  std::size_t segment_rows = 0;
+  for (const auto& j : jobs) segment_rows += j.scenario->setup.trajectory->segments().size() + 1;
+  if (segment_rows > kMaxBatchSegmentRuns) {
+    throw std::invalid_argument("a batch holds at most " + std::to_string(kMaxBatchSegmentRuns) +
+                                " run segments (runs x trajectory segments, the whole flight included), got " +
+                                std::to_string(segment_rows));
   }
   std::set<std::string> paths;
   for (const auto& j : jobs) {
@@ -193,6 +205,7 @@ int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
 int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
             const std::function<void(const std::vector<RunRecord>&, std::vector<std::string>&)>& write_aggregates) {
   const std::vector<BatchJob>& jobs = plan.to_run;
+  for (const auto& j : jobs) makeFolder(outputPath(o.out, {"runs", j.scenario->name}));
   if (!plan.resumed.empty()) {
     std::cerr << "resume: " << plan.resumed.size() << " of " << plan.in_shard << " runs already done\n";
   }
@@ -290,8 +303,12 @@ void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>
   std::cout << tables;
   std::size_t not_completed = 0;
   for (const auto& r : records) not_completed += r.status == RunStatus::kCompleted ? 0 : 1;
-  std::cout << records.size() << " runs (" << not_completed << " not completed); wrote " << out << "/compare.csv, "
-            << out << "/tables.md and " << out << "/runs/\n";
+  std::cout << records.size() << " runs (" << not_completed << " not completed); ";
+  if (errors.empty()) {
+    std::cout << "wrote " << out << "/compare.csv, " << out << "/tables.md and " << out << "/runs/\n";
+  } else {
+    std::cout << "not every file could be written (the errors follow)\n";
+  }
 }
 
 std::string sweepTimingRowKey(const RunRecord& r) {
@@ -313,7 +330,12 @@ void writeSweepAggregates(const std::string& out, const std::string& scenario, c
   tryWrite(base + "_timing.csv", timing, errors);
   const std::string table = sweepTableMarkdown(records, keys);
   tryWrite(base + ".md", table, errors);
-  std::cout << table << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
+  std::cout << table;
+  if (errors.empty()) {
+    std::cout << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
+  } else {
+    std::cout << "not every file could be written (the errors follow)\n";
+  }
 }
 
 namespace {
@@ -366,12 +388,23 @@ int runCompare(const BatchOptions& o) {
 
 /// The sweep's design: a grid of the --set axes, or a Latin hypercube of the --range ones.
 Design sweepDesign(const BatchOptions& o) {
-  if (o.lhs > 0) {
+  if (!o.lhs.empty()) {
     if (!o.sweeps.empty()) throw std::invalid_argument("sweep: --lhs takes --range KEY=LO:HI, not --set KEY=V1,V2,...");
+    const std::string& n = o.lhs;
+    if (n.find_first_not_of("0123456789") != std::string::npos || n[0] == '0' || n.size() > 6 ||
+        std::stoul(n) > kMaxBatchRuns) {
+      throw std::invalid_argument("--lhs: expected a number of points from 1 to " + std::to_string(kMaxBatchRuns) +
+                                  " in decimal, got '" + n + "'");
+    }
+    std::uint64_t design_seed = 0;
+    try {
+      design_seed = parseSeed(o.design_seed);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--design-seed" + std::string(e.what()).substr(std::string("seed").size()));
+    }
     std::vector<DesignRange> ranges;
     for (const auto& r : o.ranges) ranges.push_back(parseRange(r));
-    if (o.lhs > kMaxBatchRuns) throw std::invalid_argument("--lhs: at most " + std::to_string(kMaxBatchRuns) + " points");
-    return latinHypercube(ranges, o.lhs, o.design_seed);
+    return latinHypercube(ranges, std::stoul(n), design_seed);
   }
   if (!o.ranges.empty()) throw std::invalid_argument("sweep: --range needs --lhs N");
   if (o.sweeps.empty()) throw std::invalid_argument("sweep: give --set KEY=V1,V2,... (repeatable) or --lhs N --range KEY=LO:HI");
@@ -393,6 +426,17 @@ int runSweep(const BatchOptions& o) {
   const Design design = sweepDesign(o);
   std::vector<ConfigOverride> fixed;
   for (const auto& s : o.sets) fixed.push_back(parseOverride(s));
+  // A swept key is applied after the fixed ones: a --fix of it, or of a key inside it, would be
+  // silently lost at every point.
+  for (const auto& f : fixed) {
+    for (const auto& k : design.keys) {
+      const bool inside = f.key_path.size() > k.size() && f.key_path.compare(0, k.size(), k) == 0 &&
+                          (f.key_path[k.size()] == '.' || f.key_path[k.size()] == '[');
+      if (f.key_path == k || inside) {
+        throw std::invalid_argument("--fix " + f.key_path + ": the key is swept (" + k + "), so the sweep's values would replace it");
+      }
+    }
+  }
   std::vector<std::unique_ptr<Scenario>> scenarios;
   std::vector<BatchJob> jobs;
   for (std::size_t p = 0; p < design.points.size(); ++p) {

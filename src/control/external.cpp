@@ -3,11 +3,14 @@
 #include "y6sim/control/external.hpp"
 
 #include <dlfcn.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "y6sim/config/config.hpp"
@@ -143,9 +146,18 @@ class PluginController final : public Controller {
       return;
     }
     const std::size_t n = api_.internal_count(instance_);
+    if (n > kMaxExternalInternals) {
+      fail("internal_count: at most " + std::to_string(kMaxExternalInternals) + " internal signals, got " + std::to_string(n));
+      return;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const char* s = api_.internal_name(instance_, i);
       names_.push_back(s ? s : "internal_" + std::to_string(i));
+    }
+    if (const std::string problem = internalNamesProblem(names_); !problem.empty()) {
+      fail("internal_name: " + problem);
+      names_.clear();
+      return;
     }
     values_.assign(n, std::nan(""));
     out_c_.struct_version = Y6SIM_PLUGIN_OUTPUT_VERSION;
@@ -288,6 +300,18 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
       std::error_code ec;
       const std::string exe = relativeTo(file, spec.argv[0]);
       if (!fs::is_regular_file(exe, ec)) m.fail("process", "program not found", "'" + exe + "'");
+    } else {
+      // Looked up in PATH as posix_spawnp will: found now, or every run would fail.
+      const char* path_env = std::getenv("PATH");
+      std::stringstream dirs(path_env ? path_env : "/usr/local/bin:/usr/bin:/bin");
+      std::string dir;
+      bool found = false;
+      while (!found && std::getline(dirs, dir, ':')) {
+        const fs::path candidate = fs::path(dir.empty() ? "." : dir) / spec.argv[0];
+        std::error_code ec;
+        found = fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0;
+      }
+      if (!found) m.fail("process", "program not found in PATH", "'" + spec.argv[0] + "'");
     }
     spec.timeout_s = m.inRange("timeout_s", 1e-3, 3600.0, spec.timeout_s);
     spec.init_timeout_s = m.inRange("init_timeout_s", 1e-3, 3600.0, spec.init_timeout_s);
@@ -298,6 +322,24 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
 }
 
 }  // namespace
+
+std::string internalNamesProblem(const std::vector<std::string>& names) {
+  if (names.size() > kMaxExternalInternals) {
+    return "at most " + std::to_string(kMaxExternalInternals) + " internal signals, got " + std::to_string(names.size());
+  }
+  std::set<std::string> seen;
+  for (const auto& n : names) {
+    const bool plain = !n.empty() && n.size() <= 64 &&
+                       n.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") ==
+                           std::string::npos;
+    if (!plain) {
+      return "a name of 1 to 64 letters, digits, '_', '.' or '-' is expected (it is a column of the time series), got '" +
+             n.substr(0, 80) + "'";
+    }
+    if (!seen.insert(n).second) return "'" + n + "' is named twice";
+  }
+  return "";
+}
 
 ControllerFactory makePluginFactory(const ExternalControllerSpec& spec) {
   auto lib = std::make_shared<const PluginLibrary>(spec.plugin_path);
@@ -310,7 +352,7 @@ std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root) {
     const YAML::Node block = root.peek(key);  // not marked read: other keys stay the strict reader's
     if (!block.IsMap() || !(block["plugin"] || block["process"])) continue;
     if (findController(key)) root.fail(key, "is a registered controller's name; give the external controller another");
-    if (const std::string problem = fileNameComponentProblem(key); !problem.empty()) {
+    if (const std::string problem = outputNameProblem(key); !problem.empty()) {
       root.fail(key, "external controller name: " + problem, "'" + key + "'");
     }
     const ExternalControllerSpec spec = readSpec(root, key);
