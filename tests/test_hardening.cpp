@@ -303,47 +303,38 @@ TEST(BatchHardening, AFileThatCannotBeWrittenIsReportedAndTheBatchGoesOn) {
   fs::remove_all(dir);
 }
 
-TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
-  const fs::path dir = workDir("second_sigint");
+/// A compare of hour-long flights (minutes of compute each) sent `signal` twice once its runs have
+/// started, in folder `name`: the exit code, stderr and aggregate files it leaves. A background
+/// job of `sh` starts with SIGINT ignored until the batch installs its handler (just after it
+/// writes manifest.json), so the signals wait for the manifest (at most 120 s: a sanitizer build
+/// under load is slow to start), then 1 s more.
+void expectTwoSignalsStopAtOnce(const std::string& signal, const std::string& name) {
+  const fs::path dir = workDir(name);
   const fs::path out = dir / "out";
-  // Given a compare of hour-long flights (minutes of compute each), when it gets SIGINT twice
-  // once its runs have started. A background job of `sh` starts with SIGINT ignored until the
-  // batch installs its handler (just after it writes manifest.json), so the signals wait for the
-  // manifest (at most 120 s: a sanitizer build under load is slow to start), then 1 s more.
   const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " + kBase +
                           " --set duration_s=3600 --controllers pid_pos,ann_pd --jobs 2 --out " + out.string() +
                           " > /dev/null 2> " + (dir / "err").string() + " & p=$!; i=0; while [ ! -e " +
                           (out / "manifest.json").string() + " ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done; " +
-                          "sleep 1; kill -INT $p; sleep 1; kill -INT $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
+                          "sleep 1; kill -" + signal + " $p; sleep 1; kill -" + signal + " $p; wait $p; echo $? > " +
+                          (dir / "rc").string() + "'";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  // Then it exits 130 without waiting for the flights, with the (empty) aggregate files written
-  // and its lock released.
-  EXPECT_EQ(readFile(dir / "rc"), "130\n");
-  EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n");
-  EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n");
-  EXPECT_TRUE(fs::exists(out / "tables.md"));
-  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
+  // It exits 130 without waiting for the flights, with the (empty) aggregate files written and
+  // its lock released.
+  EXPECT_EQ(readFile(dir / "rc"), "130\n") << signal;
+  EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n") << signal;
+  EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n") << signal;
+  EXPECT_TRUE(fs::exists(out / "tables.md")) << signal;
+  EXPECT_FALSE(fs::exists(out / ".y6sim.lock")) << signal;
   fs::remove_all(dir);
 }
 
+TEST(CliHardening, ASecondInterruptStopsAtOnceAndStillWritesTheFinishedRuns) {
+  expectTwoSignalsStopAtOnce("INT", "second_sigint");
+}
+
+// A terminal that goes away (SIGHUP) is an interrupt as SIGINT is.
 TEST(CliHardening, AHangupIsAnInterruptThatStillWritesTheFinishedRuns) {
-  const fs::path dir = workDir("sighup");
-  const fs::path out = dir / "out";
-  // Given a compare of hour-long flights, when its terminal goes away (SIGHUP), then twice, once
-  // its handler is installed (just after manifest.json is written; waited for as in the SIGINT
-  // test above)
-  const std::string cmd = "sh -c '" + std::string(Y6SIM_BINARY) + " compare " + kBase +
-                          " --set duration_s=3600 --controllers pid_pos,ann_pd --jobs 2 --out " + out.string() +
-                          " > /dev/null 2> " + (dir / "err").string() + " & p=$!; i=0; while [ ! -e " +
-                          (out / "manifest.json").string() + " ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i+1)); done; " +
-                          "sleep 1; kill -HUP $p; sleep 1; kill -HUP $p; wait $p; echo $? > " + (dir / "rc").string() + "'";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  // Then it behaves as on SIGINT: exit 130, the aggregate files written, the lock released.
-  EXPECT_EQ(readFile(dir / "rc"), "130\n");
-  EXPECT_EQ(readFile(dir / "err"), "interrupted: 0 of 2 runs finished; their files are written\n");
-  EXPECT_EQ(readFile(out / "compare.csv"), "scenario,controller,seed,status,segment,metric,value\n");
-  EXPECT_FALSE(fs::exists(out / ".y6sim.lock"));
-  fs::remove_all(dir);
+  expectTwoSignalsStopAtOnce("HUP", "sighup");
 }
 
 #if defined(__SANITIZE_ADDRESS__)
