@@ -112,6 +112,27 @@ TEST(Check, RefusesSeedSetsThatDoNotMatchNamingTheMissingPairs) {
   }
 }
 
+// A gated metric that is undefined in one batch and defined in the other (here edited to null
+// in a run file), or whose means overflow (values near 1e308), cannot be judged: worse, and
+// the table says why; an ungated metric in the same state is only reported.
+TEST(Check, AMetricDefinedInOneBatchOnlyOrNotFiniteIsWorse) {
+  auto [b, c] = batches(10, 1.0, 0.0);
+  setMetricValue(c[3].metrics.front().m, "contour", std::nan(""));
+  setMetricValue(c[3].metrics.front().m, "max_speed", std::nan(""));
+  CheckResult r = checkBatches(b, c, CheckOptions{});
+  EXPECT_TRUE(r.worse());
+  EXPECT_EQ(verdictOf(r, "contour"), CheckVerdict::kWorse);
+  EXPECT_EQ(verdictOf(r, "rmse"), CheckVerdict::kSame);
+  EXPECT_EQ(verdictOf(r, "max_speed"), CheckVerdict::kReported);
+  EXPECT_THAT(checkMarkdown(r, CheckOptions{}, "b", "c"), HasSubstr("| 9 | 1.01778 | 1.01778 | 0 [0, 0] | 0 % | 1 | - | worse (defined in one batch only for 1 seeds: cannot be judged) |"));
+  EXPECT_THAT(checkJunitXml(r, CheckOptions{}), HasSubstr("over 9 seeds; defined in one batch only for 1 seeds: cannot be judged"));
+  std::tie(b, c) = batches(10, 1.0, 0.0);
+  for (auto& x : c) setMetricValue(x.metrics.front().m, "rmse", 1e308);
+  r = checkBatches(b, c, CheckOptions{});
+  EXPECT_EQ(verdictOf(r, "rmse"), CheckVerdict::kWorse);
+  EXPECT_THAT(checkMarkdown(r, CheckOptions{}, "b", "c"), HasSubstr("means not finite: cannot be judged"));
+}
+
 TEST(Check, ARunThatNoLongerCompletesIsWorse) {
   auto [b, c] = batches(6, 1.0, 0.0);
   c[0].status = RunStatus::kDiverged;

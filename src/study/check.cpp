@@ -73,6 +73,16 @@ std::string missingList(const std::vector<PairKey>& keys) {
   return out;
 }
 
+/// Why a gated row cannot be judged (then it is worse), or "".
+std::string unjudgeable(const CheckRow& r) {
+  if (!r.gated) return "";
+  if (r.one_sided > 0) return "defined in one batch only for " + std::to_string(r.one_sided) + " seeds: cannot be judged";
+  if (!(std::isfinite(r.baseline_mean) && std::isfinite(r.current_mean) && std::isfinite(r.mean_diff))) {
+    return "means not finite: cannot be judged";
+  }
+  return "";
+}
+
 const Metrics* segmentOf(const RunRecord& r, const std::string& name) {
   for (const auto& s : r.metrics) {
     if (s.segment == name) return &s.m;
@@ -136,6 +146,7 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
           const Metrics* mc = segmentOf(*c, seg);
           if (!mb || !mc) continue;
           const double vb = metricValue(*mb, d.name), vc = metricValue(*mc, d.name);
+          if (std::isfinite(vb) != std::isfinite(vc)) ++row.one_sided;
           if (!std::isfinite(vb) || !std::isfinite(vc)) continue;
           bvals.push_back(vb);
           cvals.push_back(vc);
@@ -145,7 +156,7 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
           all_better = all_better && vb - vc > threshold;
         }
         row.n = diff.size();
-        if (row.n == 0) continue;
+        if (row.n == 0 && row.one_sided == 0) continue;
         row.baseline_mean = meanInterval95(bvals).mean;
         row.current_mean = meanInterval95(cvals).mean;
         const MeanInterval mi = meanInterval95(diff);
@@ -157,6 +168,8 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
         row.p = row.p_holm = w.p_two_sided;
         if (!row.gated) {
           row.verdict = CheckVerdict::kReported;
+        } else if (!unjudgeable(row).empty()) {
+          row.verdict = CheckVerdict::kWorse;
         } else if (w.n == 0) {
           row.verdict = CheckVerdict::kSame;  // every difference is zero
         } else if (row.n < kMinSeedsForTest) {
@@ -213,7 +226,9 @@ std::string summaryLine(const CheckRow& r) {
     s += " [" + formatNumber(r.mean_diff - r.half_width, 4) + ", " + formatNumber(r.mean_diff + r.half_width, 4) + "]";
   }
   s += " (" + formatNumber(100.0 * r.relative, 3) + " %) over " + std::to_string(r.n) + " seeds";
-  if (r.tolerance_only) {
+  if (!unjudgeable(r).empty()) {
+    s += "; " + unjudgeable(r);
+  } else if (r.tolerance_only) {
     s += "; fewer than " + std::to_string(kMinSeedsForTest) + " seeds: judged by the tolerance alone";
   } else {
     s += "; Wilcoxon p " + formatNumber(r.p, 3) + ", Holm " + formatNumber(r.p_holm, 3);
@@ -263,7 +278,7 @@ std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std
     }
     s << " | " << formatNumber(100.0 * row.relative, 3) << " % | " << formatNumber(row.p, 3) << " | "
       << (row.tested ? formatNumber(row.p_holm, 3) : row.tolerance_only ? std::string("(< 6 seeds)") : std::string("-"))
-      << " | " << toString(row.verdict) << " |\n";
+      << " | " << toString(row.verdict) << (unjudgeable(row).empty() ? "" : " (" + unjudgeable(row) + ")") << " |\n";
   }
   return s.str();
 }

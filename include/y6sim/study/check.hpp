@@ -9,6 +9,8 @@
 // Verdicts: worse (relative mean difference above the tolerance and Holm p < alpha), better
 // (the mirror image), same; with fewer than 6 paired seeds (where p < 0.05 is out of reach)
 // by the tolerance alone: worse when every paired difference exceeds tolerance x |baseline|.
+// A gated metric defined (finite) in one batch and not the other for some seed, or whose means
+// overflow, cannot be judged and is worse.
 #pragma once
 
 #include <string>
@@ -44,6 +46,9 @@ struct CheckRow {
   double p = 1.0, p_holm = 1.0;       ///< Wilcoxon, and after Holm (gated tests only)
   bool tested = false;                ///< counted in Holm's correction
   bool tolerance_only = false;        ///< fewer than kMinSeedsForTest: judged by the tolerance alone
+  /// Seeds whose value is defined (finite) in one batch only: a gated metric that appears or
+  /// disappears is worse whatever the others say, as is one whose means are not finite.
+  std::size_t one_sided = 0;
   CheckVerdict verdict = CheckVerdict::kSame;
 };
 
