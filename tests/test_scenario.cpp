@@ -304,9 +304,9 @@ TEST(ScenarioHardening, NamesLeaveRoomForFileSuffixesAndAvoidReservedFiles) {
   EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("name=.y6sim.lock")}); }),
             "--set name=.y6sim.lock: name: must not be '.y6sim.lock' (y6sim writes a file of that name into --out), "
             "got '.y6sim.lock'");
-  // NEL (U+0085) is a C1 control character.
+  // NEL (U+0085) is a C1 control character, refused and written in the message as the escape \u0085.
   EXPECT_EQ(errorOf([&] { loadScenario(base, {parseOverride("name=\"a\\u0085b\"")}); }),
-            "--set name=\"a\\u0085b\": name: must not contain control characters, got 'a\u0085b'");
+            "--set name=\"a\\u0085b\": name: must not contain control characters, got 'a\\u0085b'");
 }
 
 TEST(ScenarioHardening, WholeNumberRatesTakeWholeNumberDistributionsOnly) {

@@ -29,12 +29,20 @@ std::string formatConfigError(const std::string& file, const YAML::Mark& mark, c
   out << what;
   if (!got.empty()) out << ", got " << got;
   // A message is one line of text: control characters that a key or a value may hold (a NUL
-  // would end the message early) are written as escapes.
+  // would end the message early; a C1 control, U+0080 to U+009F, is a line break to some
+  // terminals) are written as escapes.
   std::string text;
-  for (const char ch : out.str()) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c >= 0x20 && c != 0x7F) {
-      text += ch;
+  const std::string raw = out.str();
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const auto c = static_cast<unsigned char>(raw[i]);
+    const auto next = i + 1 < raw.size() ? static_cast<unsigned char>(raw[i + 1]) : 0;
+    if (c == 0xC2 && next >= 0x80 && next <= 0x9F) {  // UTF-8 of a C1 control
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", next);
+      text += buf;
+      ++i;
+    } else if (c >= 0x20 && c != 0x7F) {
+      text += raw[i];
     } else if (c == '\n') {
       text += "\\n";
     } else if (c == '\t') {
