@@ -268,12 +268,6 @@ std::vector<std::uint64_t> seedsFor(const BatchOptions& o, const Scenario& sc) {
 
 }  // namespace
 
-/// `m` with the external controllers (control/external.hpp) its jobs fly, for the scripts.
-static ManifestBatch withExternals(ManifestBatch m, const std::vector<BatchJob>& jobs) {
-  for (const auto& j : jobs) addExternal(m, j.scenario->controller_set.get(j.controller));
-  return m;
-}
-
 ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord>& records,
                          const std::vector<std::string>& sweep_keys) {
   ManifestBatch m;
@@ -348,6 +342,7 @@ std::vector<RunRecord> plannedRecords(const BatchPlan& plan, const std::vector<B
     RunRecord r;
     r.scenario = j.scenario->name;
     r.controller = j.controller;
+    if (const ControllerDefinition* d = j.scenario->controller_set.find(j.controller)) describeController(r, *d);
     r.seed = j.seed;
     r.sweep_value = j.sweep_value;
     r.point_values = j.point_values;
@@ -380,7 +375,7 @@ int runCompare(const BatchOptions& o) {
   if (o.list_runs) return listRuns(o, jobs);
   const BatchPlan plan = planBatch(o, "compare", jobs, {});
   OutputLock lock(o.out);
-  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(withExternals(manifestOf("compare", plannedRecords(plan, jobs), {}), jobs)));
+  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifestOf("compare", plannedRecords(plan, jobs), {})));
   return runJobs(o, plan, lock, [&o](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
     writeCompareAggregates(o.out, records, errors);
   });
@@ -457,7 +452,7 @@ int runSweep(const BatchOptions& o) {
   const BatchPlan plan = planBatch(o, "sweep", jobs, design.keys);
   OutputLock lock(o.out);
   writeFileAtomic(outputPath(o.out, {"manifest.json"}),
-                  manifestJson(withExternals(manifestOf("sweep", plannedRecords(plan, jobs), design.keys), jobs)));
+                  manifestJson(manifestOf("sweep", plannedRecords(plan, jobs), design.keys)));
   const std::string name = scenarios.front()->name;
   return runJobs(o, plan, lock, [&](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
     writeSweepAggregates(o.out, name, design.keys, records, errors);

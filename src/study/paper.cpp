@@ -164,7 +164,8 @@ std::string controllerInfoJson(const RunRecord& r) {
 }
 
 void addExternal(ManifestBatch& batch, const RunRecord& r) {
-  if (r.controller_external.empty()) return;
+  // A registered name is never an external one (a run file that says otherwise was edited).
+  if (r.controller_external.empty() || findController(r.controller)) return;
   ControllerDefinition d;
   d.name = r.controller;
   d.level = r.controller_level;
