@@ -94,7 +94,9 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/include/y6sim/model/
 # "Installing"). yaml-cpp and nlohmann_json are private: no installed header includes them.
 add_library(y6sim_core STATIC ${Y6SIM_CORE_SOURCES})
 add_library(y6sim::core ALIAS y6sim_core)
-set_target_properties(y6sim_core PROPERTIES OUTPUT_NAME y6sim EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+# Not position-independent: nothing links it into a shared object, and PIC cost the closed loop
+# 7-9 % with RK4 (1-2 % with CVODE) in BM_ClosedLoopZigzag (docs/models.md).
+set_target_properties(y6sim_core PROPERTIES OUTPUT_NAME y6sim EXPORT_NAME core)
 target_include_directories(y6sim_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>
