@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("y6sim ") + Y6SIM_VERSION);
   app.require_subcommand(1);
   int exit_code = 0;
+  y6sim::cli::setCommandLine(argc, argv);
   y6sim::cli::setupCommands(app, exit_code);
   // A closed pipe on stdout (`y6sim compare ... | head`) is a write error reported below, not a
   // SIGPIPE that would end a batch before its files are written. External processes get the

@@ -172,6 +172,45 @@ TEST(CheckCli, FlagsAWorsenedGainAndPassesAnUnchangedOne) {
   fs::remove_all(work);
 }
 
+TEST(CheckCli, ExitsTwoWhenTheBatchesCannotBeCompared) {
+  const fs::path work = fs::temp_directory_path() / ("y6sim_check_exit2_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  const std::string batch = "compare " + test::sourcePath("tests/data/scenarios/ok_base.yaml") +
+                            " --controllers pid_pos --jobs 2 --out ";
+  ASSERT_EQ(runBinary(batch + (work / "two").string() + " --seeds 1-2"), 0);
+  ASSERT_EQ(runBinary(batch + (work / "three").string() + " --seeds 1-3"), 0);
+  fs::create_directories(work / "empty");
+  const std::string check = "check --baseline " + (work / "two").string() + " --current ";
+  // Given batches whose seeds do not pair, an empty folder, a missing baseline: 2, never 1.
+  EXPECT_EQ(runBinary(check + (work / "three").string()), 2);
+  EXPECT_EQ(runBinary(check + (work / "empty").string()), 2);
+  EXPECT_EQ(runBinary("check --baseline " + (work / "missing").string() + " --current " + (work / "two").string()), 2);
+  EXPECT_EQ(runBinary(check + (work / "two").string() + " --alpha 2"), 2);
+  // A batch against a copy of itself: nothing worse, 0; the est_* errors are reported rows.
+  fs::copy(work / "two", work / "copy", fs::copy_options::recursive);
+  EXPECT_EQ(runBinary(check + (work / "copy").string()), 0);
+  const std::string md = test::readFile((work / "copy" / "check.md").string());
+  EXPECT_THAT(md, HasSubstr("| est_mae | 2 |"));
+  fs::remove_all(work);
+}
+
+/// The one list of gated metrics, as README and docs/metrics.md state it.
+TEST(Check, GatedMetricsAreTheDocumentedList) {
+  const std::vector<std::string> expected = {"euclidean", "rmse", "mae", "std", "contour", "max_deviation"};
+  EXPECT_EQ(gatedMetricNames(), expected);
+  std::string line = "Gated metrics: ";
+  for (std::size_t i = 0; i < expected.size(); ++i) line += (i ? ", `" : "`") + expected[i] + "`";
+  for (const char* doc : {"README.md", "docs/metrics.md"}) {
+    std::string text;  // line breaks as spaces
+    for (const char ch : test::readFile(test::sourcePath(doc))) text += ch == '\n' ? ' ' : ch;
+    EXPECT_THAT(text, HasSubstr(line)) << doc;
+  }
+  for (const auto& d : reportedMetricDefinitions()) {
+    const bool listed = std::find(expected.begin(), expected.end(), d.name) != expected.end();
+    EXPECT_EQ(isGatedMetric(d), listed) << d.name;
+  }
+}
+
 /// The golden check: the shortest paper scenario, every controller that flies a reference, 12
 /// seeds (Holm over 4 controllers x 6 error metrics needs 2 / 2^n x 24 < 0.05), against the
 /// batch stored by scripts/regenerate_golden.sh. The per-value bands of

@@ -47,12 +47,16 @@ TEST(Determinism, CompareIsByteIdenticalTwiceAndAcrossWorkerCounts) {
   ASSERT_EQ(runBinary(common + (work / "b").string() + " --jobs 2"), 0);
   ASSERT_EQ(runBinary(common + (work / "c").string() + " --jobs 2"), 0);
   const auto a = readTree(work / "a"), b = readTree(work / "b"), c = readTree(work / "c");
-  EXPECT_EQ(a.size(), 3u + 9u);  // compare.csv, tables.md, manifest.json and one JSON per run
+  // compare.csv, tables.md, manifest.json, the resolved scenario and one JSON per run
+  EXPECT_EQ(a.size(), 4u + 9u);
   EXPECT_GT(a.at("compare.csv").size(), 1000u);
+  // Every byte but the manifest's record of the process's own command line (argv, folder).
   for (const auto& [name, content] : a) {
     ASSERT_TRUE(b.count(name)) << name;
-    EXPECT_TRUE(content == b.at(name)) << name << " differs between --jobs 1 and --jobs 2";
-    EXPECT_TRUE(content == c.at(name)) << name << " differs between two identical runs";
+    EXPECT_TRUE(test::withoutInvocation(content) == test::withoutInvocation(b.at(name)))
+        << name << " differs between --jobs 1 and --jobs 2";
+    EXPECT_TRUE(test::withoutInvocation(content) == test::withoutInvocation(c.at(name)))
+        << name << " differs between two identical runs";
   }
   // The time series of `run` too.
   ASSERT_EQ(runBinary("run " + scenario + " --controller ann_pd --seed 2 --out " + (work / "r1").string()), 0);

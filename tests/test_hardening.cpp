@@ -191,7 +191,7 @@ TEST(CliHardening, CheckUpdateRefusesOneFolderAsBothBatches) {
   fs::create_directory_symlink(base, dir / "link");
   const CliResult r = runCli("check --baseline " + (dir / "link").string() + " --current " + base.string() + " --update", dir);
   // Then it is refused before anything is written, and the batch keeps its runs.
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);  // check: 2 is "cannot be compared", 1 only "worse"
   EXPECT_EQ(r.err, "error: check: --update needs two different folders, got --baseline " + (dir / "link").string() +
                        " and --current " + base.string() + " (one is the other or lies inside it)\n");
   EXPECT_TRUE(fs::exists(base / "runs/base/pid_pos_seed1.json"));
@@ -262,13 +262,13 @@ TEST(CliHardening, AnEmptyLockLeftByAKilledWriterIsReplacedOnceOld) {
 
 TEST(CliHardening, AFailedWriteRemovesItsTemporaryFileAndSaysWhy) {
   const fs::path dir = workDir("full");
-  // Given a file-size limit below the batch's manifest (the shell ignores SIGXFSZ, so the write
+  // Given a file-size limit below the batch's resolved scenario (the shell ignores SIGXFSZ, so the write
   // fails with EFBIG as on a full disk), when compare writes it before any flight
   const CliResult r = runCli("compare " + kBase + " --controllers pid_pos --out " + (dir / "out").string(), dir,
                              "trap \"\" XFSZ; ulimit -f 1; ");
   // Then it exits 1 naming the file and the reason, and leaves no temporary file behind.
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "error: cannot write " + (dir / "out/manifest.json").string() + ": File too large\n");
+  EXPECT_EQ(r.err, "error: cannot write " + (dir / "out/scenarios/base.yaml").string() + ": File too large\n");
   for (const auto& e : fs::recursive_directory_iterator(dir / "out")) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
   }

@@ -25,6 +25,16 @@ inline std::string readFile(const std::string& path) {
   return ss.str();
 }
 
+/// A manifest without its `invocation` line (argv and working folder: each process's own).
+inline std::string withoutInvocation(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (line.rfind("  \"invocation\": ", 0) != 0) out += line + "\n";
+  }
+  return out;
+}
+
 inline std::string sourcePath(const std::string& relative) { return std::string(Y6SIM_SOURCE_DIR) + "/" + relative; }
 
 /// Reads the block `key` of a YAML text with `load(ConfigMap&)`, as if from `file`, and checks

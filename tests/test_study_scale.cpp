@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <map>
 #include <set>
 
@@ -149,6 +150,8 @@ std::map<std::string, std::string> readTree(const fs::path& dir) {
   return out;
 }
 
+using test::withoutInvocation;
+
 TEST(Merge, ShardsMergeByteIdenticalToOneProcessAndAMixIsRefused) {
   const fs::path work = fs::temp_directory_path() / ("y6sim_merge_" + std::to_string(::getpid()));
   fs::remove_all(work);
@@ -161,14 +164,18 @@ TEST(Merge, ShardsMergeByteIdenticalToOneProcessAndAMixIsRefused) {
     ASSERT_EQ(runBinary(batch + " --shard " + std::to_string(k) + "/3 --out " + (work / ("s" + std::to_string(k))).string()), 0);
     dirs += " " + (work / ("s" + std::to_string(k))).string();
   }
-  // Shard 2 of 3 holds runs 1 and 4 of the 6.
-  EXPECT_EQ(readTree(work / "s2").size(), 3u + 2u);
+  // Shard 2 of 3 holds runs 1 and 4 of the 6 (and the manifest, CSV, tables, resolved scenario and its nominal values).
+  EXPECT_EQ(readTree(work / "s2").size(), 5u + 2u);
   ASSERT_EQ(runBinary("merge" + dirs + " --out " + (work / "merged").string()), 0);
   const auto local = readTree(work / "local"), merged = readTree(work / "merged");
-  EXPECT_EQ(local.size(), 3u + 6u);
+  EXPECT_EQ(local.size(), 5u + 6u);
   EXPECT_THAT(local.at("compare.csv"), HasSubstr("seed,vehicle.mass_kg,status"));
   ASSERT_EQ(local.size(), merged.size());
-  for (const auto& [name, content] : local) EXPECT_TRUE(merged.count(name) && merged.at(name) == content) << name;
+  // Everything byte-identical but the manifest's `invocation` line (each process's own command).
+  for (const auto& [name, content] : local) {
+    EXPECT_TRUE(merged.count(name) && withoutInvocation(merged.at(name)) == withoutInvocation(content)) << name;
+  }
+  EXPECT_THAT(merged.at("manifest.json"), HasSubstr("\"invocation\": {\"argv\":["));
   // A shard missing, and a shard of another batch (other --set): refused.
   EXPECT_NE(runBinary("merge " + (work / "s1").string() + " " + (work / "s2").string() + " --out " + (work / "m2").string()), 0);
   ASSERT_EQ(runBinary(batch + " --set wind.speed_m_s=2 --shard 3/3 --out " + (work / "other").string()), 0);
@@ -203,7 +210,7 @@ TEST(Merge, ExternalControllersKeepTheirManifestEntry) {
   const auto local = readTree(work / "local"), merged = readTree(work / "merged");
   EXPECT_THAT(local.at("manifest.json"), HasSubstr("{\"name\": \"python_pd\", \"display_name\": \"python_pd\", "
                                                    "\"summary\": \"external controller (process: "));
-  EXPECT_EQ(merged.at("manifest.json"), local.at("manifest.json"));
+  EXPECT_EQ(withoutInvocation(merged.at("manifest.json")), withoutInvocation(local.at("manifest.json")));
   EXPECT_EQ(merged.at("tables.md"), local.at("tables.md"));
   EXPECT_THAT(local.at("tables.md"), HasSubstr("; python_pd (acceleration, position rate, external)"));
   EXPECT_THAT(local.at("runs/base/python_pd_seed1.json"),
@@ -230,7 +237,9 @@ TEST(Resume, SkipsCompleteRunsAndFliesMissingOrDamagedOnes) {
   std::ofstream(runs / "pid_pos_seed1.json") << text;
   ASSERT_EQ(runBinary(batch + " --resume"), 0);
   const auto after = readTree(work / "a");
-  for (const auto& [name, content] : before) EXPECT_TRUE(after.at(name) == content) << name;
+  for (const auto& [name, content] : before) {
+    EXPECT_TRUE(withoutInvocation(after.at(name)) == withoutInvocation(content)) << name;
+  }
   // --list-runs: one line per run, nothing flown or written.
   const std::string cmd = std::string(Y6SIM_BINARY) + " compare " + test::sourcePath("tests/data/scenarios/ok_base.yaml") +
                           " --seeds 1-3 --list-runs --out " + (work / "listed").string();

@@ -17,11 +17,12 @@ ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord
 
 /// compare.csv and tables.md (paper tables, then paired comparisons); printed too. Write
 /// failures are added to `errors`.
-void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, std::vector<std::string>& errors);
+void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, bool segments,
+                            std::vector<std::string>& errors);
 
 /// sweep_<scenario>.csv, _timing.csv (wall-clock: not deterministic) and .md.
 void writeSweepAggregates(const std::string& out, const std::string& scenario, const std::vector<std::string>& keys,
-                          const std::vector<RunRecord>& records, std::vector<std::string>& errors);
+                          const std::vector<RunRecord>& records, bool segments, std::vector<std::string>& errors);
 
 /// The leading fields of a run's row in the sweep timing CSV ("scenario,controller,seed,values...,").
 std::string sweepTimingRowKey(const RunRecord& r);

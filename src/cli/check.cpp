@@ -1,5 +1,6 @@
 // `y6sim check --baseline DIR --current DIR`: the regression gate (study/check.hpp), with
-// check.md and check.junit.xml in --out; exit 1 when a gated metric is worse.
+// check.md and check.junit.xml in --out. Exit codes: 0 nothing worse, 1 something worse, 2 the
+// batches cannot be compared (unreadable, empty, unpaired, bad options).
 #include <unistd.h>
 
 #include <filesystem>
@@ -28,20 +29,6 @@ std::vector<RunRecord> readBatch(const std::string& dir, const std::string& what
   std::vector<RunRecord> out;
   for (const auto& f : files) out.push_back(readRunFile(f).record);
   return out;
-}
-
-/// Whether `a` and `b` name the same folder, or one lies inside the other (after symlinks).
-bool nested(const fs::path& a, const fs::path& b) {
-  const fs::path ca = fs::weakly_canonical(a), cb = fs::weakly_canonical(b);
-  const auto inside = [](const fs::path& outer, const fs::path& inner) {
-    auto o = outer.begin(), i = inner.begin();
-    for (; o != outer.end() && i != inner.end(); ++o, ++i) {
-      if (o->empty()) break;  // a trailing '/' of outer
-      if (*o != *i) return false;
-    }
-    return o == outer.end() || o->empty();
-  };
-  return inside(ca, cb) || inside(cb, ca);
 }
 
 /// The current batch's runs/ and top-level CSV files replace the baseline's. The new runs/ is
@@ -77,7 +64,7 @@ void updateBaseline(const std::string& baseline, const std::string& current) {
 int runCheck(const CheckCliOptions& o) {
   if (!(o.check.tolerance >= 0.0)) throw std::invalid_argument("check: --tolerance must be >= 0");
   if (!(o.check.alpha > 0.0 && o.check.alpha < 1.0)) throw std::invalid_argument("check: --alpha must be in (0, 1)");
-  if (o.update && nested(o.baseline, o.current)) {
+  if (o.update && foldersOverlap(o.baseline, o.current)) {
     throw std::invalid_argument("check: --update needs two different folders, got --baseline " + o.baseline +
                                 " and --current " + o.current + " (one is the other or lies inside it)");
   }
@@ -134,7 +121,15 @@ void setupCheck(CLI::App& app, int& exit_code) {
   sub->add_option("--out", opt->out, "folder for check.md and check.junit.xml (default: --current)");
   sub->add_flag("--segments", opt->check.segments, "test each trajectory segment too, not only the whole flight");
   sub->add_flag("--update", opt->update, "copy the current batch's JSONs and CSV over the baseline (exit 0)");
-  sub->callback([opt, &exit_code]() { exit_code = runCheck(*opt); });
+  sub->callback([opt, &exit_code]() {
+    // 1 means "worse" and nothing else: every reason the batches cannot be judged is 2.
+    try {
+      exit_code = runCheck(*opt);
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << '\n';
+      exit_code = 2;
+    }
+  });
 }
 
 }  // namespace y6sim::cli

@@ -17,6 +17,7 @@ void setupCompare(CLI::App& app, int& exit_code);
 void setupSweep(CLI::App& app, int& exit_code);
 void setupMerge(CLI::App& app, int& exit_code);
 void setupCheck(CLI::App& app, int& exit_code);
+void setupRerun(CLI::App& app, int& exit_code);
 
 /// Registers every subcommand.
 inline void setupCommands(CLI::App& app, int& exit_code) {
@@ -25,10 +26,21 @@ inline void setupCommands(CLI::App& app, int& exit_code) {
   setupSweep(app, exit_code);
   setupMerge(app, exit_code);
   setupCheck(app, exit_code);
+  setupRerun(app, exit_code);
   setupValidate(app, exit_code);
   setupVehicleInfo(app, exit_code);
   setupControllers(app, exit_code);
 }
+
+/// The process's command line, kept by main() for the manifests (`invocation`).
+void setCommandLine(int argc, const char* const* argv);
+const std::vector<std::string>& commandLine();
+/// The manifest's `invocation` object (one line of JSON): argv, working folder, version and
+/// build; `shard` ("K/N") when the process flew one shard.
+std::string invocationJson(const std::string& shard = "");
+
+/// Whether `a` and `b` name the same folder, or one lies inside the other (after symlinks).
+bool foldersOverlap(const std::string& a, const std::string& b);
 
 /// Splits "a,b,c".
 std::vector<std::string> splitList(const std::string& text);

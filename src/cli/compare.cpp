@@ -2,9 +2,11 @@
 // flights over controllers and seeds (and values), with tidy CSV and Markdown tables.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -21,6 +23,9 @@
 #include "y6sim/study/design.hpp"
 #include "y6sim/study/paper.hpp"
 #include "y6sim/study/run_file.hpp"
+#include "y6sim/scenario/scenario.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace y6sim::cli {
 namespace {
@@ -63,7 +68,7 @@ struct BatchOptions {
   std::string controllers;  ///< comma list; empty: each scenario's own list
   std::string seeds;        ///< empty: each scenario's seed
   unsigned jobs = 0;        ///< 0: all cores
-  std::string out = "results";
+  std::string out = "y6sim-out";  ///< never ./results: the main job passes --out itself
   std::vector<std::string> sets;    ///< fixed overrides
   std::vector<std::string> includes;  ///< --include FILE: fragments merged into every scenario
   std::vector<std::string> sweeps;  ///< sweep: KEY=V1,V2,... (repeatable: a full grid)
@@ -73,6 +78,12 @@ struct BatchOptions {
   std::string shard;                ///< K/N ("" : from Slurm's variables, else the whole batch)
   bool resume = false;              ///< skip runs whose JSON is there, complete and of the same config
   bool list_runs = false;           ///< print the batch's runs and stop
+  bool segments = false;            ///< summary tables per trajectory segment too
+  // `y6sim rerun` (rerun.cpp): the scenarios are the folder's snapshots, loaded with these
+  // (one per scenario file), and the manifest keeps the original batch's description.
+  std::vector<ScenarioSnapshot> snapshots;
+  std::string reproduce_json;       ///< the original's `reproduce` object ("" : describe this batch)
+  std::string original_invocation;  ///< the original's `invocation` object
 };
 
 /// The metrics JSON of one run, under `out/runs/`.
@@ -135,6 +146,40 @@ struct BatchPlan {
   Shard shard;
 };
 
+/// `--resume` into a folder of another batch would mix two batches: refused, with both hashes and
+/// what differs. A run file of another version is not refused (planBatch flies it again).
+void refuseOtherBatch(const std::string& out, const BatchIdentity& id) {
+  for (const auto& path : runFilesUnder(out)) {
+    RunFile f;
+    try {
+      f = readRunFile(path);
+    } catch (const std::exception&) {
+      continue;  // incomplete: flown again
+    }
+    if (!f.has_batch || f.version != Y6SIM_VERSION || f.batch.hash == id.hash) continue;
+    std::string what;
+    const auto differ = [&what](const std::string& name, const std::vector<std::string>& a, const std::vector<std::string>& b) {
+      if (a == b) return;
+      const auto text = [](const std::vector<std::string>& v) {
+        std::string s;
+        for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+        return s;
+      };
+      what += (what.empty() ? "" : "; ") + name + " " + text(a) + " there, " + text(b) + " here";
+    };
+    if (f.batch.command != id.command) what = "command " + f.batch.command + " there, " + id.command + " here";
+    differ("scenarios", f.batch.scenarios, id.scenarios);
+    differ("controllers", f.batch.controllers, id.controllers);
+    differ("sweep keys", f.batch.sweep_keys, id.sweep_keys);
+    if (f.batch.runs != id.runs) {
+      what += (what.empty() ? "" : "; ") + std::to_string(f.batch.runs) + " runs there, " + std::to_string(id.runs) + " here";
+    }
+    if (what.empty()) what = "the same scenarios, controllers and run count, so a scenario's content, a --set, an --include or the seeds";
+    throw std::invalid_argument("--resume: " + out + " holds another batch (" + path + ": batch " + f.batch.hash +
+                                "; this batch: " + id.hash + "): " + what + "; use another --out");
+  }
+}
+
 /// Numbers the jobs in canonical order and picks this process's share (see BatchPlan).
 BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vector<BatchJob>& all,
                     const std::vector<std::string>& sweep_keys) {
@@ -161,6 +206,8 @@ BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vect
   if (command == "sweep" && !all.empty()) id.sweep_scenario = all.front().scenario->name;
   plan.shard = o.shard.empty() ? shardFromSlurm([](const char* n) { return std::getenv(n); }) : parseShard(o.shard);
   const Shard& shard = plan.shard;
+  if (o.resume) refuseOtherBatch(o.out, id);
+  std::size_t other_version = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     const BatchJob& j = all[i];
     if (!shard.holds(i)) continue;
@@ -171,6 +218,7 @@ BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vect
       if (std::filesystem::is_regular_file(path, ec)) {
         try {
           RunFile f = readRunFile(path);
+          other_version += f.version != Y6SIM_VERSION;
           if (f.record.config_hash == hashes[i] && f.version == Y6SIM_VERSION && f.has_batch &&
               f.batch.hash == id.hash && f.record.run_index == i) {
             f.record.controller_ms_per_update = std::nan("");  // not measured in this process
@@ -184,16 +232,58 @@ BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vect
     }
     plan.to_run.push_back(j);
   }
+  if (other_version > 0) {
+    std::cerr << "resume: " << other_version << " run files were written by another y6sim version than "
+              << Y6SIM_VERSION << ": flown again\n";
+  }
   return plan;
 }
 
-/// `--list-runs`: one line per run of the whole batch, tab-separated: index, shard-free run id
-/// fields (scenario, point or '-', controller, seed) and the run's JSON path.
+/// The simulated duration of a job (s).
+double simulatedSeconds(const BatchJob& j) {
+  const SimulationSetup& s = j.scenario->setup;
+  return s.duration_s >= 0.0 ? s.duration_s : s.trajectory->duration_s();
+}
+
+/// `--list-runs`: one line per run of the batch (of its shard with --shard or Slurm's
+/// variables), tab-separated: index, shard-free run id fields (scenario, point or '-',
+/// controller, seed) and the run's JSON path; then on stderr the shard's simulated time and an
+/// estimate of its compute time: the first run flown for up to 2 s of simulated time and timed.
 int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
+  const Shard shard = o.shard.empty() ? shardFromSlurm([](const char* n) { return std::getenv(n); }) : parseShard(o.shard);
+  double simulated = 0.0;
+  std::size_t count = 0;
+  const BatchJob* first = nullptr;
   for (const auto& j : all) {
+    if (!shard.holds(j.index)) continue;
     std::cout << j.index << '\t' << j.scenario->name << '\t' << (j.sweep_value.empty() ? "-" : j.sweep_value) << '\t'
               << j.controller << '\t' << j.seed << '\t'
               << runJsonPath(o.out, j.scenario->name, j.controller, j.sweep_value, j.seed) << '\n';
+    simulated += simulatedSeconds(j);
+    ++count;
+    if (!first) first = &j;
+  }
+  if (!first) return 0;
+  double factor = std::nan("");
+  try {
+    const Scenario drawn = scenarioForSeed(*first->scenario, first->seed);
+    SimulationSetup setup = setupFor(drawn, first->controller, first->seed);
+    setup.rates.log_hz = 0.0;
+    setup.duration_s = std::min(2.0, simulatedSeconds(*first));
+    const auto t0 = std::chrono::steady_clock::now();
+    runSimulation(setup);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (wall > 0.0) factor = setup.duration_s / wall;
+  } catch (const std::exception&) {
+    // no estimate: the line below says so
+  }
+  std::cerr << "estimate: " << count << " runs, " << formatNumber(simulated, 6) << " s simulated";
+  if (std::isfinite(factor)) {
+    std::cerr << "; at " << formatNumber(factor, 3) << " x real time (run " << first->index
+              << " flown for up to 2 s and timed on this machine) about " << formatNumber(simulated / factor, 3)
+              << " s of one core\n";
+  } else {
+    std::cerr << "; no real-time factor (the probe flight failed)\n";
   }
   return 0;
 }
@@ -290,8 +380,10 @@ ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord
   return m;
 }
 
-void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
-  const std::string tables = paperTablesMarkdown(records) + pairedComparisonsMarkdown(records);
+void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, bool segments,
+                            std::vector<std::string>& errors) {
+  const std::string tables =
+      paperTablesMarkdown(records) + summaryTablesMarkdown(records, segments) + pairedComparisonsMarkdown(records);
   tryWrite(outputPath(out, {"compare.csv"}), tidyCsv(records), errors);
   tryWrite(outputPath(out, {"tables.md"}), tables, errors);
   std::cout << tables;
@@ -312,7 +404,7 @@ std::string sweepTimingRowKey(const RunRecord& r) {
 }
 
 void writeSweepAggregates(const std::string& out, const std::string& scenario, const std::vector<std::string>& keys,
-                          const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
+                          const std::vector<RunRecord>& records, bool segments, std::vector<std::string>& errors) {
   const std::string base = outputPath(out, {"sweep_" + scenario});
   tryWrite(base + ".csv", tidyCsv(records, keys), errors);
   // Measured compute time per position-controller update: wall-clock, so not deterministic,
@@ -322,7 +414,7 @@ void writeSweepAggregates(const std::string& out, const std::string& scenario, c
   timing += "controller_ms_per_update\n";
   for (const auto& r : records) timing += sweepTimingRowKey(r) + formatNumber(r.controller_ms_per_update, 4) + "\n";
   tryWrite(base + "_timing.csv", timing, errors);
-  const std::string table = sweepTableMarkdown(records, keys);
+  const std::string table = sweepTableMarkdown(records, keys) + "\n" + summaryTablesMarkdown(records, segments);
   tryWrite(base + ".md", table, errors);
   std::cout << table;
   if (errors.empty()) {
@@ -333,6 +425,70 @@ void writeSweepAggregates(const std::string& out, const std::string& scenario, c
 }
 
 namespace {
+
+/// The `reproduce` object of the manifest: what defines the batch, from which `y6sim rerun`
+/// flies it again (not --out, --jobs, --shard or --resume, which do not change a run).
+std::string reproduceJson(const std::string& command, const BatchOptions& o, const std::vector<std::string>& names,
+                          const std::vector<ScenarioSnapshot>& snapshots) {
+  if (!o.reproduce_json.empty()) return o.reproduce_json;
+  nlohmann::json j;
+  j["command"] = command;
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    nlohmann::json s;
+    s["name"] = names[i];
+    s["file"] = o.scenarios[i];
+    s["resolved"] = "scenarios/" + names[i] + ".yaml";
+    s["faithful"] = snapshots[i].faithful;
+    for (const auto& [k, v] : snapshots[i].origins) s["origins"][k] = v;
+    for (const auto& [k, v] : snapshots[i].beneath) s["beneath"][k] = v;
+    for (const auto& [k, v] : snapshots[i].distributions) s["distributions"][k] = v;
+    list.push_back(s);
+  }
+  j["scenarios"] = list;
+  j["sets"] = o.sets;
+  j["includes"] = o.includes;
+  j["controllers"] = o.controllers;
+  j["seeds"] = o.seeds;
+  j["sweeps"] = o.sweeps;
+  j["lhs"] = o.lhs;
+  j["ranges"] = o.ranges;
+  j["design_seed"] = o.design_seed;
+  j["segments"] = o.segments;
+  return j.dump();
+}
+
+/// Writes each scenario's snapshot as `out/scenarios/<name>.yaml` (before flying).
+void writeSnapshots(const std::string& out, const std::vector<std::string>& names,
+                    const std::vector<ScenarioSnapshot>& snapshots) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (!snapshots[i].faithful) {
+      std::cerr << "warning: the resolved scenario " << out << "/scenarios/" << names[i]
+                << ".yaml does not read back to the same tree (a value the YAML emitter cannot write as read): "
+                   "y6sim rerun will refuse this folder\n";
+    }
+    writeFileAtomic(outputPath(out, {"scenarios", names[i] + ".yaml"}), snapshots[i].yaml);
+    if (!snapshots[i].nominal_yaml.empty()) {
+      writeFileAtomic(outputPath(out, {"scenarios", "nominal", names[i] + ".yaml"}), snapshots[i].nominal_yaml);
+    }
+  }
+}
+
+/// The manifest of a compare or sweep, with its invocation and reproduce objects.
+ManifestBatch studyManifest(const std::string& command, const BatchOptions& o, const BatchPlan& plan,
+                            const std::vector<RunRecord>& planned, const std::vector<std::string>& sweep_keys,
+                            const std::vector<std::string>& names, const std::vector<ScenarioSnapshot>& snapshots) {
+  ManifestBatch m = manifestOf(command, planned, sweep_keys);
+  const std::string shard = plan.shard.n > 0 ? std::to_string(plan.shard.k) + "/" + std::to_string(plan.shard.n) : "";
+  if (o.reproduce_json.empty()) {
+    m.invocation_json = invocationJson(shard);
+  } else {
+    m.invocation_json = o.original_invocation;
+    m.rerun_json = invocationJson(shard);
+  }
+  m.reproduce_json = reproduceJson(command, o, names, snapshots);
+  return m;
+}
 
 /// Placeholders of the runs of this process's shard, in order: what its manifest lists.
 std::vector<RunRecord> plannedRecords(const BatchPlan& plan, const std::vector<BatchJob>& jobs) {
@@ -357,9 +513,12 @@ int runCompare(const BatchOptions& o) {
   std::vector<std::unique_ptr<Scenario>> scenarios;
   std::vector<BatchJob> jobs;
   std::vector<std::string> names;
-  for (const auto& f : o.scenarios) {
-    scenarios.push_back(std::make_unique<Scenario>(loadScenario(f, overrides, o.includes)));
+  std::vector<ScenarioSnapshot> snapshots;
+  for (std::size_t i = 0; i < o.scenarios.size(); ++i) {
+    scenarios.push_back(std::make_unique<Scenario>(o.snapshots.empty() ? loadScenario(o.scenarios[i], overrides, o.includes)
+                                                                        : loadSnapshot(o.scenarios[i], o.snapshots[i])));
     names.push_back(scenarios.back()->name);
+    snapshots.push_back(snapshotOf(*scenarios.back()));
   }
   refuseDuplicates("scenarios: scenario name", names);
   for (const auto& sc : scenarios) {
@@ -375,9 +534,11 @@ int runCompare(const BatchOptions& o) {
   if (o.list_runs) return listRuns(o, jobs);
   const BatchPlan plan = planBatch(o, "compare", jobs, {});
   OutputLock lock(o.out);
-  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifestOf("compare", plannedRecords(plan, jobs), {})));
+  writeSnapshots(o.out, names, snapshots);
+  writeFileAtomic(outputPath(o.out, {"manifest.json"}),
+                  manifestJson(studyManifest("compare", o, plan, plannedRecords(plan, jobs), {}, names, snapshots)));
   return runJobs(o, plan, lock, [&o](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
-    writeCompareAggregates(o.out, records, errors);
+    writeCompareAggregates(o.out, records, o.segments, errors);
   });
 }
 
@@ -434,10 +595,15 @@ int runSweep(const BatchOptions& o) {
   }
   std::vector<std::unique_ptr<Scenario>> scenarios;
   std::vector<BatchJob> jobs;
+  // The snapshot is the scenario under the fixed overrides; each point applies its keys on top.
+  const Scenario base = o.snapshots.empty() ? loadScenario(o.scenarios.front(), fixed, o.includes)
+                                            : loadSnapshot(o.scenarios.front(), o.snapshots.front());
+  const std::vector<ScenarioSnapshot> snapshots = {snapshotOf(base)};
   for (std::size_t p = 0; p < design.points.size(); ++p) {
-    std::vector<ConfigOverride> ov = fixed;
+    std::vector<ConfigOverride> ov = o.snapshots.empty() ? fixed : std::vector<ConfigOverride>{};
     for (std::size_t k = 0; k < design.keys.size(); ++k) ov.push_back({design.keys[k], design.points[p].values[k]});
-    scenarios.push_back(std::make_unique<Scenario>(loadScenario(o.scenarios.front(), ov, o.includes)));
+    scenarios.push_back(std::make_unique<Scenario>(o.snapshots.empty() ? loadScenario(o.scenarios.front(), ov, o.includes)
+                                                                        : loadSnapshot(o.scenarios.front(), o.snapshots.front(), ov)));
     const Scenario& sc = *scenarios.back();
     const std::vector<std::string> controllers = controllersFor(o, sc);
     refuseDuplicates("--controllers", controllers);
@@ -451,11 +617,12 @@ int runSweep(const BatchOptions& o) {
   if (o.list_runs) return listRuns(o, jobs);
   const BatchPlan plan = planBatch(o, "sweep", jobs, design.keys);
   OutputLock lock(o.out);
+  writeSnapshots(o.out, {base.name}, snapshots);
   writeFileAtomic(outputPath(o.out, {"manifest.json"}),
-                  manifestJson(manifestOf("sweep", plannedRecords(plan, jobs), design.keys)));
+                  manifestJson(studyManifest("sweep", o, plan, plannedRecords(plan, jobs), design.keys, {base.name}, snapshots)));
   const std::string name = scenarios.front()->name;
   return runJobs(o, plan, lock, [&](const std::vector<RunRecord>& records, std::vector<std::string>& errors) {
-    writeSweepAggregates(o.out, name, design.keys, records, errors);
+    writeSweepAggregates(o.out, name, design.keys, records, o.segments, errors);
   });
 }
 
@@ -471,12 +638,95 @@ void addBatchOptions(CLI::App* sub, BatchOptions& o) {
   sub->add_option("--shard", o.shard,
                   "fly only shard K of N: run i of the batch's order goes to shard (i mod N) + 1 (default: from "
                   "SLURM_ARRAY_TASK_ID/MIN/STEP/COUNT when set, else the whole batch)");
+  sub->add_flag("--segments", o.segments, "summary tables of each trajectory segment too, not only the whole flight");
   sub->add_flag("--resume", o.resume, "skip runs whose JSON in --out is complete and of the same config hash");
   sub->add_flag("--list-runs", o.list_runs, "print the batch's runs, one line each (index, scenario, point, "
                                             "controller, seed, JSON path), and fly none");
 }
 
 }  // namespace
+
+namespace {
+
+struct RerunOptions {
+  std::string dir, out;
+  unsigned jobs = 0;
+};
+
+/// `y6sim rerun DIR --out NEW`: the batch of DIR flown again from DIR alone: its manifest's
+/// `reproduce` object and its scenarios/*.yaml snapshots (the source files may be gone).
+int runRerun(const RerunOptions& r) {
+  const std::string path = outputPath(r.dir, {"manifest.json"});
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("rerun: cannot read " + path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("rerun: " + path + ": not JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("reproduce") || !j["reproduce"].is_object()) {
+    throw std::invalid_argument("rerun: " + path + " has no 'reproduce' object (a folder of y6sim compare or sweep, "
+                                "written by a version that records it)");
+  }
+  if (foldersOverlap(r.dir, r.out)) {
+    throw std::invalid_argument("rerun: --out " + r.out + " is " + r.dir + " or lies inside it (or holds it)");
+  }
+  const nlohmann::json& rep = j["reproduce"];
+  try {
+    BatchOptions o;
+    o.reproduce_json = rep.dump();
+    o.original_invocation = j.contains("invocation") ? j["invocation"].dump() : "null";
+    for (const auto& s : rep.at("scenarios")) {
+      const std::string name = s.at("name").get<std::string>();
+      if (!outputNameProblem(name).empty() || s.at("resolved").get<std::string>() != "scenarios/" + name + ".yaml") {
+        throw std::invalid_argument("scenario '" + name + "': not a scenario name of a study folder");
+      }
+      if (!s.at("faithful").get<bool>()) {
+        throw std::invalid_argument("scenario '" + name + "': its resolved YAML does not read back to the tree that was "
+                                    "flown (see the warning the batch printed), so a rerun would not fly the same runs");
+      }
+      ScenarioSnapshot snap;
+      for (const char* key : {"origins", "beneath", "distributions"}) {
+        if (!s.contains(key)) continue;
+        auto& list = std::string(key) == "origins" ? snap.origins : std::string(key) == "beneath" ? snap.beneath : snap.distributions;
+        for (const auto& [k, v] : s.at(key).items()) list.push_back({k, v.get<std::string>()});
+      }
+      o.scenarios.push_back(outputPath(r.dir, {"scenarios", name + ".yaml"}));
+      o.snapshots.push_back(std::move(snap));
+    }
+    o.controllers = rep.at("controllers").get<std::string>();
+    o.seeds = rep.at("seeds").get<std::string>();
+    o.sweeps = rep.at("sweeps").get<std::vector<std::string>>();
+    o.lhs = rep.at("lhs").get<std::string>();
+    o.ranges = rep.at("ranges").get<std::vector<std::string>>();
+    o.design_seed = rep.at("design_seed").get<std::string>();
+    o.segments = rep.at("segments").get<bool>();
+    if (j.contains("invocation") && j["invocation"].is_object() && j["invocation"].value("shard", nlohmann::json()).is_string()) {
+      o.shard = j["invocation"]["shard"].get<std::string>();  // a shard's folder flies its shard again
+    }
+    o.out = r.out;
+    o.jobs = r.jobs;
+    const std::string command = rep.at("command").get<std::string>();
+    if (o.scenarios.empty()) throw std::invalid_argument("no scenario");
+    if (command == "compare") return runCompare(o);
+    if (command == "sweep" && o.scenarios.size() == 1) return runSweep(o);
+    throw std::invalid_argument("unknown command '" + command + "'");
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("rerun: " + path + ": the 'reproduce' object is malformed: " + e.what());
+  }
+}
+
+}  // namespace
+
+void setupRerun(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<RerunOptions>();
+  CLI::App* sub = app.add_subcommand("rerun", "Fly a compare or sweep folder's batch again from the folder alone");
+  sub->add_option("dir", opt->dir, "the batch's folder (its manifest.json and scenarios/)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--out", opt->out, "the new folder")->required();
+  sub->add_option("--jobs", opt->jobs, "worker threads (default: all cores)");
+  sub->callback([opt, &exit_code]() { exit_code = runRerun(*opt); });
+}
 
 void setupCompare(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<BatchOptions>();

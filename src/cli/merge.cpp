@@ -10,6 +10,8 @@
 #include <memory>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/batch_outputs.hpp"
 #include "cli/commands.hpp"
 #include "y6sim/study/batch.hpp"
@@ -24,6 +26,7 @@ namespace {
 struct MergeOptions {
   std::vector<std::string> dirs;
   std::string out;
+  bool segments = false;  ///< summary tables per segment too (the batch's --segments)
 };
 
 std::string readWhole(const std::string& path) {
@@ -52,6 +55,47 @@ std::map<std::string, double> sweepTimings(const std::vector<std::string>& dirs,
     }
   }
   return out;
+}
+
+/// The shards' `reproduce` object (manifest.json) and resolved scenarios (scenarios/*.yaml):
+/// the same in every shard of a batch, so the merged folder reproduces itself as the one-machine
+/// batch's does. Shards without a manifest (an older version) give none.
+struct StudyFiles {
+  std::string reproduce_json;
+  std::map<std::string, std::string> scenarios;  ///< path below scenarios/ -> content
+};
+StudyFiles studyFiles(const std::vector<std::string>& dirs) {
+  StudyFiles f;
+  std::string from;
+  for (const auto& d : dirs) {
+    const fs::path manifest = fs::path(d) / "manifest.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(manifest, ec)) continue;
+    nlohmann::json j;
+    try {
+      std::ifstream in(manifest, std::ios::binary);
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument("merge: " + manifest.string() + ": not JSON: " + e.what());
+    }
+    if (!j.is_object() || !j.contains("reproduce")) continue;
+    const std::string rep = j["reproduce"].dump();
+    if (from.empty()) {
+      f.reproduce_json = rep;
+      from = manifest.string();
+      for (const char* sub : {"", "nominal"}) {
+        for (const auto& e : fs::directory_iterator(fs::path(d) / "scenarios" / sub, ec)) {
+          if (e.is_regular_file() && e.path().extension() == ".yaml") {
+            f.scenarios[(fs::path(sub) / e.path().filename()).string()] = readWhole(e.path().string());
+          }
+        }
+      }
+    } else if (rep != f.reproduce_json) {
+      throw std::invalid_argument("merge: the shards describe their batch differently: the 'reproduce' object of " +
+                                  manifest.string() + " differs from that of " + from);
+    }
+  }
+  return f;
 }
 
 int runMerge(const MergeOptions& o) {
@@ -128,7 +172,13 @@ int runMerge(const MergeOptions& o) {
                                 " runs of the batch are missing (run indices " + list +
                                 (missing.size() > 20 ? ", ..." : "") + "; see --list-runs; fly them with --resume)");
   }
+  const StudyFiles study = studyFiles(o.dirs);
   OutputLock lock(o.out);
+  for (const auto& [name, content] : study.scenarios) {
+    std::vector<std::string> components = {"scenarios"};
+    for (const auto& c : fs::path(name)) components.push_back(c.string());
+    writeFileAtomic(outputPath(o.out, components), content);
+  }
   std::vector<RunRecord> records;
   for (const Entry* e : by_index) {
     std::vector<std::string> components = {"runs"};
@@ -137,16 +187,19 @@ int runMerge(const MergeOptions& o) {
     records.push_back(e->file.record);
   }
   std::vector<std::string> errors;
-  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifestOf(batch.command, records, batch.sweep_keys)));
+  ManifestBatch manifest = manifestOf(batch.command, records, batch.sweep_keys);
+  manifest.invocation_json = invocationJson();
+  manifest.reproduce_json = study.reproduce_json;
+  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifest));
   if (batch.command == "sweep") {
     const std::map<std::string, double> times = sweepTimings(o.dirs, batch.sweep_scenario);
     for (auto& r : records) {
       const auto it = times.find(sweepTimingRowKey(r));
       r.controller_ms_per_update = it != times.end() ? it->second : std::nan("");
     }
-    writeSweepAggregates(o.out, batch.sweep_scenario, batch.sweep_keys, records, errors);
+    writeSweepAggregates(o.out, batch.sweep_scenario, batch.sweep_keys, records, o.segments, errors);
   } else {
-    writeCompareAggregates(o.out, records, errors);
+    writeCompareAggregates(o.out, records, o.segments, errors);
   }
   for (const auto& e : errors) std::cerr << "error: " << e << '\n';
   std::cerr << "merged " << records.size() << " runs from " << o.dirs.size() << " folders into " << o.out << '\n';
@@ -160,6 +213,7 @@ void setupMerge(CLI::App& app, int& exit_code) {
   CLI::App* sub = app.add_subcommand("merge", "Join the shard folders of one batch and rebuild its CSV and tables");
   sub->add_option("dirs", opt->dirs, "the shards' --out folders")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--out", opt->out, "the merged folder")->required();
+  sub->add_flag("--segments", opt->segments, "summary tables of each trajectory segment too (as the batch's --segments)");
   sub->callback([opt, &exit_code]() { exit_code = runMerge(*opt); });
 }
 

@@ -18,7 +18,7 @@ struct RunOptions {
   std::string scenario;
   std::string controller;               ///< empty: the scenario's first controller
   std::string seed;                     ///< empty: the scenario's seed
-  std::string out = "results/runs";
+  std::string out = "y6sim-out/runs";  ///< never ./results: the main job passes --out itself
   std::string integrator;               ///< empty: the scenario's
   std::vector<std::string> sets;
   std::vector<std::string> includes;    ///< --include FILE: fragments merged into the scenario

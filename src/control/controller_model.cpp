@@ -27,8 +27,12 @@ SetpointOptions loadSetpointOptions(ConfigMap& block, const SetpointOptions& fal
   return s;
 }
 
-ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base) {
+ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base, bool top_level) {
   ControllerModel c = base;
+  if (m.has("knows") && !top_level) {
+    m.fail("knows", "is a property of the scenario: give it in the top-level controller_model block", describeNode(m.peek("knows")));
+  }
+  c.knows_truth = m.choice("knows", {"nominal", "truth"}, base.knows_truth ? "truth" : "nominal") == "truth";
   c.mass_kg = m.positive("mass_kg", base.mass_kg);
   c.k_f_scale = m.positive("k_f_scale", base.k_f_scale);
   c.lower_efficiency = m.inRange("lower_efficiency", 1e-3, 1.0, base.lower_efficiency);

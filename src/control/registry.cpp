@@ -108,7 +108,7 @@ ControllerSet loadControllerSet(ConfigMap& root, const VehicleParams* nominal) {
   const bool has_top = root.has("controller_model");
   if (has_top) {
     ConfigMap cm = root.map("controller_model");
-    top = loadControllerModel(cm, nominal_model);
+    top = loadControllerModel(cm, nominal_model, true);
   }
   std::vector<SharedKeys> shared;
   for (const auto& spec : controllerRegistry()) shared.push_back(readSharedKeys(root, spec, top, nominal != nullptr));

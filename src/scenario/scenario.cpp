@@ -406,9 +406,15 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
     sc.setup.vehicle = loadVehicle(v);
   }
   // The controller-side model defaults to the nominal vehicle: the vehicle block read with every
-  // distribution at its nominal value, whatever this read draws for the truth.
+  // distribution at its nominal value, whatever this read draws for the truth; with
+  // `controller_model.knows: truth` the draw itself (loadControllerModel checks the value).
+  {
+    const YAML::Node cm = root.peek("controller_model");
+    const YAML::Node knows = cm && cm.IsMap() ? cm["knows"] : YAML::Node();
+    sc.controllers_know_truth = knows && knows.IsScalar() && knows.Scalar() == "truth";
+  }
   VehicleParams nominal = sc.setup.vehicle;
-  if (draws->seeded()) {
+  if (draws->seeded() && !sc.controllers_know_truth) {
     auto nominal_draws = std::make_shared<ParameterDraws>();
     nominal_draws->beneath = draws->beneath;
     ConfigMap nominal_root(merged.root, path, "", merged.origins, nominal_draws);
@@ -473,12 +479,115 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
 
 }  // namespace
 
+std::string Scenario::knowledgeText() const {
+  if (parameters.empty()) return "";
+  if (controllers_know_truth) return "the controllers are told each seed's draw (controller_model.knows: truth)";
+  std::string list;
+  for (const auto& p : parameters) list += (list.empty() ? "" : ", ") + p.key_path + " " + formatNumber(p.value, 4);
+  return "the controllers know the nominal values (" + list + "); each seed's truth is drawn and unknown to them";
+}
+
 Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides,
                       const std::vector<std::string>& includes) {
   auto source = std::make_shared<ScenarioSource>();
   source->path = path;
   source->merged = loadMergedYaml(path, overrides, includes);
   Scenario sc = readScenario(path, source->merged, std::make_shared<ParameterDraws>());
+  sc.source = std::move(source);
+  return sc;
+}
+
+namespace {
+
+/// The node at a key path "a.b[2].c" of `root` (an undefined node when absent).
+YAML::Node nodeAt(const YAML::Node& root, const std::string& key_path) {
+  YAML::Node n = YAML::Clone(root);
+  std::size_t i = 0;
+  while (i < key_path.size() && n) {
+    if (key_path[i] == '.') ++i;
+    if (key_path[i] == '[') {
+      const std::size_t end = key_path.find(']', i);
+      if (end == std::string::npos || !n.IsSequence()) return YAML::Node();
+      const std::size_t index = std::stoul(key_path.substr(i + 1, end - i - 1));
+      if (index >= n.size()) return YAML::Node();
+      n = n[index];
+      i = end + 1;
+      continue;
+    }
+    const std::size_t end = key_path.find_first_of(".[", i);
+    const std::string key = key_path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (!n.IsMap() || !n[key]) return YAML::Node();
+    n = n[key];
+    i = end == std::string::npos ? key_path.size() : end;
+  }
+  return n;
+}
+
+std::string oneLine(const YAML::Node& n) {
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+}  // namespace
+
+ScenarioSnapshot snapshotOf(const Scenario& scenario) {
+  if (!scenario.source) throw std::logic_error("snapshotOf: the scenario has no merged tree");
+  const MergedYaml& merged = scenario.source->merged;
+  ScenarioSnapshot s;
+  // What the distributions replaced, as a fragment the snapshot includes: then the snapshot alone
+  // reads as the batch read it (validate, run), the include leaving no key of its own.
+  YAML::Node nominal(YAML::NodeType::Map);
+  for (const auto& [key, node] : *merged.beneath) {
+    if (key.find('[') != std::string::npos) continue;
+    YAML::Node at = nominal;
+    std::size_t start = 0;
+    for (std::size_t dot = key.find('.'); dot != std::string::npos; start = dot + 1, dot = key.find('.', start)) {
+      at.reset(at[key.substr(start, dot - start)]);
+    }
+    at[key.substr(start)] = YAML::Clone(node);
+  }
+  std::string include;
+  if (nominal.size() > 0) {
+    YAML::Emitter n;
+    n << nominal;
+    s.nominal_yaml = "# The numbers the distributions of ../" + scenario.name +
+                     ".yaml replaced in the batch's includes and --set: what a scale_normal scales.\n" + n.c_str() + "\n";
+    include = "include: [nominal/" + scenario.name + ".yaml]\n";
+  }
+  YAML::Emitter e;
+  e << merged.root;
+  s.yaml = std::string("# The scenario '") + scenario.name +
+           "' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;\n"
+           "# paths in it resolve against the files recorded in ../manifest.json).\n" + include + e.c_str() + "\n";
+  YAML::Node back = YAML::Load(s.yaml);
+  back.remove("include");
+  s.faithful = canonicalText(back) == scenario.canonical_config;
+  for (const auto& [key, origin] : *merged.origins) {
+    const bool file = origin.rfind("--", 0) != 0;
+    s.origins.push_back({key, file ? fs::absolute(origin).lexically_normal().string() : origin});
+  }
+  for (const auto& [key, node] : *merged.beneath) s.beneath.push_back({key, oneLine(node)});
+  for (const auto& p : scenario.parameters) {
+    const YAML::Node n = nodeAt(merged.root, p.key_path);
+    s.distributions.push_back({p.key_path, n ? oneLine(n) : std::string()});
+  }
+  return s;
+}
+
+Scenario loadSnapshot(const std::string& yaml_path, const ScenarioSnapshot& meta,
+                      const std::vector<ConfigOverride>& overrides) {
+  auto source = std::make_shared<ScenarioSource>();
+  source->path = yaml_path;
+  source->merged = loadMergedYaml(yaml_path);
+  ConfigOrigins& origins = *source->merged.origins;
+  origins.clear();
+  for (const auto& [key, origin] : meta.origins) origins[key] = origin;
+  ValuesBeneath& beneath = *source->merged.beneath;
+  beneath.clear();
+  for (const auto& [key, text] : meta.beneath) beneath[key] = YAML::Load(text);
+  for (const auto& o : overrides) applyOverride(source->merged, o);
+  Scenario sc = readScenario(yaml_path, source->merged, std::make_shared<ParameterDraws>());
   sc.source = std::move(source);
   return sc;
 }
@@ -505,8 +614,9 @@ Scenario scenarioForSeed(const Scenario& scenario, std::uint64_t seed) {
     const ControllerDefinition* loaded = d.external.empty() ? nullptr : scenario.controller_set.find(d.name);
     if (loaded) d.make = loaded->make;
   }
-  // The flight controller is built for the vehicle as the scenario describes it, not the draw.
-  drawn.setup.nominal_vehicle = scenario.setup.vehicle;
+  // The flight controller is built for the vehicle as the scenario describes it, not the draw
+  // (unless the scenario hands the controllers the truth).
+  if (!drawn.controllers_know_truth) drawn.setup.nominal_vehicle = scenario.setup.vehicle;
   return drawn;
 }
 

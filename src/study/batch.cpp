@@ -59,6 +59,7 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.segments = traj.segments();
   r.metrics_start_s = drawn.metrics_start_s;
   r.parameters = drawn.parameters;
+  r.controllers_know = scenario.knowledgeText();
   r.config_hash = configHash(scenario.canonical_config, controller, seed);
   if (result) *result = std::move(run);
   return r;
@@ -102,7 +103,7 @@ std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
     for (std::size_t i = 0; i < r.parameters.size(); ++i) {
       o << (i ? ", " : "") << jsonString(r.parameters[i].key_path) << ": " << num(r.parameters[i].value);
     }
-    o << "},\n";
+    o << "},\n  \"controllers_know\": " << jsonString(r.controllers_know) << ",\n";
   }
   o << "  \"trajectory_segments\": [";
   for (std::size_t i = 0; i < r.segments.size(); ++i) {
@@ -161,6 +162,7 @@ void batchWorker(const std::shared_ptr<BatchState>& st) {
       r.controller = job.controller;
       if (const ControllerDefinition* d = job.scenario->controller_set.find(job.controller)) describeController(r, *d);
       r.seed = job.seed;
+      r.controllers_know = job.scenario->knowledgeText();
       r.status = RunStatus::kFailed;
       r.message = e.what();
     }
@@ -350,13 +352,8 @@ SampleStats sampleStats(const std::vector<double>& values) {
   double ss = 0.0;
   for (double x : v) ss += (x - st.mean) * (x - st.mean);
   st.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
-  // Two-sided 95 % Student t quantiles for 1..30 degrees of freedom, then the normal value.
-  static const double t975[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                                2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  const std::size_t dof = v.size() - 1;
-  const double t = dof <= 30 ? t975[dof - 1] : 1.960;
-  st.ci95 = t * st.std / std::sqrt(static_cast<double>(v.size()));
+  // The exact two-sided 95 % Student t quantile (stats.hpp), as the paired comparisons use.
+  st.ci95 = studentT975(v.size() - 1) * st.std / std::sqrt(static_cast<double>(v.size()));
   return st;
 }
 
@@ -411,9 +408,13 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
     }
   }
   std::ostringstream o;
-  o << "Cells: mean ± standard deviation [95 % interval of the mean] over seeds, whole flight, completed runs "
-       "only; 'paper' is the published value. pid_fcu receives position setpoints only; pid_pos and ann_pd also "
-       "see the reference velocity through de/dt = v_ref - v.\n\n";
+  const bool any_paper = std::any_of(paperData().tables.begin(), paperData().tables.end(),
+                                     [&](const PaperTable& t) { return scenarios.count(t.scenario) > 0; });
+  if (any_paper) {
+    o << "Cells: mean ± standard deviation [95 % interval of the mean] over seeds, whole flight, completed runs "
+         "only; 'paper' is the published value. pid_fcu receives position setpoints only; pid_pos and ann_pd also "
+         "see the reference velocity through de/dt = v_ref - v.\n\n";
+  }
   o << "Controllers (level of the output, rate):";
   for (std::size_t i = 0; i < controllers.size(); ++i) {
     o << (i ? "; " : " ") << controllers[i];
@@ -452,6 +453,200 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
     o << "\nColumns:";
     for (const auto& c : t.columns) o << "\n- " << c.title << " (`" << c.metric << "`): " << c.note;
     o << "\n\n";
+  }
+  return o.str();
+}
+
+namespace {
+
+/// "18 completed, 2 diverged": the statuses of `runs`, in the enum's order.
+std::string statusCounts(const std::vector<const RunRecord*>& runs) {
+  std::string out;
+  for (const RunStatus s : {RunStatus::kCompleted, RunStatus::kCrashed, RunStatus::kDiverged, RunStatus::kSolverError,
+                            RunStatus::kControllerError, RunStatus::kFailed}) {
+    const auto n = std::count_if(runs.begin(), runs.end(), [s](const RunRecord* r) { return r->status == s; });
+    if (n > 0) out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + toString(s);
+  }
+  return out.empty() ? "-" : out;
+}
+
+const Metrics* segmentMetrics(const RunRecord& r, const std::string& segment) {
+  for (const auto& s : r.metrics) {
+    if (s.segment == segment) return &s.m;
+  }
+  return nullptr;
+}
+
+/// The whole flight's `metric` of the completed runs, finite values only.
+std::vector<double> completedValuesFinite(const std::vector<const RunRecord*>& runs, const std::string& metric);
+
+/// A metric of the completed runs' `segment`, one value per run (NaN kept out by sampleStats).
+std::vector<double> completedValues(const std::vector<const RunRecord*>& runs, const std::string& segment,
+                                    const std::string& metric) {
+  std::vector<double> v;
+  for (const RunRecord* r : runs) {
+    if (r->status != RunStatus::kCompleted) continue;
+    if (const Metrics* m = segmentMetrics(*r, segment)) v.push_back(metricValue(*m, metric));
+  }
+  return v;
+}
+
+std::vector<double> completedValuesFinite(const std::vector<const RunRecord*>& runs, const std::string& metric) {
+  std::vector<double> v;
+  for (const double x : completedValues(runs, "whole", metric)) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  return v;
+}
+
+std::string unitOf(const std::string& metric) {
+  for (const auto& d : reportedMetricDefinitions()) {
+    if (d.name == metric) return d.unit;
+  }
+  return "";
+}
+
+/// The draws' bins of one key: up to 4 by quantile, or one per value when there are at most 4.
+struct DrawBin {
+  double lo = 0.0, hi = 0.0;
+  bool single = false;  ///< one value (a choice)
+};
+std::vector<DrawBin> drawBins(std::vector<double> draws) {
+  std::sort(draws.begin(), draws.end());
+  draws.erase(std::unique(draws.begin(), draws.end()), draws.end());
+  std::vector<DrawBin> bins;
+  if (draws.size() <= 4) {
+    for (const double x : draws) bins.push_back({x, x, true});
+    return bins;
+  }
+  const std::size_t n = draws.size();
+  std::size_t start = 0;
+  for (std::size_t k = 1; k <= 4; ++k) {
+    const std::size_t end = k * n / 4;  // exclusive
+    if (end > start) bins.push_back({draws[start], draws[end - 1], false});
+    start = end;
+  }
+  return bins;
+}
+
+}  // namespace
+
+std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool segments) {
+  // Groups (scenario, sweep point) and controllers in order of first appearance.
+  std::vector<std::pair<std::string, std::string>> groups;
+  std::vector<std::string> controllers;
+  for (const auto& r : records) {
+    const std::pair<std::string, std::string> g{r.scenario, r.sweep_value};
+    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+      controllers.push_back(r.controller);
+    }
+  }
+  const std::vector<std::string>& columns = gatedMetricNames();
+  const std::string& binned_metric = columns.front();
+  std::ostringstream o;
+  for (const auto& g : groups) {
+    std::map<std::string, std::vector<const RunRecord*>> by_controller;
+    const RunRecord* first = nullptr;
+    for (const auto& r : records) {
+      if (r.scenario != g.first || r.sweep_value != g.second) continue;
+      by_controller[r.controller].push_back(&r);
+      if (!first) first = &r;
+    }
+    std::string point;
+    if (!g.second.empty()) {
+      point = ", point " + g.second + " (";
+      for (std::size_t i = 0; i < first->point_values.size(); ++i) point += (i ? ", " : "") + first->point_values[i];
+      point += ")";
+    }
+    std::vector<std::string> segment_names = {"whole"};
+    if (segments) {
+      for (const auto& s : first->metrics) {
+        if (s.segment != "whole") segment_names.push_back(s.segment);
+      }
+    }
+    for (const auto& seg : segment_names) {
+      o << "### Summary — scenario `" << g.first << "`" << point
+        << (seg == "whole" ? ", whole flight" : ", segment `" + seg + "`") << "\n\n"
+        << "Cells: mean ± standard deviation [95 % t-interval of the mean] over the completed runs' seeds; columns "
+           "are the error metrics of docs/metrics.md.";
+      if (!first->controllers_know.empty()) o << " Vehicle: " << first->controllers_know << ".";
+      if (!g.second.empty()) o << " The swept values are the nominal vehicle's: the controllers know them.";
+      o << "\n\n| controller | runs | statuses |";
+      for (const auto& m : columns) o << " " << m << " (" << unitOf(m) << ") |";
+      o << "\n|---|---|---|";
+      for (std::size_t i = 0; i < columns.size(); ++i) o << "---|";
+      o << "\n";
+      for (const auto& c : controllers) {
+        const auto it = by_controller.find(c);
+        if (it == by_controller.end()) continue;
+        const auto& runs = it->second;
+        const auto completed = std::count_if(runs.begin(), runs.end(), [](const RunRecord* r) {
+          return r->status == RunStatus::kCompleted;
+        });
+        o << "| " << c << " | " << completed << "/" << runs.size() << " | " << statusCounts(runs) << " |";
+        for (const auto& m : columns) o << " " << cell(sampleStats(completedValues(runs, seg, m))) << " |";
+        o << "\n";
+      }
+      o << "\n";
+    }
+    // A Monte Carlo: the first error metric against each drawn key, by quantile bins of the draws.
+    std::vector<std::string> keys;
+    for (const auto& r : records) {
+      if (r.scenario != g.first || r.sweep_value != g.second) continue;
+      for (const auto& p : r.parameters) {
+        if (std::find(keys.begin(), keys.end(), p.key_path) == keys.end()) keys.push_back(p.key_path);
+      }
+    }
+    for (const auto& key : keys) {
+      auto drawOf = [&key](const RunRecord& r) {
+        for (const auto& p : r.parameters) {
+          if (p.key_path == key) return p.value;
+        }
+        return std::nan("");
+      };
+      std::vector<double> draws;
+      for (const auto& [c, runs] : by_controller) {
+        for (const RunRecord* r : runs) {
+          if (std::isfinite(drawOf(*r))) draws.push_back(drawOf(*r));
+        }
+      }
+      const std::vector<DrawBin> bins = drawBins(draws);
+      if (bins.size() < 2) continue;
+      o << "### `" << binned_metric << "` against the draw of `" << key << "` — scenario `" << g.first << "`" << point
+        << "\n\nCells: mean [95 % t-interval] (completed runs) of the whole flight's `" << binned_metric << "` ("
+        << unitOf(binned_metric) << ") over the seeds whose draw falls in the column's range (quartiles of the draws, "
+           "or one column per value when at most 4 are drawn).\n\n| controller |";
+      for (const auto& b : bins) {
+        o << " " << (b.single ? formatNumber(b.lo, 4) : "[" + formatNumber(b.lo, 4) + ", " + formatNumber(b.hi, 4) + "]")
+          << " |";
+      }
+      o << "\n|---|";
+      for (std::size_t i = 0; i < bins.size(); ++i) o << "---|";
+      o << "\n";
+      for (const auto& c : controllers) {
+        const auto it = by_controller.find(c);
+        if (it == by_controller.end()) continue;
+        o << "| " << c << " |";
+        for (const auto& b : bins) {
+          std::vector<const RunRecord*> in;
+          for (const RunRecord* r : it->second) {
+            const double x = drawOf(*r);
+            if (x >= b.lo && x <= b.hi) in.push_back(r);
+          }
+          const MeanInterval mi = meanInterval95(completedValuesFinite(in, binned_metric));
+          o << " " << (mi.n == 0 ? std::string("-")
+                                 : formatNumber(mi.mean, 4) +
+                                       (mi.n > 1 ? " [" + formatNumber(mi.mean - mi.half_width, 4) + ", " +
+                                                       formatNumber(mi.mean + mi.half_width, 4) + "]"
+                                                 : std::string()) +
+                                       " (n = " + std::to_string(mi.n) + ")")
+            << " |";
+        }
+        o << "\n";
+      }
+      o << "\n";
+    }
   }
   return o.str();
 }

@@ -12,15 +12,17 @@
 
 namespace y6sim {
 
-// The per-axis MAE are the parts of `mae`, which is gated: gating them too would only widen
-// Holm's correction.
+// The truth's error metrics. Not gated: the per-axis MAE (parts of `mae`: gating both would count
+// the same error twice in Holm's correction) and the est_* errors (of the estimate the controller
+// saw: they measure the estimator as much as the controller, and would double Holm's m).
+const std::vector<std::string>& gatedMetricNames() {
+  static const std::vector<std::string> names = {"euclidean", "rmse", "mae", "std", "contour", "max_deviation"};
+  return names;
+}
+
 bool isGatedMetric(const MetricDefinition& d) {
-  // The per-axis MAE (of the truth or of the estimate) is a part of the gated mae: gating both
-  // would count the same error twice in the Holm correction.
-  const std::string& n = d.name;
-  const bool per_axis = n.size() >= 5 && n.compare(n.size() - 5, 4, "mae_") == 0 &&
-                        (n.back() == 'x' || n.back() == 'y' || n.back() == 'z');
-  return d.unit == "m" && !per_axis;
+  const auto& g = gatedMetricNames();
+  return std::find(g.begin(), g.end(), d.name) != g.end();
 }
 
 const char* toString(CheckVerdict v) {
@@ -130,7 +132,7 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
       }
     }
     for (const auto& seg : segment_names) {
-      for (const auto& d : metricDefinitions()) {
+      for (const auto& d : reportedMetricDefinitions()) {
         if (d.name == "samples") continue;
         CheckRow row;
         row.scenario = std::get<0>(g);
@@ -255,7 +257,10 @@ std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std
     << formatNumber(o.alpha, 4) << " after Holm's correction.\n\n";
   s << "Difference = current − baseline (positive: worse for the error metrics). Interval: 95 % t-interval of the "
        "mean paired difference. p: exact two-sided Wilcoxon signed-rank over the paired seeds (zero differences "
-       "dropped). Error metrics (m) are gated; speed, acceleration, tilt and duration are reported only.\n\n";
+       "dropped). Gated: ";
+  for (std::size_t i = 0; i < gatedMetricNames().size(); ++i) s << (i ? ", " : "") << "`" << gatedMetricNames()[i] << "`";
+  s << "; every other metric (per-axis MAE, the `est_*` errors of the estimate, speed, acceleration, tilt, duration) "
+       "is reported only.\n\n";
   if (few > 0) {
     s << "Note: " << few << " gated tests have fewer than " << kMinSeedsForTest
       << " paired seeds, where no difference can reach p < 0.05; they are judged by the tolerance alone (worse "

@@ -209,6 +209,9 @@ std::string manifestJson(const ManifestBatch& b) {
   } else {
     o << "null";
   }
+  if (!b.invocation_json.empty()) o << ",\n  \"invocation\": " << b.invocation_json;
+  if (!b.rerun_json.empty()) o << ",\n  \"rerun_invocation\": " << b.rerun_json;
+  if (!b.reproduce_json.empty()) o << ",\n  \"reproduce\": " << b.reproduce_json;
   o << ",\n  \"paper\": " << paperJson() << "\n}\n";
   return o.str();
 }

@@ -77,7 +77,7 @@ std::vector<std::string> strings(const std::string& path, const YAML::Node& pare
 
 RunStatus statusOf(const std::string& path, const std::string& text) {
   for (const RunStatus s : {RunStatus::kCompleted, RunStatus::kCrashed, RunStatus::kDiverged, RunStatus::kSolverError,
-                            RunStatus::kFailed}) {
+                            RunStatus::kControllerError, RunStatus::kFailed}) {
     if (text == toString(s)) return s;
   }
   bad(path, "unknown status '" + text + "'");
@@ -147,6 +147,7 @@ RunFile readRunFile(const std::string& path) {
       const std::string key = kv.first.Scalar();
       r.parameters.push_back({key, number(path, params, key)});
     }
+    if (root["controllers_know"]) r.controllers_know = as<std::string>(path, root, "controllers_know");
   }
   for (const auto& seg : need(path, root, "trajectory_segments")) {
     TrajectorySegment t;

@@ -59,6 +59,9 @@ struct ControllerModel {
   double authors_thrust_multiplier = 4.0;         ///< hover throttle = 1 / multiplier (GUI default 4)
   std::optional<double> authors_full_throttle_N;  ///< N at full throttle; absent: multiplier * hover thrust
   double authors_tilt_max_deg = 50.0;             ///< roll and pitch clip (deg), 5 pi / 18 in the code
+  /// `knows: truth` (top-level block only): the controllers are built for each seed's drawn
+  /// vehicle instead of the nominal one (README, "What the controllers know").
+  bool knows_truth = false;
 
   /// The controller's hover thrust (N): the estimate, else mass * g.
   double hoverThrust_N(double g_m_s2) const { return hover_thrust_N.value_or(mass_kg * g_m_s2); }
@@ -76,8 +79,9 @@ ControllerModel nominalControllerModel(const VehicleParams& v);
 SetpointOptions loadSetpointOptions(ConfigMap& block, const SetpointOptions& fallback);
 
 /// Reads a `controller_model:` block over `base` (every numeric key through ConfigMap's numeric
-/// readers with base's value as the fallback) and calls finish().
-ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base);
+/// readers with base's value as the fallback) and calls finish(). `top_level`: the scenario's
+/// own block, the only one where `knows` may be given.
+ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base, bool top_level = false);
 
 /// The vehicle the controller's mixer and context are built from: the nominal one with the
 /// model's mass, K_F and eta (everything else as written).

@@ -59,6 +59,12 @@ struct Scenario {
   /// scenario has no random parameters.
   std::vector<DrawnValue> parameters;
   bool random() const { return !parameters.empty(); }
+  /// `controller_model.knows: truth`: the controllers are built for each seed's drawn vehicle;
+  /// false (the default): for the nominal vehicle, the draws being unknown to them. A swept value
+  /// changes the nominal vehicle, so the controllers always know it.
+  bool controllers_know_truth = false;
+  /// What the controllers were told, for the tables' legends ("" when nothing is drawn).
+  std::string knowledgeText() const;
   /// The merged tree the scenario was read from (kept to draw it again for each seed).
   std::shared_ptr<const ScenarioSource> source;
   /// The merged tree (after includes and --set) as config/canonical.hpp's canonical text: what
@@ -72,6 +78,34 @@ struct Scenario {
 /// the scenario's own `include:` list (paths as given, relative to the working directory).
 Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
                       const std::vector<std::string>& includes = {});
+
+/// A scenario's merged tree as a study folder keeps it, so that the batch can be flown again
+/// without its source files (`y6sim rerun`; README, "A results folder that reproduces itself").
+struct ScenarioSnapshot {
+  std::string yaml;  ///< the merged tree (includes and --set applied) as block YAML; validate reads it
+  /// The numbers its distributions replaced (what a `scale_normal` scales), as a fragment that
+  /// `yaml` includes from `nominal/<name>.yaml` beside it ("" when there are none; a value
+  /// inside a list cannot be written so and is in `beneath` only).
+  std::string nominal_yaml;
+  /// Key path -> the file (absolute) or `--set` it came from: relative paths in the tree (an
+  /// external program, an open-loop CSV) resolve against it, and errors blame it, as first read.
+  std::vector<std::pair<std::string, std::string>> origins;
+  /// Key path -> what a distribution replaced (one-line YAML): what a `scale_normal` scales.
+  std::vector<std::pair<std::string, std::string>> beneath;
+  /// Key path -> the distribution written there (one-line YAML), one per random parameter.
+  std::vector<std::pair<std::string, std::string>> distributions;
+  /// Whether `yaml` reads back to the same tree (the same canonical text, so the same config
+  /// hashes); false for a tree the YAML emitter cannot write faithfully (then rerun refuses).
+  bool faithful = false;
+};
+
+/// The snapshot of a loaded scenario (its merged tree, before any draw).
+ScenarioSnapshot snapshotOf(const Scenario& scenario);
+
+/// Loads a scenario from a snapshot's YAML file with the snapshot's origins and what its
+/// distributions replaced, then `overrides` (a sweep point's keys) as loadScenario does.
+Scenario loadSnapshot(const std::string& yaml_path, const ScenarioSnapshot& meta,
+                      const std::vector<ConfigOverride>& overrides = {});
 
 /// The scenario as flown at `seed`: a random scenario read again from its tree with every
 /// distribution drawn from the seed's streams (ConfigError, naming the key and the draw, when a

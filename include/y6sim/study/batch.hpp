@@ -36,6 +36,7 @@ struct RunRecord {
   std::string message;
   double end_time_s = 0.0;
   std::vector<DrawnValue> parameters;   ///< the scenario's random parameters as drawn (key path, value)
+  std::string controllers_know;         ///< Scenario::knowledgeText() ("" when nothing is drawn)
   std::vector<SegmentMetrics> metrics;  ///< "whole" first, then each segment
   std::vector<TrajectorySegment> segments;  ///< the trajectory's named elements and their times
   double metrics_start_s = 0.0;             ///< metrics use the truth from this time on (s)
@@ -101,6 +102,13 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records);
 /// Markdown table of a sweep, one row per point and controller, one column per swept key
 /// (Table I layout when the only key is the ANN's neuron count).
 std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys);
+
+/// For every scenario (and sweep point) of `records`: a table with a row per controller (runs,
+/// statuses) and a column per gated error metric (check.hpp's list), each cell mean ± std [95 %
+/// interval] over the completed runs, of the whole flight and, with `segments`, of each
+/// trajectory segment; for a Monte Carlo also the first error metric against each drawn key, by
+/// quantile bins of the draws. Legends say what the controllers were told (Scenario::knowledgeText).
+std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool segments = false);
 
 /// Markdown of the paired comparisons of each scenario (and sweep point): for every pair of
 /// controllers A, B flown on the same seeds, the per-seed difference A - B of each gated error

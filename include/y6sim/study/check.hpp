@@ -4,8 +4,10 @@
 // Runs are paired by scenario, sweep point, controller and seed; the seed sets must match. For
 // each (scenario, point, controller, segment, metric) the paired differences d = current -
 // baseline give the mean, its 95 % t-interval and the exact Wilcoxon signed-rank p; the
-// p-values of the gated tests are Holm-corrected together. Gated metrics are the error metrics
-// (unit m, lower is better); speed, acceleration, tilt and duration are reported only.
+// p-values of the gated tests are Holm-corrected together. The gated metrics are the list
+// gatedMetricNames() (truth error metrics, lower is better); every other metric of the run files
+// (the per-axis MAE, the est_* errors of the estimate, speed, acceleration, tilt, duration) is
+// reported only.
 // Verdicts: worse (relative mean difference above the tolerance and Holm p < alpha), better
 // (the mirror image), same; with fewer than 6 paired seeds (where p < 0.05 is out of reach)
 // by the tolerance alone: worse when every paired difference exceeds tolerance x |baseline|.
@@ -21,7 +23,10 @@
 
 namespace y6sim {
 
-/// Error metrics (unit m, lower is better): those the gate judges.
+/// The metrics the gate judges, in table order: the one list (README and docs/metrics.md
+/// repeat it, tests/test_check.cpp pins it).
+const std::vector<std::string>& gatedMetricNames();
+/// Whether `d` is one of gatedMetricNames().
 bool isGatedMetric(const MetricDefinition& d);
 
 struct CheckOptions {

@@ -69,6 +69,10 @@ struct ManifestBatch {
   std::vector<std::string> sweep_values;
   /// External controllers of the batch (control/external.hpp), listed after the registry's.
   std::vector<ControllerDefinition> external;
+  /// One-line JSON objects, each written when not empty (README, "A results folder that
+  /// reproduces itself"): how this process was started, what defines the batch (rerun reads
+  /// it), and for a rerun its own start.
+  std::string invocation_json, reproduce_json, rerun_json;
 };
 
 /// Adds `d` to `batch.external` when it is an external controller not listed yet.
