@@ -136,5 +136,51 @@ TEST(Rerun, ReproducesASweepWithFixedKeys) {
   fs::remove_all(dir);
 }
 
+TEST(SummaryTables, AScenarioOfOnesOwnGetsPerControllerTablesWithItsMetricNames) {
+  const fs::path dir = workDir("tables");
+  const fs::path src = ownStudy(dir);
+  ASSERT_EQ(runIn(dir, "compare " + (src / "box.yaml").string() + " --seeds 1-8 --jobs 2 --segments --out a"
+                       " --set 'wind.speed_m_s={uniform: [0, 6]}'"), 0) << test::readFile((dir / "out.txt").string());
+  const std::string md = test::readFile((dir / "a/tables.md").string());
+  // A row per controller, a column per error metric of docs/metrics.md, runs and statuses
+  EXPECT_THAT(md, HasSubstr("### Summary — scenario `box`, whole flight"));
+  EXPECT_THAT(md, HasSubstr("| controller | runs | statuses | euclidean (m) | rmse (m) | mae (m) | std (m) | contour (m) | max_deviation (m) |"));
+  EXPECT_THAT(md, HasSubstr("| pid_pos | 8/8 | 8 completed | "));
+  EXPECT_THAT(md, HasSubstr("| ann_pd | 8/8 | 8 completed | "));
+  // per segment with --segments, the draw's bins, and what the controllers were told
+  EXPECT_THAT(md, HasSubstr("### Summary — scenario `box`, segment `polyline_1`"));
+  EXPECT_THAT(md, HasSubstr("### `euclidean` against the draw of `wind.speed_m_s` — scenario `box`"));
+  EXPECT_THAT(md, HasSubstr("the controllers know the nominal values (wind.speed_m_s 3)"));
+  // and none of the paper's words or numbers.
+  EXPECT_THAT(md, Not(HasSubstr("Euc.")));
+  EXPECT_THAT(md, Not(HasSubstr("paper")));
+  fs::remove_all(dir);
+}
+
+TEST(ControllersKnow, TheNominalVehicleUnlessTold) {
+  const fs::path dir = workDir("knows");
+  const fs::path src = ownStudy(dir);
+  const std::string batch = "compare " + (src / "box.yaml").string() +
+                            " --controllers pid_pos --seeds 1-2 --set 'vehicle.mass_kg={uniform: [2.5, 2.7]}' --out ";
+  ASSERT_EQ(runIn(dir, batch + "nominal"), 0);
+  ASSERT_EQ(runIn(dir, batch + "truth --set controller_model.knows=truth"), 0) << test::readFile((dir / "out.txt").string());
+  const std::string a = test::readFile((dir / "nominal/runs/box/pid_pos_seed1.json").string());
+  const std::string b = test::readFile((dir / "truth/runs/box/pid_pos_seed1.json").string());
+  // The same draw flown, by a controller told the nominal 2.6 kg or the draw itself.
+  const auto field = [](const std::string& text, const std::string& key) {
+    const std::size_t at = text.find("\"" + key + "\": ");
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
+  };
+  EXPECT_EQ(field(a, "parameters"), field(b, "parameters"));
+  EXPECT_NE(a.substr(a.find("\"segments\": [\n")), b.substr(b.find("\"segments\": [\n")));
+  EXPECT_THAT(test::readFile((dir / "truth/tables.md").string()), HasSubstr("controller_model.knows: truth"));
+  // `knows` belongs to the scenario, not to one controller.
+  EXPECT_EQ(runIn(dir, batch + "bad --set pid_pos.controller_model.knows=truth"), 1);
+  EXPECT_THAT(test::readFile((dir / "out.txt").string()),
+              HasSubstr("pid_pos.controller_model.knows: is a property of the scenario: give it in the top-level "
+                        "controller_model block, got 'truth'"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace y6sim
