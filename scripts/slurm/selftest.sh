@@ -3,9 +3,10 @@
 # machine from Debian's slurm-wlm and munge, as plain processes (no systemd): munged on a private
 # socket, slurmctld -i and slurmd with a slurm.conf whose ports are free ones picked now and whose
 # state, spool, pid and log paths are in a temporary folder. It then submits a 4-task array of a
-# small compare through scripts/slurm/array.sbatch, merges the shards with scripts/slurm/merge.sh
-# (a job depending on the array), checks that the merged folder is byte-identical to the same
-# compare flown locally, and stops the daemons it started.
+# small compare through scripts/slurm/submit.sh with task 2 failing once, checks that the merge job
+# (afterany) lists shard 2 and prints the sbatch line that re-flies it, runs that line, merges
+# again, checks that the merged folder is byte-identical to the same compare flown locally, and
+# stops the daemons it started.
 #
 #   scripts/slurm/selftest.sh [Y6SIM_BINARY]      (default build/y6sim)
 #
@@ -72,6 +73,8 @@ for s in socks:
 print(*[s.getsockname()[1] for s in socks])')
 host=$(hostname -s)
 cpus=$(nproc)
+# The node's memory (MB, 90 % of MemTotal): the jobs' --mem must fit in it.
+mem_mb=$(awk '/^MemTotal:/ { printf "%d", $2 / 1024 * 0.9 }' /proc/meminfo)
 mkdir -p "$tmp/state" "$tmp/spool" "$tmp/study"
 cat > "$tmp/slurm.conf" <<CONF
 ClusterName=y6simselftest
@@ -99,7 +102,7 @@ ReturnToService=2
 JobCompType=jobcomp/none
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
-NodeName=$host CPUs=$cpus State=UNKNOWN
+NodeName=$host CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=selftest Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF=$tmp/slurm.conf
@@ -113,22 +116,53 @@ pids+=("$(cat "$tmp/slurmd.pid")")
 node_idle() { [ "$(sinfo -h -n "$host" -o %t 2> /dev/null)" = idle ]; }
 wait_for 30 "node $host to become idle" node_idle
 
-# A small compare: 2 controllers x 4 seeds of a 5 s flight, in 4 shards.
+# A small compare: 2 controllers x 4 seeds of a 5 s flight, in 4 shards, through
+# scripts/slurm/submit.sh. Task 2 fails on its first attempt (a wrapper of the binary, as a node
+# lost or a time limit would); the merge job (afterany) must then list shard 2 and print the line
+# that flies it again; that line, run as printed, and a second merge give the local batch.
 scenario=$root/tests/data/scenarios/ok_base.yaml
 args=(compare "$scenario" --controllers pid_pos,ann_pd --seeds 1-4)
 study=$tmp/study
 cd "$study"
-export Y6SIM=$y6sim
-array_id=$(sbatch --parsable --array=0-3 --output="$study/task_%a.out" "$here/array.sbatch" "$study" "${args[@]}")
-array_id=${array_id%%;*}
-sbatch --wait --quiet --dependency=afterok:"$array_id" --output="$study/merge.out" "$here/merge.sh" "$study"
-for k in 0 1 2 3; do
+cat > "$tmp/flaky_y6sim" <<WRAPPER
+#!/bin/sh
+if [ "\${SLURM_ARRAY_TASK_ID:-}" = 2 ] && [ ! -e "$tmp/task2_may_pass" ]; then
+  echo "injected failure of task 2" >&2
+  exit 3
+fi
+exec "$y6sim" "\$@"
+WRAPPER
+chmod 755 "$tmp/flaky_y6sim"
+export Y6SIM=$tmp/flaky_y6sim
+job_done() { [ -z "$(squeue -h -j "$1" 2> /dev/null)" ]; }
+submitted=$("$here/submit.sh" "$study" 4 "${args[@]}")
+echo "$submitted"
+array_id=$(sed -n 's/^array job: //p' <<< "$submitted")
+merge_id=$(sed -n 's/^merge job: //p' <<< "$submitted")
+[ -n "$array_id" ] && [ -n "$merge_id" ] || { echo "error: submit.sh printed no job ids" >&2; exit 1; }
+grep -q '^#SBATCH --time=' "$study/array.sbatch" && grep -q '^#SBATCH --mem=' "$study/array.sbatch" ||
+  { echo "error: array.sbatch has no --time or --mem line" >&2; exit 1; }
+wait_for 120 "the merge job $merge_id after the array $array_id" job_done "$merge_id"
+grep -q '^missing shards: 2 ' "$study/merge.out" || { echo "error: the merge did not list shard 2 as missing" >&2; cat "$study/merge.out" >&2; exit 1; }
+refly=$(grep '^  sbatch --array=' "$study/merge.out" | head -n 1)
+[ "$refly" = "  sbatch --array=2 $study/array.sbatch" ] || { echo "error: unexpected re-fly line: '$refly'" >&2; exit 1; }
+for k in 1 3 4; do
   [ -f "$study/task_$k/compare.csv" ] || { echo "error: task $k wrote no compare.csv" >&2; exit 1; }
 done
+# Resubmitting index 2 alone flies shard 2/4 and nothing else.
+touch "$tmp/task2_may_pass"
+rm -f "$study/merge.out"
+refly_id=$(eval "${refly/sbatch/sbatch --parsable}")
+refly_id=${refly_id%%;*}
+wait_for 120 "the re-flown task $refly_id" job_done "$refly_id"
+[ "$(find "$study/task_2/runs" -name '*.json' | wc -l)" -eq 2 ] || { echo "error: task 2 did not fly exactly its 2 runs" >&2; exit 1; }
+sbatch --wait --quiet --dependency=afterany:"$refly_id" "$study/merge.sbatch"
 "$y6sim" "${args[@]}" --jobs 2 --out "$study/local" > /dev/null
-if ! diff -r "$study/local" "$study/merged"; then
+# Byte-identical but for each process's own command line in the manifest (`invocation`).
+for f in local merged; do grep -v '^  "invocation": ' "$study/$f/manifest.json" > "$study/$f.manifest"; done
+if ! diff -r -x manifest.json "$study/local" "$study/merged" || ! diff "$study/local.manifest" "$study/merged.manifest"; then
   echo "error: the merged shards differ from the local run" >&2
   exit 1
 fi
 runs=$(find "$study/merged/runs" -name '*.json' | wc -l)
-echo "passed: 4 Slurm array tasks, merged $runs runs byte-identical to the local compare"
+echo "passed: 4 Slurm array tasks (task 2 failed, resubmitted alone), merged $runs runs byte-identical to the local compare"

@@ -1,6 +1,8 @@
 // `y6sim compare SCENARIO...` and `y6sim sweep SCENARIO --set KEY=V1,V2,...`: batches of
 // flights over controllers and seeds (and values), with tidy CSV and Markdown tables.
 #include <algorithm>
+#include <sys/resource.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -248,11 +250,14 @@ double simulatedSeconds(const BatchJob& j) {
 /// `--list-runs`: one line per run of the batch (of its shard with --shard or Slurm's
 /// variables), tab-separated: index, shard-free run id fields (scenario, point or '-',
 /// controller, seed) and the run's JSON path; then on stderr the shard's simulated time and an
-/// estimate of its compute time: the first run flown for up to 2 s of simulated time and timed.
+/// estimate of its compute time (the first run flown for up to 2 s of simulated time and timed)
+/// and of its memory (the peak resident size of this process after that flight, plus 4 kB per
+/// run segment the batch keeps for its tables) -- what scripts/slurm/submit.sh puts in --time
+/// and --mem.
 int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
   const Shard shard = o.shard.empty() ? shardFromSlurm([](const char* n) { return std::getenv(n); }) : parseShard(o.shard);
   double simulated = 0.0;
-  std::size_t count = 0;
+  std::size_t count = 0, segment_rows = 0;
   const BatchJob* first = nullptr;
   for (const auto& j : all) {
     if (!shard.holds(j.index)) continue;
@@ -260,6 +265,7 @@ int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
               << j.controller << '\t' << j.seed << '\t'
               << runJsonPath(o.out, j.scenario->name, j.controller, j.sweep_value, j.seed) << '\n';
     simulated += simulatedSeconds(j);
+    segment_rows += j.scenario->setup.trajectory->segments().size() + 1;
     ++count;
     if (!first) first = &j;
   }
@@ -277,14 +283,19 @@ int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
   } catch (const std::exception&) {
     // no estimate: the line below says so
   }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double memory_mb = static_cast<double>(usage.ru_maxrss) / 1024.0 + 4.0 * static_cast<double>(segment_rows) / 1024.0;
+  std::cout.flush();
   std::cerr << "estimate: " << count << " runs, " << formatNumber(simulated, 6) << " s simulated";
   if (std::isfinite(factor)) {
     std::cerr << "; at " << formatNumber(factor, 3) << " x real time (run " << first->index
               << " flown for up to 2 s and timed on this machine) about " << formatNumber(simulated / factor, 3)
-              << " s of one core\n";
+              << " s of one core";
   } else {
-    std::cerr << "; no real-time factor (the probe flight failed)\n";
+    std::cerr << "; no real-time factor (the probe flight failed)";
   }
+  std::cerr << "; memory about " << formatNumber(std::ceil(memory_mb), 6) << " MB\n";
   return 0;
 }
 
