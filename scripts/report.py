@@ -643,6 +643,62 @@ def agreement_md(mf, values, counts, tables, out_dir, compare_csv, heading):
     return md
 
 
+# --- issue 23: the scenarios of scenarios/trajectories/ (results/trajectories/compare.csv) ------
+TRAJECTORY_METRICS = [("contour", "contour (m)"), ("euclidean", "time-based Euc. (m)"), ("rmse", "RMSE (m)"),
+                      ("max_deviation", "max dev. (m)"), ("max_speed", "max speed (m/s)"),
+                      ("max_tilt_deg", "max tilt (deg)")]
+
+
+def trajectories_md(results, mf):
+    """Per scenario of results/trajectories/, one row per controller: completed runs and mean ±
+    standard deviation over the completed seeds of the whole flight's metrics."""
+    path = os.path.join(results, "trajectories", "compare.csv")
+    if not os.path.exists(path):
+        return []
+    runs, values = {}, {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            key = (row["scenario"], row["controller"])
+            runs.setdefault(key, {})[row["seed"]] = row["status"]
+            if row["status"] == "completed" and row["segment"] == "whole":
+                try:
+                    values.setdefault(key + (row["metric"],), []).append(float(row["value"]))
+                except ValueError:
+                    pass
+    out = ["## 3. Trajectories from data (scenarios/trajectories/)", "",
+           "Controller-study references, not the paper's (docs/trajectories.md, \"The scenarios of "
+           "scenarios/trajectories/\"): every registered controller, the same wind and noise per seed. "
+           "Cells: mean ± standard deviation over the completed seeds, whole flight after the start "
+           f"hover; from `{os.path.relpath(path, results)}`. A controller that did not complete a run "
+           "is a result: its runs column says so.", ""]
+    scenarios = []
+    for s, _ in runs:
+        if s not in scenarios:
+            scenarios.append(s)
+    for s in scenarios:
+        ctrls = mf.ordered(c for sc, c in runs if sc == s)
+        out += [f"### `{s}`", "", "| Controller | runs | " + " | ".join(h for _, h in TRAJECTORY_METRICS) + " |",
+                "|---|---|" + "---|" * len(TRAJECTORY_METRICS)]
+        for c in ctrls:
+            st = runs[(s, c)]
+            done = sum(1 for v in st.values() if v == "completed")
+            others = sorted({v for v in st.values() if v != "completed"})
+            cells = []
+            for m, _ in TRAJECTORY_METRICS:
+                xs = values.get((s, c, m), [])
+                if not xs:
+                    cells.append("-")
+                    continue
+                mean = sum(xs) / len(xs)
+                sd = (sum((x - mean) ** 2 for x in xs) / (len(xs) - 1)) ** 0.5 if len(xs) > 1 else 0.0
+                cells.append(f"{fmt(mean)} ± {fmt(sd)}")
+            status = f"{done}/{len(st)}" + (f" ({', '.join(others)})" if others else "")
+            out += [f"| {c} | {status} | " + " | ".join(cells) + " |"]
+        out += [""]
+    return out
+# --- end issue 23
+
+
 def build_report(mf, results, scen_dir, series_dir, out_path):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     md = ["# y6sim: reproduction of Patel et al., *An ANN-Assisted Controller for Fast and "
@@ -653,7 +709,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     md += ["## 1. Scenarios and their assumptions", ""]
     headers = scenario_headers(scen_dir) if os.path.isdir(scen_dir) else []
     # scenarios/authors/ holds scenarios too (the authors' pipeline), not include fragments.
-    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep)
+    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep) or p.startswith("trajectories" + os.sep)  # issue 23
     top = [(p, h) for p, h in headers if is_top(p)]
     shared = [(p, h) for p, h in headers if not is_top(p)]
     for p, h in top:
@@ -786,6 +842,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     compared = (mf.ordered(c for _, c in read_compare(compare_csv)[1])
                 if os.path.exists(compare_csv) else [])
     md += [f"- {a}" for a in assumptions_list(mf, compared or mf.controllers)] + [""]
+    md += trajectories_md(results, mf)  # issue 23
     return "\n".join(md)
 
 

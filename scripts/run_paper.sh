@@ -25,6 +25,12 @@ mkdir -p results
   scenarios/authors/authors_circle.yaml scenarios/authors/authors_zigzag_line_pid_ki0.yaml \
   scenarios/authors/authors_zigzag_pid_ki0.yaml scenarios/authors/authors_circle_pid_ki0.yaml \
   --seeds "$authors_seeds" --out results/authors
+# --- issue 23: trajectories from data (scenarios/trajectories/: a Lissajous figure-8, a
+# minimum-snap race through 8 gates, a Crazyflie-format polynomial figure-8), every registered
+# controller, into results/trajectories/ (its own manifest); report.py reads its compare.csv.
+"$y6sim" compare scenarios/trajectories/figure8.yaml scenarios/trajectories/race.yaml \
+  scenarios/trajectories/cf_figure8.yaml --seeds "${Y6SIM_TRAJECTORY_SEEDS:-1-5}" --out results/trajectories
+# --- end issue 23
 # Table I: the paper's sweeps (scenario, key, controller, values) as compare's manifest gives
 # them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured. Each sweep
 # writes into results/table1/<scenario file>/, so that results/manifest.json and results/runs/

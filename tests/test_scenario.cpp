@@ -150,7 +150,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_rates_position_above_inner.yaml", "10:16: rates.position_hz: must be in [1, 250], got '500'"},
         BadScenario{"bad_seed_type.yaml", "7:7: seed: expected a non-negative integer seed, got 'four'"},
         BadScenario{"bad_syntax_error.yaml", "7:5: YAML syntax error: end of sequence flow not found"},
-        BadScenario{"bad_trajectory_kind.yaml", "19:13: trajectory.elements[1].kind: must be one of hover, line, polyline, zigzag, circle, got 'spiral'"},
+        BadScenario{"bad_trajectory_kind.yaml", "19:13: trajectory.elements[1].kind: must be one of hover, line, polyline, zigzag, circle, waypoints, samples, polynomial, lissajous, got 'spiral'"},
         BadScenario{"bad_typo_top_key.yaml", "7:1: sede: unknown key"},
         BadScenario{"bad_unknown_controller.yaml", "6:24: controllers: unknown controller (expected {controllers}), got 'lqr'"},
         BadScenario{"bad_unknown_top_key.yaml", "8:1: colour: unknown key"},

@@ -420,8 +420,8 @@ INSTANTIATE_TEST_SUITE_P(
     TrajectoryMalformedBlocks, TrajectoryConfigRejects,
     ::testing::Values(
         BadTrajectory{"UnknownKind", "trajectory:\n  kind: spiral\n",
-                      "2:9: trajectory.kind: must be one of hover, line, polyline, zigzag, circle, sequence, got "
-                      "'spiral'"},
+                      "2:9: trajectory.kind: must be one of hover, line, polyline, zigzag, circle, waypoints, "
+                      "samples, polynomial, lissajous, sequence, got 'spiral'"},
         BadTrajectory{"NegativeSpeed",
                       "trajectory:\n  kind: line\n  from_m: [0, 0, 10]\n  to_m: [10, 0, 10]\n  speed_m_s: -5\n",
                       "5:14: trajectory.speed_m_s: must be positive, got '-5'"},
@@ -479,8 +479,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "4:15: trajectory.duration_s: must be positive, got '0'"},
         BadTrajectory{"NestedSequence",
                       "trajectory:\n  kind: sequence\n  elements:\n    - {kind: sequence, elements: []}\n",
-                      "4:14: trajectory.elements[0].kind: must be one of hover, line, polyline, zigzag, circle, got "
-                      "'sequence'"}),
+                      "4:14: trajectory.elements[0].kind: must be one of hover, line, polyline, zigzag, circle, "
+                      "waypoints, samples, polynomial, lissajous, got 'sequence'"}),
     [](const ::testing::TestParamInfo<BadTrajectory>& info) { return std::string(info.param.name); });
 
 }  // namespace

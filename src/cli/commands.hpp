@@ -17,6 +17,7 @@ void setupCompare(CLI::App& app, int& exit_code);
 void setupSweep(CLI::App& app, int& exit_code);
 void setupMerge(CLI::App& app, int& exit_code);
 void setupCheck(CLI::App& app, int& exit_code);
+void setupTrajectory(CLI::App& app, int& exit_code);
 
 /// Registers every subcommand.
 inline void setupCommands(CLI::App& app, int& exit_code) {
@@ -27,6 +28,7 @@ inline void setupCommands(CLI::App& app, int& exit_code) {
   setupCheck(app, exit_code);
   setupValidate(app, exit_code);
   setupVehicleInfo(app, exit_code);
+  setupTrajectory(app, exit_code);
   setupControllers(app, exit_code);
 }
 

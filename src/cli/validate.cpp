@@ -23,7 +23,9 @@ int runValidate(const ValidateOptions& o) {
   const std::vector<std::uint64_t> seeds = o.seeds.empty() ? std::vector<std::uint64_t>{} : parseSeeds(o.seeds);
   for (const auto& f : o.files) {
     try {
-      std::cout << validateFile(f, overrides, seeds, o.includes) << '\n';
+      std::vector<std::string> warnings;
+      std::cout << validateFile(f, overrides, seeds, o.includes, &warnings) << '\n';
+      for (const auto& w : warnings) std::cerr << w << '\n';  // accepted: the exit code stays 0
     } catch (const std::exception& e) {
       std::cerr << e.what() << '\n';
       ++failures;

@@ -12,6 +12,7 @@
 #include "y6sim/model/number_format.hpp"
 #include "y6sim/scenario/loaders.hpp"
 #include "y6sim/scenario/run_memory.hpp"
+#include "y6sim/scenario/feasibility.hpp"
 #include "y6sim/scenario/trajectory.hpp"
 
 namespace y6sim {
@@ -337,7 +338,8 @@ void validateFragment(const std::string& path) {
 }
 
 std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides,
-                         const std::vector<std::uint64_t>& seeds, const std::vector<std::string>& includes) {
+                         const std::vector<std::uint64_t>& seeds, const std::vector<std::string>& includes,
+                         std::vector<std::string>* warnings) {
   const MergedYaml merged = loadMergedYaml(path, overrides, includes);
   const YAML::Node& root = merged.root;
   bool scenario = false;
@@ -347,6 +349,12 @@ std::string validateFile(const std::string& path, const std::vector<ConfigOverri
   if (scenario) {
     const Scenario sc = loadScenario(path, overrides, includes);
     for (const std::uint64_t seed : seeds) scenarioForSeed(sc, seed);
+    if (warnings) {
+      const FeasibilityReport f = checkFeasibility(*sc.setup.trajectory, sc.setup.vehicle);
+      if (!f.feasible()) {
+        warnings->push_back(path + ": warning: trajectory: " + f.firstViolation() + " (the reference is infeasible for the vehicle; y6sim trajectory check " + path + ")");
+      }
+    }
     std::ostringstream ok;
     ok << path << ": ok (scenario '" << sc.name << "', " << sc.setup.trajectory->duration_s() << " s";
     if (sc.random()) {

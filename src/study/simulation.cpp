@@ -305,6 +305,7 @@ bool ClosedLoop::controllerStep() {
     case Feedforward::kReference:
       in.v_ref_W = ref_.v_W;
       in.a_ref_W = ref_.a_W;
+      in.j_ref_W = ref_.j_W;
       break;
     case Feedforward::kNone: break;  // v_ref = a_ref = 0
     case Feedforward::kDifferentiated:

@@ -90,8 +90,11 @@ void validateFragment(const std::string& path);
 /// `run` would load it (with `overrides`); any other is an include fragment. Returns the "ok"
 /// line; throws ConfigError (or std::invalid_argument for a bad override) otherwise. The random
 /// parameters of a scenario are checked at their nominal values, and drawn for each of `seeds`.
+/// `warnings` (optional) receives what is accepted but suspect: a reference the vehicle cannot fly
+/// (scenario/feasibility.hpp, at the default limits), as "PATH: warning: trajectory: ...".
 std::string validateFile(const std::string& path, const std::vector<ConfigOverride>& overrides = {},
-                         const std::vector<std::uint64_t>& seeds = {}, const std::vector<std::string>& includes = {});
+                         const std::vector<std::uint64_t>& seeds = {}, const std::vector<std::string>& includes = {},
+                         std::vector<std::string>* warnings = nullptr);
 
 /// The simulation setup of one controller and seed of a scenario as read (a random scenario is
 /// first drawn by scenarioForSeed). `controller` is one of the scenario's controller set

@@ -4,13 +4,15 @@
 // world frame W, yaw in rad). Besides `sample(t)` it names its parts for the metrics: segments
 // (one per element, with start and end time), corners (the times where the velocity reference
 // jumps, the paper's "sharp turns"), the geometric path as a dense polyline (for the contour
-// error) and the path length. `makeSequence` builds every kind of docs/trajectories.md (hover,
-// line, polyline, zigzag, circle, and sequences of them) from plain spec structs;
-// `loadTrajectory` reads the same from a `trajectory:` YAML block. Moving parts are legs (a
-// straight segment or a horizontal arc) flown with a trapezoidal speed profile: the speed at a
-// junction of two legs is the lower of their speeds (0 next to a hover or at either end), each
-// leg accelerates at the limit from its entry speed to its own speed, cruises, and decelerates
-// to its exit speed. docs/trajectories.md states the rules and the keys.
+// error) and the path length. `makeSequence` builds every kind of docs/trajectories.md from plain
+// spec structs; `loadTrajectory` reads the same from a `trajectory:` YAML block, each kind by its
+// own file of src/scenario/trajectories/ (the kind registry, scenario/trajectory_kinds.hpp).
+// Moving parts are legs (a straight segment or a horizontal arc) flown with a trapezoidal speed
+// profile: the speed at a junction of two legs is the lower of their speeds (0 next to a hover,
+// a curve or at either end), each leg accelerates at the limit from its entry speed to its own
+// speed, cruises, and decelerates to its exit speed; or curves (`TrajectoryCurve`: minimum-snap
+// waypoints, sampled files, polynomials, Lissajous figures), smooth functions of their own time.
+// docs/trajectories.md states the rules and the keys.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,7 +34,32 @@ struct ReferenceSample {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< position (m)
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< velocity (m/s)
   Eigen::Vector3d a_W = Eigen::Vector3d::Zero();  ///< acceleration (m/s^2)
+  Eigen::Vector3d j_W = Eigen::Vector3d::Zero();  ///< jerk, da/dt (m/s^3; 0 where a steps)
   double yaw_rad = 0.0;                           ///< heading (rad)
+};
+
+/// A smooth piece of reference given as a function of its own time tau in [0, duration_s()]
+/// (the curve kinds: waypoints, samples, polynomial, lissajous). Inside a sequence it is placed
+/// after the previous element; its start must be the previous end (or, when it is built
+/// relative, it is moved there).
+class TrajectoryCurve {
+ public:
+  virtual ~TrajectoryCurve() = default;
+  virtual double duration_s() const = 0;
+  /// p, v, a, j and yaw at tau, clamped to [0, duration_s()].
+  virtual ReferenceSample at(double tau_s) const = 0;
+  /// Times (s, from 0 to duration_s(), increasing) between which the curve is one smooth piece
+  /// (polynomial joins, samples): the path polyline is refined per interval.
+  virtual std::vector<double> breaks_s() const { return {0.0, duration_s()}; }
+};
+
+/// An element that is a curve.
+struct CurveSpec {
+  std::shared_ptr<const TrajectoryCurve> curve;
+  std::string kind;          ///< for the default name "<kind>_<index>" and messages
+  std::string start_key;     ///< the key a bad start is reported at ("points_m", "centre_m", ...)
+  bool relative = false;     ///< true: moved so that it starts at the previous end (needs one)
+  bool own_yaw = true;       ///< false: the curve's yaw is replaced by the element's (yaw_deg or the previous)
 };
 
 /// One named element of a trajectory and the time it occupies.
@@ -134,7 +161,7 @@ struct CircleSpec {
 
 struct TrajectoryElement {
   std::string name;  ///< segment name; empty: "<kind>_<index in the sequence>"
-  std::variant<HoverSpec, LineSpec, PolylineSpec, ZigzagSpec, CircleSpec> spec;
+  std::variant<HoverSpec, LineSpec, PolylineSpec, ZigzagSpec, CircleSpec, CurveSpec> spec;
   std::optional<double> yaw_rad;           ///< constant yaw (rad); absent: the previous element's (0 first)
   std::optional<double> accel_limit_m_s2;  ///< speed-change limit of this element's legs (m/s^2),
                                            ///< > 0 or +infinity (speed steps); absent: the sequence's
@@ -167,9 +194,13 @@ std::unique_ptr<Trajectory> makeSequence(const std::vector<TrajectoryElement>& e
                                          const SpeedProfileOptions& profile = {});
 
 /// Reads a `trajectory:` block (the map passed in) and calls `finish()` on it and every element.
-/// `kind:` is hover, line, polyline, zigzag, circle or sequence; keys per kind in
-/// docs/trajectories.md. Every problem is a ConfigError `file:line:col: key: what, got X`.
+/// `kind:` is one of the registered kinds (trajectoryKindNames()) or sequence; keys per kind in
+/// docs/trajectories.md. A file named by a kind (a CSV) is relative to the YAML file naming it. Every problem is a ConfigError `file:line:col: key: what, got X`.
 std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m);
+
+/// The registered kinds (src/scenario/trajectories/<kind>.cpp), in name order; `sequence` is not
+/// one of them.
+std::vector<std::string> trajectoryKindNames();
 
 /// Hold a point for a duration (one segment "hover").
 std::unique_ptr<Trajectory> makeHover(const Eigen::Vector3d& p_W, double duration_s, double yaw_rad = 0.0);

@@ -12,10 +12,13 @@
 //   T     = m a_cmd . R z_B (the projection on the current thrust axis), in [T_min, T_max]
 //   e_R   = 1/2 vee(R_c^T R - R^T R_c),  e_W = omega - R^T R_c omega_c
 //   tau   = -J (k_R e_R + k_W e_W) + omega x J omega
-// The references carry no jerk or snap and v_ref jumps at corners, so the commanded angular
-// velocity omega_c and its derivative are taken as zero (no filtered derivative of R_c): the
-// attitude loop is a pure regulator to R_c. The attitude gains are per unit inertia (1/s^2 and
-// 1/s per axis), so J scales them to torques. Gains come from the tuning protocol only
+// By default the commanded angular velocity omega_c and its derivative are taken as zero (no
+// filtered derivative of R_c; v_ref jumps at corners): the attitude loop is a pure regulator to
+// R_c. With `jerk_feedforward: true` (off by default, so the published numbers stay) omega_c comes
+// from the reference jerk, as in Lee et al.: d b3c/dt = (I - b3c b3c^T) j_ref / |a_cmd| (the
+// feedback terms' derivative left out), omega_c = (-b2c . db3c/dt, b1c . db3c/dt, 0) in the frame
+// of R_c, and e_W = omega - R^T R_c omega_c; its derivative (which needs snap) stays zero. The
+// attitude gains are per unit inertia (1/s^2 and 1/s per axis), so J scales them to torques. Gains come from the tuning protocol only
 // (scenarios/controllers/paper_gains.yaml, `se3:`).
 #include <algorithm>
 #include <cmath>
@@ -39,6 +42,8 @@ struct Se3Config {
   // Limits
   Eigen::Vector3d integral_limit_m_s2 = Eigen::Vector3d(1.5, 1.5, 1.0);  ///< |I| bound (m/s^2)
   double tilt_max_deg = 50.0;                                          ///< tilt limit of b3c (deg)
+  // Options
+  bool jerk_feedforward = false;  ///< omega_c from the reference jerk (file comment)
 };
 
 class Se3 final : public Controller {
@@ -71,12 +76,18 @@ class Se3 final : public Controller {
     out.a_des_W = a_cmd - ctx_.gravity_m_s2 * z_W;
     out.q_sp_WB = q_c;
 
-    // Attitude error on SO(3) and the torque; omega_c = 0 (file comment).
+    // Attitude error on SO(3) and the torque; omega_c = 0 unless jerk_feedforward (file comment).
     const Eigen::Matrix3d E = 0.5 * (R_c.transpose() * R - R.transpose() * R_c);
     e_R_ = Eigen::Vector3d(E(2, 1), E(0, 2), E(1, 0));
     const Eigen::Vector3d& w = in.omega_B;
     const Eigen::Vector3d Jw = J_.cwiseProduct(w);
-    out.torque_B = -J_.cwiseProduct(c_.k_R.cwiseProduct(e_R_) + c_.k_W.cwiseProduct(w)) + w.cross(Jw);
+    Eigen::Vector3d e_W = w;
+    if (c_.jerk_feedforward && !saturated) {
+      const Eigen::Vector3d db3c = (in.j_ref_W - b3c.dot(in.j_ref_W) * b3c) / a_cmd.norm();
+      const Eigen::Vector3d omega_c(-R_c.col(1).dot(db3c), R_c.col(0).dot(db3c), 0.0);
+      e_W = w - R.transpose() * R_c * omega_c;
+    }
+    out.torque_B = -J_.cwiseProduct(c_.k_R.cwiseProduct(e_R_) + c_.k_W.cwiseProduct(e_W)) + w.cross(Jw);
 
     // Integral after the output (as the project's PID), frozen while saturated.
     if (dt > 0.0 && !saturated) {
@@ -111,6 +122,7 @@ Se3Config loadSe3(ConfigMap& m) {
   if (m.has("k_omega")) c.k_W = m.vec3Positive("k_omega");
   c.integral_limit_m_s2 = loadXyzGain(m, "integral_limit_xy_m_s2", "integral_limit_z_m_s2", c.integral_limit_m_s2, true);
   c.tilt_max_deg = m.inRange("tilt_max_deg", 1.0, 89.0, c.tilt_max_deg);
+  c.jerk_feedforward = m.boolean("jerk_feedforward", c.jerk_feedforward);
   m.finish();
   return c;
 }
