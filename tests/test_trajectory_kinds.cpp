@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -351,6 +352,11 @@ TEST(TrajectoryKinds, BadKeysAreLocatedErrors) {
        "trajectory.frequency_hz"},
       {"trajectory: {kind: lissajous, centre_m: [0,0,10], amplitude_m: [1,1,0], frequency_hz: [1,1,0], duration_s: 3, ramp_s: 4}\n",
        "trajectory.ramp_s"},
+      {"trajectory: {kind: lissajous, centre_m: [0,0,10], amplitude_m: [1,1,0], frequency_hz: [1,1,0], duration_s: 3, "
+       "speed_profile: step}\n",
+       "trajectory.speed_profile: applies to the leg kinds only"},
+      {"trajectory: {kind: waypoints, points_m: [[0,0,10],[1,0,10]], times_s: [0, 1], yaw: tangent, yaw_deg: 30}\n",
+       "trajectory.yaw_deg: this waypoints has its own yaw"},
   };
   int i = 0;
   for (const auto& c : cases) {
@@ -399,6 +405,54 @@ TEST(TrajectoryCheck, PaperScenariosAreFeasible) {
     const FeasibilityReport r = checkFeasibility(*sc.setup.trajectory, sc.setup.vehicle);
     EXPECT_TRUE(r.feasible()) << s << ": " << r.firstViolation();
   }
+}
+
+}  // namespace
+}  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+/// RMS over 12-30 s of columns of a run's time series, by header name.
+std::vector<double> seriesRms(const std::string& csv, const std::vector<std::string>& columns) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  std::vector<int> idx;
+  for (const auto& c : columns) idx.push_back(static_cast<int>(std::find(header.begin(), header.end(), c) - header.begin()));
+  std::vector<double> sum(columns.size(), 0.0);
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::atof(c.c_str()));
+    if (v[0] < 12.0 || v[0] > 30.0) continue;
+    for (std::size_t k = 0; k < idx.size(); ++k) sum[k] += v.at(idx[k]) * v.at(idx[k]);
+    ++n;
+  }
+  for (double& s : sum) s = std::sqrt(s / std::max(n, 1));
+  return sum;
+}
+
+TEST(Se3JerkFeedforward, TracksTheCommandedAttitudeCloserOnAFigureEight) {
+  // Calm air, ideal GPS, truth estimate: only the attitude loop differs between the two flights.
+  // With omega_c from the reference jerk the attitude error e_R falls (measured 0.057 -> 0.010 rad
+  // RMS); the position error does not (docs/controllers.md, "se3").
+  const fs::path d = freshDir("se3ff");
+  const std::string common = "run " + test::sourcePath("scenarios/trajectories/figure8.yaml") +
+                             " --controller se3 --seed 1 --set wind.speed_m_s=0 --set wind.turbulence_w20_m_s=0"
+                             " --set gps.preset=ideal --set estimator.mode=truth";
+  std::vector<std::vector<double>> rms;
+  for (const char* ff : {"false", "true"}) {
+    const fs::path out = d / ff;
+    ASSERT_EQ(runY6sim(common + " --set se3.jerk_feedforward=" + ff + " --out " + out.string()), 0) << ff;
+    rms.push_back(seriesRms((out / "figure8" / "se3_seed1.csv").string(), {"e_R_x", "e_R_y"}));
+  }
+  const double off = std::hypot(rms[0][0], rms[0][1]), on = std::hypot(rms[1][0], rms[1][1]);
+  EXPECT_LT(on, 0.5 * off) << "e_R RMS off " << off << ", on " << on;
 }
 
 }  // namespace

@@ -212,6 +212,15 @@ TrajectoryElement readElement(ConfigMap& m, const std::string& kind, bool in_seq
   KindReadContext ctx;
   ctx.in_sequence = in_sequence;
   findTrajectoryKind(kind)->read(m, ctx, e);
+  if (const auto* c = std::get_if<CurveSpec>(&e.spec)) {
+    // A curve keeps its own timing (and, unless fixed, its own yaw): these keys would do nothing.
+    for (const char* key : {"accel_limit_m_s2", "speed_profile", "jerk_limit_m_s3"}) {
+      if (m.has(key)) m.fail(key, "applies to the leg kinds only (hover, line, polyline, zigzag, circle); a " + kind + " keeps its own timing");
+    }
+    if (c->own_yaw && m.has("yaw_deg")) {
+      m.fail("yaw_deg", "this " + kind + " has its own yaw (yaw: given or tangent); drop yaw_deg or set yaw: fixed");
+    }
+  }
   return e;
 }
 
