@@ -67,7 +67,7 @@ FeasibilityReport checkFeasibility(const Trajectory& traj, const VehicleParams& 
   const Eigen::Vector3d J = p.inertia_kg_m2;
   Peak speed, accel, tilt, thrust, rotor, jerk;
   double rotor_min = std::numeric_limits<double>::infinity(), rotor_min_t = 0.0;
-  const double dt = 1.0 / limits.rate_hz;
+  const double dt = std::max(1.0 / limits.rate_hz, traj.duration_s() / limits.max_samples);
   const auto n = static_cast<long>(std::ceil(traj.duration_s() / dt));
   Eigen::Vector3d omega_prev = Eigen::Vector3d::Zero();
   double yaw_prev = traj.sample(0.0).yaw_rad;

@@ -46,6 +46,7 @@ constexpr double kYawStepRate_rad_s = 20.0;
 struct FeasibilityLimits {
   double tilt_max_deg = 50.0;  ///< the paper gains' tilt limit (pid_fcu, pid_pos, se3; deg)
   double rate_hz = 200.0;      ///< sampling rate of the check (Hz)
+  double max_samples = 2e5;    ///< a longer flight is sampled more sparsely (at most this many samples)
 };
 
 FeasibilityReport checkFeasibility(const Trajectory& traj, const VehicleParams& vehicle, const FeasibilityLimits& limits = {});
