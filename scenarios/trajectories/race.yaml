@@ -15,7 +15,8 @@ metrics:
 trajectory:
   kind: sequence
   elements:
-    - {kind: hover, name: hover_start, point_m: [0.0, 0.0, 10.0], duration_s: 10.0}
+    # Facing the first leg (its heading at the start, -22.49 deg), so the yaw does not step at 10 s.
+    - {kind: hover, name: hover_start, point_m: [0.0, 0.0, 10.0], duration_s: 10.0, yaw_deg: -22.49}
     - kind: waypoints
       name: race
       file: data/race_gates.csv
