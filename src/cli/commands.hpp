@@ -18,6 +18,7 @@ void setupSweep(CLI::App& app, int& exit_code);
 void setupMerge(CLI::App& app, int& exit_code);
 void setupCheck(CLI::App& app, int& exit_code);
 void setupRerun(CLI::App& app, int& exit_code);
+void setupTrajectory(CLI::App& app, int& exit_code);
 
 /// Registers every subcommand.
 inline void setupCommands(CLI::App& app, int& exit_code) {
@@ -29,6 +30,7 @@ inline void setupCommands(CLI::App& app, int& exit_code) {
   setupRerun(app, exit_code);
   setupValidate(app, exit_code);
   setupVehicleInfo(app, exit_code);
+  setupTrajectory(app, exit_code);
   setupControllers(app, exit_code);
 }
 
