@@ -182,5 +182,38 @@ TEST(ControllersKnow, TheNominalVehicleUnlessTold) {
   fs::remove_all(dir);
 }
 
+TEST(ListRuns, AShardListsItsOwnRunsAndAnEstimate) {
+  const fs::path dir = workDir("list_runs");
+  ASSERT_EQ(runIn(dir, "compare " + kBase + " --seeds 1-4 --list-runs --shard 2/3 --out x"), 0);
+  const std::string out = test::readFile((dir / "out.txt").string());
+  // Runs 1, 4 and 7 of the 8 (i mod 3 = 1), then the estimate of those three.
+  EXPECT_THAT(out, HasSubstr("1\tbase\t-\tpid_pos\t2\tx/runs/base/pid_pos_seed2.json\n"));
+  EXPECT_THAT(out, HasSubstr("4\tbase\t-\tann_pd\t1\t"));
+  EXPECT_THAT(out, HasSubstr("7\tbase\t-\tann_pd\t4\t"));
+  EXPECT_THAT(out, Not(HasSubstr("0\tbase\t")));
+  EXPECT_THAT(out, HasSubstr("estimate: 3 runs, 15.25 s simulated; at "));
+  EXPECT_THAT(out, HasSubstr(" x real time (run 1 flown for up to 2 s and timed on this machine) about "));
+  EXPECT_FALSE(fs::exists(dir / "x"));
+  fs::remove_all(dir);
+}
+
+TEST(Resume, IntoAFolderOfAnotherBatchIsRefusedNamingBothHashes) {
+  const fs::path dir = workDir("resume_other");
+  ASSERT_EQ(runIn(dir, "compare " + kBase + " --controllers pid_pos --seeds 1-2 --out a"), 0);
+  const std::string before = test::readFile((dir / "a/runs/base/pid_pos_seed1.json").string());
+  // Given the same scenario with another --set, when resumed into the first batch's folder
+  EXPECT_EQ(runIn(dir, "compare " + kBase + " --controllers pid_pos --seeds 1-2 --set wind.speed_m_s=4 --resume --out a"), 1);
+  // Then it is refused with both hashes and what differs, and nothing is flown or written.
+  const std::string err = test::readFile((dir / "out.txt").string());
+  EXPECT_THAT(err, HasSubstr("error: --resume: a holds another batch (a/runs/base/pid_pos_seed1.json: batch "));
+  EXPECT_THAT(err, HasSubstr("; this batch: "));
+  EXPECT_THAT(err, HasSubstr("a scenario's content, a --set, an --include or the seeds; use another --out"));
+  EXPECT_EQ(test::readFile((dir / "a/runs/base/pid_pos_seed1.json").string()), before);
+  // Other controllers: named.
+  EXPECT_EQ(runIn(dir, "compare " + kBase + " --controllers pid_pos,ann_pd --seeds 1-2 --resume --out a"), 1);
+  EXPECT_THAT(test::readFile((dir / "out.txt").string()), HasSubstr("controllers pid_pos there, pid_pos,ann_pd here"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace y6sim
