@@ -670,6 +670,12 @@ int runRerun(const RerunOptions& r) {
   const std::string path = outputPath(r.dir, {"manifest.json"});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("rerun: cannot read " + path);
+  std::error_code ec;
+  constexpr std::uintmax_t kMaxManifestBytes = 64u << 20;  // a manifest of the largest batch is far smaller
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxManifestBytes) {
+    throw std::invalid_argument("rerun: " + path + " is " + std::to_string(size) + " bytes, more than a manifest holds (" +
+                                std::to_string(kMaxManifestBytes) + ")");
+  }
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);

@@ -459,6 +459,21 @@ std::string paperTablesMarkdown(const std::vector<RunRecord>& records) {
 
 namespace {
 
+/// The groups (scenario, sweep point) and the controllers of `records`, in order of first appearance.
+std::pair<std::vector<std::pair<std::string, std::string>>, std::vector<std::string>> groupsAndControllers(
+    const std::vector<RunRecord>& records) {
+  std::vector<std::pair<std::string, std::string>> groups;
+  std::vector<std::string> controllers;
+  for (const auto& r : records) {
+    const std::pair<std::string, std::string> g{r.scenario, r.sweep_value};
+    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+      controllers.push_back(r.controller);
+    }
+  }
+  return {groups, controllers};
+}
+
 /// "18 completed, 2 diverged": the statuses of `runs`, in the enum's order.
 std::string statusCounts(const std::vector<const RunRecord*>& runs) {
   std::string out;
@@ -532,16 +547,7 @@ std::vector<DrawBin> drawBins(std::vector<double> draws) {
 }  // namespace
 
 std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool segments) {
-  // Groups (scenario, sweep point) and controllers in order of first appearance.
-  std::vector<std::pair<std::string, std::string>> groups;
-  std::vector<std::string> controllers;
-  for (const auto& r : records) {
-    const std::pair<std::string, std::string> g{r.scenario, r.sweep_value};
-    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
-    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
-      controllers.push_back(r.controller);
-    }
-  }
+  const auto [groups, controllers] = groupsAndControllers(records);
   const std::vector<std::string>& columns = gatedMetricNames();
   const std::string& binned_metric = columns.front();
   std::ostringstream o;
@@ -720,16 +726,7 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
 }
 
 std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records) {
-  // Groups in order of first appearance: scenario and sweep point.
-  std::vector<std::pair<std::string, std::string>> groups;
-  std::vector<std::string> controllers;
-  for (const auto& r : records) {
-    const std::pair<std::string, std::string> g{r.scenario, r.sweep_value};
-    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
-    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
-      controllers.push_back(r.controller);
-    }
-  }
+  const auto [groups, controllers] = groupsAndControllers(records);
   /// seed -> whole-flight metrics of the completed runs of one group and controller.
   auto bySeed = [&](const std::pair<std::string, std::string>& g, const std::string& c) {
     std::map<std::uint64_t, const Metrics*> out;
