@@ -93,6 +93,12 @@ class Manifest:
         return self.paper.get("tables", [])
 
     @property
+    def paper_scenarios(self):
+        """The scenarios of the paper's tables (paper.tables[].scenario): only figures of these
+        carry the paper's figure numbers and words."""
+        return {t.get("scenario") for t in self.tables if isinstance(t, dict)} - {None}
+
+    @property
     def sweeps(self):
         return self.paper.get("sweeps", [])
 

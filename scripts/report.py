@@ -42,9 +42,10 @@ from collections import defaultdict
 
 sys.dont_write_bytecode = True  # importing plot.py must not leave __pycache__ in scripts/
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import numpy as np  # noqa: E402
-import manifest as manifest_mod  # noqa: E402
+# plot.py first: without numpy or matplotlib it prints one line naming the interpreter to use.
 import plot  # noqa: E402  (the sweep and series readers live there)
+import manifest as manifest_mod  # noqa: E402
+import numpy as np  # noqa: E402
 
 NOT_IN_PAPER = "-"
 

@@ -15,6 +15,14 @@ digit in it) added to copies of the manifests and of compare.csv. It must appear
 of the controller figures, in its colour, and in the report's tables, with "-" where the paper
 has no value.
 
+Last, a scenario of one's own (tests/data/plot_circle.yaml, a circle that is not the paper's),
+two seeds per controller, and a Monte Carlo of it with the wind speed drawn: the top and 3D
+views are to scale (metres per inch equal in x and y on the page, the 3D box in the ratio of the
+axes' spans), every seed is drawn, no file name or text carries a paper figure number or the
+paper's "Euc. error", the Monte Carlo figure shows each controller against the drawn key, every
+PNG written is mode 0644 (umask 022), and Debian's interpreter with its site-packages off (-S,
+so no matplotlib) gets one line on stderr and a non-zero exit.
+
 Usage (ctest runs it from tests/plots.cmake):
   /usr/bin/python3 tests/test_plots.py --y6sim build/y6sim --source . --work /tmp/plots_smoke
 Exit status 0 when every check passes; each failure is printed with the value and the bound.
@@ -35,6 +43,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
+import matplotlib.colors  # noqa: E402
 import numpy as np  # noqa: E402
 
 RED = (0xd6, 0x27, 0x28)
@@ -129,23 +138,180 @@ def check_figure(c, path, name, colours=()):
                 f"{colour[0]:02x}{colour[1]:02x}{colour[2]:02x}, expected >= {MIN_PIXELS}")
 
 
-def legend_texts(plot_module, argv):
-    """{figure name: [legend entries]} of a plot.py run in this process (its save() replaced
-    by one that reads the legends and then saves as usual)."""
-    texts = {}
+def figure_facts(plot_module, argv):
+    """(exit status, {figure file: facts}) of a plot.py run in this process, its save()
+    replaced by one that saves as usual and then reads the drawn figure: "legend" (entries),
+    "titles" (suptitle and axes titles), "labels" (axis labels) and "axes": per axes its kind
+    ("2d" or "3d"), its limits after drawing and, for 2d, the metres per inch in x and y on the
+    page, for 3d the box aspect."""
+    facts = {}
     save = plot_module.save
 
     def reading_save(fig, out_dir, name):
+        path = save(fig, out_dir, name)  # draws the figure: the limits are the final ones
         legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend()]
-        texts[name + ".png"] = [t.get_text() for leg in legends for t in leg.get_texts()]
-        return save(fig, out_dir, name)
+        w_in, h_in = fig.get_size_inches()
+        axes = []
+        for ax in fig.axes:
+            if ax.name == "3d":
+                axes.append({"kind": "3d", "limits": [ax.get_xlim3d(), ax.get_ylim3d(),
+                                                      ax.get_zlim3d()],
+                             "box_aspect": list(ax.get_box_aspect())})
+            else:
+                pos = ax.get_position()
+                (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+                axes.append({"kind": "2d", "aspect": ax.get_aspect(),
+                             "m_per_inch": (abs(x1 - x0) / (pos.width * w_in),
+                                            abs(y1 - y0) / (pos.height * h_in)),
+                             "line_colours": [matplotlib.colors.to_hex(ln.get_color())
+                                              for ln in ax.get_lines()]})
+        titles = [fig._suptitle.get_text() if fig._suptitle else ""]
+        titles += [ax.get_title() for ax in fig.axes]
+        labels = [ax.get_xlabel() for ax in fig.axes] + [ax.get_ylabel() for ax in fig.axes]
+        facts[name + ".png"] = {
+            "legend": [t.get_text() for leg in legends for t in leg.get_texts()],
+            "titles": titles, "labels": labels, "axes": axes}
+        return path
 
     plot_module.save = reading_save
     try:
         status = plot_module.main(argv)
     finally:
         plot_module.save = save
-    return status, texts
+    return status, facts
+
+
+def legend_texts(plot_module, argv):
+    """{figure name: [legend entries]} of a plot.py run in this process."""
+    status, facts = figure_facts(plot_module, argv)
+    return status, {k: v["legend"] for k, v in facts.items()}
+
+
+def one_scale(c, fig, facts, tol=0.01):
+    """Every axes of facts draws x, y (and z) to one scale: the same metres per inch in x and y
+    on the page (2d), a box whose sides are in the ratio of the axes' spans (3d)."""
+    c.check(bool(facts.get("axes")), f"{fig}: has axes")
+    for i, ax in enumerate(facts.get("axes", [])):
+        if ax["kind"] == "2d":
+            mx, my = ax["m_per_inch"]
+            c.check(ax["aspect"] == 1.0 and abs(mx / my - 1.0) < tol,
+                    f"{fig}: axes {i} aspect {ax['aspect']!r}, {mx:.4f} m/inch in x and "
+                    f"{my:.4f} in y, expected equal within {tol:.0%}")
+        else:
+            spans = [hi - lo for lo, hi in ax["limits"]]
+            ratio = [b / s for b, s in zip(ax["box_aspect"], spans)]
+            c.check(max(ratio) / min(ratio) - 1.0 < tol,
+                    f"{fig}: 3d box {ax['box_aspect']} for spans {spans} (box/span {ratio}), "
+                    f"expected one ratio within {tol:.0%}")
+
+
+def any_scenario(c, y6sim, src, work, plot_module, manifest_mod, controllers):
+    """A circle that is not the paper's, two seeds per controller: every figure of it to scale,
+    every seed drawn, no paper figure number or paper word; a Monte Carlo of it (wind speed
+    drawn) gives the error-against-draw figure; every PNG is 0644; an interpreter without
+    matplotlib gets one line."""
+    scenario = os.path.join(src, "tests", "data", "plot_circle.yaml")
+    name = "plot_circle"
+    base = os.path.join(work, "circle")
+    series, figures = os.path.join(base, "series"), os.path.join(base, "figures")
+    seeds = (1, 2)
+    for ctrl in controllers:
+        for seed in seeds:
+            run([y6sim, "run", scenario, "--controller", ctrl, "--seed", str(seed),
+                 "--out", series])
+    mf = manifest_mod.load(os.path.join(series, "manifest.json"))
+    c.check(name not in mf.paper_scenarios,
+            f"{name} is not a paper scenario (paper: {sorted(mf.paper_scenarios)})")
+    mc = os.path.join(base, "mc")
+    draw = ["--set", "wind.speed_m_s={uniform: [0, 8]}"]
+    run([y6sim, "compare", scenario, "--controllers", ",".join(controllers[:2]),
+         "--seeds", "1-6", "--out", mc] + draw)
+    status, facts = figure_facts(plot_module, ["--series", series, "--scenario", name,
+                                               "--out", figures,
+                                               "--compare", os.path.join(mc, "compare.csv")])
+    c.check(status == 0, f"plot.py on {name}: exit status {status}")
+    kinds = ("trajectory_3d", "top_view", "tracking_error", "speed_accel", "environment")
+    for kind in kinds:
+        fig = kind + ".png"
+        c.check(fig in facts and os.path.exists(os.path.join(figures, fig)),
+                f"{name}: {fig} written (got {sorted(facts)})")
+    # (a) To scale: the top view and the 3D view.
+    for fig in ("top_view.png", "trajectory_3d.png"):
+        if fig in facts:
+            one_scale(c, fig, facts[fig])
+    # Every seed is drawn: a curve per controller and seed in the top view, in the controller's
+    # colour, and each legend entry says how many seeds.
+    top = facts.get("top_view.png", {"axes": [{"line_colours": []}], "legend": []})
+    drawn = top["axes"][0].get("line_colours", [])
+    for ctrl in controllers:
+        n = drawn.count(mf.colour(ctrl))
+        c.check(n == len(seeds), f"top_view.png: {n} curves in {ctrl}'s colour "
+                f"{mf.colour(ctrl)}, expected one per seed ({len(seeds)})")
+    for ctrl in controllers:
+        c.check(any(mf.display(ctrl) in t and f"{len(seeds)} seeds" in t for t in top["legend"]),
+                f"top_view.png: legend names {mf.display(ctrl)} with {len(seeds)} seeds, got "
+                f"{top['legend']}")
+    # (b) No paper figure number in a file name or a text, no paper word.
+    paper_words = re.compile(r"Fig\. *\d|Table I|Euc\. error|^fig\d|^table\d")
+    for fig, f in facts.items():
+        c.check(not paper_words.search(fig), f"{name}: file name {fig} has no paper number")
+        for text in f["titles"] + f["labels"] + f["legend"]:
+            c.check(not paper_words.search(text),
+                    f"{name}: {fig} text {text!r} has no paper number or word")
+    on_disk = sorted(os.listdir(figures))
+    c.check(not [f for f in on_disk if paper_words.search(f)],
+            f"{name}: no paper-numbered file in {figures}: {on_disk}")
+    # (e) The Monte Carlo figure: the drawn key on x, each controller in its colour and legend.
+    mc_fig = f"montecarlo_{name}.png"
+    mc_path = os.path.join(figures, mc_fig)
+    c.check(os.path.exists(mc_path), f"{mc_fig} written")
+    if os.path.exists(mc_path):
+        rgb = load_rgb(mc_path)
+        c.check(rgb.shape[:2] == (800, 2000), f"{mc_fig}: size {rgb.shape[1]}x{rgb.shape[0]} px"
+                f", expected 2000x800 (one drawn key)")
+        pix = np.rint(rgb * 255.0)
+        for ctrl in controllers[:2]:
+            colour = rgb_of(mf.colour(ctrl))
+            near = int(np.all(np.abs(pix - np.array(colour)) <= COLOUR_TOL, axis=2).sum())
+            c.check(near >= MIN_PIXELS, f"{mc_fig}: {near} pixels of {ctrl}'s colour, expected "
+                    f">= {MIN_PIXELS}")
+        f = facts.get(mc_fig, {"legend": [], "labels": []})
+        for ctrl in controllers[:2]:
+            c.check(any(mf.display(ctrl) in t and "6 runs" in t for t in f["legend"]),
+                    f"{mc_fig}: legend names {mf.display(ctrl)} with its 6 runs, got "
+                    f"{f['legend']}")
+        c.check("drawn wind.speed_m_s" in f["labels"] and "euclidean (m)" in f["labels"],
+                f"{mc_fig}: axes say the drawn key and the metric, got {f['labels']}")
+    # A compare.csv without drawn columns has no such figure.
+    plain = os.path.join(base, "plain")
+    run([y6sim, "compare", scenario, "--controllers", controllers[0], "--seeds", "1-2",
+         "--out", plain])
+    plain_figs = os.path.join(base, "plain_figures")
+    status, plain_facts = figure_facts(plot_module, ["--series", series, "--scenario", name,
+                                                     "--out", plain_figs, "--compare",
+                                                     os.path.join(plain, "compare.csv")])
+    c.check(status == 0 and not [f for f in plain_facts if f.startswith("montecarlo")],
+            f"no Monte Carlo figure without drawn columns: exit {status}, {sorted(plain_facts)}")
+    # (c) Every PNG is readable by others: 0644 under the umask 022 set in main().
+    for path in sorted(glob.glob(os.path.join(work, "**", "*.png"), recursive=True)):
+        mode = os.stat(path).st_mode & 0o777
+        c.check(mode == 0o644, f"{os.path.relpath(path, work)}: mode {mode:04o}, expected 0644")
+    # (d) Without matplotlib and numpy (Debian's interpreter with its site-packages off, -S):
+    # one line on stderr naming what to use, a non-zero exit, no traceback, no figure.
+    py = sys.executable
+    probe = subprocess.run([py, "-S", "-c", "import matplotlib"], capture_output=True)
+    c.check(probe.returncode != 0, f"{py} -S cannot import matplotlib (the case to test)")
+    bare_out = os.path.join(base, "no_matplotlib")
+    for interp in ([py, "-S"],):
+        proc = run(interp + [os.path.join(src, "scripts", "plot.py"), "--series", series,
+                             "--scenario", name, "--out", bare_out], expect_ok=False)
+        lines = proc.stderr.splitlines()
+        c.check(proc.returncode != 0 and len(lines) == 1 and "Traceback" not in proc.stderr
+                and ("/usr/bin/python3" in lines[0] or "python3-matplotlib" in lines[0])
+                and "matplotlib" in lines[0] and not os.path.exists(bare_out),
+                f"{' '.join(interp)} plot.py without matplotlib: exit {proc.returncode}, "
+                f"stderr {proc.stderr!r}, expected one line naming /usr/bin/python3 or "
+                f"python3-matplotlib")
 
 
 def with_extra_controller(manifest_path, out_path):
@@ -217,6 +383,7 @@ def main():
     scripts = os.path.join(src, "scripts")
     plot_py, report_py = os.path.join(scripts, "plot.py"), os.path.join(scripts, "report.py")
     sys.dont_write_bytecode = True  # importing the scripts must not leave __pycache__ there
+    os.umask(0o022)  # the default umask, under which every PNG must come out 0644
     sys.path.insert(0, scripts)
     import manifest as manifest_mod  # scripts/manifest.py: the palette and its assignment
     import plot as plot_module
@@ -261,9 +428,17 @@ def main():
                 f"{ctrl}: colour {mf.colour(ctrl)} is palette entry {i}, its registry index")
 
     # When: the figures are drawn.
-    status, legends = legend_texts(plot_module, ["--series", series, "--scenario", "zigzag_line",
-                                                 "--out", figures, "--sweep", sweep_csv])
+    status, facts = figure_facts(plot_module, ["--series", series, "--scenario", "zigzag_line",
+                                               "--out", figures, "--sweep", sweep_csv])
+    legends = {k: v["legend"] for k, v in facts.items()}
     c.check(status == 0, f"plot.py exit status {status}")
+    # The paper's scenario keeps the paper's figure numbers, and its views are to scale too.
+    for fig in ("fig5_trajectory_3d.png", "fig6_top_view.png"):
+        c.check(fig in facts, f"zigzag_line: {fig} drawn (got {sorted(facts)})")
+        if fig in facts:
+            one_scale(c, fig, facts[fig])
+    c.check(any("Fig. 5" in t for t in facts.get("fig5_trajectory_3d.png", {"titles": []})
+                ["titles"]), "zigzag_line: the 3D figure is titled with the paper's Fig. 5")
     # Then: every figure is there, at its size, not blank, showing what it must, and every
     # controller is drawn in its colour and named in the legend.
     for fig in EXPECTED:
@@ -400,6 +575,9 @@ def main():
                       extra_text) is not None, f"REPORT.md: {shown} is said not to be in the paper")
     c.check(f"{shown} (`{EXTRA['name']}`): {EXTRA['summary']}" in extra_text,
             f"REPORT.md: the assumptions list {shown} with its summary")
+
+    # A scenario of one's own: figures to scale, every seed, no paper numbers, a Monte Carlo.
+    any_scenario(c, y6sim, src, work, plot_module, manifest_mod, controllers)
 
     elapsed = time.time() - t_start
     print(f"{c.passed} checks passed, {len(c.failures)} failed, {elapsed:.1f} s")
