@@ -75,6 +75,7 @@ try:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt  # the backend must be chosen first
+    import matplotlib.ticker
     import numpy as np
 except ImportError as _e:
     missing_module_exit(_e)
@@ -383,7 +384,10 @@ def equal_axes_3d(ax, points, floor_m=1.0):
     ax.set_xlim3d(mid[0] - half[0], mid[0] + half[0])
     ax.set_ylim3d(mid[1] - half[1], mid[1] + half[1])
     ax.set_zlim3d(mid[2] - half[2], mid[2] + half[2])
-    ax.set_box_aspect(tuple(2.0 * half), zoom=1.1)
+    ax.set_box_aspect(tuple(2.0 * half), zoom=1.25)
+    # Fewer ticks on the short sides, so that their labels do not run into each other.
+    for axis, h in zip((ax.xaxis, ax.yaxis, ax.zaxis), half):
+        axis.set_major_locator(matplotlib.ticker.MaxNLocator(max(2, round(8 * h / half.max()))))
     return half
 
 
@@ -405,7 +409,7 @@ def trajectory_3d(job):
     for seg_name, pt in segment_points(runs[0], segments_of(runs)):
         ax.scatter(*pt, color="black", s=18, depthshade=False)
         ax.text(pt[0], pt[1], pt[2] + 0.25 * half[2], seg_name, fontsize=8, color="0.25")
-    ax.set_xlabel("x (m)", labelpad=10)
+    ax.set_xlabel("x (m)", labelpad=16)
     ax.set_ylabel("y (m)", labelpad=8)
     ax.set_zlabel("z (m)", labelpad=6)
     ax.view_init(elev=28, azim=-62)

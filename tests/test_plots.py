@@ -226,11 +226,18 @@ def any_scenario(c, y6sim, src, work, plot_module, manifest_mod, controllers):
     draw = ["--set", "wind.speed_m_s={uniform: [0, 8]}"]
     run([y6sim, "compare", scenario, "--controllers", ",".join(controllers[:2]),
          "--seeds", "1-6", "--out", mc] + draw)
+    # A sweep of a key the paper did not sweep.
+    sweep = os.path.join(base, "sweep")
+    run([y6sim, "sweep", scenario, "--set", "wind.speed_m_s=0,4", "--controllers",
+         controllers[0], "--seeds", "1", "--out", sweep])
     status, facts = figure_facts(plot_module, ["--series", series, "--scenario", name,
                                                "--out", figures,
-                                               "--compare", os.path.join(mc, "compare.csv")])
+                                               "--compare", os.path.join(mc, "compare.csv"),
+                                               "--sweep", os.path.join(sweep,
+                                                                       f"sweep_{name}.csv")])
     c.check(status == 0, f"plot.py on {name}: exit status {status}")
-    kinds = ("trajectory_3d", "top_view", "tracking_error", "speed_accel", "environment")
+    kinds = ("trajectory_3d", "top_view", "tracking_error", "speed_accel", "environment",
+             "sweep_wind.speed_m_s")
     for kind in kinds:
         fig = kind + ".png"
         c.check(fig in facts and os.path.exists(os.path.join(figures, fig)),
