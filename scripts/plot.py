@@ -879,7 +879,7 @@ def sweep_figure(sweep_path, out_dir, manifest):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--series", required=True, help="folder of the run CSVs (and JSONs)")
-    ap.add_argument("--scenario", required=True, help="scenario name, e.g. zigzag_line")
+    ap.add_argument("--scenario", required=True, help="the scenario's name (its name: key)")
     ap.add_argument("--out", required=True, help="output folder of the PNGs")
     ap.add_argument("--seed", type=int, default=None, help="seed (default: the lowest present)")
     ap.add_argument("--sweep", default=None, help="a sweep (Table I's): its .csv or .md")

@@ -29,6 +29,7 @@ Exit status 0 when every check passes; each failure is printed with the value an
 """
 
 import argparse
+import ast
 import csv
 import glob
 import json
@@ -203,6 +204,32 @@ def one_scale(c, fig, facts, tol=0.01):
             c.check(max(ratio) / min(ratio) - 1.0 < tol,
                     f"{fig}: 3d box {ax['box_aspect']} for spans {spans} (box/span {ratio}), "
                     f"expected one ratio within {tol:.0%}")
+
+
+def code_strings(path):
+    """The string literals of a Python file's code (f-string parts included), not its
+    docstrings or comments: [(line, text)]."""
+    tree = ast.parse(open(path, encoding="utf-8").read(), path)
+    docstrings = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.FunctionDef, ast.ClassDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+                docstrings.add(id(body[0].value))
+    return [(n.lineno, n.value) for n in ast.walk(tree)
+            if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in docstrings]
+
+
+def no_facts_in_code(c, scripts, controllers, mf):
+    """plot.py and manifest.py name no controller and no scenario of the paper in their code:
+    those come from the manifest."""
+    names = set(controllers) | set(mf.paper_scenarios) | {s.get("scenario") for s in mf.sweeps}
+    names.discard(None)
+    for script in ("plot.py", "manifest.py"):
+        for line, text in code_strings(os.path.join(scripts, script)):
+            hits = sorted(n for n in names if re.search(rf"(?<![\w.]){re.escape(n)}(?![\w])", text))
+            c.check(not hits, f"scripts/{script}:{line}: the string {text!r} names {hits} "
+                    f"(controllers and scenarios come from the manifest)")
 
 
 def any_scenario(c, y6sim, src, work, plot_module, manifest_mod, controllers):
@@ -583,6 +610,7 @@ def main():
     c.check(f"{shown} (`{EXTRA['name']}`): {EXTRA['summary']}" in extra_text,
             f"REPORT.md: the assumptions list {shown} with its summary")
 
+    no_facts_in_code(c, scripts, controllers, mf)
     # A scenario of one's own: figures to scale, every seed, no paper numbers, a Monte Carlo.
     any_scenario(c, y6sim, src, work, plot_module, manifest_mod, controllers)
 
