@@ -336,7 +336,15 @@ def any_scenario(c, y6sim, src, work, plot_module, manifest_mod, controllers):
     probe = subprocess.run([py, "-S", "-c", "import matplotlib"], capture_output=True)
     c.check(probe.returncode != 0, f"{py} -S cannot import matplotlib (the case to test)")
     bare_out = os.path.join(base, "no_matplotlib")
-    for interp in ([py, "-S"],):
+    interpreters = [[py, "-S"]]
+    # The first python3 on PATH too, when it is another interpreter that lacks matplotlib (on
+    # the build machine: pyenv's).
+    default = shutil.which("python3")
+    if default and os.path.realpath(default) != os.path.realpath(py) and subprocess.run(
+            [default, "-c", "import matplotlib"], capture_output=True).returncode != 0:
+        interpreters.append([default])
+    print(f"interpreters without matplotlib: {interpreters}")
+    for interp in interpreters:
         proc = run(interp + [os.path.join(src, "scripts", "plot.py"), "--series", series,
                              "--scenario", name, "--out", bare_out], expect_ok=False)
         lines = proc.stderr.splitlines()
