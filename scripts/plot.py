@@ -847,7 +847,8 @@ def sweep_figure(sweep_path, out_dir, manifest):
                       label=f"ours: one position-controller update,\nthis machine ({spread})")
         first = ms[np.isfinite(ms)][0]
         ax_r.plot(n, ms / first, "o-", color="#d62728",
-                  label=f"ours, median (relative to {list(data)[int(np.argmax(np.isfinite(ms)))]})")
+                  label=f"ours, median (relative to {what} = "
+                        f"{list(data)[int(np.argmax(np.isfinite(ms)))]})")
     ax_t.set_yscale("log")
     ax_t.set_ylabel("time per update (ms, log)")
     ax_t.set_title(f"compute time against {what}")
