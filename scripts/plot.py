@@ -624,6 +624,21 @@ def read_draws(compare_csv, scenario, metric):
     return keys, points
 
 
+def controllers_know(compare_csv, scenario):
+    """What the controllers were told (a run JSON's controllers_know, the same for every run of
+    a scenario) from the batch's runs/<scenario>/ beside compare.csv; "" when there is none."""
+    folder = os.path.join(os.path.dirname(os.path.abspath(compare_csv)), "runs", scenario)
+    for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
+        try:
+            with open(path) as f:
+                text = json.load(f).get("controllers_know")
+        except (OSError, ValueError, AttributeError):
+            continue
+        if text:
+            return str(text)
+    return ""
+
+
 def montecarlo(compare_csv, scenario, out_dir, manifest):
     """The whole flight's first error metric (MC_METRIC) of each completed run against each
     drawn key, one colour per controller, with the mean of each quartile bin of the draws."""
@@ -649,7 +664,8 @@ def montecarlo(compare_csv, scenario, out_dir, manifest):
             if not len(xy):
                 continue
             colour, style = manifest.colour(ctrl), manifest.linestyle(ctrl)
-            ax.scatter(xy[:, 0], xy[:, 1], s=14, color=colour, alpha=0.6, linewidths=0,
+            ax.scatter(xy[:, 0], xy[:, 1], s=14, color=colour, alpha=0.7, linewidths=0,
+                       zorder=3,
                        label=f"{manifest.label(ctrl)}, {len(xy)} runs")
             # Means over the quartile bins of this controller's draws (fewer bins for few runs).
             nbins = min(4, len(np.unique(xy[:, 0])))
@@ -658,15 +674,17 @@ def montecarlo(compare_csv, scenario, out_dir, manifest):
                 idx = np.clip(np.searchsorted(edges, xy[:, 0], side="right") - 1, 0, nbins - 1)
                 mids = [xy[idx == b, 0].mean() for b in range(nbins) if (idx == b).any()]
                 means = [xy[idx == b, 1].mean() for b in range(nbins) if (idx == b).any()]
-                ax.plot(mids, means, color=colour, linestyle=style, marker="o", markersize=5,
-                        linewidth=1.5)
+                ax.plot(mids, means, color=colour, linestyle=style, marker="o", markersize=7,
+                        markerfacecolor="none", linewidth=1.5, zorder=2)
         ax.set_xlabel(f"drawn {key}")
         ax.set_ylabel(f"{MC_METRIC} (m)")
         ax.set_ylim(bottom=0.0)
         ax.legend(loc="best")
+    told = controllers_know(compare_csv, scenario)
     fig.suptitle(f"{MC_LABEL} of the whole flight against each drawn value, scenario "
                  f"{scenario}\n(dots: completed runs; lines: means over quartile bins of the "
-                 f"draws; {os.path.basename(compare_csv)})")
+                 f"draws; {os.path.basename(compare_csv)})" + (f"\n{told}" if told else ""),
+                 fontsize=11)
     fig.tight_layout()
     return save(fig, out_dir, f"{kind}_{scenario}")
 

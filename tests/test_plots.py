@@ -316,6 +316,12 @@ def any_scenario(c, y6sim, src, work, plot_module, manifest_mod, controllers):
                     f"{f['legend']}")
         c.check("drawn wind.speed_m_s" in f["labels"] and "euclidean (m)" in f["labels"],
                 f"{mc_fig}: axes say the drawn key and the metric, got {f['labels']}")
+        # What the controllers were told, as the batch's run files say it.
+        with open(os.path.join(mc, "runs", name, f"{controllers[0]}_seed1.json")) as fj:
+            told = json.load(fj).get("controllers_know", "")
+        c.check(bool(told) and any(told in t for t in f.get("titles", [])),
+                f"{mc_fig}: the title says what the controllers know ({told!r}), got "
+                f"{f.get('titles')}")
     # A compare.csv without drawn columns has no such figure.
     plain = os.path.join(base, "plain")
     run([y6sim, "compare", scenario, "--controllers", controllers[0], "--seeds", "1-2",
