@@ -576,7 +576,10 @@ std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool se
         << (seg == "whole" ? ", whole flight" : ", segment `" + seg + "`") << "\n\n"
         << "Cells: mean ± standard deviation [95 % t-interval of the mean] over the completed runs' seeds; columns "
            "are the error metrics of docs/metrics.md.";
-      if (!first->controllers_know.empty()) o << " Vehicle: " << first->controllers_know << ".";
+      o << " Vehicle: "
+        << (first->controllers_know.empty() ? "the controllers know the vehicle as flown (no value is drawn)"
+                                            : first->controllers_know)
+        << ".";
       if (!g.second.empty()) o << " The swept values are the nominal vehicle's: the controllers know them.";
       o << "\n\n| controller | runs | statuses |";
       for (const auto& m : columns) o << " " << m << " (" << unitOf(m) << ") |";
