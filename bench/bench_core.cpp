@@ -24,7 +24,7 @@ void BM_StateDerivative(benchmark::State& state) {
   x.segment<3>(sx::kOmega) << 0.2, -0.1, 0.05;
   const RotorArray cmd = trimRotorSpeeds(p) * 1.01;
   const Eigen::Vector3d wind(0.0, -5.0, 0.3);
-  StateVector xdot;
+  StateVector xdot(x.size());
   for (auto _ : state) {
     x[0] += 1e-9;  // vary the input so the call cannot be hoisted
     stateDerivative(p, g, x.data(), cmd, wind, xdot.data());
@@ -59,7 +59,7 @@ void BM_OpenLoop60s(benchmark::State& state) {
   for (auto _ : state) {
     StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 100));
     RotorArray cmd = commands[0];
-    auto integ = makeIntegrator(o, sx::kSize, [&](double, const double* s, double* sdot) {
+    auto integ = makeIntegrator(o, sx::size(p.rotorCount()), [&](double, const double* s, double* sdot) {
       stateDerivative(p, g, s, cmd, Eigen::Vector3d::Zero(), sdot);
     });
     for (int k = 0; k < ticks; ++k) {
@@ -67,7 +67,7 @@ void BM_OpenLoop60s(benchmark::State& state) {
       normalizeQuaternion(x);
       integ->reset(k * tick, x.data());
       integ->advanceTo((k + 1) * tick);
-      std::copy(integ->state(), integ->state() + sx::kSize, x.data());
+      std::copy(integ->state(), integ->state() + sx::size(p.rotorCount()), x.data());
     }
     benchmark::DoNotOptimize(x.data());
     steps = integ->stats().steps;
@@ -110,7 +110,7 @@ StateVector flyManoeuvre(int method, const IntegratorOptions& o, long* steps) {
   }
   StateVector x = x0;
   RotorArray cmd;
-  auto integ = makeIntegrator(io, sx::kSize, [&](double, const double* s, double* sdot) {
+  auto integ = makeIntegrator(io, sx::size(p.rotorCount()), [&](double, const double* s, double* sdot) {
     stateDerivative(p, g, s, cmd, Eigen::Vector3d::Zero(), sdot);
   });
   for (int k = 0; k < 2500; ++k) {
@@ -118,7 +118,7 @@ StateVector flyManoeuvre(int method, const IntegratorOptions& o, long* steps) {
     normalizeQuaternion(x);
     integ->reset(k * tick, x.data());
     integ->advanceTo((k + 1) * tick);
-    std::copy(integ->state(), integ->state() + sx::kSize, x.data());
+    std::copy(integ->state(), integ->state() + sx::size(p.rotorCount()), x.data());
   }
   *steps = integ->stats().steps;
   return x;

@@ -135,7 +135,7 @@ TEST(ClosedLoop, InnerLoopReachesCommanded30DegRoll) {
   StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 50));
   RotorArray cmd = trimRotorSpeeds(p);
   IntegratorOptions o;
-  auto integ = makeIntegrator(o, sx::kSize, [&](double, const double* xs, double* xdot) {
+  auto integ = makeIntegrator(o, sx::size(p.rotorCount()), [&](double, const double* xs, double* xdot) {
     stateDerivative(p, g, xs, cmd, Eigen::Vector3d::Zero(), xdot);
   });
   const Eigen::Quaterniond q_sp(Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()));
@@ -150,7 +150,7 @@ TEST(ClosedLoop, InnerLoopReachesCommanded30DegRoll) {
     cmd = out.omega_cmd_rad_s;
     integ->reset(k * dt, x.data());
     integ->advanceTo((k + 1) * dt);
-    std::copy(integ->state(), integ->state() + sx::kSize, x.data());
+    std::copy(integ->state(), integ->state() + sx::size(p.rotorCount()), x.data());
     const Eigen::Vector3d z_B = quaternionOf(x).normalized() * Eigen::Vector3d::UnitZ();
     const double roll = std::atan2(-z_B.y(), z_B.z()) * 180.0 / M_PI;
     peak = std::max(peak, roll);
@@ -172,7 +172,7 @@ TEST(ClosedLoop, MixerSaturationKeepsRollPitchAuthorityAtFullThrust) {
   InnerLoop inner(InnerLoopParams{}, mixer);
   const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   const Eigen::Quaterniond q_sp(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
-  const MixerOutput out = inner.update(q_sp, 2.0 * yawBalancedThrustLimit(p), q, Eigen::Vector3d::Zero(), 0.004);
+  const MixerOutput out = inner.update(q_sp, 2.0 * mixer.thrustLimit(), q, Eigen::Vector3d::Zero(), 0.004);
   // Then the roll torque the rate loop asks for is delivered and the thrust gives way
   EXPECT_TRUE(out.thrust_saturated);
   EXPECT_FALSE(out.roll_pitch_saturated);

@@ -13,7 +13,7 @@ namespace {
 
 StateVector derivativeOf(const VehicleParams& p, const StateVector& x, const RotorArray& cmd,
                          const Eigen::Vector3d& wind = Eigen::Vector3d::Zero()) {
-  StateVector xdot;
+  StateVector xdot(x.size());
   stateDerivative(p, makeGeometry(p), x.data(), cmd, wind, xdot.data());
   return xdot;
 }
@@ -23,7 +23,7 @@ TEST(Dynamics, TrimHoldsHoverIncludingYaw) {
   const VehicleParams p = test::defaultVehicle();
   const RotorArray trim = trimRotorSpeeds(p);
   EXPECT_NEAR(trim[0], 648.558, 1e-3);
-  EXPECT_DOUBLE_EQ(trim[1], trim[0] / std::sqrt(p.lower_efficiency));
+  EXPECT_NEAR(trim[1], trim[0] / std::sqrt(p.rotors[1].efficiency), 1e-12);
   for (double yaw_deg : {0.0, 37.0, -120.0}) {
     const StateVector x = hoverState(p, Eigen::Vector3d(1, 2, 10), yaw_deg * M_PI / 180.0);
     // When the command equals the trim speeds, without wind
@@ -32,7 +32,7 @@ TEST(Dynamics, TrimHoldsHoverIncludingYaw) {
     EXPECT_LT(xdot.segment<3>(sx::kV).norm(), 1e-12) << "yaw " << yaw_deg;
     EXPECT_LT(xdot.segment<3>(sx::kOmega).norm(), 1e-12) << "yaw " << yaw_deg;
     EXPECT_LT(std::abs(xdot[sx::kOmega + 2]), 1e-12);
-    EXPECT_LT(xdot.segment<6>(sx::kRotor).norm(), 1e-12);
+    EXPECT_LT(xdot.segment(sx::kRotor, 6).norm(), 1e-12);
     EXPECT_LT(xdot.segment<4>(sx::kQ).norm(), 1e-14);
   }
 }
@@ -40,11 +40,11 @@ TEST(Dynamics, TrimHoldsHoverIncludingYaw) {
 TEST(Dynamics, TorquesMatchPaperEquation2TermByTerm) {
   const VehicleParams p = test::defaultVehicle();
   const RotorGeometry g = makeGeometry(p);
-  const double l = p.arm_length_m, c = p.k_tau / p.k_f;
+  const double l = p.rotors[2].position_B_m.norm(), c = p.rotors[0].k_tau / p.rotors[0].k_f;
   Rng rng(42);
   for (int trial = 0; trial < 200; ++trial) {
-    RotorArray F;
-    for (int i = 0; i < kNumRotors; ++i) F[i] = rng.uniform(0.0, 12.0);
+    RotorArray F(6);
+    for (int i = 0; i < 6; ++i) F[i] = rng.uniform(0.0, 12.0);
     const Wrench w = wrenchFromRotorForces(p, g, F);
     // Eq. (1): T = sum F_i.  Eq. (2) with tau_i = (K_tau/K_F) F_i (eq. 6, efficiency in F_i).
     const double T = F.sum();
@@ -66,9 +66,9 @@ TEST(Dynamics, ModelAccelerationsFollowTheWrench) {
   Rng rng(7);
   for (int trial = 0; trial < 50; ++trial) {
     StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 5));
-    RotorArray w;
-    for (int i = 0; i < kNumRotors; ++i) w[i] = rng.uniform(p.omega_min_rad_s, p.omega_max_rad_s);
-    x.segment<6>(sx::kRotor) = w;
+    RotorArray w(6);
+    for (int i = 0; i < 6; ++i) w[i] = rng.uniform(p.rotors[i].omega_min_rad_s, p.rotors[i].omega_max_rad_s);
+    x.segment(sx::kRotor, 6) = w;
     const StateVector xdot = derivativeOf(p, x, w);
     const Wrench wr = mixer.forward(w);
     EXPECT_NEAR(xdot[sx::kV + 2], wr.thrust_N / p.mass_kg - p.gravity_m_s2, 1e-12);
@@ -85,8 +85,8 @@ TEST(Dynamics, MirroredRotorCommandsGiveMirroredRoll) {
   const Mixer mixer(p);
   Rng rng(3);
   for (int trial = 0; trial < 50; ++trial) {
-    RotorArray w;
-    for (int i = 0; i < kNumRotors; ++i) w[i] = rng.uniform(200.0, 1000.0);
+    RotorArray w(6);
+    for (int i = 0; i < 6; ++i) w[i] = rng.uniform(200.0, 1000.0);
     RotorArray m = w;
     std::swap(m[0], m[4]);
     std::swap(m[1], m[5]);
@@ -101,10 +101,10 @@ TEST(Dynamics, ArmsAre120DegreesApartWithEqualLeverArms) {
   const VehicleParams p = test::defaultVehicle();
   const RotorGeometry g = makeGeometry(p);
   for (int arm = 0; arm < 3; ++arm) {
-    const Eigen::Vector2d r = g.position_B[2 * arm];
-    EXPECT_NEAR(r.norm(), p.arm_length_m, 1e-15);
-    EXPECT_EQ(g.position_B[2 * arm], g.position_B[2 * arm + 1]);  // coaxial pair
-    const Eigen::Vector2d next = g.position_B[(2 * arm + 2) % 6];
+    const Eigen::Vector3d r = g.position_B.col(2 * arm);
+    EXPECT_NEAR(r.norm(), 0.28, 1e-15);
+    EXPECT_EQ(g.position_B.col(2 * arm), g.position_B.col(2 * arm + 1));  // coaxial pair
+    const Eigen::Vector3d next = g.position_B.col((2 * arm + 2) % 6);
     EXPECT_NEAR(std::acos(r.dot(next) / (r.norm() * next.norm())), 2.0 * M_PI / 3.0, 1e-12);
   }
 }
@@ -126,14 +126,14 @@ TEST(Dynamics, DragOpposesAirRelativeVelocity) {
 TEST(Dynamics, MotorLagUsesSeparateUpAndDownTimeConstants) {
   const VehicleParams p = test::defaultVehicle();
   StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 5));
-  x.segment<6>(sx::kRotor).setConstant(600.0);
-  RotorArray cmd;
+  x.segment(sx::kRotor, 6).setConstant(600.0);
+  RotorArray cmd(6);
   cmd << 700, 500, 2000, 0, 600, 650;  // 2000 and 0 are clamped to the speed limits
   const StateVector xdot = derivativeOf(p, x, cmd);
-  EXPECT_NEAR(xdot[sx::kRotor + 0], 100.0 / p.tau_up_s, 1e-9);
-  EXPECT_NEAR(xdot[sx::kRotor + 1], -100.0 / p.tau_down_s, 1e-9);
-  EXPECT_NEAR(xdot[sx::kRotor + 2], (p.omega_max_rad_s - 600.0) / p.tau_up_s, 1e-9);
-  EXPECT_NEAR(xdot[sx::kRotor + 3], (p.omega_min_rad_s - 600.0) / p.tau_down_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 0], 100.0 / p.rotors[0].tau_up_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 1], -100.0 / p.rotors[0].tau_down_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 2], (p.rotors[0].omega_max_rad_s - 600.0) / p.rotors[0].tau_up_s, 1e-9);
+  EXPECT_NEAR(xdot[sx::kRotor + 3], (p.rotors[0].omega_min_rad_s - 600.0) / p.rotors[0].tau_down_s, 1e-9);
   EXPECT_NEAR(xdot[sx::kRotor + 4], 0.0, 1e-12);
 }
 

@@ -13,7 +13,7 @@ namespace {
 
 VehicleParams silentVehicle() {
   VehicleParams p = test::defaultVehicle();
-  p.omega_min_rad_s = 0.0;
+  for (Rotor& r : p.rotors) r.omega_min_rad_s = 0.0;
   p.rotor_drag = 0.0;
   p.body_cd_area_m2 = 0.0;
   return p;
@@ -25,7 +25,7 @@ StateVector fly(const VehicleParams& p, StateVector x, const IntegratorOptions& 
                 const std::function<RotorArray(double)>& command, IntegratorStats* stats = nullptr) {
   const RotorGeometry g = makeGeometry(p);
   RotorArray cmd = command(0.0);
-  auto integ = makeIntegrator(o, sx::kSize, [&](double, const double* s, double* sdot) {
+  auto integ = makeIntegrator(o, sx::size(p.rotorCount()), [&](double, const double* s, double* sdot) {
     stateDerivative(p, g, s, cmd, Eigen::Vector3d::Zero(), sdot);
   });
   const long n = std::lround(duration / tick);
@@ -38,7 +38,7 @@ StateVector fly(const VehicleParams& p, StateVector x, const IntegratorOptions& 
       integ->reset(t0, x.data());
     }
     integ->advanceTo((k + 1) * tick);
-    std::copy(integ->state(), integ->state() + sx::kSize, x.data());
+    std::copy(integ->state(), integ->state() + sx::size(p.rotorCount()), x.data());
   }
   if (stats) *stats = integ->stats();
   return x;
@@ -48,12 +48,12 @@ TEST(Integrator, DropFromRestMatchesFreeFall) {
   // Given silent rotors (Omega_min = 0, speeds and commands zero) and no drag
   const VehicleParams p = silentVehicle();
   StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 100));
-  x.segment<6>(sx::kRotor).setZero();
+  x.segment(sx::kRotor, 6).setZero();
   IntegratorOptions o;
   o.rel_tol = 1e-8;  // z is 100 m: rtol 1e-8 allows 1e-6 m per step
   o.abs_tol = 1e-9;
   // When it falls for 2 s under CVODE, stopped at 250 Hz ticks
-  const StateVector end = fly(p, x, o, 2.0, 0.004, [](double) { return RotorArray::Zero().eval(); });
+  const StateVector end = fly(p, x, o, 2.0, 0.004, [](double) { return RotorArray::Zero(6).eval(); });
   // Then z = z0 - g t^2 / 2 within 1e-6 m, and v_z = -g t
   EXPECT_NEAR(end[sx::kP + 2], 100.0 - 0.5 * p.gravity_m_s2 * 4.0, 1e-6);
   EXPECT_NEAR(end[sx::kV + 2], -p.gravity_m_s2 * 2.0, 1e-6);
@@ -64,7 +64,7 @@ TEST(Integrator, TorqueFreeSpinConservesEnergyAndMomentum) {
   // Given unequal inertia, rotors off and an initial tumble about all three axes
   const VehicleParams p = silentVehicle();
   StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 1000));
-  x.segment<6>(sx::kRotor).setZero();
+  x.segment(sx::kRotor, 6).setZero();
   const Eigen::Vector3d w0(1.5, -2.0, 3.0);  // rad/s, near the intermediate-axis instability
   x.segment<3>(sx::kOmega) = w0;
   const Eigen::Vector3d I = p.inertia_kg_m2;
@@ -79,14 +79,14 @@ TEST(Integrator, TorqueFreeSpinConservesEnergyAndMomentum) {
   o.rel_tol = 1e-10;
   o.abs_tol = 1e-12;
   // When it spins freely for 10 s
-  const StateVector end = fly(p, x, o, 10.0, 0.004, [](double) { return RotorArray::Zero().eval(); });
+  const StateVector end = fly(p, x, o, 10.0, 0.004, [](double) { return RotorArray::Zero(6).eval(); });
   // Then kinetic energy and world-frame angular momentum are conserved to 1e-6 relative
   EXPECT_NEAR(energy(end) / energy(x), 1.0, 1e-6);
   EXPECT_LT((momentum_W(end) - momentum_W(x)).norm() / momentum_W(x).norm(), 1e-6);
   // And the quaternion norm stays within 1e-9 of 1 over an un-normalised 10 s run too
   const RotorGeometry g = makeGeometry(p);
-  auto integ = makeIntegrator(o, sx::kSize, [&](double, const double* s, double* sdot) {
-    stateDerivative(p, g, s, RotorArray::Zero(), Eigen::Vector3d::Zero(), sdot);
+  auto integ = makeIntegrator(o, sx::size(p.rotorCount()), [&](double, const double* s, double* sdot) {
+    stateDerivative(p, g, s, RotorArray::Zero(6), Eigen::Vector3d::Zero(), sdot);
   });
   integ->reset(0.0, x.data());
   double worst = 0.0;

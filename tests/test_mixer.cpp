@@ -50,7 +50,7 @@ TEST_F(MixerTest, PureYawCommandChangesOnlyYawTorque) {
   const RotorArray a = mixer_.allocate(hover).omega_cmd_rad_s;
   const RotorArray b = mixer_.allocate(yaw).omega_cmd_rad_s;
   // Differential: tops speed up, bottoms slow down.
-  for (int i = 0; i < kNumRotors; i += 2) {
+  for (int i = 0; i < 6; i += 2) {
     EXPECT_GT(b[i], a[i]);
     EXPECT_LT(b[i + 1], a[i + 1]);
   }
@@ -74,9 +74,9 @@ TEST_F(MixerTest, SaturationKeepsRollPitchBeforeThrustAndYaw) {
   EXPECT_LT(out.achieved.thrust_N, w.thrust_N);
   EXPECT_TRUE(out.yaw_saturated);
   EXPECT_LT(out.achieved.torque_B.z(), 0.3);
-  for (int i = 0; i < kNumRotors; ++i) {
-    EXPECT_LE(out.omega_cmd_rad_s[i], p_.omega_max_rad_s);
-    EXPECT_GE(out.omega_cmd_rad_s[i], p_.omega_min_rad_s);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LE(out.omega_cmd_rad_s[i], p_.rotors[i].omega_max_rad_s);
+    EXPECT_GE(out.omega_cmd_rad_s[i], p_.rotors[i].omega_min_rad_s);
   }
 }
 

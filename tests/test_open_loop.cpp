@@ -58,7 +58,7 @@ TEST(OpenLoop, MalformedCsvIsRejectedWithLine) {
     RotorCommandSchedule::fromCsv(short_row);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), short_row + ":2: expected 7 columns (t, Omega_1..6), got 6");
+    EXPECT_EQ(std::string(e.what()), short_row + ":2: expected 7 columns (t, Omega_1..6, as the header), got 6");
   }
   const std::string repeated = test::sourcePath("tests/data/open_loop/time_not_increasing.csv");
   try {

@@ -117,8 +117,11 @@ TEST(ControllerModel, NominalModelIsTheVehicleAsWritten) {
   const VehicleParams v = test::defaultVehicle();
   const VehicleParams m = modelVehicle(v, nominalControllerModel(v));
   EXPECT_EQ(m.mass_kg, v.mass_kg);
-  EXPECT_EQ(m.k_f, v.k_f);
-  EXPECT_EQ(m.lower_efficiency, v.lower_efficiency);
+  ASSERT_EQ(m.rotorCount(), v.rotorCount());
+  for (int i = 0; i < v.rotorCount(); ++i) {
+    EXPECT_EQ(m.rotors[i].k_f, v.rotors[i].k_f) << "rotor " << i + 1;
+    EXPECT_EQ(m.rotors[i].efficiency, v.rotors[i].efficiency) << "rotor " << i + 1;
+  }
 }
 
 TEST(ControllerModel, AuthorsMappingHoversAtTheHoverThrottleAndTiltsByUOverPi) {

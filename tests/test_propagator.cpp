@@ -25,19 +25,19 @@ RotorArray manoeuvre(const VehicleParams& p, const Mixer& mixer, double t) {
 TEST(RotorLag, MatchesTheLagEquationIntegratedFinely) {
   // Given rotors spinning up, down, into both clamps and holding still
   const VehicleParams p = test::defaultVehicle();
-  RotorArray omega0, cmd;
+  RotorArray omega0(6), cmd(6);
   omega0 << 500.0, 700.0, 600.0, 600.0, 650.0, 650.0;
-  cmd << 620.0, 560.0, p.omega_max_rad_s + 300.0, p.omega_min_rad_s - 300.0, 650.0, 700.0;
-  const RotorLag lag(p, omega0, cmd);
-  // When the lag equation dOmega/dt = (clamp(cmd) - Omega) / tau is integrated by RK4 at 1 us
+  cmd << 620.0, 560.0, p.rotors[2].omega_max_rad_s + 300.0, p.rotors[3].omega_min_rad_s - 300.0, 650.0, 700.0;
   const RotorGeometry g = makeGeometry(p);
+  const RotorLag lag(g, omega0, cmd);
+  // When the lag equation dOmega/dt = (clamp(cmd) - Omega) / tau is integrated by RK4 at 1 us
   StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 10));
-  x.segment<6>(sx::kRotor) = omega0;
+  x.segment(sx::kRotor, 6) = omega0;
   auto rotorRate = [&](const StateVector& s) {
-    StateVector d;
+    StateVector d(s.size());
     stateDerivative(p, g, s.data(), cmd, Eigen::Vector3d::Zero(), d.data());
-    StateVector r = StateVector::Zero();
-    r.segment<6>(sx::kRotor) = d.segment<6>(sx::kRotor);
+    StateVector r = StateVector::Zero(s.size());
+    r.segment(sx::kRotor, 6) = d.segment(sx::kRotor, 6);
     return r;
   };
   const double h = 1e-6;
@@ -49,7 +49,7 @@ TEST(RotorLag, MatchesTheLagEquationIntegratedFinely) {
   // Then the closed form after 4 ms agrees to 1e-9 rad/s (RK4's error at h/tau ~ 1e-4 is ~1e-16
   // relative per step), and the rotor already at its target stays exactly there
   const RotorArray closed = lag.speedsAfter(4e-3);
-  for (int i = 0; i < kNumRotors; ++i) EXPECT_NEAR(closed[i], x[sx::kRotor + i], 1e-9) << "rotor " << i + 1;
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(closed[i], x[sx::kRotor + i], 1e-9) << "rotor " << i + 1;
   EXPECT_EQ(closed[4], 650.0);
   EXPECT_EQ(lag.speedsAfter(0.0), omega0);
 }
@@ -60,12 +60,12 @@ TEST(RigidBodyDerivative, IsTheTruthModelWithoutTheMotorLag) {
   StateVector x = hoverState(p, Eigen::Vector3d(1, 2, 10), 0.4);
   x.segment<3>(sx::kV) << 3.0, -1.0, 0.5;
   x.segment<3>(sx::kOmega) << 0.2, -0.1, 0.05;
-  x.segment<6>(sx::kRotor) << 600, 640, 660, 700, 610, 690;
+  x.segment(sx::kRotor, 6) << 600, 640, 660, 700, 610, 690;
   const Eigen::Vector3d wind(0.5, -5.0, 0.3);
-  StateVector full;
+  StateVector full(x.size());
   stateDerivative(p, g, x.data(), trimRotorSpeeds(p), wind, full.data());
   double rigid[sx::kRigidSize];
-  rigidBodyDerivative(p, g, x.data(), x.segment<6>(sx::kRotor), wind, rigid);
+  rigidBodyDerivative(p, g, x.data(), x.segment(sx::kRotor, 6), wind, rigid);
   for (int i = 0; i < sx::kRigidSize; ++i) EXPECT_EQ(rigid[i], full[i]) << "component " << i;
 }
 
@@ -93,7 +93,7 @@ TEST(TruthPropagator, AgreesWithTheRestartedNineteenStateModelAtTightTolerance) 
   TruthPropagator prop(p, tight, 0.0, x0);
   StateVector x = x0;
   RotorArray cmd;
-  auto integ = makeIntegrator(tight, sx::kSize, [&](double, const double* s, double* sdot) {
+  auto integ = makeIntegrator(tight, sx::size(p.rotorCount()), [&](double, const double* s, double* sdot) {
     stateDerivative(p, g, s, cmd, wind, sdot);
   });
   for (int k = 0; k < 2500; ++k) {
@@ -101,7 +101,7 @@ TEST(TruthPropagator, AgreesWithTheRestartedNineteenStateModelAtTightTolerance) 
     prop.advance(cmd, WindRamp::constant(k * tick, (k + 1) * tick, wind));
     integ->reset(k * tick, x.data());
     integ->advanceTo((k + 1) * tick);
-    std::copy(integ->state(), integ->state() + sx::kSize, x.data());
+    std::copy(integ->state(), integ->state() + sx::size(p.rotorCount()), x.data());
   }
   // Then both give the same flight: the closed form is the exact lag solution, and both
   // integrations are at 1e-11; 1e-6 m over tens of metres leaves room for their error growth
@@ -111,7 +111,7 @@ TEST(TruthPropagator, AgreesWithTheRestartedNineteenStateModelAtTightTolerance) 
   EXPECT_LT((y.segment<3>(sx::kV) - x.segment<3>(sx::kV)).norm(), 1e-6);
   // Attitude within 1e-7 (about 1e-7 rad; measured 3.6e-8)
   EXPECT_LT((quaternionOf(y).normalized().coeffs() - quaternionOf(x).normalized().coeffs()).norm(), 1e-7);
-  EXPECT_LT((y.segment<6>(sx::kRotor) - x.segment<6>(sx::kRotor)).norm(), 1e-6);
+  EXPECT_LT((y.segment<6>(sx::kRotor) - x.segment(sx::kRotor, 6)).norm(), 1e-6);
   EXPECT_NEAR(prop.time(), 10.0, 1e-12);
   // And the integration was never restarted
   EXPECT_EQ(prop.stats().resets, 1);

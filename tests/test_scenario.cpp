@@ -176,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
         // Hardening, second pass.
         BadScenario{"bad_tagged_number.yaml", "9:14: wind.speed_m_s: YAML tags are not accepted (write the value plainly), got '!!str'"},
         BadScenario{"bad_rate_leading_zero.yaml", "23:13: rates.inner_hz: expected a number in decimal without a leading zero (a leading zero reads as octal elsewhere), got '0250'"},
-        BadScenario{"bad_vehicle_too_heavy.yaml", "9:12: vehicle.mass_kg: vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F Omega_max^2 = 46.547 N is not above the weight 49.0332 N, got '5.0'"},
+        BadScenario{"bad_vehicle_too_heavy.yaml", "9:12: vehicle.mass_kg: vehicle cannot hover: thrust limit with zero torques 46.547 N is not above the weight 49.0332 N, got '5.0'"},
         BadScenario{"bad_name_reserved.yaml", "5:7: name: must not be 'manifest.json' (y6sim writes a file of that name into --out), got 'manifest.json'"}),
     [](const ::testing::TestParamInfo<BadScenario>& info) {
       std::string name = info.param.file;
@@ -255,7 +255,7 @@ TEST(ScenarioHardening, UpperBoundsAdmitAnHourAndRefuseWhatWouldNotFit) {
 TEST(ScenarioHardening, OpenLoopCsvNeedsAHeaderAndARegularFile) {
   const std::string dir = test::sourcePath("tests/data/open_loop/");
   EXPECT_EQ(errorOf([&] { loadScenario(dir + "no_header.yaml"); }),
-            dir + "no_header.csv:1: expected a header line (t,omega_1,...,omega_6), got '0,0,0,0,0,0,0'");
+            dir + "no_header.csv:1: expected a header line (t,omega_1,...,omega_N), got '0,0,0,0,0,0,0'");
   EXPECT_EQ(errorOf([&] { loadScenario(dir + "csv_directory.yaml"); }),
             dir + "csv_directory.yaml:9:17: open_loop.commands_csv: not a regular file, got '.' (" + dir + ".)");
 }
@@ -270,8 +270,8 @@ TEST(ScenarioHardening, ChecksOfSeveralKeysBlameTheSetThatChangedOne) {
             "--set rates.inner_hz=375: rates.inner_hz: must be a whole multiple of rates.log_hz (50 Hz), got 375");
   // The vehicle's feasibility: the --set mass, not the included file's motor block.
   EXPECT_EQ(withSet("vehicle.mass_kg=5"),
-            "--set vehicle.mass_kg=5: vehicle.mass_kg: vehicle cannot hover: yaw-balanced thrust limit 6 eta K_F "
-            "Omega_max^2 = 46.547 N is not above the weight 49.0332 N, got '5'");
+            "--set vehicle.mass_kg=5: vehicle.mass_kg: vehicle cannot hover: thrust limit with zero torques "
+            "46.547 N is not above the weight 49.0332 N, got '5'");
   // A check of the whole trajectory: the --set inside it.
   EXPECT_EQ(withSet("trajectory.elements[0].point_m[2]=-1"),
             "--set trajectory.elements[0].point_m[2]=-1: trajectory: every reference point must be above the ground "
@@ -361,7 +361,7 @@ TEST(ScenarioHardening, AFlightLastsAtLeastOneInnerTick) {
             "1e-300 s");
 }
 
-TEST(ScenarioHardening, OpenLoopCsvIsDecimalWithAHeaderOfSevenColumns) {
+TEST(ScenarioHardening, OpenLoopCsvIsDecimalWithAHeaderOfOnePlusNColumns) {
   const fs::path dir = fs::temp_directory_path() / ("y6sim_open_loop_csv_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string csv = (dir / "c.csv").string();
@@ -374,7 +374,7 @@ TEST(ScenarioHardening, OpenLoopCsvIsDecimalWithAHeaderOfSevenColumns) {
   EXPECT_EQ(errorFor(header + "0,0x10,1,1,1,1,1\n"), csv + ":2:3: expected a finite decimal number, got '0x10'");
   EXPECT_EQ(errorFor(header + "0,1,1,-1e-7,1,1,1\n"), csv + ":2:7: rotor speed must not be negative, got -1e-07");
   EXPECT_EQ(errorFor("t,a,b\n0,1,1,1,1,1,1\n"),
-            csv + ":1: expected a header line of 7 columns (t,omega_1,...,omega_6), got 't,a,b'");
+            csv + ":1: expected a header line of 1 + N columns (t,omega_1,...,omega_N) with N from 4 to 16 rotors, got 't,a,b'");
   EXPECT_EQ(errorFor(header + "0, 1,1,1,1,1,1\r\n"), "");  // spaces and CRLF are fine
   fs::remove_all(dir);
 }

@@ -11,7 +11,9 @@ namespace y6sim {
 ControllerModel nominalControllerModel(const VehicleParams& v) {
   ControllerModel m;
   m.mass_kg = v.mass_kg;
-  m.lower_efficiency = v.lower_efficiency;
+  for (const Rotor& r : v.rotors) {
+    if (r.coaxial_lower) m.lower_efficiency = r.efficiency;
+  }
   return m;
 }
 
@@ -31,7 +33,12 @@ ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base) {
   ControllerModel c = base;
   c.mass_kg = m.positive("mass_kg", base.mass_kg);
   c.k_f_scale = m.positive("k_f_scale", base.k_f_scale);
-  c.lower_efficiency = m.inRange("lower_efficiency", 1e-3, 1.0, base.lower_efficiency);
+  if (m.has("lower_efficiency")) {
+    if (!base.lower_efficiency) {
+      m.fail("lower_efficiency", "only for an airframe preset with coaxial pairs (y6, x8); a rotor table gives each rotor's efficiency");
+    }
+    c.lower_efficiency = m.inRange("lower_efficiency", 1e-3, 1.0, *base.lower_efficiency);
+  }
   if (m.has("hover_thrust_N") || base.hover_thrust_N) {
     c.hover_thrust_N = m.positive("hover_thrust_N", base.hover_thrust_N.value_or(0.0));
   }
@@ -53,8 +60,10 @@ ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base) {
 VehicleParams modelVehicle(const VehicleParams& nominal, const ControllerModel& model) {
   VehicleParams v = nominal;
   v.mass_kg = model.mass_kg;
-  v.k_f = nominal.k_f * model.k_f_scale;
-  v.lower_efficiency = model.lower_efficiency;
+  for (Rotor& r : v.rotors) {
+    r.k_f = r.k_f * model.k_f_scale;
+    if (r.coaxial_lower && model.lower_efficiency) r.efficiency = *model.lower_efficiency;
+  }
   return v;
 }
 

@@ -102,6 +102,25 @@ class PluginLibrary {
   const y6sim_plugin_api* api_ = nullptr;
 };
 
+}  // namespace
+
+void requireSixRotorAirframe(const ControllerContext& ctx, const std::string& controller) {
+  const RotorGeometry& g = ctx.geometry;
+  bool ok = g.count == Y6SIM_PLUGIN_ROTORS && g.upright;
+  for (int r = 0; ok && r < g.count; ++r) {
+    ok = g.k_f[r] == g.k_f[0] && g.torque_per_thrust_m[r] == g.torque_per_thrust_m[0];
+  }
+  if (ok) return;
+  throw std::runtime_error("external controller '" + controller + "': plugin ABI " +
+                           std::to_string(Y6SIM_PLUGIN_ABI_VERSION) + " and process protocol " +
+                           std::to_string(kExternalProtocolVersion) +
+                           " describe a vehicle of 6 upright rotors with one K_F and one K_tau; this vehicle has " +
+                           std::to_string(g.count) + (g.upright ? " upright" : "") +
+                           " rotors (docs/external_controllers.md, \"Airframes\")");
+}
+
+namespace {
+
 y6sim_plugin_context pluginContext(const ControllerContext& ctx, ControlLevel level) {
   y6sim_plugin_context c{};
   c.struct_version = Y6SIM_PLUGIN_CONTEXT_VERSION;
@@ -111,15 +130,15 @@ y6sim_plugin_context pluginContext(const ControllerContext& ctx, ControlLevel le
     c.inertia_kg_m2[i] = ctx.inertia_kg_m2[i];
     c.torque_max_N_m[i] = ctx.torque_max_N_m[i];
   }
-  c.k_f = ctx.k_f;
-  c.k_tau = ctx.k_tau;
+  c.k_f = ctx.geometry.k_f[0];
+  c.k_tau = ctx.geometry.k_f[0] * ctx.geometry.torque_per_thrust_m[0];
   c.thrust_min_N = ctx.thrust_min_N;
   c.thrust_max_N = ctx.thrust_max_N;
   c.inner_hz = ctx.inner_hz;
   c.position_hz = ctx.position_hz;
-  for (int r = 0; r < kNumRotors; ++r) {
-    c.rotor_position_B_m[r][0] = ctx.geometry.position_B[r].x();
-    c.rotor_position_B_m[r][1] = ctx.geometry.position_B[r].y();
+  for (int r = 0; r < Y6SIM_PLUGIN_ROTORS; ++r) {
+    c.rotor_position_B_m[r][0] = ctx.geometry.position_B(0, r);
+    c.rotor_position_B_m[r][1] = ctx.geometry.position_B(1, r);
     c.rotor_spin[r] = ctx.geometry.spin[r];
     c.rotor_efficiency[r] = ctx.geometry.efficiency[r];
   }
@@ -177,7 +196,8 @@ class PluginController final : public Controller {
     }
     out.q_sp_WB = Eigen::Quaterniond(out_c_.q_sp_WB[0], out_c_.q_sp_WB[1], out_c_.q_sp_WB[2], out_c_.q_sp_WB[3]);
     out.thrust_N = out_c_.thrust_N;
-    for (int r = 0; r < kNumRotors; ++r) out.omega_cmd_rad_s[r] = out_c_.omega_cmd_rad_s[r];
+    out.omega_cmd_rad_s.resize(Y6SIM_PLUGIN_ROTORS);
+    for (int r = 0; r < Y6SIM_PLUGIN_ROTORS; ++r) out.omega_cmd_rad_s[r] = out_c_.omega_cmd_rad_s[r];
     return out;
   }
   AttitudeMappingLimits mappingLimits() const override { return limits_; }
@@ -231,7 +251,7 @@ class PluginController final : public Controller {
       case ControlLevel::kThrustTorques:
         if (!allFinite(out_c_.torque_B, 3)) return "torque_B";
         return std::isfinite(out_c_.thrust_N) ? nullptr : "thrust_N";
-      case ControlLevel::kRotorSpeeds: return allFinite(out_c_.omega_cmd_rad_s, kNumRotors) ? nullptr : "omega_cmd_rad_s";
+      case ControlLevel::kRotorSpeeds: return allFinite(out_c_.omega_cmd_rad_s, Y6SIM_PLUGIN_ROTORS) ? nullptr : "omega_cmd_rad_s";
     }
     return nullptr;
   }
@@ -343,7 +363,10 @@ std::string internalNamesProblem(const std::vector<std::string>& names) {
 
 ControllerFactory makePluginFactory(const ExternalControllerSpec& spec) {
   auto lib = std::make_shared<const PluginLibrary>(spec.plugin_path);
-  return [lib, spec](const ControllerContext& ctx) { return std::make_unique<PluginController>(lib, spec, ctx); };
+  return [lib, spec](const ControllerContext& ctx) {
+    requireSixRotorAirframe(ctx, spec.name);
+    return std::make_unique<PluginController>(lib, spec, ctx);
+  };
 }
 
 std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root) {

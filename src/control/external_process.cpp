@@ -35,6 +35,9 @@ extern char** environ;
 namespace y6sim {
 namespace {
 
+/// Rotors in protocol 1's messages (requireSixRotorAirframe holds every vehicle it flies to this).
+constexpr int kProtocolRotors = 6;
+
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the binary framing is little-endian");
 
 constexpr int kChildFd = 3;                    ///< the channel's descriptor in the process
@@ -47,7 +50,7 @@ int outputCount(ControlLevel level) {
     case ControlLevel::kAttitudeThrust: return 5;  // q_sp_WB (w, x, y, z), thrust_N
     case ControlLevel::kRatesThrust: return 4;     // rate_sp_B, thrust_N
     case ControlLevel::kThrustTorques: return 4;   // thrust_N, torque_B
-    case ControlLevel::kRotorSpeeds: return kNumRotors;
+    case ControlLevel::kRotorSpeeds: return kProtocolRotors;
   }
   return 0;
 }
@@ -280,17 +283,17 @@ class ProcessPool {
 nlohmann::json contextJson(const ControllerContext& ctx) {
   auto v3 = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   nlohmann::json rotors = nlohmann::json::array();
-  for (int r = 0; r < kNumRotors; ++r) {
-    rotors.push_back({{"x_m", ctx.geometry.position_B[r].x()},
-                      {"y_m", ctx.geometry.position_B[r].y()},
+  for (int r = 0; r < kProtocolRotors; ++r) {
+    rotors.push_back({{"x_m", ctx.geometry.position_B(0, r)},
+                      {"y_m", ctx.geometry.position_B(1, r)},
                       {"spin", ctx.geometry.spin[r]},
                       {"efficiency", ctx.geometry.efficiency[r]}});
   }
   return {{"mass_kg", ctx.mass_kg},
           {"gravity_m_s2", ctx.gravity_m_s2},
           {"inertia_kg_m2", v3(ctx.inertia_kg_m2)},
-          {"k_f", ctx.k_f},
-          {"k_tau", ctx.k_tau},
+          {"k_f", ctx.geometry.k_f[0]},
+          {"k_tau", ctx.geometry.k_f[0] * ctx.geometry.torque_per_thrust_m[0]},
           {"thrust_min_N", ctx.thrust_min_N},
           {"thrust_max_N", ctx.thrust_max_N},
           {"torque_max_N_m", v3(ctx.torque_max_N_m)},
@@ -431,7 +434,8 @@ class ProcessController final : public Controller {
         out_.torque_B = Eigen::Vector3d(u[1], u[2], u[3]);
         break;
       case ControlLevel::kRotorSpeeds:
-        for (int r = 0; r < kNumRotors; ++r) out_.omega_cmd_rad_s[r] = u[r];
+        out_.omega_cmd_rad_s.resize(kProtocolRotors);
+        for (int r = 0; r < kProtocolRotors; ++r) out_.omega_cmd_rad_s[r] = u[r];
         break;
     }
     for (std::size_t i = 0; i < names_.size(); ++i) values_[i] = reply_[static_cast<std::size_t>(n_out_) + i];
@@ -457,7 +461,10 @@ class ProcessController final : public Controller {
 
 ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec) {
   auto pool = std::make_shared<ProcessPool>(spec);
-  return [pool](const ControllerContext& ctx) { return std::make_unique<ProcessController>(pool, ctx); };
+  return [pool](const ControllerContext& ctx) {
+    requireSixRotorAirframe(ctx, pool->spec().name);
+    return std::make_unique<ProcessController>(pool, ctx);
+  };
 }
 
 }  // namespace y6sim

@@ -21,12 +21,15 @@ RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
   std::getline(in, line);
   if (line.empty() || line.find_first_of("0123456789.+-") == 0) {
     // A first row of numbers would be silently dropped as the header.
-    throw ConfigError(path + ":1: expected a header line (t,omega_1,...,omega_6), got '" + line.substr(0, 60) + "'");
+    throw ConfigError(path + ":1: expected a header line (t,omega_1,...,omega_N), got '" + line.substr(0, 60) + "'");
   }
-  if (std::count(line.begin(), line.end(), ',') != kNumRotors) {
-    throw ConfigError(path + ":1: expected a header line of 7 columns (t,omega_1,...,omega_6), got '" +
+  const long rotors = std::count(line.begin(), line.end(), ',');
+  if (rotors < kMinRotors || rotors > kMaxRotors) {
+    throw ConfigError(path + ":1: expected a header line of 1 + N columns (t,omega_1,...,omega_N) with N from " +
+                      std::to_string(kMinRotors) + " to " + std::to_string(kMaxRotors) + " rotors, got '" +
                       line.substr(0, 60) + "'");
   }
+  const std::size_t columns_wanted = static_cast<std::size_t>(rotors) + 1;
   std::vector<double> t;
   std::vector<RotorArray> w;
   int line_no = 1;
@@ -54,15 +57,16 @@ RotorCommandSchedule RotorCommandSchedule::fromCsv(const std::string& path) {
       v.push_back(x);
       columns.push_back(column - cell.size() - 1);
     }
-    if (v.size() != 7) {
-      throw ConfigError(path + ":" + std::to_string(line_no) + ": expected 7 columns (t, Omega_1..6), got " +
+    if (v.size() != columns_wanted) {
+      throw ConfigError(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(columns_wanted) +
+                        " columns (t, Omega_1.." + std::to_string(rotors) + ", as the header), got " +
                         std::to_string(v.size()));
     }
     if (!t.empty() && v[0] <= t.back()) {
       throw ConfigError(path + ":" + std::to_string(line_no) + ": time must increase, got " + std::to_string(v[0]));
     }
-    RotorArray r;
-    for (int i = 0; i < kNumRotors; ++i) {
+    RotorArray r(rotors);
+    for (int i = 0; i < rotors; ++i) {
       if (v[1 + i] < 0.0) {
         throw ConfigError(path + ":" + std::to_string(line_no) + ":" + std::to_string(columns[1 + i]) +
                           ": rotor speed must not be negative, got " + numberText(v[1 + i]));

@@ -5,20 +5,31 @@
 
 namespace y6sim {
 
-Wrench wrenchFromRotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& force_N) {
+Wrench wrenchFromRotorForces(const VehicleParams& /*p*/, const RotorGeometry& g, const RotorArray& force_N) {
   Wrench w;
-  const double torque_per_thrust = p.k_tau / p.k_f;  // tau_i / F_i for every rotor (m)
-  for (int i = 0; i < kNumRotors; ++i) {
-    w.thrust_N += force_N[i];
-    w.torque_B.x() += g.position_B[i].y() * force_N[i];
-    w.torque_B.y() -= g.position_B[i].x() * force_N[i];
-    w.torque_B.z() += g.spin[i] * torque_per_thrust * force_N[i];
+  if (g.upright) {
+    // a_i = z_B: r_i x a_i = (y_i, -x_i, 0), the reaction torque about z_B alone.
+    for (int i = 0; i < g.count; ++i) {
+      w.thrust_N += force_N[i];
+      w.torque_B.x() += g.position_B(1, i) * force_N[i];
+      w.torque_B.y() -= g.position_B(0, i) * force_N[i];
+      w.torque_B.z() += g.spin[i] * g.torque_per_thrust_m[i] * force_N[i];
+    }
+    return w;
   }
+  Eigen::Vector3d force_B = Eigen::Vector3d::Zero();
+  for (int i = 0; i < g.count; ++i) {
+    const Eigen::Vector3d f = force_N[i] * g.axis_B.col(i);
+    force_B += f;
+    w.torque_B += g.position_B.col(i).cross(f) + g.spin[i] * g.torque_per_thrust_m[i] * f;
+  }
+  w.thrust_N = force_B.z();
+  w.force_xy_B = force_B.head<2>();
   return w;
 }
 
-RotorArray rotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& omega_rad_s) {
-  return (p.k_f * g.efficiency.array() * omega_rad_s.array().square()).matrix();
+RotorArray rotorForces(const VehicleParams& /*p*/, const RotorGeometry& g, const RotorArray& omega_rad_s) {
+  return (g.k_f.array() * g.efficiency.array() * omega_rad_s.array().square()).matrix();
 }
 
 Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
@@ -32,35 +43,42 @@ Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W
 
 void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                      const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot) {
-  const RotorArray omega = Eigen::Map<const RotorArray>(x + sx::kRotor);
+  const RotorArray omega = Eigen::Map<const Eigen::VectorXd>(x + sx::kRotor, g.count);
   rigidBodyDerivative(p, g, x, omega, wind_W, xdot);
   // Motors: first-order lag toward the clamped command, faster spinning up than down.
-  for (int i = 0; i < kNumRotors; ++i) {
-    const double target = std::clamp(omega_cmd_rad_s[i], p.omega_min_rad_s, p.omega_max_rad_s);
+  for (int i = 0; i < g.count; ++i) {
+    const double target = std::clamp(omega_cmd_rad_s[i], g.omega_min_rad_s[i], g.omega_max_rad_s[i]);
     const double err = target - omega[i];
-    xdot[sx::kRotor + i] = err / (err > 0.0 ? p.tau_up_s : p.tau_down_s);
+    xdot[sx::kRotor + i] = err / (err > 0.0 ? g.tau_up_s[i] : g.tau_down_s[i]);
   }
 }
 
-RotorLag::RotorLag(const VehicleParams& p, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s)
-    : inv_tau_up_(1.0 / p.tau_up_s), inv_tau_down_(1.0 / p.tau_down_s) {
-  for (int i = 0; i < kNumRotors; ++i) {
-    target_rad_s_[i] = std::clamp(omega_cmd_rad_s[i], p.omega_min_rad_s, p.omega_max_rad_s);
+RotorLag::RotorLag(const RotorGeometry& g, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s)
+    : target_rad_s_(g.count), offset_rad_s_(g.count), spinning_up_(g.count), inv_tau_(g.count),
+      uniform_(g.uniform_motors), inv_tau_up_(g.inv_tau_up[0]), inv_tau_down_(g.inv_tau_down[0]) {
+  for (int i = 0; i < g.count; ++i) {
+    target_rad_s_[i] = std::clamp(omega_cmd_rad_s[i], g.omega_min_rad_s[i], g.omega_max_rad_s[i]);
     offset_rad_s_[i] = omega0_rad_s[i] - target_rad_s_[i];
     // The same rule as the lag equation: err = target - Omega > 0 spins up.
     spinning_up_[i] = offset_rad_s_[i] < 0.0 ? 1.0 : 0.0;
+    inv_tau_[i] = spinning_up_[i] != 0.0 ? g.inv_tau_up[i] : g.inv_tau_down[i];
   }
 }
 
 RotorArray RotorLag::speedsAfter(double elapsed_s) const {
-  // Two time constants only: two exponentials per call whatever the number of rotors.
-  const double decay_up = std::exp(-elapsed_s * inv_tau_up_);
-  const double decay_down = std::exp(-elapsed_s * inv_tau_down_);
-  RotorArray out;
-  for (int i = 0; i < kNumRotors; ++i) {
-    const double decay = spinning_up_[i] != 0.0 ? decay_up : decay_down;
-    out[i] = target_rad_s_[i] + offset_rad_s_[i] * decay;
+  const int n = static_cast<int>(target_rad_s_.size());
+  RotorArray out(n);
+  if (uniform_) {
+    // Two time constants only: two exponentials per call whatever the number of rotors.
+    const double decay_up = std::exp(-elapsed_s * inv_tau_up_);
+    const double decay_down = std::exp(-elapsed_s * inv_tau_down_);
+    for (int i = 0; i < n; ++i) {
+      const double decay = spinning_up_[i] != 0.0 ? decay_up : decay_down;
+      out[i] = target_rad_s_[i] + offset_rad_s_[i] * decay;
+    }
+    return out;
   }
+  for (int i = 0; i < n; ++i) out[i] = target_rad_s_[i] + offset_rad_s_[i] * std::exp(-elapsed_s * inv_tau_[i]);
   return out;
 }
 
@@ -81,7 +99,16 @@ void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const d
   // Translation: thrust along z_B, gravity, drag against the air-relative velocity.
   const Eigen::Vector3d v_W(x[sx::kV], x[sx::kV + 1], x[sx::kV + 2]);
   const Eigen::Vector3d drag = dragForce(p, v_W - wind_W, z_B, omega.sum());
-  const Eigen::Vector3d a_W = (w.thrust_N * z_B + drag) / p.mass_kg - Eigen::Vector3d(0.0, 0.0, p.gravity_m_s2);
+  Eigen::Vector3d thrust_W = w.thrust_N * z_B;
+  if (!g.upright) {
+    // Tilted rotors: the force across z_B, along the first two columns of R_WB.
+    const Eigen::Vector3d x_B(1.0 - 2.0 * (qy * qy + qz * qz) * inv_n2, 2.0 * (qx * qy + qw * qz) * inv_n2,
+                              2.0 * (qx * qz - qw * qy) * inv_n2);
+    const Eigen::Vector3d y_B(2.0 * (qx * qy - qw * qz) * inv_n2, 1.0 - 2.0 * (qx * qx + qz * qz) * inv_n2,
+                              2.0 * (qy * qz + qw * qx) * inv_n2);
+    thrust_W += w.force_xy_B.x() * x_B + w.force_xy_B.y() * y_B;
+  }
+  const Eigen::Vector3d a_W = (thrust_W + drag) / p.mass_kg - Eigen::Vector3d(0.0, 0.0, p.gravity_m_s2);
   for (int i = 0; i < 3; ++i) {
     xdot[sx::kP + i] = x[sx::kV + i];
     xdot[sx::kV + i] = a_W[i];
@@ -104,10 +131,10 @@ void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const d
 }
 
 StateVector hoverState(const VehicleParams& p, const Eigen::Vector3d& p_W, double yaw_rad) {
-  StateVector x = StateVector::Zero();
+  StateVector x = StateVector::Zero(sx::size(p.rotorCount()));
   x.segment<3>(sx::kP) = p_W;
   setQuaternion(x, Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ())));
-  x.segment<kNumRotors>(sx::kRotor) = trimRotorSpeeds(p);
+  x.segment(sx::kRotor, p.rotorCount()) = trimRotorSpeeds(p);
   return x;
 }
 

@@ -3,85 +3,130 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace y6sim {
 
-Mixer::Mixer(const VehicleParams& params) : params_(params), geometry_(makeGeometry(params)) {
-  const double kf = params_.k_f, eta = params_.lower_efficiency;
-  const double w_min2 = params_.omega_min_rad_s * params_.omega_min_rad_s;
-  const double w_max2 = params_.omega_max_rad_s * params_.omega_max_rad_s;
-  torque_per_thrust_m_ = params_.k_tau / params_.k_f;
-  top_min_N_ = kf * w_min2;
-  top_max_N_ = kf * w_max2;
-  bot_min_N_ = eta * kf * w_min2;
-  bot_max_N_ = eta * kf * w_max2;
-  // With top = bottom thrust on an arm, both rotors must stay within their own limits.
-  arm_min_N_ = 2.0 * std::max(top_min_N_, bot_min_N_);
-  arm_max_N_ = 2.0 * std::min(top_max_N_, bot_max_N_);
+namespace {
 
-  // Largest torque about each axis alone, around the hover arm force, in both directions.
-  const double hover_arm = params_.mass_kg * params_.gravity_m_s2 / 3.0;
-  const double room = std::min(arm_max_N_ - hover_arm, hover_arm - arm_min_N_);
-  for (int axis = 0; axis < 2; ++axis) {
-    const Eigen::Vector3d unit = armDeltas(axis == 0 ? 1.0 : 0.0, axis == 1 ? 1.0 : 0.0);
-    max_torque_B_[axis] = std::max(0.0, room) / unit.cwiseAbs().maxCoeff();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Relative size below which an entry of a direction counts as zero.
+constexpr double kTiny = 1e-12;
+
+}  // namespace
+
+Mixer::Mixer(const VehicleParams& params)
+    : params_(params), geometry_(makeGeometry(params)), B_(effectivenessMatrix(geometry_)) {
+  const int n = geometry_.count;
+  if (n < kMinRotors) throw std::invalid_argument("Mixer: fewer than 4 rotors");
+  const std::string missing = uncontrollableAxes(B_);
+  if (!missing.empty()) throw std::invalid_argument("Mixer: the rotor table cannot control " + missing);
+  P_ = allocationMatrix(B_);
+  thrust_min_N_.resize(n);
+  thrust_max_N_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double k = geometry_.efficiency[i] * geometry_.k_f[i];
+    thrust_min_N_[i] = k * geometry_.omega_min_rad_s[i] * geometry_.omega_min_rad_s[i];
+    thrust_max_N_[i] = k * geometry_.omega_max_rad_s[i] * geometry_.omega_max_rad_s[i];
   }
   double lo = 0.0, hi = 0.0;
-  yawInterval(hover_arm, lo, hi);
-  max_torque_B_[2] = 3.0 * torque_per_thrust_m_ * std::max(0.0, std::min(-lo, hi));
+  const RotorArray zero = RotorArray::Zero(n);
+  interval(zero, P_.col(0), lo, hi);
+  thrust_limit_N_ = std::max(0.0, hi);
+  // Largest torque about each axis alone, around the hover thrusts, in both directions.
+  const RotorArray hover = params_.mass_kg * params_.gravity_m_s2 * P_.col(0);
+  for (int axis = 0; axis < 3; ++axis) {
+    interval(hover, P_.col(axis + 1), lo, hi);
+    max_torque_B_[axis] = std::max(0.0, std::min(-lo, hi));
+  }
 }
 
-Eigen::Vector3d Mixer::armDeltas(double tau_x, double tau_y) const {
-  // Inverse of T = F_A + F_B + F_C, tau_x = s (F_C - F_A), tau_y = l F_B - l/2 (F_A + F_C)
-  // with s = sqrt(3)/2 l, for T = 0.
-  const double l = params_.arm_length_m;
-  const double s = std::sqrt(3.0) / 2.0 * l;
-  return {-tau_x / (2.0 * s) - tau_y / (3.0 * l), 2.0 * tau_y / (3.0 * l), tau_x / (2.0 * s) - tau_y / (3.0 * l)};
-}
-
-void Mixer::yawInterval(double arm_force, double& lo, double& hi) const {
-  // F_top = (F + d)/2 in [top_min, top_max] and F_bot = (F - d)/2 in [bot_min, bot_max].
-  lo = std::max(2.0 * top_min_N_ - arm_force, arm_force - 2.0 * bot_max_N_);
-  hi = std::min(2.0 * top_max_N_ - arm_force, arm_force - 2.0 * bot_min_N_);
+void Mixer::interval(const RotorArray& base, const RotorArray& dir, double& lo, double& hi) const {
+  lo = -kInf;
+  hi = kInf;
+  const double scale = dir.cwiseAbs().maxCoeff();
+  for (int i = 0; i < geometry_.count; ++i) {
+    const double d = dir[i];
+    if (std::abs(d) <= kTiny * scale) {
+      // This rotor does not move with s: it fits for every s or for none.
+      if (base[i] < thrust_min_N_[i] - kTiny * thrust_max_N_[i] || base[i] > thrust_max_N_[i] * (1.0 + kTiny)) {
+        lo = kInf;
+        hi = -kInf;
+      }
+      continue;
+    }
+    const double a = (thrust_min_N_[i] - base[i]) / d, b = (thrust_max_N_[i] - base[i]) / d;
+    lo = std::max(lo, std::min(a, b));
+    hi = std::min(hi, std::max(a, b));
+  }
 }
 
 MixerOutput Mixer::allocate(const Wrench& desired) const {
   MixerOutput out;
-  // (1) Roll and pitch first: scale them down if their spread exceeds the arm range.
-  Eigen::Vector3d delta = armDeltas(desired.torque_B.x(), desired.torque_B.y());
-  const double spread = delta.maxCoeff() - delta.minCoeff();
-  const double range = arm_max_N_ - arm_min_N_;
-  if (spread > range) {
-    delta *= range / spread;
-    out.roll_pitch_saturated = true;
-  }
-  // (2) Thrust: shift the collective so every arm fits.
-  const double base_wanted = desired.thrust_N / 3.0;
-  // After scaling, rounding can leave the interval empty by an ulp: min/max, not std::clamp.
-  const double base = std::min(std::max(base_wanted, arm_min_N_ - delta.minCoeff()), arm_max_N_ - delta.maxCoeff());
-  out.thrust_saturated = std::abs(base - base_wanted) > 1e-12 * std::max(1.0, std::abs(base_wanted));
-  const Eigen::Vector3d arm = Eigen::Vector3d::Constant(base) + delta;
+  const int n = geometry_.count;
+  const auto thrust_dir = P_.col(0);
+  const RotorArray rp = P_.col(1) * desired.torque_B.x() + P_.col(2) * desired.torque_B.y();
 
-  // (3) Yaw: an equal top-bottom difference d on every arm, clipped to what all arms carry.
-  double d_lo = -std::numeric_limits<double>::infinity(), d_hi = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < 3; ++a) {
+  // (1) Roll and pitch first: the largest fraction k of the roll/pitch part for which some
+  // collective t fits every rotor. Rotor i bounds t from below by L_i(k) and from above by
+  // U_i(k), both affine in k; k is the first crossing of some L_i with some U_j.
+  double k = 1.0;
+  {
     double lo = 0.0, hi = 0.0;
-    yawInterval(arm[a], lo, hi);
-    d_lo = std::max(d_lo, lo);
-    d_hi = std::min(d_hi, hi);
+    interval(rp, thrust_dir, lo, hi);
+    if (lo > hi) {
+      // L_i(k) = alpha_i + beta_i k and U_i(k) = gamma_i + delta_i k, from
+      // min_i <= t P_i0 + k rp_i <= max_i.
+      RotorArray alpha(n), beta(n), gamma(n), delta(n);
+      const double scale = thrust_dir.cwiseAbs().maxCoeff();
+      for (int i = 0; i < n; ++i) {
+        const double d = thrust_dir[i];
+        if (std::abs(d) <= kTiny * scale) {
+          // A rotor the collective does not move bounds nothing here.
+          alpha[i] = -kInf, gamma[i] = kInf, beta[i] = 0.0, delta[i] = 0.0;
+          continue;
+        }
+        const double a0 = thrust_min_N_[i] / d, a1 = -rp[i] / d, g0 = thrust_max_N_[i] / d;
+        if (d > 0.0) {
+          alpha[i] = a0, beta[i] = a1, gamma[i] = g0, delta[i] = a1;
+        } else {
+          alpha[i] = g0, beta[i] = a1, gamma[i] = a0, delta[i] = a1;
+        }
+      }
+      k = 1.0;
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          // L_i(k) <= U_j(k) <=> (beta_i - delta_j) k <= gamma_j - alpha_i.
+          const double slope = beta[i] - delta[j];
+          if (slope > 0.0) k = std::min(k, std::max(0.0, (gamma[j] - alpha[i]) / slope));
+        }
+      }
+      out.roll_pitch_saturated = true;
+    }
   }
-  const double d_wanted = desired.torque_B.z() / (3.0 * torque_per_thrust_m_);
-  const double d = std::clamp(d_wanted, std::min(d_lo, 0.0), std::max(d_hi, 0.0));
-  out.yaw_saturated = std::abs(d - d_wanted) > 1e-12 * std::max(1.0, std::abs(d_wanted));
+  const RotorArray rp_kept = k * rp;
 
-  RotorArray force;
-  for (int a = 0; a < 3; ++a) {
-    force[2 * a] = 0.5 * (arm[a] + d);
-    force[2 * a + 1] = 0.5 * (arm[a] - d);
-  }
-  for (int i = 0; i < kNumRotors; ++i) {
-    const double w = std::sqrt(std::max(force[i], 0.0) / (geometry_.efficiency[i] * params_.k_f));
-    out.omega_cmd_rad_s[i] = std::clamp(w, params_.omega_min_rad_s, params_.omega_max_rad_s);
+  // (2) Thrust: the collective nearest the request that fits every rotor.
+  double t_lo = 0.0, t_hi = 0.0;
+  interval(rp_kept, thrust_dir, t_lo, t_hi);
+  // After scaling, rounding can leave the interval empty by an ulp: min/max, not std::clamp.
+  const double t = std::min(std::max(desired.thrust_N, t_lo), t_hi);
+  out.thrust_saturated = std::abs(t - desired.thrust_N) > 1e-12 * std::max(1.0, std::abs(desired.thrust_N));
+  const RotorArray base = rp_kept + t * thrust_dir;
+
+  // (3) Yaw: clipped to what every rotor can still carry.
+  double z_lo = 0.0, z_hi = 0.0;
+  interval(base, P_.col(3), z_lo, z_hi);
+  const double tz_wanted = desired.torque_B.z();
+  const double tz = std::clamp(tz_wanted, std::min(z_lo, 0.0), std::max(z_hi, 0.0));
+  out.yaw_saturated = std::abs(tz - tz_wanted) > 1e-12 * std::max(1.0, std::abs(tz_wanted));
+
+  const RotorArray force = base + tz * P_.col(3);
+  out.omega_cmd_rad_s.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double w = std::sqrt(std::max(force[i], 0.0) / (geometry_.efficiency[i] * geometry_.k_f[i]));
+    out.omega_cmd_rad_s[i] = std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
   }
   out.achieved = forward(out.omega_cmd_rad_s);
   return out;

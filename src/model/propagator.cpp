@@ -24,7 +24,7 @@ TruthPropagator::TruthPropagator(const VehicleParams& p, const IntegratorOptions
       geometry_(makeGeometry(p)),
       x_(x0),
       t_s_(t0_s),
-      lag_(p, x0.segment<kNumRotors>(sx::kRotor), x0.segment<kNumRotors>(sx::kRotor)),
+      lag_(geometry_, x0.segment(sx::kRotor, geometry_.count), x0.segment(sx::kRotor, geometry_.count)),
       wind_(WindRamp::constant(t0_s, t0_s, Eigen::Vector3d::Zero())) {
   integrator_ = makeIntegrator(options, sx::kRigidSize, [this](double t, const double* x, double* xdot) {
     rigidBodyDerivative(params_, geometry_, x, lag_.speedsAfter(t - wind_.t_start_s), wind_.at(t), xdot);
@@ -39,12 +39,12 @@ void TruthPropagator::advance(const RotorArray& omega_cmd_rad_s, const WindRamp&
       << "] s must start at the current time " << t_s_ << " s and have a positive length";
     throw std::invalid_argument(m.str());
   }
-  lag_ = RotorLag(params_, x_.segment<kNumRotors>(sx::kRotor), omega_cmd_rad_s);
+  lag_ = RotorLag(geometry_, x_.segment(sx::kRotor, geometry_.count), omega_cmd_rad_s);
   wind_ = wind;
   integrator_->advanceTo(wind.t_end_s);
   const double* rigid = integrator_->state();
   for (int i = 0; i < sx::kRigidSize; ++i) x_[i] = rigid[i];
-  x_.segment<kNumRotors>(sx::kRotor) = lag_.speedsAfter(wind.t_end_s - wind.t_start_s);
+  x_.segment(sx::kRotor, geometry_.count) = lag_.speedsAfter(wind.t_end_s - wind.t_start_s);
   t_s_ = wind.t_end_s;
 }
 

@@ -71,10 +71,9 @@ ControllerContext contextFor(const SimulationSetup& s, const VehicleParams& vp, 
   ctx.gravity_m_s2 = vp.gravity_m_s2;
   ctx.inertia_kg_m2 = vp.inertia_kg_m2;
   ctx.geometry = mixer.geometry();
-  ctx.k_f = vp.k_f;
-  ctx.k_tau = vp.k_tau;
+  ctx.rotor_count = vp.rotorCount();
   ctx.thrust_min_N = 0.1 * vp.mass_kg * vp.gravity_m_s2;
-  ctx.thrust_max_N = yawBalancedThrustLimit(vp);
+  ctx.thrust_max_N = mixer.thrustLimit();
   ctx.torque_max_N_m = mixer.maxTorque();
   ctx.inner_hz = s.rates.inner_hz;
   ctx.position_hz = s.rates.position_hz;
@@ -95,7 +94,7 @@ class ClosedLoop {
     std::string name;
     std::function<double(const ClosedLoop&)> value;
   };
-  static std::vector<Column> seriesColumns(const Controller& c);
+  static std::vector<Column> seriesColumns(const Controller& c, int rotors);
 
   void sense();
   bool endReached();
@@ -185,7 +184,7 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
   truth_ = std::make_unique<TruthPropagator>(vp_, io, 0.0, x_);
   estimator_.initialize(truthInput());
   if (log_every_ > 0) {
-    columns_ = seriesColumns(*controller_);
+    columns_ = seriesColumns(*controller_, vp_.rotorCount());
     for (const auto& c : columns_) r_.series.columns.push_back(c.name);
   }
   if (s.metrics) {
@@ -229,7 +228,7 @@ EstimatorInput ClosedLoop::truthInput() const {
   in.v_W = x_.segment<3>(sx::kV);
   in.q_WB = quaternionOf(x_).normalized();
   in.omega_B = x_.segment<3>(sx::kOmega);
-  StateVector xdot;
+  StateVector xdot(x_.size());
   stateDerivative(vp_, geometry_, x_.data(), cmd_, wind_W_, xdot.data());
   const Eigen::Vector3d a_W = xdot.segment<3>(sx::kV);
   in.specific_force_B = in.q_WB.inverse() * (a_W + Eigen::Vector3d(0, 0, vp_.gravity_m_s2));
@@ -320,6 +319,14 @@ bool ClosedLoop::controllerStep() {
     r_.message = *why;
     return false;
   }
+  if (s_.controller.level == ControlLevel::kRotorSpeeds && out_.omega_cmd_rad_s.size() != vp_.rotorCount()) {
+    std::ostringstream m;
+    m << "controller gave " << out_.omega_cmd_rad_s.size() << " rotor speeds for a vehicle of " << vp_.rotorCount()
+      << " rotors at t = " << t_ << " s";
+    r_.status = RunStatus::kControllerError;
+    r_.message = m.str();
+    return false;
+  }
   if (s_.controller.level == ControlLevel::kAcceleration) {
     mapped_ = model_.mapping == AttitudeMapping::kAuthors
                   ? authorsAccelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, model_)
@@ -347,12 +354,12 @@ void ClosedLoop::innerStep() {
       cmd_ = inner_.mix(out_.thrust_N, out_.torque_B).omega_cmd_rad_s;
       break;
     case ControlLevel::kRotorSpeeds:
-      cmd_ = out_.omega_cmd_rad_s;
+      cmd_ = out_.omega_cmd_rad_s;  // its size was checked in controllerStep
       break;
   }
 }
 
-std::vector<ClosedLoop::Column> ClosedLoop::seriesColumns(const Controller& c) {
+std::vector<ClosedLoop::Column> ClosedLoop::seriesColumns(const Controller& c, int l_rotors) {
   std::vector<Column> cols{{"t", [](const ClosedLoop& l) { return l.t_; }}};
   // Three columns name_x, name_y, name_z reading the components of one vector.
   auto add3 = [&cols](const std::string& name, std::function<Eigen::Vector3d(const ClosedLoop&)> get) {
@@ -368,7 +375,7 @@ std::vector<ClosedLoop::Column> ClosedLoop::seriesColumns(const Controller& c) {
     cols.push_back({euler[i], [i](const ClosedLoop& l) { return eulerZyxDeg(quaternionOf(l.x_).normalized())[i]; }});
   }
   add3("omega", [](const ClosedLoop& l) { return Eigen::Vector3d(l.x_.segment<3>(sx::kOmega)); });
-  for (int i = 0; i < kNumRotors; ++i) {
+  for (int i = 0; i < l_rotors; ++i) {
     cols.push_back({"rotor_" + std::to_string(i + 1), [i](const ClosedLoop& l) { return l.x_[sx::kRotor + i]; }});
   }
   add3("wind", [](const ClosedLoop& l) { return l.wind_W_; });

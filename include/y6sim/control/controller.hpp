@@ -67,7 +67,7 @@ struct ControllerOutput {
   Eigen::Vector3d rate_sp_B = Eigen::Vector3d::Zero();           ///< rates_thrust: body rates (rad/s)
   Eigen::Vector3d torque_B = Eigen::Vector3d::Zero();            ///< thrust_torques: body torques (N m)
   double thrust_N = 0.0;                                         ///< collective thrust (N), every level but acceleration
-  RotorArray omega_cmd_rad_s = RotorArray::Zero();               ///< rotor_speeds: commands (rad/s)
+  RotorArray omega_cmd_rad_s;                                    ///< rotor_speeds: commands (rad/s), one per rotor
 };
 
 /// Nominal vehicle figures a controller may use (what an autopilot would be configured with).
@@ -75,11 +75,10 @@ struct ControllerContext {
   double mass_kg = 0.0;                                          ///< nominal mass (kg)
   double gravity_m_s2 = 0.0;                                     ///< g (m/s^2)
   Eigen::Vector3d inertia_kg_m2 = Eigen::Vector3d::Zero();       ///< principal inertia (kg m^2)
-  RotorGeometry geometry;                                        ///< rotor positions, spins, efficiencies
-  double k_f = 0.0;                                              ///< thrust coefficient K_F (N/(rad/s)^2)
-  double k_tau = 0.0;                                            ///< reaction-torque coefficient (N m/(rad/s)^2)
+  int rotor_count = 0;                                           ///< number of rotors N
+  RotorGeometry geometry;                                        ///< the rotor table (positions, axes, spins, K_F, ...)
   double thrust_min_N = 0.0;                                     ///< lowest collective thrust commanded (N)
-  double thrust_max_N = 0.0;                                     ///< highest collective (N): the yaw-balanced limit
+  double thrust_max_N = 0.0;                                     ///< highest collective (N): the mixer's thrust limit with zero torques
   Eigen::Vector3d torque_max_N_m = Eigen::Vector3d::Zero();      ///< mixer's largest torque per axis at hover (N m)
   double inner_hz = 0.0;                                         ///< inner-loop rate (Hz)
   double position_hz = 0.0;                                      ///< position-loop rate (Hz)

@@ -52,7 +52,7 @@ enum class AttitudeMapping { kShared, kAuthors };
 struct ControllerModel {
   double mass_kg = 0.0;                  ///< assumed mass (kg)
   double k_f_scale = 1.0;                ///< assumed K_F = scale * nominal K_F (-)
-  double lower_efficiency = 1.0;         ///< assumed eta of the bottom rotors (-)
+  std::optional<double> lower_efficiency;  ///< assumed eta of the lower rotors of coaxial pairs (-); absent: no coaxial pairs
   std::optional<double> hover_thrust_N;  ///< hover-thrust estimate (N); absent: mass * g
   AttitudeMapping mapping = AttitudeMapping::kShared;
   // The authors' mapping
@@ -80,7 +80,7 @@ SetpointOptions loadSetpointOptions(ConfigMap& block, const SetpointOptions& fal
 ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base);
 
 /// The vehicle the controller's mixer and context are built from: the nominal one with the
-/// model's mass, K_F and eta (everything else as written).
+/// model's mass, every rotor's K_F scaled, and the lower rotors' eta (everything else as written).
 VehicleParams modelVehicle(const VehicleParams& nominal, const ControllerModel& model);
 
 /// The authors' mapping: a_des (m/s^2) and yaw -> attitude and thrust (see the file comment),

@@ -1,7 +1,8 @@
 // Open-loop rotor commands played from a CSV file, for validating the truth model against flight
 // logs or another simulator.
 //
-// File format: a header line, then rows `t, Omega_1, ..., Omega_6` (s, rad/s) with strictly
+// File format: a header line of 1 + N columns, then rows `t, Omega_1, ..., Omega_N` (s, rad/s;
+// N the vehicle's rotor count, checked when a run starts) with strictly
 // increasing t starting at or before 0. The command at time t is the row with the largest
 // t_row <= t (zero-order hold, as the inner loop's commands are held).
 #pragma once
@@ -24,6 +25,8 @@ class RotorCommandSchedule final {
   /// Held command at t (s); before the first row, the first row.
   const RotorArray& at(double t_s) const;
   double endTime_s() const { return t_.back(); }
+  /// Rotors per row (N).
+  int rotorCount() const { return static_cast<int>(omega_.front().size()); }
 
  private:
   std::vector<double> t_;

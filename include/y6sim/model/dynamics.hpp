@@ -1,14 +1,16 @@
-// Truth model of the Y6: the 19-state Newton-Euler right-hand side as a pure function.
+// Truth model of a multirotor: the (13 + N)-state Newton-Euler right-hand side as a pure function.
 //
-// State x (19): p_W (3, m), v_W (3, m/s), q_WB (4, Hamilton, w first), omega_B (3, rad/s),
-// rotor speeds Omega_1..6 (6, rad/s). Inputs: commanded rotor speeds (rad/s, held between
-// inner-loop ticks) and the wind velocity wind_W (m/s). The model (docs/models.md, "Equations"):
-//   m dv_W/dt = R_WB (T z_B) - m g z_W + F_drag_W            (paper eq. 4-5, written in W)
+// State x (13 + N): p_W (3, m), v_W (3, m/s), q_WB (4, Hamilton, w first), omega_B (3, rad/s),
+// rotor speeds Omega_1..N (N, rad/s; the Y6 has N = 6). Inputs: commanded rotor speeds (rad/s,
+// held between inner-loop ticks) and the wind velocity wind_W (m/s). The model (docs/models.md,
+// "Equations"):
+//   m dv_W/dt = R_WB F_B - m g z_W + F_drag_W                (paper eq. 4-5, written in W)
 //   I domega_B/dt = tau_B - omega_B x I omega_B               (Euler's equation)
 //   dq/dt = 0.5 q * (0, omega_B)
 //   dOmega_i/dt = (clamp(Omega_cmd_i) - Omega_i) / tau_up|down  (first-order motor lag)
-// with F_i = eta_i K_F Omega_i^2, tau_i = s_i eta_i K_tau Omega_i^2 (eq. 6) summed into T and
-// tau_B as in eq. (1)-(2), rotor drag -lambda (sum Omega_i) v_rel_perp and body drag
+// with F_i = eta_i K_F,i Omega_i^2 along the rotor axis a_i and a reaction torque
+// s_i eta_i K_tau,i Omega_i^2 along a_i (eq. 6), summed into F_B = sum F_i a_i (T z_B for
+// upright rotors) and tau_B = sum r_i x F_i a_i + reaction (eq. 1-2 for the Y6), rotor drag -lambda (sum Omega_i) v_rel_perp and body drag
 // -0.5 rho C_d A |v_rel| v_rel, v_rel = v_W - wind_W. Rotor gyroscopic and inflow effects are
 // not modelled (docs/models.md).
 #pragma once
@@ -20,38 +22,44 @@
 
 namespace y6sim {
 
-/// Offsets of the state components in the flat 19-vector.
+/// Offsets of the state components in the flat (13 + N)-vector.
 namespace sx {
 constexpr int kP = 0;       ///< p_W (m)
 constexpr int kV = 3;       ///< v_W (m/s)
 constexpr int kQ = 6;       ///< q_WB (w, x, y, z)
 constexpr int kOmega = 10;  ///< omega_B (rad/s)
-constexpr int kRotor = 13;  ///< Omega_1..6 (rad/s)
-constexpr int kSize = 19;
+constexpr int kRotor = 13;  ///< Omega_1..N (rad/s)
 constexpr int kRigidSize = 13;  ///< the rigid-body prefix p, v, q, omega (the rotors follow it)
+constexpr int kMaxSize = kRigidSize + kMaxRotors;
+/// Size of the state of a vehicle with `rotors` rotors.
+constexpr int size(int rotors) { return kRigidSize + rotors; }
 }  // namespace sx
 
-using StateVector = Eigen::Matrix<double, sx::kSize, 1>;
+/// The state; its size is 13 + N (fixed capacity, no heap).
+using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, sx::kMaxSize, 1>;
 
 /// Gain k (1/s) of the quaternion norm-restoring term -k (|q|^2 - 1) q in dq/dt. The unit
 /// sphere then attracts at rate 2k; 10/s keeps the norm within ~1e-10 of 1 at tight tolerances
 /// while staying far from stiff at the integrator's millisecond steps.
 constexpr double kQuaternionNormGain = 10.0;
 
-/// Collective thrust along z_B (N) and body torque (N m).
+/// Collective thrust along z_B (N), body torque (N m) and the rotors' force across z_B (N, zero
+/// unless rotors are tilted: the allocation does not control it).
 struct Wrench {
   double thrust_N = 0.0;
   Eigen::Vector3d torque_B = Eigen::Vector3d::Zero();
+  Eigen::Vector2d force_xy_B = Eigen::Vector2d::Zero();
 };
 
-/// Eq. (1)-(2) for per-rotor thrusts F_i (N): T = sum F_i, tau_x = sum y_i F_i,
-/// tau_y = -sum x_i F_i, tau_z = (K_tau / K_F) sum s_i F_i.
+/// Eq. (1)-(2) for per-rotor thrusts F_i (N): F_B = sum F_i a_i, tau_B = sum r_i x F_i a_i +
+/// s_i (K_tau,i / K_F,i) F_i a_i. Upright rotors (a_i = z_B): T = sum F_i, tau_x = sum y_i F_i,
+/// tau_y = -sum x_i F_i, tau_z = sum s_i (K_tau,i / K_F,i) F_i.
 Wrench wrenchFromRotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& force_N);
 
 /// Per-rotor thrusts F_i = eta_i K_F Omega_i^2 (N).
 RotorArray rotorForces(const VehicleParams& p, const RotorGeometry& g, const RotorArray& omega_rad_s);
 
-/// dx/dt of the truth model. `x` and `xdot` point to 19 doubles. The quaternion need not be
+/// dx/dt of the truth model. `x` and `xdot` point to 13 + N doubles. The quaternion need not be
 /// exactly unit: the rotation is taken from q / |q|.
 void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                      const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot);
@@ -70,7 +78,7 @@ void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const d
 class RotorLag final {
  public:
   /// Starts the interval with speeds `omega0_rad_s` and the held command `omega_cmd_rad_s`.
-  RotorLag(const VehicleParams& p, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s);
+  RotorLag(const RotorGeometry& g, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s);
   /// Rotor speeds a time `elapsed_s` >= 0 after the start of the interval (rad/s).
   RotorArray speedsAfter(double elapsed_s) const;
 
@@ -78,8 +86,10 @@ class RotorLag final {
   RotorArray target_rad_s_;          ///< clamped command (rad/s)
   RotorArray offset_rad_s_;          ///< Omega_i(t0) - target_i (rad/s)
   RotorArray spinning_up_;           ///< 1 where the rotor spins up (tau_up), 0 where it slows (tau_down)
-  double inv_tau_up_ = 0.0;          ///< 1 / tau_up (1/s)
-  double inv_tau_down_ = 0.0;        ///< 1 / tau_down (1/s)
+  RotorArray inv_tau_;               ///< 1 / the time constant of each rotor over the interval (1/s)
+  bool uniform_ = true;              ///< one tau_up and one tau_down for all: two exponentials per call
+  double inv_tau_up_ = 0.0;          ///< uniform: 1 / tau_up (1/s)
+  double inv_tau_down_ = 0.0;        ///< uniform: 1 / tau_down (1/s)
 };
 
 /// Aerodynamic drag force in W (N) for air-relative velocity v_rel_W, body axis z_B (unit, in W)

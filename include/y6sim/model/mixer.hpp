@@ -1,17 +1,18 @@
-// Control allocation (mixer) of the Y6: [T, tau_x, tau_y, tau_z] -> six rotor speed commands.
+// Control allocation (mixer) of any rotor table: [T, tau_x, tau_y, tau_z] -> N rotor speed commands.
 //
-// The three arm forces F_A, F_B, F_C (top + bottom) follow uniquely from thrust, roll and pitch
-// torque (eq. 1-2); the yaw torque is a top-bottom thrust difference d per arm, shared equally by
-// the three arms (the minimum-norm split): tau_z = (K_tau / K_F) * 3 d. Then per arm
-// F_top = (F + d) / 2, F_bot = (F - d) / 2 and Omega_i = sqrt(F_i / (eta_i K_F)).
+// Built from the table (docs/models.md, "Mixer"): the effectiveness matrix B (model/vehicle.hpp)
+// maps rotor thrusts F (N) to [force along z_B, tau_B]; its pseudo-inverse P = B^T (B B^T)^-1
+// gives the minimum-norm thrusts of a wrench, F = P w, and Omega_i = sqrt(F_i / (eta_i K_F,i)).
+// The same code serves every airframe; for the Y6 it is the arm-force split of the paper's eq.
+// (1)-(2) with the yaw torque as an equal upper-lower difference on every arm.
 //
-// Saturation priority: roll/pitch first, then thrust, then yaw. (1) If the roll/pitch spread
-// of the arm forces does not fit in the yaw-balanced arm range [2 K_F Omega_min^2,
-// 2 eta K_F Omega_max^2], the roll/pitch torque is scaled down (direction kept); (2) the
-// collective is shifted so every arm fits (thrust is what gives); (3) the yaw difference is
-// clipped to what every arm can still carry. `maxTorque()` gives, per axis, the largest torque
-// about that axis alone at hover thrust with the arms inside those limits: the rate loop's
-// normalised output 1.0 maps to it.
+// Saturation priority, within each rotor's thrust range [eta K_F Omega_min^2, eta K_F Omega_max^2]:
+// roll/pitch first, then thrust, then yaw (yaw is given up first). (1) The roll/pitch part
+// P (0, tau_x, tau_y, 0) is scaled down (direction kept) to the largest fraction for which some
+// collective fits every rotor; (2) the collective is shifted to the nearest one that fits (thrust
+// gives way); (3) the yaw torque is clipped to what every rotor can still carry. `maxTorque()`
+// gives, per axis, the largest torque about that axis alone at hover thrust in both directions:
+// the rate loop's normalised output 1.0 maps to it.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,16 +23,18 @@
 namespace y6sim {
 
 struct MixerOutput {
-  RotorArray omega_cmd_rad_s = RotorArray::Zero();  ///< rotor speed commands (rad/s)
-  Wrench achieved;                                   ///< wrench the commands produce at steady state
-  bool roll_pitch_saturated = false;                 ///< roll/pitch torque had to be scaled down
-  bool thrust_saturated = false;                     ///< collective was shifted to fit
-  bool yaw_saturated = false;                        ///< yaw torque was clipped
+  RotorArray omega_cmd_rad_s;          ///< rotor speed commands (rad/s)
+  Wrench achieved;                     ///< wrench the commands produce at steady state
+  bool roll_pitch_saturated = false;   ///< roll/pitch torque had to be scaled down
+  bool thrust_saturated = false;       ///< collective was shifted to fit
+  bool yaw_saturated = false;          ///< yaw torque was clipped
   bool saturated() const { return roll_pitch_saturated || thrust_saturated || yaw_saturated; }
 };
 
 class Mixer final {
  public:
+  /// Throws std::invalid_argument when the table cannot control thrust and the three torques
+  /// (the loader refuses such a table first, with a located message).
   explicit Mixer(const VehicleParams& params);
 
   /// Allocates a desired wrench to rotor speed commands with the documented priority.
@@ -42,23 +45,27 @@ class Mixer final {
 
   /// Largest torque (N m) about each body axis alone at hover thrust (see file comment).
   const Eigen::Vector3d& maxTorque() const { return max_torque_B_; }
+  /// Largest collective thrust with zero torques (N): every rotor within its range.
+  double thrustLimit() const { return thrust_limit_N_; }
 
   const VehicleParams& params() const { return params_; }
   const RotorGeometry& geometry() const { return geometry_; }
+  const EffectivenessMatrix& effectiveness() const { return B_; }
+  const AllocationMatrix& allocation() const { return P_; }
 
  private:
-  /// Arm-force deltas (N) of arms A, B, C for roll and pitch torque (N m), zero collective.
-  Eigen::Vector3d armDeltas(double tau_x, double tau_y) const;
-  /// Interval of yaw difference d (N) an arm with total force F (N) can carry.
-  void yawInterval(double arm_force, double& lo, double& hi) const;
+  /// The interval [lo, hi] of s for which every rotor thrust base + s dir stays within its range
+  /// (lo > hi when none does).
+  void interval(const RotorArray& base, const RotorArray& dir, double& lo, double& hi) const;
 
   VehicleParams params_;
   RotorGeometry geometry_;
-  double torque_per_thrust_m_;   ///< K_tau / K_F (m)
-  double top_min_N_, top_max_N_;  ///< single top-rotor thrust limits (N)
-  double bot_min_N_, bot_max_N_;  ///< single bottom-rotor thrust limits (N)
-  double arm_min_N_, arm_max_N_;  ///< yaw-balanced arm force limits (N)
+  EffectivenessMatrix B_;       ///< see vehicle.hpp
+  AllocationMatrix P_;          ///< pseudo-inverse of B_
+  RotorArray thrust_min_N_;     ///< each rotor's least thrust eta K_F Omega_min^2 (N)
+  RotorArray thrust_max_N_;     ///< each rotor's largest thrust eta K_F Omega_max^2 (N)
   Eigen::Vector3d max_torque_B_;  ///< see maxTorque() (N m)
+  double thrust_limit_N_ = 0.0;   ///< see thrustLimit() (N)
 };
 
 }  // namespace y6sim

@@ -1,9 +1,9 @@
 // The truth model advanced over zero-order-hold intervals (docs/models.md, "Integration").
 //
-// `TruthPropagator` owns the 19-state truth x (layout of dynamics.hpp) and advances it from one
+// `TruthPropagator` owns the (13 + N)-state truth x (layout of dynamics.hpp) and advances it from one
 // inner-loop tick to the next with the rotor commands held and the wind linear in time over the
 // interval (`WindRamp`, continuous across ticks when each ramp starts where the last one ended).
-// The six rotor speeds follow the motor lag in closed form (`RotorLag`, exact), so the
+// The N rotor speeds follow the motor lag in closed form (`RotorLag`, exact), so the
 // integrator only carries the 13-state rigid body p, v, q, omega. Its right-hand side is then
 // continuous in t at every tick: the command enters through the rotor speeds, which are
 // continuous, and only their time derivative jumps. That lets the integrator continue across

@@ -4,6 +4,8 @@
 // out of default controller lists and of the tests that fly a reference. Available only in a
 // scenario with an `open_loop: {commands_csv: FILE}` block (the path relative to that file).
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/open_loop.hpp"
@@ -34,7 +36,15 @@ const ControllerSpec& open_loop();
 ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedule> schedule) {
   const ControllerSpec& spec = registered::open_loop();
   return ControllerDefinition{spec.name, spec.level, spec.rate,
-                              [schedule](const ControllerContext&) { return std::make_unique<OpenLoop>(schedule); },
+                              [schedule](const ControllerContext& ctx) {
+                                if (schedule->rotorCount() != ctx.rotor_count) {
+                                  throw std::runtime_error("open_loop: the commands file has " +
+                                                           std::to_string(schedule->rotorCount()) +
+                                                           " rotor columns for a vehicle of " +
+                                                           std::to_string(ctx.rotor_count) + " rotors");
+                                }
+                                return std::make_unique<OpenLoop>(schedule);
+                              },
                               {}, SetpointOptions{}, std::nullopt};
 }
 

@@ -4,12 +4,13 @@
 vehicle:
   mass_kg: 2.2
   inertia_kg_m2: [0.018, 0.025, 0.033]   # principal moments Ixx, Iyy, Izz
-  arm_length_m: 0.28                     # l: centre to rotor axis
   gravity_m_s2: 9.80665
   k_f: 8.54858e-6                        # K_F, N/(rad/s)^2
   k_tau: 1.367773e-7                     # K_tau = 0.016 K_F, N m/(rad/s)^2
-  coaxial:
-    lower_efficiency: 0.75               # eta of bottom rotors (published losses 25-35 %)
+  airframe:
+    preset: y6
+    arm_length_m: 0.28                   # l: centre to rotor axis
+    lower_efficiency: 0.75               # eta of the lower rotors (published losses 25-35 %)
   motor:
     tau_up_s: 0.0125                     # first-order lag spinning up
     tau_down_s: 0.025                    # first-order lag spinning down
