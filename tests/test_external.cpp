@@ -3,6 +3,8 @@
 // blocks, process reuse without zombies, and batches byte-identical for any worker count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <sys/wait.h>
 
 #include <cerrno>
@@ -93,6 +95,44 @@ TEST(ExternalProcess, PythonPdFliesTheCircleAsTheBuiltInPd) {
   const Scenario with_integral = loadScenario(kCircle, {}, {kPythonPd});
   const RunRecord pid = runAndMeasure(with_integral, "pid_pos", 1);
   EXPECT_GT(std::abs(pid.metrics.front().m.rmse_m - python.metrics.front().m.rmse_m), 1e-4);
+}
+
+// Protocol 2 carries any rotor table: the Python PD flies a quad X as pid_pos without its
+// integral does (same tolerance as above).
+TEST(ExternalProcess, PythonPdFliesAQuadXAsTheBuiltInPd) {
+  const Scenario sc = loadScenario(
+      kCircle, {{"pid_pos.ki_xy", "0"}, {"pid_pos.ki_z", "0"}, {"vehicle.airframe.preset", "quad_x"}}, {kPythonPd});
+  const RunRecord builtin = runAndMeasure(sc, "pid_pos", 1);
+  ASSERT_EQ(builtin.status, RunStatus::kCompleted) << builtin.message;
+  expectSameFlight(runAndMeasure(sc, "python_pd", 1), builtin, 1e-9);
+}
+
+// The inputs INDI-style controllers need, on every frame of the quad X and the octo X: the
+// rotor count, the rotor table, the measured rotor speeds and the accelerometer
+// (tests/data/controllers/indi_inputs.py checks them and fails the run otherwise).
+TEST(ExternalProcess, RotorSpeedsLevelSeesTheRotorCountSpeedsAndSpecificForce) {
+  for (const auto& [preset, rotors] : {std::pair<std::string, int>{"quad_x", 4}, {"octo_x", 8}}) {
+    const std::string block = "indi:\n  process: [/usr/bin/python3, " +
+                              test::sourcePath("tests/data/controllers/indi_inputs.py") +
+                              "]\n  level: rotor_speeds\n  rate: inner\n  config: {expect_rotors: " +
+                              std::to_string(rotors) + "}\n";
+    const Scenario sc = shortCircle({writeFragment("indi_" + preset + ".yaml", block)}, 2.0,
+                                    {{"vehicle.airframe.preset", preset}, {"metrics.start_s", "0"}});
+    RunResult result;
+    const RunRecord r = runAndMeasure(sc, "indi", 1, &result, true);
+    ASSERT_EQ(r.status, RunStatus::kCompleted) << preset << ": " << r.message;
+    // The logged accelerometer z is about g throughout the short hover, the rotor count N.
+    const auto& cols = result.series.columns;
+    const std::size_t f_z = std::find(cols.begin(), cols.end(), "f_z") - cols.begin();
+    const std::size_t n = std::find(cols.begin(), cols.end(), "rotors") - cols.begin();
+    ASSERT_LT(f_z, cols.size());
+    ASSERT_LT(n, cols.size());
+    EXPECT_EQ(std::count_if(cols.begin(), cols.end(), [](const std::string& c) { return c.rfind("rotor_", 0) == 0; }), rotors);
+    for (const auto& row : result.series.rows) {
+      EXPECT_NEAR(row[f_z], 9.80665, 1.0) << preset;
+      EXPECT_EQ(row[n], rotors) << preset;
+    }
+  }
 }
 
 // JSON lines carry 17 significant digits each way (Python's repr is the shortest round trip),
@@ -201,6 +241,18 @@ TEST(ExternalPlugin, FliesTheCircleAsTheBuiltInPd) {
   expectSameFlight(runAndMeasure(sc, "plugin_pd", 1), runAndMeasure(sc, "my_pd", 1), 1e-9);
 }
 
+TEST(ExternalPlugin, FliesAQuadXAsTheBuiltInPd) {
+  // ABI 2 describes any rotor table: the same PD flies a quad X in and out of the plugin.
+  Scenario sc = loadScenario(kCircle, {{"vehicle.airframe.preset", "quad_x"}},
+                             {writeFragment("plugin_quad.yaml", faultPlugin("plugin_pd", "none", 0))});
+  ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
+  const ControllerSpec& spec = registered::my_pd();
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt});
+  const RunRecord builtin = runAndMeasure(sc, "my_pd", 1);
+  ASSERT_EQ(builtin.status, RunStatus::kCompleted) << builtin.message;
+  expectSameFlight(runAndMeasure(sc, "plugin_pd", 1), builtin, 1e-9);
+}
+
 TEST(InTree, ExampleControllerFliesTheCircle) {
   Scenario sc = loadScenario(kCircle);
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
@@ -252,7 +304,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadBlockCase{"missing_library", "mine:\n  plugin: libnothere.so\n  level: acceleration\n",
                      "2:11: mine.plugin: library not found, got '"},
         BadBlockCase{"old_abi", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI_PLUGIN + "\n  level: acceleration\n",
-                     "mine.plugin: ABI version 2, this y6sim supports 1"},
+                     "mine.plugin: ABI version 1, this y6sim supports 2"},
         BadBlockCase{"builtin_name", "pid_pos:\n  process: [/usr/bin/python3]\n  level: acceleration\n",
                      "2:3: pid_pos.process: unknown key"},
         BadBlockCase{"unknown_key", "mine:\n  process: [/usr/bin/python3]\n  level: acceleration\n  rates: inner\n",

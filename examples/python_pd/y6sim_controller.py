@@ -18,24 +18,29 @@ import socket
 import struct
 import sys
 
-PROTOCOL = 1
+PROTOCOL = 2
 
-# The tick request's values, in order (25 float64).
+# The tick request's values, in order (28 + N float64, N the vehicle's rotors: the init's
+# vehicle.rotor_count); rotor_speeds_rad_s takes the rest.
 TICK_FIELDS = ("t_s", "dt_s", "p_W", "v_W", "q_WB", "omega_B", "p_ref_W", "v_ref_W", "a_ref_W",
-               "yaw_ref_rad")
-_SIZES = {"p_W": 3, "v_W": 3, "q_WB": 4, "omega_B": 3, "p_ref_W": 3, "v_ref_W": 3, "a_ref_W": 3}
-_TICK = struct.Struct("<25d")
+               "yaw_ref_rad", "specific_force_B", "rotor_speeds_rad_s")
+_SIZES = {"p_W": 3, "v_W": 3, "q_WB": 4, "omega_B": 3, "p_ref_W": 3, "v_ref_W": 3, "a_ref_W": 3,
+          "specific_force_B": 3}
 
 
 class Tick:
     """One controller input: t_s, dt_s, p_W, v_W, q_WB (w, x, y, z), omega_B, p_ref_W, v_ref_W,
-    a_ref_W (tuples) and yaw_ref_rad (SI units, world frame ENU)."""
+    a_ref_W (tuples), yaw_ref_rad, specific_force_B (the accelerometer, body frame FLU, m/s^2)
+    and rotor_speeds_rad_s (N values) (SI units, world frame ENU)."""
 
     __slots__ = TICK_FIELDS
 
     def __init__(self, values):
         k = 0
         for name in TICK_FIELDS:
+            if name == "rotor_speeds_rad_s":
+                setattr(self, name, tuple(values[k:]))
+                break
             n = _SIZES.get(name, 1)
             setattr(self, name, values[k] if n == 1 else tuple(values[k:k + n]))
             k += n
@@ -55,7 +60,7 @@ class _Channel:
         return data
 
     def receive(self):
-        """('init', dict) or ('tick', list of 25 floats); EOFError when y6sim closed the channel."""
+        """('init', dict) or ('tick', list of 28 + N floats); EOFError when y6sim closed the channel."""
         if self.json:
             line = self.reader.readline()
             if not line:
@@ -66,7 +71,7 @@ class _Channel:
         body = self._exact(length)
         kind, body = body[:1], body[1:]
         if kind == b"T":
-            return "tick", _TICK.unpack(body)
+            return "tick", struct.unpack("<%dd" % (len(body) // 8), body)
         return "init", json.loads(body.decode("utf-8"))
 
     def send_json(self, obj):

@@ -104,21 +104,6 @@ class PluginLibrary {
 
 }  // namespace
 
-void requireSixRotorAirframe(const ControllerContext& ctx, const std::string& controller) {
-  const RotorGeometry& g = ctx.geometry;
-  bool ok = g.count == Y6SIM_PLUGIN_ROTORS && g.upright;
-  for (int r = 0; ok && r < g.count; ++r) {
-    ok = g.k_f[r] == g.k_f[0] && g.torque_per_thrust_m[r] == g.torque_per_thrust_m[0];
-  }
-  if (ok) return;
-  throw std::runtime_error("external controller '" + controller + "': plugin ABI " +
-                           std::to_string(Y6SIM_PLUGIN_ABI_VERSION) + " and process protocol " +
-                           std::to_string(kExternalProtocolVersion) +
-                           " describe a vehicle of 6 upright rotors with one K_F and one K_tau; this vehicle has " +
-                           std::to_string(g.count) + (g.upright ? " upright" : "") +
-                           " rotors (docs/external_controllers.md, \"Airframes\")");
-}
-
 namespace {
 
 y6sim_plugin_context pluginContext(const ControllerContext& ctx, ControlLevel level) {
@@ -130,17 +115,23 @@ y6sim_plugin_context pluginContext(const ControllerContext& ctx, ControlLevel le
     c.inertia_kg_m2[i] = ctx.inertia_kg_m2[i];
     c.torque_max_N_m[i] = ctx.torque_max_N_m[i];
   }
-  c.k_f = ctx.geometry.k_f[0];
-  c.k_tau = ctx.geometry.k_f[0] * ctx.geometry.torque_per_thrust_m[0];
   c.thrust_min_N = ctx.thrust_min_N;
   c.thrust_max_N = ctx.thrust_max_N;
   c.inner_hz = ctx.inner_hz;
   c.position_hz = ctx.position_hz;
-  for (int r = 0; r < Y6SIM_PLUGIN_ROTORS; ++r) {
-    c.rotor_position_B_m[r][0] = ctx.geometry.position_B(0, r);
-    c.rotor_position_B_m[r][1] = ctx.geometry.position_B(1, r);
-    c.rotor_spin[r] = ctx.geometry.spin[r];
-    c.rotor_efficiency[r] = ctx.geometry.efficiency[r];
+  const RotorGeometry& g = ctx.geometry;
+  c.rotor_count = g.count;
+  for (int r = 0; r < g.count; ++r) {
+    for (int k = 0; k < 3; ++k) {
+      c.rotor_position_B_m[r][k] = g.position_B(k, r);
+      c.rotor_axis_B[r][k] = g.axis_B(k, r);
+    }
+    c.rotor_spin[r] = g.spin[r];
+    c.rotor_efficiency[r] = g.efficiency[r];
+    c.rotor_k_f[r] = g.k_f[r];
+    c.rotor_k_tau[r] = g.k_f[r] * g.torque_per_thrust_m[r];
+    c.rotor_omega_min_rad_s[r] = g.omega_min_rad_s[r];
+    c.rotor_omega_max_rad_s[r] = g.omega_max_rad_s[r];
   }
   c.seed = ctx.seed;
   c.scenario = ctx.scenario.c_str();
@@ -153,7 +144,7 @@ class PluginController final : public Controller {
  public:
   PluginController(std::shared_ptr<const PluginLibrary> lib, const ExternalControllerSpec& spec,
                    const ControllerContext& ctx)
-      : lib_(std::move(lib)), api_(lib_->api()), name_(spec.name), level_(spec.level) {
+      : lib_(std::move(lib)), api_(lib_->api()), name_(spec.name), level_(spec.level), rotors_(ctx.rotor_count) {
     limits_.tilt_max_rad = spec.tilt_max_deg * kDegToRad;
     const y6sim_plugin_context c = pluginContext(ctx, spec.level);
     char error[512] = {0};
@@ -196,8 +187,8 @@ class PluginController final : public Controller {
     }
     out.q_sp_WB = Eigen::Quaterniond(out_c_.q_sp_WB[0], out_c_.q_sp_WB[1], out_c_.q_sp_WB[2], out_c_.q_sp_WB[3]);
     out.thrust_N = out_c_.thrust_N;
-    out.omega_cmd_rad_s.resize(Y6SIM_PLUGIN_ROTORS);
-    for (int r = 0; r < Y6SIM_PLUGIN_ROTORS; ++r) out.omega_cmd_rad_s[r] = out_c_.omega_cmd_rad_s[r];
+    out.omega_cmd_rad_s.resize(rotors_);
+    for (int r = 0; r < rotors_; ++r) out.omega_cmd_rad_s[r] = out_c_.omega_cmd_rad_s[r];
     return out;
   }
   AttitudeMappingLimits mappingLimits() const override { return limits_; }
@@ -227,6 +218,9 @@ class PluginController final : public Controller {
     c.q_WB[2] = in.q_WB.y();
     c.q_WB[3] = in.q_WB.z();
     c.yaw_ref_rad = in.yaw_ref_rad;
+    for (int i = 0; i < 3; ++i) c.specific_force_B[i] = in.specific_force_B[i];
+    c.rotor_count = rotors_;
+    for (int r = 0; r < rotors_ && r < in.rotor_speeds_rad_s.size(); ++r) c.rotor_speeds_rad_s[r] = in.rotor_speeds_rad_s[r];
     out_c_.struct_version = Y6SIM_PLUGIN_OUTPUT_VERSION;
     const y6sim_status st = api_.update(instance_, &c, &out_c_);
     if (st != Y6SIM_OK) {
@@ -251,7 +245,7 @@ class PluginController final : public Controller {
       case ControlLevel::kThrustTorques:
         if (!allFinite(out_c_.torque_B, 3)) return "torque_B";
         return std::isfinite(out_c_.thrust_N) ? nullptr : "thrust_N";
-      case ControlLevel::kRotorSpeeds: return allFinite(out_c_.omega_cmd_rad_s, Y6SIM_PLUGIN_ROTORS) ? nullptr : "omega_cmd_rad_s";
+      case ControlLevel::kRotorSpeeds: return allFinite(out_c_.omega_cmd_rad_s, rotors_) ? nullptr : "omega_cmd_rad_s";
     }
     return nullptr;
   }
@@ -264,6 +258,7 @@ class PluginController final : public Controller {
   const y6sim_plugin_api& api_;
   std::string name_;
   ControlLevel level_;
+  int rotors_ = 0;  ///< the vehicle's rotor count N
   AttitudeMappingLimits limits_;
   void* instance_ = nullptr;
   y6sim_plugin_output out_c_{};
@@ -363,10 +358,7 @@ std::string internalNamesProblem(const std::vector<std::string>& names) {
 
 ControllerFactory makePluginFactory(const ExternalControllerSpec& spec) {
   auto lib = std::make_shared<const PluginLibrary>(spec.plugin_path);
-  return [lib, spec](const ControllerContext& ctx) {
-    requireSixRotorAirframe(ctx, spec.name);
-    return std::make_unique<PluginController>(lib, spec, ctx);
-  };
+  return [lib, spec](const ControllerContext& ctx) { return std::make_unique<PluginController>(lib, spec, ctx); };
 }
 
 std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root) {

@@ -35,29 +35,27 @@ extern char** environ;
 namespace y6sim {
 namespace {
 
-/// Rotors in protocol 1's messages (requireSixRotorAirframe holds every vehicle it flies to this).
-constexpr int kProtocolRotors = 6;
-
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the binary framing is little-endian");
 
 constexpr int kChildFd = 3;                    ///< the channel's descriptor in the process
 constexpr std::uint32_t kMaxMessageBytes = 1u << 20;  ///< a longer reply is garbage
 
 /// Number of output values of a level in a tick reply (before the internal signals).
-int outputCount(ControlLevel level) {
+int outputCount(ControlLevel level, int rotors) {
   switch (level) {
     case ControlLevel::kAcceleration: return 3;    // a_des_W
     case ControlLevel::kAttitudeThrust: return 5;  // q_sp_WB (w, x, y, z), thrust_N
     case ControlLevel::kRatesThrust: return 4;     // rate_sp_B, thrust_N
     case ControlLevel::kThrustTorques: return 4;   // thrust_N, torque_B
-    case ControlLevel::kRotorSpeeds: return kProtocolRotors;
+    case ControlLevel::kRotorSpeeds: return rotors;  // omega_cmd, one per rotor
   }
   return 0;
 }
 
-/// The tick request's values, in protocol order (docs/external_controllers.md, "tick").
-constexpr int kTickValues = 25;
-void packTick(const ControllerInput& in, double dt, double* x) {
+/// The tick request's values, in protocol order (docs/external_controllers.md, "tick"): 28 + N.
+constexpr int kTickFixedValues = 28;
+constexpr int kTickMaxValues = kTickFixedValues + kMaxRotors;
+int packTick(const ControllerInput& in, double dt, double* x) {
   int k = 0;
   x[k++] = in.t_s;
   x[k++] = dt;
@@ -72,6 +70,9 @@ void packTick(const ControllerInput& in, double dt, double* x) {
   for (int i = 0; i < 3; ++i) x[k++] = in.v_ref_W[i];
   for (int i = 0; i < 3; ++i) x[k++] = in.a_ref_W[i];
   x[k++] = in.yaw_ref_rad;
+  for (int i = 0; i < 3; ++i) x[k++] = in.specific_force_B[i];
+  for (int i = 0; i < in.rotor_speeds_rad_s.size(); ++i) x[k++] = in.rotor_speeds_rad_s[i];
+  return k;
 }
 
 /// Thrown inside this file only, caught by ProcessController (never leaves a Controller call).
@@ -283,22 +284,26 @@ class ProcessPool {
 nlohmann::json contextJson(const ControllerContext& ctx) {
   auto v3 = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   nlohmann::json rotors = nlohmann::json::array();
-  for (int r = 0; r < kProtocolRotors; ++r) {
-    rotors.push_back({{"x_m", ctx.geometry.position_B(0, r)},
-                      {"y_m", ctx.geometry.position_B(1, r)},
-                      {"spin", ctx.geometry.spin[r]},
-                      {"efficiency", ctx.geometry.efficiency[r]}});
+  const RotorGeometry& g = ctx.geometry;
+  for (int r = 0; r < g.count; ++r) {
+    rotors.push_back({{"position_m", v3(g.position_B.col(r))},
+                      {"axis", v3(g.axis_B.col(r))},
+                      {"spin", g.spin[r]},
+                      {"efficiency", g.efficiency[r]},
+                      {"k_f", g.k_f[r]},
+                      {"k_tau", g.k_f[r] * g.torque_per_thrust_m[r]},
+                      {"omega_min_rad_s", g.omega_min_rad_s[r]},
+                      {"omega_max_rad_s", g.omega_max_rad_s[r]}});
   }
   return {{"mass_kg", ctx.mass_kg},
           {"gravity_m_s2", ctx.gravity_m_s2},
           {"inertia_kg_m2", v3(ctx.inertia_kg_m2)},
-          {"k_f", ctx.geometry.k_f[0]},
-          {"k_tau", ctx.geometry.k_f[0] * ctx.geometry.torque_per_thrust_m[0]},
           {"thrust_min_N", ctx.thrust_min_N},
           {"thrust_max_N", ctx.thrust_max_N},
           {"torque_max_N_m", v3(ctx.torque_max_N_m)},
           {"inner_hz", ctx.inner_hz},
           {"position_hz", ctx.position_hz},
+          {"rotor_count", g.count},
           {"rotors", rotors}};
 }
 
@@ -306,7 +311,7 @@ nlohmann::json contextJson(const ControllerContext& ctx) {
 class ProcessController final : public Controller {
  public:
   ProcessController(std::shared_ptr<ProcessPool> pool, const ControllerContext& ctx)
-      : pool_(std::move(pool)), spec_(pool_->spec()), n_out_(outputCount(spec_.level)) {
+      : pool_(std::move(pool)), spec_(pool_->spec()), n_out_(outputCount(spec_.level, ctx.rotor_count)) {
     limits_.tilt_max_rad = spec_.tilt_max_deg * kDegToRad;
     try {
       proc_ = pool_->acquire();
@@ -381,13 +386,13 @@ class ProcessController final : public Controller {
 
  private:
   void exchange(const ControllerInput& in, double dt) {
-    double x[kTickValues];
-    packTick(in, dt, x);
+    double x[kTickMaxValues];
+    const int n_x = packTick(in, dt, x);
     const std::size_t n_reply = static_cast<std::size_t>(n_out_) + names_.size();
     reply_.assign(n_reply, 0.0);
     if (proc_->json()) {
       std::string line = "{\"type\":\"tick\",\"x\":[";
-      for (int i = 0; i < kTickValues; ++i) {
+      for (int i = 0; i < n_x; ++i) {
         if (i) line += ',';
         line += formatNumber(x[i], 17);
       }
@@ -405,7 +410,7 @@ class ProcessController final : public Controller {
         reply_[i] = j["u"][i].get<double>();
       }
     } else {
-      proc_->send('T', x, sizeof(x));
+      proc_->send('T', x, static_cast<std::size_t>(n_x) * sizeof(double));
       const auto [kind, body] = proc_->receive(spec_.timeout_s);
       if (kind == 'E') throw ChannelError{"the process reported: " + body};
       if (kind != 'U' || body.size() != n_reply * sizeof(double)) {
@@ -434,8 +439,8 @@ class ProcessController final : public Controller {
         out_.torque_B = Eigen::Vector3d(u[1], u[2], u[3]);
         break;
       case ControlLevel::kRotorSpeeds:
-        out_.omega_cmd_rad_s.resize(kProtocolRotors);
-        for (int r = 0; r < kProtocolRotors; ++r) out_.omega_cmd_rad_s[r] = u[r];
+        out_.omega_cmd_rad_s.resize(n_out_);
+        for (int r = 0; r < n_out_; ++r) out_.omega_cmd_rad_s[r] = u[r];
         break;
     }
     for (std::size_t i = 0; i < names_.size(); ++i) values_[i] = reply_[static_cast<std::size_t>(n_out_) + i];
@@ -461,10 +466,7 @@ class ProcessController final : public Controller {
 
 ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec) {
   auto pool = std::make_shared<ProcessPool>(spec);
-  return [pool](const ControllerContext& ctx) {
-    requireSixRotorAirframe(ctx, pool->spec().name);
-    return std::make_unique<ProcessController>(pool, ctx);
-  };
+  return [pool](const ControllerContext& ctx) { return std::make_unique<ProcessController>(pool, ctx); };
 }
 
 }  // namespace y6sim

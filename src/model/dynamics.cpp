@@ -5,6 +5,51 @@
 
 namespace y6sim {
 
+namespace {
+
+/// Thrust along z_B, torque and summed rotor speed of upright rotors at speeds `omega`; N rotors
+/// known at compile time for the common tables (4, 6, 8: the loop unrolls), else g.count.
+template <int N>
+void uprightWrench(const RotorGeometry& g, const double* omega, Wrench& w, double& speed_sum) {
+  const int n = N > 0 ? N : g.count;
+  double T = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double F = g.thrust_per_speed2[i] * (omega[i] * omega[i]);
+    T += F;
+    tx += g.position_B(1, i) * F;
+    ty -= g.position_B(0, i) * F;
+    tz += g.yaw_per_thrust_m[i] * F;
+    sum += omega[i];
+  }
+  w.thrust_N = T;
+  w.torque_B = Eigen::Vector3d(tx, ty, tz);
+  speed_sum = sum;
+}
+
+void rotorWrench(const RotorGeometry& g, const double* omega, Wrench& w, double& speed_sum) {
+  if (g.upright) {
+    switch (g.count) {
+      case 4: return uprightWrench<4>(g, omega, w, speed_sum);
+      case 6: return uprightWrench<6>(g, omega, w, speed_sum);
+      case 8: return uprightWrench<8>(g, omega, w, speed_sum);
+      default: return uprightWrench<0>(g, omega, w, speed_sum);
+    }
+  }
+  Eigen::Vector3d force_B = Eigen::Vector3d::Zero();
+  w.torque_B.setZero();
+  speed_sum = 0.0;
+  for (int i = 0; i < g.count; ++i) {
+    const Eigen::Vector3d f = g.thrust_per_speed2[i] * (omega[i] * omega[i]) * g.axis_B.col(i);
+    force_B += f;
+    w.torque_B += g.position_B.col(i).cross(f) + g.spin[i] * g.torque_per_thrust_m[i] * f;
+    speed_sum += omega[i];
+  }
+  w.thrust_N = force_B.z();
+  w.force_xy_B = force_B.head<2>();
+}
+
+}  // namespace
+
 Wrench wrenchFromRotorForces(const VehicleParams& /*p*/, const RotorGeometry& g, const RotorArray& force_N) {
   Wrench w;
   if (g.upright) {
@@ -13,7 +58,7 @@ Wrench wrenchFromRotorForces(const VehicleParams& /*p*/, const RotorGeometry& g,
       w.thrust_N += force_N[i];
       w.torque_B.x() += g.position_B(1, i) * force_N[i];
       w.torque_B.y() -= g.position_B(0, i) * force_N[i];
-      w.torque_B.z() += g.spin[i] * g.torque_per_thrust_m[i] * force_N[i];
+      w.torque_B.z() += g.yaw_per_thrust_m[i] * force_N[i];
     }
     return w;
   }
@@ -29,7 +74,7 @@ Wrench wrenchFromRotorForces(const VehicleParams& /*p*/, const RotorGeometry& g,
 }
 
 RotorArray rotorForces(const VehicleParams& /*p*/, const RotorGeometry& g, const RotorArray& omega_rad_s) {
-  return (g.k_f.array() * g.efficiency.array() * omega_rad_s.array().square()).matrix();
+  return (g.thrust_per_speed2.array() * omega_rad_s.array().square()).matrix();
 }
 
 Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
@@ -66,30 +111,58 @@ RotorLag::RotorLag(const RotorGeometry& g, const RotorArray& omega0_rad_s, const
 }
 
 RotorArray RotorLag::speedsAfter(double elapsed_s) const {
+  RotorArray out(target_rad_s_.size());
+  speedsAfter(elapsed_s, out.data());
+  return out;
+}
+
+namespace {
+
+/// RotorLag::speedsAfter with a uniform motor lag, N rotors known at compile time for the common
+/// tables (the loop unrolls), else `n`.
+template <int N>
+void uniformSpeeds(int n, double decay_up, double decay_down, const double* target, const double* offset,
+                   const double* spinning_up, double* out) {
+  const int count = N > 0 ? N : n;
+  for (int i = 0; i < count; ++i) {
+    const double decay = spinning_up[i] != 0.0 ? decay_up : decay_down;
+    out[i] = target[i] + offset[i] * decay;
+  }
+}
+
+}  // namespace
+
+void RotorLag::speedsAfter(double elapsed_s, double* out) const {
   const int n = static_cast<int>(target_rad_s_.size());
-  RotorArray out(n);
   if (uniform_) {
     // Two time constants only: two exponentials per call whatever the number of rotors.
     const double decay_up = std::exp(-elapsed_s * inv_tau_up_);
     const double decay_down = std::exp(-elapsed_s * inv_tau_down_);
-    for (int i = 0; i < n; ++i) {
-      const double decay = spinning_up_[i] != 0.0 ? decay_up : decay_down;
-      out[i] = target_rad_s_[i] + offset_rad_s_[i] * decay;
+    const double *t = target_rad_s_.data(), *o = offset_rad_s_.data(), *u = spinning_up_.data();
+    switch (n) {
+      case 4: return uniformSpeeds<4>(n, decay_up, decay_down, t, o, u, out);
+      case 6: return uniformSpeeds<6>(n, decay_up, decay_down, t, o, u, out);
+      case 8: return uniformSpeeds<8>(n, decay_up, decay_down, t, o, u, out);
+      default: return uniformSpeeds<0>(n, decay_up, decay_down, t, o, u, out);
     }
-    return out;
   }
   for (int i = 0; i < n; ++i) out[i] = target_rad_s_[i] + offset_rad_s_[i] * std::exp(-elapsed_s * inv_tau_[i]);
-  return out;
 }
 
 void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                          const RotorArray& omega, const Eigen::Vector3d& wind_W, double* xdot) {
+  rigidBodyDerivative(p, g, x, omega.data(), wind_W, xdot);
+}
+
+void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x, const double* omega,
+                         const Eigen::Vector3d& wind_W, double* xdot) {
   const double qw = x[sx::kQ], qx = x[sx::kQ + 1], qy = x[sx::kQ + 2], qz = x[sx::kQ + 3];
   const double wx = x[sx::kOmega], wy = x[sx::kOmega + 1], wz = x[sx::kOmega + 2];
 
   // Rotor forces and the wrench of eq. (1)-(2).
-  const RotorArray force = rotorForces(p, g, omega);
-  const Wrench w = wrenchFromRotorForces(p, g, force);
+  Wrench w;
+  double speed_sum = 0.0;
+  rotorWrench(g, omega, w, speed_sum);
 
   // Body z axis in W: third column of R_WB for q / |q|.
   const double inv_n2 = 1.0 / (qw * qw + qx * qx + qy * qy + qz * qz);
@@ -98,7 +171,7 @@ void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const d
 
   // Translation: thrust along z_B, gravity, drag against the air-relative velocity.
   const Eigen::Vector3d v_W(x[sx::kV], x[sx::kV + 1], x[sx::kV + 2]);
-  const Eigen::Vector3d drag = dragForce(p, v_W - wind_W, z_B, omega.sum());
+  const Eigen::Vector3d drag = dragForce(p, v_W - wind_W, z_B, speed_sum);
   Eigen::Vector3d thrust_W = w.thrust_N * z_B;
   if (!g.upright) {
     // Tilted rotors: the force across z_B, along the first two columns of R_WB.

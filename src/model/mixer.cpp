@@ -25,30 +25,36 @@ Mixer::Mixer(const VehicleParams& params)
   P_ = allocationMatrix(B_);
   thrust_min_N_.resize(n);
   thrust_max_N_.resize(n);
+  inv_thrust_per_speed2_.resize(n);
+  inv_P_.resize(n, 4);
+  for (int c = 0; c < 4; ++c) {
+    const double scale = P_.col(c).cwiseAbs().maxCoeff();
+    for (int i = 0; i < n; ++i) inv_P_(i, c) = std::abs(P_(i, c)) <= kTiny * scale ? 0.0 : 1.0 / P_(i, c);
+  }
   for (int i = 0; i < n; ++i) {
     const double k = geometry_.efficiency[i] * geometry_.k_f[i];
+    inv_thrust_per_speed2_[i] = 1.0 / k;
     thrust_min_N_[i] = k * geometry_.omega_min_rad_s[i] * geometry_.omega_min_rad_s[i];
     thrust_max_N_[i] = k * geometry_.omega_max_rad_s[i] * geometry_.omega_max_rad_s[i];
   }
   double lo = 0.0, hi = 0.0;
   const RotorArray zero = RotorArray::Zero(n);
-  interval(zero, P_.col(0), lo, hi);
+  interval(zero, 0, lo, hi);
   thrust_limit_N_ = std::max(0.0, hi);
   // Largest torque about each axis alone, around the hover thrusts, in both directions.
   const RotorArray hover = params_.mass_kg * params_.gravity_m_s2 * P_.col(0);
   for (int axis = 0; axis < 3; ++axis) {
-    interval(hover, P_.col(axis + 1), lo, hi);
+    interval(hover, axis + 1, lo, hi);
     max_torque_B_[axis] = std::max(0.0, std::min(-lo, hi));
   }
 }
 
-void Mixer::interval(const RotorArray& base, const RotorArray& dir, double& lo, double& hi) const {
+void Mixer::interval(const RotorArray& base, int c, double& lo, double& hi) const {
   lo = -kInf;
   hi = kInf;
-  const double scale = dir.cwiseAbs().maxCoeff();
   for (int i = 0; i < geometry_.count; ++i) {
-    const double d = dir[i];
-    if (std::abs(d) <= kTiny * scale) {
+    const double inv = inv_P_(i, c);
+    if (inv == 0.0) {
       // This rotor does not move with s: it fits for every s or for none.
       if (base[i] < thrust_min_N_[i] - kTiny * thrust_max_N_[i] || base[i] > thrust_max_N_[i] * (1.0 + kTiny)) {
         lo = kInf;
@@ -56,7 +62,7 @@ void Mixer::interval(const RotorArray& base, const RotorArray& dir, double& lo, 
       }
       continue;
     }
-    const double a = (thrust_min_N_[i] - base[i]) / d, b = (thrust_max_N_[i] - base[i]) / d;
+    const double a = (thrust_min_N_[i] - base[i]) * inv, b = (thrust_max_N_[i] - base[i]) * inv;
     lo = std::max(lo, std::min(a, b));
     hi = std::min(hi, std::max(a, b));
   }
@@ -72,10 +78,10 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
   // collective t fits every rotor. Rotor i bounds t from below by L_i(k) and from above by
   // U_i(k), both affine in k; k is the first crossing of some L_i with some U_j.
   double k = 1.0;
+  double t_lo = 0.0, t_hi = 0.0;
   {
-    double lo = 0.0, hi = 0.0;
-    interval(rp, thrust_dir, lo, hi);
-    if (lo > hi) {
+    interval(rp, 0, t_lo, t_hi);
+    if (t_lo > t_hi) {
       // L_i(k) = alpha_i + beta_i k and U_i(k) = gamma_i + delta_i k, from
       // min_i <= t P_i0 + k rp_i <= max_i.
       RotorArray alpha(n), beta(n), gamma(n), delta(n);
@@ -108,8 +114,7 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
   const RotorArray rp_kept = k * rp;
 
   // (2) Thrust: the collective nearest the request that fits every rotor.
-  double t_lo = 0.0, t_hi = 0.0;
-  interval(rp_kept, thrust_dir, t_lo, t_hi);
+  if (out.roll_pitch_saturated) interval(rp_kept, 0, t_lo, t_hi);
   // After scaling, rounding can leave the interval empty by an ulp: min/max, not std::clamp.
   const double t = std::min(std::max(desired.thrust_N, t_lo), t_hi);
   out.thrust_saturated = std::abs(t - desired.thrust_N) > 1e-12 * std::max(1.0, std::abs(desired.thrust_N));
@@ -117,7 +122,7 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
 
   // (3) Yaw: clipped to what every rotor can still carry.
   double z_lo = 0.0, z_hi = 0.0;
-  interval(base, P_.col(3), z_lo, z_hi);
+  interval(base, 3, z_lo, z_hi);
   const double tz_wanted = desired.torque_B.z();
   const double tz = std::clamp(tz_wanted, std::min(z_lo, 0.0), std::max(z_hi, 0.0));
   out.yaw_saturated = std::abs(tz - tz_wanted) > 1e-12 * std::max(1.0, std::abs(tz_wanted));
@@ -125,7 +130,7 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
   const RotorArray force = base + tz * P_.col(3);
   out.omega_cmd_rad_s.resize(n);
   for (int i = 0; i < n; ++i) {
-    const double w = std::sqrt(std::max(force[i], 0.0) / (geometry_.efficiency[i] * geometry_.k_f[i]));
+    const double w = std::sqrt(std::max(force[i], 0.0) * inv_thrust_per_speed2_[i]);
     out.omega_cmd_rad_s[i] = std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
   }
   out.achieved = forward(out.omega_cmd_rad_s);

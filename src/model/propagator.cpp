@@ -27,7 +27,9 @@ TruthPropagator::TruthPropagator(const VehicleParams& p, const IntegratorOptions
       lag_(geometry_, x0.segment(sx::kRotor, geometry_.count), x0.segment(sx::kRotor, geometry_.count)),
       wind_(WindRamp::constant(t0_s, t0_s, Eigen::Vector3d::Zero())) {
   integrator_ = makeIntegrator(options, sx::kRigidSize, [this](double t, const double* x, double* xdot) {
-    rigidBodyDerivative(params_, geometry_, x, lag_.speedsAfter(t - wind_.t_start_s), wind_.at(t), xdot);
+    double omega[kMaxRotors];
+    lag_.speedsAfter(t - wind_.t_start_s, omega);
+    rigidBodyDerivative(params_, geometry_, x, omega, wind_.at(t), xdot);
   });
   integrator_->reset(t0_s, x_.data());
 }

@@ -14,7 +14,7 @@ RotorGeometry makeGeometry(const VehicleParams& p) {
   g.count = n;
   g.position_B.resize(3, n);
   g.axis_B.resize(3, n);
-  for (RotorArray* a : {&g.spin, &g.efficiency, &g.k_f, &g.torque_per_thrust_m, &g.omega_min_rad_s, &g.omega_max_rad_s,
+  for (RotorArray* a : {&g.spin, &g.efficiency, &g.k_f, &g.torque_per_thrust_m, &g.thrust_per_speed2, &g.yaw_per_thrust_m, &g.omega_min_rad_s, &g.omega_max_rad_s,
                         &g.tau_up_s, &g.tau_down_s, &g.inv_tau_up, &g.inv_tau_down}) {
     a->resize(n);
   }
@@ -26,6 +26,8 @@ RotorGeometry makeGeometry(const VehicleParams& p) {
     g.efficiency[i] = r.efficiency;
     g.k_f[i] = r.k_f;
     g.torque_per_thrust_m[i] = r.k_tau / r.k_f;
+    g.thrust_per_speed2[i] = r.k_f * r.efficiency;
+    g.yaw_per_thrust_m[i] = r.spin * g.torque_per_thrust_m[i];
     g.omega_min_rad_s[i] = r.omega_min_rad_s;
     g.omega_max_rad_s[i] = r.omega_max_rad_s;
     g.tau_up_s[i] = r.tau_up_s;

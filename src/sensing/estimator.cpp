@@ -103,6 +103,7 @@ void Estimator::initialize(const EstimatorInput& truth) {
   rejected_fixes_ = 0;
   initialized_ = true;
   out_.t_s = truth.t_s;
+  out_.specific_force_B = params_.mode == EstimatorMode::kTruth ? truth.specific_force_B : s.f_B;
   if (params_.mode == EstimatorMode::kTruth) {
     out_.p_W = truth.p_W;
     out_.v_W = truth.v_W;
@@ -125,6 +126,7 @@ void Estimator::predict(const EstimatorInput& truth) {
   const SensorSample s = sampleSensors(rng_, params_, truth);
   const Eigen::Vector3d a_W = truth.q_WB.normalized() * s.f_B - gravity_m_s2_ * Eigen::Vector3d::UnitZ();
   out_.t_s = truth.t_s;
+  out_.specific_force_B = params_.mode == EstimatorMode::kTruth ? truth.specific_force_B : s.f_B;
   if (params_.mode == EstimatorMode::kTruth) {
     t_s_ = truth.t_s;
     a_last_W_ = a_W;

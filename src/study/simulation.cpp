@@ -299,6 +299,8 @@ bool ClosedLoop::controllerStep() {
   in.v_W = est.v_W;
   in.q_WB = est.q_WB;
   in.omega_B = est.omega_B;
+  in.specific_force_B = est.specific_force_B;
+  in.rotor_speeds_rad_s = x_.segment(sx::kRotor, vp_.rotorCount());
   in.p_ref_W = ref_.p_W;
   switch (s_.controller.setpoint.feedforward) {
     case Feedforward::kReference:

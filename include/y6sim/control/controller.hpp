@@ -45,7 +45,8 @@ std::optional<ControlLevel> parseControlLevel(const std::string& text);
 std::optional<ControlRate> parseControlRate(const std::string& text);
 
 /// What a controller reads each step: the estimate, the attitude and body rates the inner loop
-/// sees, and the reference.
+/// sees, the accelerometer and the rotor speeds (for INDI-style controllers; the rotor count N is
+/// rotor_speeds_rad_s.size() and ControllerContext::rotor_count), and the reference.
 struct ControllerInput {
   double t_s = 0.0;                                              ///< time (s)
   // Estimate
@@ -53,6 +54,9 @@ struct ControllerInput {
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();                 ///< estimated velocity (m/s)
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();      ///< measured attitude (inner loop's)
   Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();             ///< measured body rates (rad/s)
+  // Measurements for INDI-style controllers
+  Eigen::Vector3d specific_force_B = Eigen::Vector3d::Zero();    ///< accelerometer: specific force in B, noise and bias included (m/s^2)
+  RotorArray rotor_speeds_rad_s;                                 ///< measured rotor speeds Omega_1..N (rad/s; the truth, no sensor model)
   // Reference
   Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();             ///< reference position (m)
   Eigen::Vector3d v_ref_W = Eigen::Vector3d::Zero();             ///< reference velocity (m/s)

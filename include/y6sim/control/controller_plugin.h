@@ -31,11 +31,14 @@
 extern "C" {
 #endif
 
-#define Y6SIM_PLUGIN_ABI_VERSION 1u      /* the function table below */
-#define Y6SIM_PLUGIN_CONTEXT_VERSION 1u  /* y6sim_plugin_context */
-#define Y6SIM_PLUGIN_INPUT_VERSION 1u    /* y6sim_plugin_input */
-#define Y6SIM_PLUGIN_OUTPUT_VERSION 1u   /* y6sim_plugin_output */
-#define Y6SIM_PLUGIN_ROTORS 6            /* rotors of the Y6 */
+/* Version 2 (issue 21): any rotor table (rotor_count rotors, at most Y6SIM_PLUGIN_MAX_ROTORS),
+ * and the inputs INDI-style controllers need (specific force, rotor speeds). Version 1 (six
+ * rotors, one K_F) is refused with a message naming both versions. */
+#define Y6SIM_PLUGIN_ABI_VERSION 2u      /* the function table below */
+#define Y6SIM_PLUGIN_CONTEXT_VERSION 2u  /* y6sim_plugin_context */
+#define Y6SIM_PLUGIN_INPUT_VERSION 2u    /* y6sim_plugin_input */
+#define Y6SIM_PLUGIN_OUTPUT_VERSION 2u   /* y6sim_plugin_output */
+#define Y6SIM_PLUGIN_MAX_ROTORS 16       /* capacity of the per-rotor arrays; rotor_count of them are used */
 
 /* Status of every call. */
 typedef enum y6sim_status {
@@ -53,14 +56,19 @@ typedef struct y6sim_plugin_context {
   double mass_kg;                                     /* nominal mass (kg) */
   double gravity_m_s2;                                /* g (m/s^2) */
   double inertia_kg_m2[3];                            /* principal inertia (kg m^2) */
-  double k_f;                                         /* thrust coefficient (N/(rad/s)^2) */
-  double k_tau;                                       /* reaction-torque coefficient (N m/(rad/s)^2) */
   double thrust_min_N, thrust_max_N;                  /* collective thrust range (N) */
   double torque_max_N_m[3];                           /* largest torque per axis at hover (N m) */
   double inner_hz, position_hz;                       /* loop rates (Hz) */
-  double rotor_position_B_m[Y6SIM_PLUGIN_ROTORS][2];  /* (x, y) of each rotor in B (m) */
-  double rotor_spin[Y6SIM_PLUGIN_ROTORS];             /* +1 top (clockwise from above), -1 bottom */
-  double rotor_efficiency[Y6SIM_PLUGIN_ROTORS];       /* 1 top, eta bottom */
+  /* The rotor table (docs/models.md, "Rotor table"), rotor i at index i - 1: */
+  int32_t rotor_count;                                              /* N, 4 to Y6SIM_PLUGIN_MAX_ROTORS */
+  double rotor_position_B_m[Y6SIM_PLUGIN_MAX_ROTORS][3];            /* hub position in B (m) */
+  double rotor_axis_B[Y6SIM_PLUGIN_MAX_ROTORS][3];                  /* thrust direction in B (unit) */
+  double rotor_spin[Y6SIM_PLUGIN_MAX_ROTORS];                       /* +1 clockwise seen from above, -1 counter-clockwise */
+  double rotor_efficiency[Y6SIM_PLUGIN_MAX_ROTORS];                 /* eta (-) */
+  double rotor_k_f[Y6SIM_PLUGIN_MAX_ROTORS];                        /* thrust coefficient (N/(rad/s)^2) */
+  double rotor_k_tau[Y6SIM_PLUGIN_MAX_ROTORS];                      /* reaction-torque coefficient (N m/(rad/s)^2) */
+  double rotor_omega_min_rad_s[Y6SIM_PLUGIN_MAX_ROTORS];            /* lowest speed (rad/s) */
+  double rotor_omega_max_rad_s[Y6SIM_PLUGIN_MAX_ROTORS];            /* highest speed (rad/s) */
   uint64_t seed;                                      /* the run's seed */
   const char* scenario;                               /* the scenario's name (UTF-8) */
   int32_t level;                                      /* 0 acceleration ... 4 rotor_speeds (below) */
@@ -86,6 +94,9 @@ typedef struct y6sim_plugin_input {
   double v_ref_W[3];        /* reference velocity (m/s) */
   double a_ref_W[3];        /* reference acceleration (m/s^2) */
   double yaw_ref_rad;       /* reference heading (rad) */
+  double specific_force_B[3];  /* measured specific force (accelerometer, noise and bias included), B (m/s^2) */
+  int32_t rotor_count;         /* N */
+  double rotor_speeds_rad_s[Y6SIM_PLUGIN_MAX_ROTORS];  /* measured rotor speeds (rad/s), N of them */
 } y6sim_plugin_input;
 
 /* The setpoint; only the fields of the controller's level are read and must be finite. */
@@ -96,7 +107,7 @@ typedef struct y6sim_plugin_output {
   double rate_sp_B[3];                        /* body rates (rad/s) */
   double torque_B[3];                         /* body torques (N m) */
   double thrust_N;                            /* collective thrust (N) */
-  double omega_cmd_rad_s[Y6SIM_PLUGIN_ROTORS];  /* rotor speed commands (rad/s) */
+  double omega_cmd_rad_s[Y6SIM_PLUGIN_MAX_ROTORS];  /* rotor speed commands (rad/s), rotor_count read */
 } y6sim_plugin_output;
 
 /* The function table. `instance` is the plugin's own state of one run. */

@@ -60,11 +60,6 @@ constexpr std::size_t kMaxExternalInternals = 64;
 /// '_', '.' and '-', none twice.
 std::string internalNamesProblem(const std::vector<std::string>& names);
 
-/// Throws std::runtime_error naming `controller` unless the vehicle of `ctx` is one that plugin
-/// ABI 1 and process protocol 1 can describe: 6 upright rotors sharing one K_F and one K_tau
-/// (docs/external_controllers.md, "Airframes"). A run with any other airframe is then `failed`.
-void requireSixRotorAirframe(const ControllerContext& ctx, const std::string& controller);
-
 /// A factory flying a plugin: loads the library now (ConfigError-free: std::runtime_error with
 /// the dlopen message, or a version mismatch), one instance per run.
 ControllerFactory makePluginFactory(const ExternalControllerSpec& spec);
@@ -77,6 +72,6 @@ ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec);
 std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root);
 
 /// The version of the external-process protocol, sent in every `init` and checked in the reply.
-constexpr int kExternalProtocolVersion = 1;
+constexpr int kExternalProtocolVersion = 2;
 
 }  // namespace y6sim

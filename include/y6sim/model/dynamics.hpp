@@ -69,6 +69,9 @@ void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const doubl
 /// model without the motor lag. `x` and `xdot` point to 13 doubles; q need not be exactly unit.
 void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                          const RotorArray& omega_rad_s, const Eigen::Vector3d& wind_W, double* xdot);
+/// The same with the N rotor speeds at `omega_rad_s` (the integrator's hot path: no copies).
+void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x, const double* omega_rad_s,
+                         const Eigen::Vector3d& wind_W, double* xdot);
 
 /// The motor lag over one zero-order-hold interval in closed form. With the command held, each
 /// rotor relaxes exponentially toward its clamped command, Omega_i(t0 + s) = target_i +
@@ -81,6 +84,8 @@ class RotorLag final {
   RotorLag(const RotorGeometry& g, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s);
   /// Rotor speeds a time `elapsed_s` >= 0 after the start of the interval (rad/s).
   RotorArray speedsAfter(double elapsed_s) const;
+  /// The same into `out` (N doubles).
+  void speedsAfter(double elapsed_s, double* out) const;
 
  private:
   RotorArray target_rad_s_;          ///< clamped command (rad/s)

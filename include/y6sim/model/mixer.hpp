@@ -54,9 +54,9 @@ class Mixer final {
   const AllocationMatrix& allocation() const { return P_; }
 
  private:
-  /// The interval [lo, hi] of s for which every rotor thrust base + s dir stays within its range
-  /// (lo > hi when none does).
-  void interval(const RotorArray& base, const RotorArray& dir, double& lo, double& hi) const;
+  /// The interval [lo, hi] of s for which every rotor thrust base + s P.col(c) stays within its
+  /// range (lo > hi when none does).
+  void interval(const RotorArray& base, int c, double& lo, double& hi) const;
 
   VehicleParams params_;
   RotorGeometry geometry_;
@@ -64,6 +64,8 @@ class Mixer final {
   AllocationMatrix P_;          ///< pseudo-inverse of B_
   RotorArray thrust_min_N_;     ///< each rotor's least thrust eta K_F Omega_min^2 (N)
   RotorArray thrust_max_N_;     ///< each rotor's largest thrust eta K_F Omega_max^2 (N)
+  AllocationMatrix inv_P_;      ///< 1 / P_ij, 0 where P_ij is negligible (the rotor does not move with column j)
+  RotorArray inv_thrust_per_speed2_;  ///< 1 / (eta K_F) of each rotor ((rad/s)^2/N)
   Eigen::Vector3d max_torque_B_;  ///< see maxTorque() (N m)
   double thrust_limit_N_ = 0.0;   ///< see thrustLimit() (N)
 };

@@ -64,6 +64,8 @@ struct RotorGeometry {
   RotorArray efficiency;           ///< eta of each rotor
   RotorArray k_f;                  ///< K_F of each rotor (N/(rad/s)^2)
   RotorArray torque_per_thrust_m;  ///< K_tau / K_F of each rotor (m)
+  RotorArray thrust_per_speed2;    ///< K_F eta of each rotor: F_i = thrust_per_speed2_i Omega_i^2 (N/(rad/s)^2)
+  RotorArray yaw_per_thrust_m;     ///< s_i K_tau / K_F of each rotor: upright tau_z per newton (m)
   RotorArray omega_min_rad_s, omega_max_rad_s;  ///< speed limits (rad/s)
   RotorArray tau_up_s, tau_down_s;              ///< motor lag time constants (s)
   RotorArray inv_tau_up, inv_tau_down;          ///< their inverses (1/s)

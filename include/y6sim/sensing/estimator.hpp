@@ -77,6 +77,7 @@ struct EstimatedState {
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();      ///< (m/s)
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
   Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();  ///< (rad/s)
+  Eigen::Vector3d specific_force_B = Eigen::Vector3d::Zero();  ///< the accelerometer's last sample in B (m/s^2; truth mode: the true one)
 };
 
 class Estimator final {
