@@ -344,6 +344,9 @@ TEST(Airframes, MalformedTablesAreRefusedWithTheirLocation) {
   EXPECT_EQ(vehicleError("direction", std::string(kBody) + "  rotors:\n" + quad +
                                           "    - {position_m: [0.2, -0.2, 0], direction: left}\n"),
             ":12:47: vehicle.rotors[3].direction: must be one of cw, ccw, got 'left'");
+  EXPECT_EQ(vehicleError("omega_min", std::string(kBody) + "  rotors:\n" + quad +
+                                          "    - {position_m: [0.2, -0.2, 0], direction: ccw, omega_min_rad_s: 1200}\n"),
+            ":12:69: vehicle.rotors[3].omega_min_rad_s: must be below omega_max_rad_s (1100), got 1200");
   EXPECT_EQ(vehicleError("both", std::string(kBody) + "  airframe: {preset: quad_x, arm_length_m: 0.2}\n  rotors:\n" + quad),
             ":10:5: vehicle.rotors: give either airframe: (a preset) or rotors: (a table), not both");
   EXPECT_EQ(vehicleError("preset", std::string(kBody) + "  airframe: {preset: tricopter, arm_length_m: 0.2}\n"),

@@ -39,17 +39,17 @@ Mixer::Mixer(const VehicleParams& params)
   }
   double lo = 0.0, hi = 0.0;
   const RotorArray zero = RotorArray::Zero(n);
-  interval(zero, 0, lo, hi);
+  interval(zero.data(), 0, lo, hi);
   thrust_limit_N_ = std::max(0.0, hi);
   // Largest torque about each axis alone, around the hover thrusts, in both directions.
   const RotorArray hover = params_.mass_kg * params_.gravity_m_s2 * P_.col(0);
   for (int axis = 0; axis < 3; ++axis) {
-    interval(hover, axis + 1, lo, hi);
+    interval(hover.data(), axis + 1, lo, hi);
     max_torque_B_[axis] = std::max(0.0, std::min(-lo, hi));
   }
 }
 
-void Mixer::interval(const RotorArray& base, int c, double& lo, double& hi) const {
+void Mixer::interval(const double* base, int c, double& lo, double& hi) const {
   lo = -kInf;
   hi = kInf;
   for (int i = 0; i < geometry_.count; ++i) {
@@ -68,57 +68,62 @@ void Mixer::interval(const RotorArray& base, int c, double& lo, double& hi) cons
   }
 }
 
-MixerOutput Mixer::allocate(const Wrench& desired) const {
-  MixerOutput out;
+double Mixer::rollPitchFraction(const double* rp) const {
+  // Rotor i bounds the collective t from below by L_i(k) = alpha_i + beta_i k and from above by
+  // U_i(k) = gamma_i + delta_i k (from min_i <= t P_i0 + k rp_i <= max_i); k is the first
+  // crossing of some L_i with some U_j.
   const int n = geometry_.count;
-  const auto thrust_dir = P_.col(0);
-  const RotorArray rp = P_.col(1) * desired.torque_B.x() + P_.col(2) * desired.torque_B.y();
-
-  // (1) Roll and pitch first: the largest fraction k of the roll/pitch part for which some
-  // collective t fits every rotor. Rotor i bounds t from below by L_i(k) and from above by
-  // U_i(k), both affine in k; k is the first crossing of some L_i with some U_j.
-  double k = 1.0;
-  double t_lo = 0.0, t_hi = 0.0;
-  {
-    interval(rp, 0, t_lo, t_hi);
-    if (t_lo > t_hi) {
-      // L_i(k) = alpha_i + beta_i k and U_i(k) = gamma_i + delta_i k, from
-      // min_i <= t P_i0 + k rp_i <= max_i.
-      RotorArray alpha(n), beta(n), gamma(n), delta(n);
-      const double scale = thrust_dir.cwiseAbs().maxCoeff();
-      for (int i = 0; i < n; ++i) {
-        const double d = thrust_dir[i];
-        if (std::abs(d) <= kTiny * scale) {
-          // A rotor the collective does not move bounds nothing here.
-          alpha[i] = -kInf, gamma[i] = kInf, beta[i] = 0.0, delta[i] = 0.0;
-          continue;
-        }
-        const double a0 = thrust_min_N_[i] / d, a1 = -rp[i] / d, g0 = thrust_max_N_[i] / d;
-        if (d > 0.0) {
-          alpha[i] = a0, beta[i] = a1, gamma[i] = g0, delta[i] = a1;
-        } else {
-          alpha[i] = g0, beta[i] = a1, gamma[i] = a0, delta[i] = a1;
-        }
-      }
-      k = 1.0;
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          // L_i(k) <= U_j(k) <=> (beta_i - delta_j) k <= gamma_j - alpha_i.
-          const double slope = beta[i] - delta[j];
-          if (slope > 0.0) k = std::min(k, std::max(0.0, (gamma[j] - alpha[i]) / slope));
-        }
-      }
-      out.roll_pitch_saturated = true;
+  double alpha[kMaxRotors], beta[kMaxRotors], gamma[kMaxRotors], delta[kMaxRotors];
+  for (int i = 0; i < n; ++i) {
+    const double d = P_(i, 0);
+    if (inv_P_(i, 0) == 0.0) {
+      // A rotor the collective does not move bounds nothing here.
+      alpha[i] = -kInf, gamma[i] = kInf, beta[i] = 0.0, delta[i] = 0.0;
+      continue;
+    }
+    const double a0 = thrust_min_N_[i] / d, a1 = -rp[i] / d, g0 = thrust_max_N_[i] / d;
+    if (d > 0.0) {
+      alpha[i] = a0, beta[i] = a1, gamma[i] = g0, delta[i] = a1;
+    } else {
+      alpha[i] = g0, beta[i] = a1, gamma[i] = a0, delta[i] = a1;
     }
   }
-  const RotorArray rp_kept = k * rp;
+  double k = 1.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      // L_i(k) <= U_j(k) <=> (beta_i - delta_j) k <= gamma_j - alpha_i.
+      const double slope = beta[i] - delta[j];
+      if (slope > 0.0) k = std::min(k, std::max(0.0, (gamma[j] - alpha[i]) / slope));
+    }
+  }
+  return k;
+}
+
+MixerOutput Mixer::allocate(const Wrench& desired) const {
+  // Plain arrays and one pass per stage: this runs at every inner tick.
+  MixerOutput out;
+  const int n = geometry_.count;
+  const double tx = desired.torque_B.x(), ty = desired.torque_B.y();
+  double rp[kMaxRotors] = {};
+  for (int i = 0; i < n; ++i) rp[i] = P_(i, 1) * tx + P_(i, 2) * ty;
+
+  // (1) Roll and pitch first: the largest fraction k of the roll/pitch part for which some
+  // collective fits every rotor.
+  double t_lo = 0.0, t_hi = 0.0;
+  interval(rp, 0, t_lo, t_hi);
+  if (t_lo > t_hi) {
+    const double k = rollPitchFraction(rp);
+    for (int i = 0; i < n; ++i) rp[i] = k * rp[i];
+    out.roll_pitch_saturated = true;
+    interval(rp, 0, t_lo, t_hi);
+  }
 
   // (2) Thrust: the collective nearest the request that fits every rotor.
-  if (out.roll_pitch_saturated) interval(rp_kept, 0, t_lo, t_hi);
   // After scaling, rounding can leave the interval empty by an ulp: min/max, not std::clamp.
   const double t = std::min(std::max(desired.thrust_N, t_lo), t_hi);
   out.thrust_saturated = std::abs(t - desired.thrust_N) > 1e-12 * std::max(1.0, std::abs(desired.thrust_N));
-  const RotorArray base = rp_kept + t * thrust_dir;
+  double base[kMaxRotors] = {};
+  for (int i = 0; i < n; ++i) base[i] = rp[i] + t * P_(i, 0);
 
   // (3) Yaw: clipped to what every rotor can still carry.
   double z_lo = 0.0, z_hi = 0.0;
@@ -127,10 +132,10 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
   const double tz = std::clamp(tz_wanted, std::min(z_lo, 0.0), std::max(z_hi, 0.0));
   out.yaw_saturated = std::abs(tz - tz_wanted) > 1e-12 * std::max(1.0, std::abs(tz_wanted));
 
-  const RotorArray force = base + tz * P_.col(3);
   out.omega_cmd_rad_s.resize(n);
   for (int i = 0; i < n; ++i) {
-    const double w = std::sqrt(std::max(force[i], 0.0) * inv_thrust_per_speed2_[i]);
+    const double force = base[i] + tz * P_(i, 3);
+    const double w = std::sqrt(std::max(force, 0.0) * inv_thrust_per_speed2_[i]);
     out.omega_cmd_rad_s[i] = std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
   }
   out.achieved = forward(out.omega_cmd_rad_s);

@@ -54,10 +54,13 @@ double rotorValue(ConfigMap& r, const std::string& key, double shared, bool non_
   return shared;
 }
 
+/// omega_max above omega_min, reported at `key` (one of the two).
 void checkMotorRange(ConfigMap& m, const std::string& key, double omega_min, double omega_max) {
-  if (omega_max <= omega_min) {
+  if (omega_max > omega_min) return;
+  if (key == "omega_max_rad_s") {
     m.fail(key, "must exceed omega_min_rad_s (" + numberText(omega_min) + ")", numberText(omega_max));
   }
+  m.fail(key, "must be below omega_max_rad_s (" + numberText(omega_max) + ")", numberText(omega_min));
 }
 
 std::vector<Rotor> loadRotorTable(ConfigMap& m, const SharedRotorValues& sh) {
@@ -86,7 +89,10 @@ std::vector<Rotor> loadRotorTable(ConfigMap& m, const SharedRotorValues& sh) {
     rot.tau_down_s = rotorValue(r, "tau_down_s", sh.tau_down_s, false, "motor.tau_down_s");
     rot.omega_min_rad_s = rotorValue(r, "omega_min_rad_s", sh.omega_min_rad_s, true, "motor.omega_min_rad_s");
     rot.omega_max_rad_s = rotorValue(r, "omega_max_rad_s", sh.omega_max_rad_s, false, "motor.omega_max_rad_s");
-    if (r.has("omega_max_rad_s")) checkMotorRange(r, "omega_max_rad_s", rot.omega_min_rad_s, rot.omega_max_rad_s);
+    if (r.has("omega_max_rad_s") || r.has("omega_min_rad_s")) {
+      checkMotorRange(r, r.has("omega_max_rad_s") ? "omega_max_rad_s" : "omega_min_rad_s", rot.omega_min_rad_s,
+                      rot.omega_max_rad_s);
+    }
     r.finish();
     // Two rotors may share a point only as a coaxial pair: the same axis, opposite directions.
     for (std::size_t j = 0; j < rotors.size(); ++j) {
@@ -192,12 +198,10 @@ VehicleParams loadVehicle(ConfigMap& m) {
   const double t_max = mixer.thrustLimit();
   std::vector<std::pair<std::string, double>> thrust_inputs = {{"mass_kg", p.mass_kg}, {"gravity_m_s2", p.gravity_m_s2}};
   if (!std::isnan(sh.k_f)) thrust_inputs.push_back({"k_f", sh.k_f});
-  if (p.rotors[0].coaxial_lower || (p.rotors.size() > 1 && p.rotors[1].coaxial_lower)) {
-    for (const Rotor& r : p.rotors) {
-      if (r.coaxial_lower) {
-        thrust_inputs.push_back({"airframe.lower_efficiency", r.efficiency});
-        break;
-      }
+  for (const Rotor& r : p.rotors) {
+    if (r.coaxial_lower) {
+      thrust_inputs.push_back({"airframe.lower_efficiency", r.efficiency});
+      break;
     }
   }
   if (!std::isnan(sh.omega_max_rad_s)) thrust_inputs.push_back({"motor.omega_max_rad_s", sh.omega_max_rad_s});

@@ -56,7 +56,10 @@ class Mixer final {
  private:
   /// The interval [lo, hi] of s for which every rotor thrust base + s P.col(c) stays within its
   /// range (lo > hi when none does).
-  void interval(const RotorArray& base, int c, double& lo, double& hi) const;
+  void interval(const double* base, int c, double& lo, double& hi) const;
+  /// Stage (1) when it saturates: the largest fraction of the roll/pitch thrusts `rp` (N rotor
+  /// values) for which some collective fits every rotor.
+  double rollPitchFraction(const double* rp) const;
 
   VehicleParams params_;
   RotorGeometry geometry_;

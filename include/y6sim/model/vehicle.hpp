@@ -69,7 +69,7 @@ struct RotorGeometry {
   RotorArray omega_min_rad_s, omega_max_rad_s;  ///< speed limits (rad/s)
   RotorArray tau_up_s, tau_down_s;              ///< motor lag time constants (s)
   RotorArray inv_tau_up, inv_tau_down;          ///< their inverses (1/s)
-  bool upright = true;        ///< every axis is +z_B exactly and every hub at z = 0 (the fast path of eq. 1-2)
+  bool upright = true;        ///< every axis is +z_B exactly (the fast path of eq. 1-2; a hub's z then does not matter)
   bool uniform_motors = true; ///< every rotor has the same tau_up and tau_down (two exponentials per lag)
 };
 
