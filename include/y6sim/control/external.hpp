@@ -72,6 +72,6 @@ ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec);
 std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root);
 
 /// The version of the external-process protocol, sent in every `init` and checked in the reply.
-constexpr int kExternalProtocolVersion = 1;
+constexpr int kExternalProtocolVersion = 2;
 
 }  // namespace y6sim
