@@ -23,12 +23,12 @@ struct Peak {
   }
 };
 
-/// The squared rotor speeds -> wrench map, as a 4 x 6 matrix (rows T, tau_x, tau_y, tau_z).
-Eigen::Matrix<double, 4, kNumRotors> wrenchMap(const VehicleParams& p) {
-  const Mixer mixer(p);
-  Eigen::Matrix<double, 4, kNumRotors> m;
-  for (int i = 0; i < kNumRotors; ++i) {
-    RotorArray w = RotorArray::Zero();
+/// The squared rotor speeds -> wrench map, as a 4 x N matrix (rows T, tau_x, tau_y, tau_z).
+EffectivenessMatrix wrenchMap(const Mixer& mixer) {
+  const int n = mixer.geometry().count;
+  EffectivenessMatrix m(4, n);
+  for (int i = 0; i < n; ++i) {
+    RotorArray w = RotorArray::Zero(n);
     w[i] = 1.0;  // Omega_i = 1 rad/s: the wrench per unit of Omega_i^2
     const Wrench f = mixer.forward(w);
     m.col(i) << f.thrust_N, f.torque_B;
@@ -61,12 +61,16 @@ FeasibilityReport checkFeasibility(const Trajectory& traj, const VehicleParams& 
   const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
   const RotorArray trim = trimRotorSpeeds(p);
   const double omega_sum = trim.sum();
-  const Eigen::Matrix<double, 4, kNumRotors> map = wrenchMap(p);
+  const Mixer mixer(p);
+  const RotorGeometry& geometry = mixer.geometry();
+  const EffectivenessMatrix map = wrenchMap(mixer);
   // Minimum-norm squared speeds: Omega^2 = M^T (M M^T)^-1 w.
-  const Eigen::Matrix<double, kNumRotors, 4> alloc = map.transpose() * (map * map.transpose()).inverse();
+  const AllocationMatrix alloc = map.transpose() * (map * map.transpose()).inverse();
   const Eigen::Vector3d J = p.inertia_kg_m2;
-  Peak speed, accel, tilt, thrust, rotor, jerk;
-  double rotor_min = std::numeric_limits<double>::infinity(), rotor_min_t = 0.0;
+  Peak speed, accel, tilt, thrust, jerk;
+  // The rotor speed nearest its own limit (rotors may differ): its speed, limit and time.
+  double rotor_ratio = -1.0, rotor_peak = 0.0, rotor_limit = 0.0, rotor_t = 0.0;
+  double rotor_min = std::numeric_limits<double>::infinity(), rotor_min_t = 0.0, rotor_min_limit = 0.0;
   const double dt = std::max(1.0 / limits.rate_hz, traj.duration_s() / limits.max_samples);
   const auto n = static_cast<long>(std::ceil(traj.duration_s() / dt));
   Eigen::Vector3d omega_prev = Eigen::Vector3d::Zero();
@@ -110,11 +114,14 @@ FeasibilityReport checkFeasibility(const Trajectory& traj, const VehicleParams& 
     const Eigen::Vector3d tau = J.cwiseProduct(domega) + omega_B.cross(J.cwiseProduct(omega_B));
     Eigen::Vector4d w;
     w << T, tau;
-    const Eigen::Matrix<double, kNumRotors, 1> sq = alloc * w;
-    for (int i = 0; i < kNumRotors; ++i) {
+    const RotorArray sq = alloc * w;
+    for (int i = 0; i < geometry.count; ++i) {
       const double om = std::sqrt(std::max(0.0, sq[i]));
-      rotor.see(om, t);
-      if (om < rotor_min) rotor_min = om, rotor_min_t = t;
+      if (om / geometry.omega_max_rad_s[i] > rotor_ratio) {
+        rotor_ratio = om / geometry.omega_max_rad_s[i];
+        rotor_peak = om, rotor_limit = geometry.omega_max_rad_s[i], rotor_t = t;
+      }
+      if (om < rotor_min) rotor_min = om, rotor_min_t = t, rotor_min_limit = geometry.omega_min_rad_s[i];
     }
   }
   const double nan = std::nan("");
@@ -125,10 +132,10 @@ FeasibilityReport checkFeasibility(const Trajectory& traj, const VehicleParams& 
   out.items.push_back({"acceleration", "m/s^2", accel.value, accel.t_s, nan, true});
   out.items.push_back({"jerk", "m/s^3", jerk.value, jerk.t_s, nan, true});
   out.items.push_back({"tilt", "deg", tilt.value, tilt.t_s, limits.tilt_max_deg, tilt.value <= limits.tilt_max_deg});
-  const double t_max = yawBalancedThrustLimit(p);
+  const double t_max = mixer.thrustLimit();
   out.items.push_back({"thrust", "N", thrust.value, thrust.t_s, t_max, thrust.value <= t_max});
-  out.items.push_back({"rotor_speed", "rad/s", rotor.value, rotor.t_s, p.omega_max_rad_s, rotor.value <= p.omega_max_rad_s});
-  out.items.push_back({"rotor_speed_min", "rad/s", rotor_min, rotor_min_t, p.omega_min_rad_s, true});
+  out.items.push_back({"rotor_speed", "rad/s", rotor_peak, rotor_t, rotor_limit, rotor_peak <= rotor_limit});
+  out.items.push_back({"rotor_speed_min", "rad/s", rotor_min, rotor_min_t, rotor_min_limit, true});
   return out;
 }
 

@@ -82,11 +82,12 @@ se3:
 vehicle:
   mass_kg: 2.2
   inertia_kg_m2: [0.018, 0.025, 0.033]
-  arm_length_m: 0.28
   gravity_m_s2: 9.80665
   k_f: 8.54858e-6
   k_tau: 1.367773e-7
-  coaxial:
+  airframe:
+    preset: y6
+    arm_length_m: 0.28
     lower_efficiency: 0.75
   motor:
     tau_up_s: 0.0125
