@@ -2,6 +2,7 @@
 // tables for any scenario, a results folder that reproduces itself (`y6sim rerun`).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -119,6 +120,11 @@ TEST(Rerun, ReproducesAMonteCarloWithSetAndAnExternalControllerFromItsFolderAlon
   EXPECT_EQ(runIn(dir, "validate a/scenarios/box.yaml"), 0) << test::readFile((dir / "out.txt").string());
   // A folder is not rerun into itself.
   EXPECT_EQ(runIn(dir, "rerun a --out a/inner"), 1);
+  // A manifest that is a FIFO (a read would block for ever) is refused at once.
+  fs::create_directories(dir / "fifo");
+  ASSERT_EQ(::mkfifo((dir / "fifo/manifest.json").c_str(), 0644), 0);
+  EXPECT_EQ(runIn(dir, "rerun fifo --out c"), 1);
+  EXPECT_THAT(test::readFile((dir / "out.txt").string()), HasSubstr("fifo/manifest.json is not a regular file"));
   fs::remove_all(dir);
 }
 

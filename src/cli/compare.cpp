@@ -668,9 +668,11 @@ struct RerunOptions {
 /// `reproduce` object and its scenarios/*.yaml snapshots (the source files may be gone).
 int runRerun(const RerunOptions& r) {
   const std::string path = outputPath(r.dir, {"manifest.json"});
+  std::error_code ec;
+  // A FIFO or a device in its place would block the read or never end: refused before opening.
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::invalid_argument("rerun: " + path + " is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument("rerun: cannot read " + path);
-  std::error_code ec;
   constexpr std::uintmax_t kMaxManifestBytes = 64u << 20;  // a manifest of the largest batch is far smaller
   if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxManifestBytes) {
     throw std::invalid_argument("rerun: " + path + " is " + std::to_string(size) + " bytes, more than a manifest holds (" +
