@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/SVD>
+
 namespace y6sim {
 
 namespace {
@@ -23,6 +25,53 @@ Mixer::Mixer(const VehicleParams& params)
   const std::string missing = uncontrollableAxes(B_);
   if (!missing.empty()) throw std::invalid_argument("Mixer: the rotor table cannot control " + missing);
   P_ = allocationMatrix(B_);
+  excluded_.assign(static_cast<std::size_t>(n), false);
+  finishConstruction();
+}
+
+namespace {
+
+VehicleParams scaledByKnown(VehicleParams p, const RotorArray& known) {
+  if (known.size() != p.rotorCount()) throw std::invalid_argument("Mixer: one known effectiveness per rotor needed");
+  for (int i = 0; i < known.size(); ++i) {
+    if (!(known[i] >= 0.0 && known[i] <= 1.0)) throw std::invalid_argument("Mixer: known effectiveness outside [0, 1]");
+    // A left-out rotor keeps its eta: its thrust range must stay well defined (it is not used).
+    if (known[i] > 0.0) p.rotors[static_cast<std::size_t>(i)].efficiency *= known[i];
+  }
+  return p;
+}
+
+}  // namespace
+
+Mixer::Mixer(const VehicleParams& params, const RotorArray& known)
+    : params_(scaledByKnown(params, known)), geometry_(makeGeometry(params_)), B_(effectivenessMatrix(geometry_)) {
+  const int n = geometry_.count;
+  excluded_.assign(static_cast<std::size_t>(n), false);
+  for (int i = 0; i < n; ++i) {
+    if (known[i] == 0.0) {
+      excluded_[static_cast<std::size_t>(i)] = true;
+      B_.col(i).setZero();
+    }
+  }
+  if (uncontrollableAxes(B_).empty()) {
+    P_ = allocationMatrix(B_);
+  } else {
+    // Give up yaw: the minimum-norm thrusts of [T, tau_x, tau_y] alone.
+    const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxRotors> B3 = B_.topRows<3>();
+    const Eigen::Matrix3d BBt = B3 * B3.transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(BBt);
+    if (!(svd.singularValues()[2] > 1e-9 * svd.singularValues()[0])) {
+      throw std::invalid_argument("Mixer: the rotors left cannot control thrust, roll and pitch");
+    }
+    P_.setZero(n, 4);
+    P_.leftCols<3>() = B3.transpose() * BBt.inverse();
+    yaw_given_up_ = true;
+  }
+  finishConstruction();
+}
+
+void Mixer::finishConstruction() {
+  const int n = geometry_.count;
   thrust_min_N_.resize(n);
   thrust_max_N_.resize(n);
   inv_thrust_per_speed2_.resize(n);
@@ -34,8 +83,10 @@ Mixer::Mixer(const VehicleParams& params)
   for (int i = 0; i < n; ++i) {
     const double k = geometry_.efficiency[i] * geometry_.k_f[i];
     inv_thrust_per_speed2_[i] = 1.0 / k;
-    thrust_min_N_[i] = k * geometry_.omega_min_rad_s[i] * geometry_.omega_min_rad_s[i];
-    thrust_max_N_[i] = k * geometry_.omega_max_rad_s[i] * geometry_.omega_max_rad_s[i];
+    const bool out = excluded_[static_cast<std::size_t>(i)];
+    // A left-out rotor carries no thrust in the allocation: its range is {0}.
+    thrust_min_N_[i] = out ? 0.0 : k * geometry_.omega_min_rad_s[i] * geometry_.omega_min_rad_s[i];
+    thrust_max_N_[i] = out ? 0.0 : k * geometry_.omega_max_rad_s[i] * geometry_.omega_max_rad_s[i];
   }
   double lo = 0.0, hi = 0.0;
   const RotorArray zero = RotorArray::Zero(n);
@@ -129,12 +180,13 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
   double z_lo = 0.0, z_hi = 0.0;
   interval(base, 3, z_lo, z_hi);
   const double tz_wanted = desired.torque_B.z();
-  const double tz = std::clamp(tz_wanted, std::min(z_lo, 0.0), std::max(z_hi, 0.0));
+  const double tz = yaw_given_up_ ? 0.0 : std::clamp(tz_wanted, std::min(z_lo, 0.0), std::max(z_hi, 0.0));
   out.yaw_saturated = std::abs(tz - tz_wanted) > 1e-12 * std::max(1.0, std::abs(tz_wanted));
 
   out.omega_cmd_rad_s.resize(n);
   for (int i = 0; i < n; ++i) {
     const double force = base[i] + tz * P_(i, 3);
+    // A left-out rotor (base and P row 0) gets omega_min: max(0, 0) * 1/k is 0.
     const double w = std::sqrt(std::max(force, 0.0) * inv_thrust_per_speed2_[i]);
     out.omega_cmd_rad_s[i] = std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
   }

@@ -34,6 +34,13 @@ TruthPropagator::TruthPropagator(const VehicleParams& p, const IntegratorOptions
   integrator_->reset(t0_s, x_.data());
 }
 
+void TruthPropagator::setVehicle(const VehicleParams& p) {
+  if (p.rotorCount() != geometry_.count) throw std::invalid_argument("TruthPropagator::setVehicle: the rotor count changed");
+  params_ = p;
+  geometry_ = makeGeometry(p);
+  integrator_->reset(t_s_, x_.data());
+}
+
 void TruthPropagator::advance(const RotorArray& omega_cmd_rad_s, const WindRamp& wind) {
   if (wind.t_start_s != t_s_ || !(wind.t_end_s > wind.t_start_s)) {
     std::ostringstream m;

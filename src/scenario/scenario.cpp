@@ -343,7 +343,7 @@ std::string validateFile(const std::string& path, const std::vector<ConfigOverri
   const MergedYaml merged = loadMergedYaml(path, overrides, includes);
   const YAML::Node& root = merged.root;
   bool scenario = false;
-  for (const char* key : {"trajectory", "name", "description", "controllers", "seed", "duration_s"}) {
+  for (const char* key : {"trajectory", "name", "description", "controllers", "seed", "duration_s", "faults"}) {
     scenario = scenario || static_cast<bool>(root[key]);
   }
   if (scenario) {
@@ -460,6 +460,7 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
   sc.setup.duration_s = root.has("duration_s") ? root.positive("duration_s") : -1.0;
   const double flown_s = sc.setup.duration_s > 0.0 ? sc.setup.duration_s : sc.setup.trajectory->duration_s();
   checkFlight(root, *merged.origins, *sc.setup.trajectory, flown_s, 1.0 / sc.setup.rates.inner_hz);
+  loadFaults(root, flown_s, sc);
   {
     ConfigMap mm = root.mapOrEmpty("metrics");
     sc.metrics_rate_hz = mm.inRange("sample_rate_hz", 1.0, sc.setup.rates.inner_hz, sc.metrics_rate_hz);

@@ -79,8 +79,26 @@ struct SensorSample {
 };
 SensorSample sampleSensors(Rng& rng, const EstimatorParams& p, const EstimatorInput& truth) {
   SensorSample s;
-  for (int i = 0; i < 3; ++i) s.f_B[i] = truth.specific_force_B[i] + p.accel_bias_m_s2[i] + p.accel_noise_std_m_s2 * rng.normal();
-  for (int i = 0; i < 3; ++i) s.omega_B[i] = truth.omega_B[i] + p.gyro_noise_std_rad_s * rng.normal();
+  const ImuFault* any = nullptr;
+  for (const ImuFault& f : p.faults) {
+    if (truth.t_s >= f.start_s && truth.t_s < f.end_s) any = &f;
+  }
+  if (!any) {
+    for (int i = 0; i < 3; ++i) s.f_B[i] = truth.specific_force_B[i] + p.accel_bias_m_s2[i] + p.accel_noise_std_m_s2 * rng.normal();
+    for (int i = 0; i < 3; ++i) s.omega_B[i] = truth.omega_B[i] + p.gyro_noise_std_rad_s * rng.normal();
+  } else {
+    Eigen::Vector3d accel_bias = p.accel_bias_m_s2, gyro_bias = Eigen::Vector3d::Zero();
+    double accel_std = p.accel_noise_std_m_s2, gyro_std = p.gyro_noise_std_rad_s;
+    for (const ImuFault& f : p.faults) {
+      if (!(truth.t_s >= f.start_s && truth.t_s < f.end_s)) continue;
+      accel_bias += f.accel_bias_m_s2;
+      gyro_bias += f.gyro_bias_rad_s;
+      accel_std *= f.accel_noise_scale;
+      gyro_std *= f.gyro_noise_scale;
+    }
+    for (int i = 0; i < 3; ++i) s.f_B[i] = truth.specific_force_B[i] + accel_bias[i] + accel_std * rng.normal();
+    for (int i = 0; i < 3; ++i) s.omega_B[i] = truth.omega_B[i] + gyro_bias[i] + gyro_std * rng.normal();
+  }
   for (int i = 0; i < 3; ++i) s.dtheta_B[i] = p.attitude_noise_std_rad * rng.normal();
   return s;
 }

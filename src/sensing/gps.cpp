@@ -1,5 +1,6 @@
 #include "y6sim/sensing/gps.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,6 +12,17 @@ namespace {
 constexpr double kTimeSlack_s = 1e-9;
 
 }  // namespace
+
+const char* toString(GpsFaultMode mode) {
+  switch (mode) {
+    case GpsFaultMode::kOff: return "off";
+    case GpsFaultMode::kStuck: return "stuck";
+    case GpsFaultMode::kDelayed: return "delayed";
+    case GpsFaultMode::kNoise: return "noise";
+    case GpsFaultMode::kJump: return "jump";
+  }
+  return "?";
+}
 
 GpsParams gpsPreset(const std::string& name) {
   GpsParams p;  // the defaults are rtk
@@ -31,6 +43,15 @@ Gps::Gps(const GpsParams& params, std::uint64_t seed) : params_(params), rng_(se
   bias_std_ = Eigen::Vector3d(params_.bias_std_h_m, params_.bias_std_h_m, params_.bias_std_v_m);
   noise_std_ = Eigen::Vector3d(params_.noise_std_h_m, params_.noise_std_h_m, params_.noise_std_v_m);
   for (int i = 0; i < 3; ++i) bias_[i] = bias_std_[i] * rng_.normal();  // b_0 from the stationary law
+  held_.resize(params_.faults.size());
+}
+
+double Gps::longestLatency() const {
+  double extra = 0.0;
+  for (const GpsFault& f : params_.faults) {
+    if (f.mode == GpsFaultMode::kDelayed) extra = std::max(extra, f.extra_latency_s);
+  }
+  return params_.latency_s + extra;
 }
 
 void Gps::recordTruth(double t_s, const Eigen::Vector3d& p_W) {
@@ -47,7 +68,7 @@ void Gps::recordTruth(double t_s, const Eigen::Vector3d& p_W) {
   }
   history_.push_back({t_s, p_W});
   // Keep one sample at or before the oldest time still needed: the next epoch's measurement time.
-  const double needed = epochTime(next_k_) - params_.latency_s;
+  const double needed = epochTime(next_k_) - longestLatency();
   while (history_.size() >= 2 && history_[1].t_s <= needed) history_.pop_front();
 }
 
@@ -71,6 +92,9 @@ bool Gps::droppedAt(double t_s) const {
   for (const GpsDropout& d : params_.dropouts) {
     if (t_s >= d.start_s && t_s < d.end_s) return true;
   }
+  for (const GpsFault& f : params_.faults) {
+    if (f.mode == GpsFaultMode::kOff && t_s >= f.start_s && t_s < f.end_s) return true;
+  }
   return false;
 }
 
@@ -90,8 +114,33 @@ std::optional<GpsFix> Gps::poll(double t_s) {
     fix.arrival_time_s = t_k;
     fix.measurement_time_s = t_k - params_.latency_s;
     fix.bias_W = bias_;
+    double refers_to_s = fix.measurement_time_s;
+    Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();
+    int stuck = -1;
+    for (std::size_t j = 0; j < params_.faults.size(); ++j) {
+      const GpsFault& f = params_.faults[j];
+      if (!(t_k >= f.start_s && t_k < f.end_s)) continue;
+      switch (f.mode) {
+        case GpsFaultMode::kOff: break;  // droppedAt
+        case GpsFaultMode::kStuck: stuck = static_cast<int>(j); break;
+        case GpsFaultMode::kDelayed: refers_to_s -= f.extra_latency_s; break;
+        case GpsFaultMode::kNoise: white *= f.noise_scale; break;
+        case GpsFaultMode::kJump: offset_W += f.offset_m; break;
+      }
+    }
     fix.error_W = bias_ + white;
-    fix.p_W = truthAt(fix.measurement_time_s) + fix.error_W;
+    fix.p_W = truthAt(refers_to_s) + fix.error_W;
+    if (refers_to_s != fix.measurement_time_s || stuck >= 0 || !offset_W.isZero()) {
+      fix.p_W += offset_W;
+      if (stuck >= 0) {
+        std::optional<Eigen::Vector3d>& held = held_[static_cast<std::size_t>(stuck)];
+        if (!held) held = last_p_W_ ? *last_p_W_ : fix.p_W;
+        fix.p_W = *held;
+      }
+      // The error against the truth at the time the fix says it refers to (what the estimator uses).
+      fix.error_W = fix.p_W - truthAt(fix.measurement_time_s);
+    }
+    last_p_W_ = fix.p_W;
     out = fix;
   }
   return out;

@@ -2,6 +2,7 @@
 #include "y6sim/study/batch.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <condition_variable>
 #include <memory>
@@ -38,6 +39,10 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   // Metrics online from metrics_start_s on (the settling into the wind at the start is excluded).
   MetricsSetup ms;
   ms.segments = traj.segments();
+  // Each fault's metrics: a segment from its onset to the end of the flight (docs/faults.md).
+  for (const FaultSpec& f : setup.faults) {
+    ms.segments.push_back({f.name, f.start_s, std::numeric_limits<double>::infinity()});
+  }
   ms.path_polyline = traj.pathPolyline(0.05);
   ms.sample_rate_hz = drawn.metrics_rate_hz;
   ms.start_s = drawn.metrics_start_s;
@@ -56,6 +61,8 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.integrator_stats = run.integrator_stats;
   r.controller_ms_per_update = run.controller_updates > 0 ? run.controller_wall_ns * 1e-6 / run.controller_updates : 0.0;
   r.metrics = run.metrics;
+  r.fault_specs = setup.faults;
+  r.faults = run.faults;
   r.segments = traj.segments();
   r.metrics_start_s = drawn.metrics_start_s;
   r.parameters = drawn.parameters;
@@ -63,6 +70,13 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.config_hash = configHash(scenario.canonical_config, controller, seed);
   if (result) *result = std::move(run);
   return r;
+}
+
+const Metrics* faultMetrics(const RunRecord& r, const std::string& fault) {
+  for (const SegmentMetrics& s : r.metrics) {
+    if (s.segment == fault) return &s.m;
+  }
+  return nullptr;
 }
 
 std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
@@ -104,6 +118,27 @@ std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
       o << (i ? ", " : "") << jsonString(r.parameters[i].key_path) << ": " << num(r.parameters[i].value);
     }
     o << "},\n  \"controllers_know\": " << jsonString(r.controllers_know) << ",\n";
+  }
+  if (!r.faults.empty()) {
+    o << "  \"faults\": [\n";
+    for (std::size_t i = 0; i < r.faults.size(); ++i) {
+      const FaultOutcome& f = r.faults[i];
+      const FaultSpec* spec = i < r.fault_specs.size() ? &r.fault_specs[i] : nullptr;
+      const Metrics* after = faultMetrics(r, f.name);
+      auto opt = [&num](double v) { return std::isfinite(v) ? num(v) : std::string("null"); };
+      o << "    {\"name\": " << jsonString(f.name);
+      if (spec) {
+        o << ", \"target\": " << jsonString(spec->target) << ", \"mode\": " << jsonString(spec->mode)
+          << ", \"description\": " << jsonString(spec->description) << ", \"t_s\": " << num(spec->start_s)
+          << ", \"end_s\": " << opt(spec->end_s) << ", \"recovery_band_m\": " << num(spec->recovery_band_m)
+          << ", \"recovery_hold_s\": " << num(spec->recovery_hold_s);
+      }
+      o << ", \"survived\": " << (f.survived ? "true" : "false") << ", \"recovery_s\": " << opt(f.recovery_s)
+        << ", \"max_deviation_after_m\": " << opt(after ? after->max_deviation_m : std::nan(""))
+        << ", \"mae_after_m\": " << opt(after ? after->mae_m : std::nan("")) << "}" << (i + 1 < r.faults.size() ? "," : "")
+        << "\n";
+    }
+    o << "  ],\n";
   }
   o << "  \"trajectory_segments\": [";
   for (std::size_t i = 0; i < r.segments.size(); ++i) {
@@ -279,6 +314,18 @@ std::string tidyCsv(const std::vector<RunRecord>& records, const std::vector<std
         out += parameters;
         out += std::string(toString(r.status)) + "," + csvField(s.segment) + "," + d.name + "," +
                formatNumber(metricValue(s.m, d.name)) + "\n";
+      }
+    }
+    // Each fault's survival and recovery, as two more metrics of its segment (docs/faults.md).
+    for (const FaultOutcome& f : r.faults) {
+      for (const auto& [name, value] : {std::pair<const char*, double>{"survived", f.survived ? 1.0 : 0.0},
+                                        std::pair<const char*, double>{"recovery_s", f.recovery_s}}) {
+        out += csvField(r.scenario) + "," + csvField(r.controller) + "," + std::to_string(r.seed) + ",";
+        for (std::size_t k = 0; k < sweep_keys.size(); ++k) {
+          out += csvField(k < r.point_values.size() ? r.point_values[k] : "") + ",";
+        }
+        out += parameters;
+        out += std::string(toString(r.status)) + "," + csvField(f.name) + "," + name + "," + formatNumber(value) + "\n";
       }
     }
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <yaml-cpp/yaml.h>
@@ -148,6 +149,28 @@ RunFile readRunFile(const std::string& path) {
       r.parameters.push_back({key, number(path, params, key)});
     }
     if (root["controllers_know"]) r.controllers_know = as<std::string>(path, root, "controllers_know");
+  }
+  if (root["faults"]) {
+    const YAML::Node faults = root["faults"];
+    if (!faults.IsSequence()) bad(path, "'faults' is not a list");
+    for (const auto& f : faults) {
+      if (!f.IsMap()) bad(path, "an entry of 'faults' is not an object");
+      FaultSpec spec;
+      FaultOutcome out;
+      spec.name = out.name = as<std::string>(path, f, "name");
+      spec.target = as<std::string>(path, f, "target");
+      spec.mode = as<std::string>(path, f, "mode");
+      spec.description = as<std::string>(path, f, "description");
+      spec.start_s = number(path, f, "t_s");
+      spec.end_s = number(path, f, "end_s");
+      if (std::isnan(spec.end_s)) spec.end_s = std::numeric_limits<double>::infinity();  // null: to the end
+      spec.recovery_band_m = number(path, f, "recovery_band_m");
+      spec.recovery_hold_s = number(path, f, "recovery_hold_s");
+      out.survived = as<bool>(path, f, "survived");
+      out.recovery_s = number(path, f, "recovery_s");
+      r.fault_specs.push_back(spec);
+      r.faults.push_back(out);
+    }
   }
   for (const auto& seg : need(path, root, "trajectory_segments")) {
     TrajectorySegment t;

@@ -12,6 +12,7 @@
 #include "y6sim/control/inner_loop.hpp"
 #include "y6sim/model/mixer.hpp"
 #include "y6sim/model/propagator.hpp"
+#include "y6sim/model/rotor_faults.hpp"
 #include "y6sim/model/random.hpp"
 
 namespace y6sim {
@@ -98,6 +99,9 @@ class ClosedLoop {
 
   void sense();
   bool endReached();
+  void applyKnownFaults();  ///< detected rotor faults: the allocation and the controller's rotor health
+  void applyRotorFaults();  ///< the truth of the rotor faults over the coming tick
+  void trackRecovery();
   bool controllerStep();  ///< false: the controller failed (the run ends)
   void innerStep();
   void logRow();
@@ -118,6 +122,16 @@ class ClosedLoop {
   Gps gps_;
   Estimator estimator_;
   std::unique_ptr<TruthPropagator> truth_;
+  // Faults (docs/faults.md)
+  RotorFaultSchedule rotor_faults_;
+  RotorCondition condition_;          ///< the truth condition of the rotors now
+  RotorArray known_;                  ///< each rotor's effectiveness as the flight controller knows it
+  std::unique_ptr<Mixer> fault_mixer_;  ///< the allocation re-solved for known_ (null: model_mixer_)
+  struct Recovery {
+    double in_band_since_s = std::nan("");  ///< start of the current stay within the band
+    bool done = false;
+  };
+  std::vector<Recovery> recovery_;
   // Clock
   const long inner_hz_, position_hz_;
   const double dt_in_;          ///< inner tick (s)
@@ -169,6 +183,13 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
       log_every_(s.rates.log_hz > 0.0 ? std::max(1L, std::lround(s.rates.inner_hz / s.rates.log_hz)) : 0),
       ff_v_(s.controller.setpoint.cutoff_hz),
       ff_a_(s.controller.setpoint.cutoff_hz) {
+  rotor_faults_ = RotorFaultSchedule(s.rotor_faults, vp_.rotorCount());
+  known_ = RotorArray::Ones(vp_.rotorCount());
+  condition_.effectiveness = RotorArray::Ones(vp_.rotorCount());
+  condition_.command = RotorArray::Constant(vp_.rotorCount(), std::nan(""));
+  condition_.stopped.assign(static_cast<std::size_t>(vp_.rotorCount()), false);
+  recovery_.resize(s.faults.size());
+  for (const FaultSpec& f : s.faults) r_.faults.push_back({f.name, false, std::nan("")});
   const ReferenceSample ref0 = traj_.sample(0.0);
   x_ = hoverState(vp_, ref0.p_W, ref0.yaw_rad);
   cmd_ = trimRotorSpeeds(vp_);
@@ -206,12 +227,15 @@ RunResult ClosedLoop::run() {
     ref_ = traj_.sample(t_);
     sense();
     if (endReached()) break;
+    if (!rotor_faults_.empty()) applyKnownFaults();
     if (!controllerStep()) break;
     innerStep();
+    if (!rotor_faults_.empty()) applyRotorFaults();
     if (log_every_ > 0 && k_ % log_every_ == 0) logRow();
     if (k_ == n_ticks_ || !integrate()) break;
   }
   r_.integrator_stats = truth_->stats();
+  for (FaultOutcome& f : r_.faults) f.survived = r_.status == RunStatus::kCompleted;
   if (metrics_) {
     r_.metrics = metrics_->result();
     const std::vector<SegmentMetrics> est = est_metrics_->result();
@@ -229,7 +253,8 @@ EstimatorInput ClosedLoop::truthInput() const {
   in.q_WB = quaternionOf(x_).normalized();
   in.omega_B = x_.segment<3>(sx::kOmega);
   StateVector xdot(x_.size());
-  stateDerivative(vp_, geometry_, x_.data(), cmd_, wind_W_, xdot.data());
+  // The truth vehicle as the faults leave it (the healthy one without faults).
+  stateDerivative(truth_->vehicle(), truth_->geometry(), x_.data(), cmd_, wind_W_, xdot.data());
   const Eigen::Vector3d a_W = xdot.segment<3>(sx::kV);
   in.specific_force_B = in.q_WB.inverse() * (a_W + Eigen::Vector3d(0, 0, vp_.gravity_m_s2));
   return in;
@@ -257,6 +282,7 @@ bool ClosedLoop::endReached() {
     const EstimatedState& est = estimator_.state();
     est_metrics_->add(t_, est.p_W, ref_.p_W, est.v_W, tilt_deg_);
   }
+  if (!recovery_.empty()) trackRecovery();
   if (s_.record_truth) {
     r_.t_s.push_back(t_);
     r_.p_W.push_back(x_.segment<3>(sx::kP));
@@ -301,6 +327,7 @@ bool ClosedLoop::controllerStep() {
   in.omega_B = est.omega_B;
   in.specific_force_B = est.specific_force_B;
   in.rotor_speeds_rad_s = x_.segment(sx::kRotor, vp_.rotorCount());
+  in.rotor_health = known_;
   in.p_ref_W = ref_.p_W;
   switch (s_.controller.setpoint.feedforward) {
     case Feedforward::kReference:
@@ -359,6 +386,54 @@ void ClosedLoop::innerStep() {
     case ControlLevel::kRotorSpeeds:
       cmd_ = out_.omega_cmd_rad_s;  // its size was checked in controllerStep
       break;
+  }
+}
+
+void ClosedLoop::applyKnownFaults() {
+  const RotorArray known = rotor_faults_.knownAt(t_);
+  if (known == known_) return;
+  known_ = known;
+  if (known_ == RotorArray::Ones(known_.size())) {
+    fault_mixer_.reset();
+    inner_.setAllocation(nullptr);
+    return;
+  }
+  try {
+    fault_mixer_ = std::make_unique<Mixer>(model_vp_, known_);
+    inner_.setAllocation(fault_mixer_.get());
+  } catch (const std::invalid_argument&) {
+    // The rotors left cannot control thrust, roll and pitch: the allocation stays as it was
+    // (the controllers are still told; docs/faults.md).
+  }
+}
+
+void ClosedLoop::applyRotorFaults() {
+  const RotorCondition c = rotor_faults_.conditionAt(t_, x_.segment(sx::kRotor, vp_.rotorCount()));
+  if (c != condition_) {
+    condition_ = c;
+    truth_->setVehicle(faultedVehicle(vp_, condition_));
+  }
+  for (int i = 0; i < cmd_.size(); ++i) {
+    if (!std::isnan(condition_.command[i])) cmd_[i] = condition_.command[i];
+  }
+}
+
+void ClosedLoop::trackRecovery() {
+  const double e = (x_.segment<3>(sx::kP) - ref_.p_W).norm();
+  for (std::size_t k = 0; k < recovery_.size(); ++k) {
+    const FaultSpec& f = s_.faults[k];
+    Recovery& rec = recovery_[k];
+    if (rec.done || t_ < f.start_s - 1e-9) continue;
+    if (!(e <= f.recovery_band_m)) {
+      rec.in_band_since_s = std::nan("");
+      continue;
+    }
+    if (std::isnan(rec.in_band_since_s)) rec.in_band_since_s = t_;
+    // 1e-9 s: tick times are k / inner_hz up to rounding.
+    if (t_ - rec.in_band_since_s >= f.recovery_hold_s - 1e-9) {
+      rec.done = true;
+      r_.faults[k].recovery_s = std::max(0.0, rec.in_band_since_s - f.start_s);
+    }
   }
 }
 

@@ -57,6 +57,10 @@ struct ControllerInput {
   // Measurements for INDI-style controllers
   Eigen::Vector3d specific_force_B = Eigen::Vector3d::Zero();    ///< accelerometer: specific force in B, noise and bias included (m/s^2)
   RotorArray rotor_speeds_rad_s;                                 ///< measured rotor speeds Omega_1..N (rad/s; the truth, no sensor model)
+  /// Each rotor's effectiveness as the flight controller knows it, in [0, 1]: 1 healthy (or a
+  /// fault not detected yet), a detected loss its effectiveness, 0 a detected stuck or off rotor
+  /// (docs/faults.md). Empty only when the input is built outside the closed loop.
+  RotorArray rotor_health;
   // Reference
   Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();             ///< reference position (m)
   Eigen::Vector3d v_ref_W = Eigen::Vector3d::Zero();             ///< reference velocity (m/s)

@@ -56,10 +56,16 @@ class InnerLoop final {
   const Eigen::Vector3d& rateSetpoint() const { return rate_sp_; }     ///< last rate setpoint (rad/s)
   const Eigen::Vector3d& torqueNormalised() const { return u_; }       ///< last rate-loop output ([-1, 1])
   const MixerOutput& mixerOutput() const { return out_; }
+  /// Allocates with `allocation` from now on (a detected rotor fault re-solves it:
+  /// model/rotor_faults.hpp); the rate loop's torque scale stays the first mixer's maxTorque(),
+  /// so its gains mean the same torques. nullptr: back to the first mixer. `allocation` must
+  /// outlive its use.
+  void setAllocation(const Mixer* allocation) { allocation_ = allocation ? allocation : &mixer_; }
 
  private:
   InnerLoopParams params_;
   const Mixer& mixer_;
+  const Mixer* allocation_ = &mixer_;  ///< the mixer that allocates (setAllocation)
   // States
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();    ///< rate integral (normalised torque)
   DerivativeFilter<3> rate_dot_;                          ///< filtered angular acceleration (rad/s^2)

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "y6sim/model/dynamics.hpp"
 #include "y6sim/model/vehicle.hpp"
@@ -36,6 +37,13 @@ class Mixer final {
   /// Throws std::invalid_argument when the table cannot control thrust and the three torques
   /// (the loader refuses such a table first, with a located message).
   explicit Mixer(const VehicleParams& params);
+  /// The allocation re-solved for rotors of known effectiveness `known` (N values in [0, 1]; a
+  /// detected fault, model/rotor_faults.hpp): each rotor's eta scaled by it, and a rotor of
+  /// effectiveness 0 left out (its column of B zero, its command omega_min). When the rotors left
+  /// cannot control yaw but still control thrust, roll and pitch, yaw is given up: P is the
+  /// pseudo-inverse of B's first three rows and every yaw request saturates (`yawGivenUp()`).
+  /// Throws std::invalid_argument when not even thrust, roll and pitch are controllable.
+  Mixer(const VehicleParams& params, const RotorArray& known);
 
   /// Allocates a desired wrench to rotor speed commands with the documented priority.
   MixerOutput allocate(const Wrench& desired) const;
@@ -52,6 +60,8 @@ class Mixer final {
   const RotorGeometry& geometry() const { return geometry_; }
   const EffectivenessMatrix& effectiveness() const { return B_; }
   const AllocationMatrix& allocation() const { return P_; }
+  /// The rotors left cannot produce a yaw torque (see the constructor with `known`).
+  bool yawGivenUp() const { return yaw_given_up_; }
 
  private:
   /// The interval [lo, hi] of s for which every rotor thrust base + s P.col(c) stays within its
@@ -71,6 +81,10 @@ class Mixer final {
   RotorArray inv_thrust_per_speed2_;  ///< 1 / (eta K_F) of each rotor ((rad/s)^2/N)
   Eigen::Vector3d max_torque_B_;  ///< see maxTorque() (N m)
   double thrust_limit_N_ = 0.0;   ///< see thrustLimit() (N)
+  bool yaw_given_up_ = false;     ///< see yawGivenUp()
+  std::vector<bool> excluded_;    ///< rotors left out of the allocation (known effectiveness 0)
+
+  void finishConstruction();
 };
 
 }  // namespace y6sim

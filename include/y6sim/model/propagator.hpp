@@ -44,9 +44,16 @@ class TruthPropagator final {
   /// the start of the interval) and std::invalid_argument for a ramp that does not start at time().
   void advance(const RotorArray& omega_cmd_rad_s, const WindRamp& wind);
 
+  /// Replaces the vehicle from now on (a rotor fault: model/rotor_faults.hpp), with the same rotor
+  /// count. The right-hand side then jumps, so the integrator restarts here (`resets` counts it).
+  void setVehicle(const VehicleParams& p);
+  const VehicleParams& vehicle() const { return params_; }
+  const RotorGeometry& geometry() const { return geometry_; }
+
   const StateVector& state() const { return x_; }
   double time() const { return t_s_; }
-  /// Integrator work so far; `resets` is 1 (the start): the integration is never restarted.
+  /// Integrator work so far; `resets` is 1 (the start) plus one per setVehicle: the integration is
+  /// not restarted otherwise.
   IntegratorStats stats() const { return integrator_->stats(); }
 
  private:

@@ -38,6 +38,12 @@ GpsParams loadGps(ConfigMap& m);
 /// covers the GPS latency plus one fix interval.
 EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps);
 
+/// Reads the scenario's `faults:` list (scenario/faults.hpp, docs/faults.md) into sc.setup: the
+/// rotor faults, the GPS and IMU faults of the sensors, the gusts of the wind and one FaultSpec per
+/// entry. Needs the vehicle, the wind, gps and estimator blocks read first; `flown_s` is the
+/// flight's length (a fault must start inside it). Refuses contradictory overlaps on one target.
+void loadFaults(ConfigMap& root, double flown_s, Scenario& sc);
+
 /// The merged YAML tree of a file and its includes, with the origin of each key (exposed for
 /// `validate` and tests).
 struct MergedYaml {

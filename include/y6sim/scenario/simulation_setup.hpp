@@ -17,7 +17,9 @@
 #include "y6sim/control/registry.hpp"
 #include "y6sim/environment/wind.hpp"
 #include "y6sim/model/integrator.hpp"
+#include "y6sim/model/rotor_faults.hpp"
 #include "y6sim/model/vehicle.hpp"
+#include "y6sim/scenario/faults.hpp"
 #include "y6sim/scenario/trajectory.hpp"
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
@@ -60,6 +62,10 @@ struct SimulationSetup {
   double duration_s = -1.0;                 ///< < 0: the trajectory's duration
   /// Metrics computed online at every tick (constant memory); absent: RunResult::metrics is empty.
   std::optional<MetricsSetup> metrics;
+  /// Rotor faults (the GPS, IMU and wind faults are in gps, estimator and wind).
+  std::vector<RotorFault> rotor_faults;
+  /// Every fault of the scenario, in list order, for the per-fault metrics (RunResult::faults).
+  std::vector<FaultSpec> faults;
   /// Keep the truth of every tick in RunResult (t_s, p_W, ...): memory grows with the flight.
   bool record_truth = false;
 };

@@ -27,6 +27,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "y6sim/sensing/gps.hpp"
 #include "y6sim/model/random.hpp"
@@ -35,6 +36,19 @@
 namespace y6sim {
 
 enum class EstimatorMode { kKalman, kTruth };
+
+/// An IMU fault over start_s <= t < end_s (docs/faults.md): a step in the accelerometer bias
+/// (body frame) and in the gyro bias, and scales of the two white noises (the same draws). The
+/// gyro reaches the inner loop's body rates; the attitude output is modelled directly (truth
+/// plus its own noise), so a gyro bias does not drift it. No effect in `truth` mode.
+struct ImuFault {
+  double start_s = 0.0;                                          ///< (s)
+  double end_s = 0.0;                                            ///< (s); infinity: to the end
+  Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();     ///< added to the accelerometer bias (m/s^2)
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();     ///< added to the gyro (rad/s)
+  double accel_noise_scale = 1.0;                                ///< sigma_a scale (-)
+  double gyro_noise_scale = 1.0;                                 ///< gyro noise scale (-)
+};
 
 struct EstimatorParams {
   EstimatorMode mode = EstimatorMode::kKalman;
@@ -50,6 +64,7 @@ struct EstimatorParams {
   double initial_position_std_m = 0.1;    ///< initial 1-sigma of each position axis (m)
   double initial_velocity_std_m_s = 0.1;  ///< initial 1-sigma of each velocity axis (m/s)
   double history_s = 1.0;  ///< length of the stored tick history for latency compensation (s)
+  std::vector<ImuFault> faults;  ///< the scenario's `faults:` of the IMU
   /// Seed of the sensor-noise Rng; absent: the scenario uses deriveSeed(scenario_seed, "estimator").
   std::optional<std::uint64_t> seed;
 };

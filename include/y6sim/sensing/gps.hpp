@@ -30,6 +30,27 @@ struct GpsDropout {
   double end_s = 0.0;    ///< (s), > start_s
 };
 
+/// A GPS fault over the arrivals start_s <= t_k < end_s (docs/faults.md):
+///   off      no fixes (as a dropout);
+///   stuck    every fix repeats the position of the last fix delivered before the window (the
+///            first fix of the window when none was);
+///   delayed  the position refers to t_k - d - extra_latency_s while the fix still says t_k - d
+///            (the estimator compensates the nominal latency only);
+///   noise    the white noise scaled by noise_scale (the same draws);
+///   jump     a constant offset_m added to the position.
+/// The bias and noise draws are the same with and without faults (common random numbers).
+enum class GpsFaultMode { kOff, kStuck, kDelayed, kNoise, kJump };
+const char* toString(GpsFaultMode mode);  ///< "off", "stuck", "delayed", "noise", "jump"
+
+struct GpsFault {
+  GpsFaultMode mode = GpsFaultMode::kOff;
+  double start_s = 0.0;                                    ///< (s)
+  double end_s = 0.0;                                      ///< (s); infinity: to the end
+  double extra_latency_s = 0.0;                            ///< delayed (s), >= 0
+  double noise_scale = 1.0;                                ///< noise (-), >= 0
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();      ///< jump (m)
+};
+
 /// Defaults are the `rtk` preset.
 struct GpsParams {
   // Timing
@@ -44,6 +65,7 @@ struct GpsParams {
   double bias_tau_s = 60.0;     ///< correlation time tau (s), > 0
   // Outages
   std::vector<GpsDropout> dropouts;
+  std::vector<GpsFault> faults;  ///< the scenario's `faults:` of the GPS
   /// Seed of the GPS Rng; absent: the scenario uses deriveSeed(scenario_seed, "gps").
   std::optional<std::uint64_t> seed;
 };
@@ -83,6 +105,8 @@ class Gps final {
   };
   double epochTime(std::int64_t k) const { return static_cast<double>(k) / params_.rate_hz; }
   bool droppedAt(double t_s) const;
+  /// The longest latency a fix may have: d plus the largest extra latency of a fault (s).
+  double longestLatency() const;
 
   GpsParams params_;
   Rng rng_;
@@ -91,6 +115,8 @@ class Gps final {
   Eigen::Vector3d noise_std_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();   ///< b of the last produced epoch
   std::int64_t next_k_ = 0;
+  std::optional<Eigen::Vector3d> last_p_W_;           ///< the position of the last fix delivered
+  std::vector<std::optional<Eigen::Vector3d>> held_;  ///< per fault: what a stuck fault repeats
   RingBuffer<TruthSample> history_;
 };
 

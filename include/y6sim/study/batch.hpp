@@ -37,13 +37,18 @@ struct RunRecord {
   double end_time_s = 0.0;
   std::vector<DrawnValue> parameters;   ///< the scenario's random parameters as drawn (key path, value)
   std::string controllers_know;         ///< Scenario::knowledgeText() ("" when nothing is drawn)
-  std::vector<SegmentMetrics> metrics;  ///< "whole" first, then each segment
+  std::vector<SegmentMetrics> metrics;  ///< "whole" first, then each segment (and each fault's, by its name)
+  std::vector<FaultSpec> fault_specs;   ///< the scenario's faults as flown (drawn values), in list order
+  std::vector<FaultOutcome> faults;     ///< what each fault gave (docs/faults.md)
   std::vector<TrajectorySegment> segments;  ///< the trajectory's named elements and their times
   double metrics_start_s = 0.0;             ///< metrics use the truth from this time on (s)
   double controller_ms_per_update = 0.0;  ///< measured wall time per position update (not deterministic)
   double wall_s = 0.0;                    ///< wall time of the run (not deterministic)
   IntegratorStats integrator_stats;
 };
+
+/// The metrics of a fault's segment (from its onset to the end of the flight), or null.
+const Metrics* faultMetrics(const RunRecord& r, const std::string& fault);
 
 /// Copies what the record says of its controller (level, rate, external route) from `d`.
 void describeController(RunRecord& r, const ControllerDefinition& d);

@@ -35,6 +35,7 @@
 #include "y6sim/control/inner_loop.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/dynamics.hpp"
+#include "y6sim/scenario/faults.hpp"
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
 #include "y6sim/model/integrator.hpp"
@@ -60,6 +61,7 @@ struct RunResult {
   IntegratorStats integrator_stats;
   TimeSeries series;             ///< at rates.log_hz
   std::vector<SegmentMetrics> metrics;  ///< online metrics when setup.metrics is given
+  std::vector<FaultOutcome> faults;     ///< one per setup.faults, in order (docs/faults.md)
   /// Truth samples at every inner tick (only with setup.record_truth): t, p, p_ref, v, tilt.
   std::vector<double> t_s;
   std::vector<Eigen::Vector3d> p_W, p_ref_W, v_W;
