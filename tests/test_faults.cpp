@@ -26,6 +26,8 @@
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
 #include "y6sim/study/batch.hpp"
+#include "y6sim/study/check.hpp"
+#include "y6sim/study/stats.hpp"
 #include "y6sim/study/run_file.hpp"
 
 namespace y6sim {
@@ -402,6 +404,70 @@ TEST(Faults, OverlapsOnTheGpsAndRepeatedModesAreRefusedButGustsSuperpose) {
   const std::string bad = circleWith("bad_overlaps",
       "faults:\n  - {t_s: 15, sensor: gps, mode: off, duration_s: 5}\n  - {t_s: 16, sensor: gps, mode: jump, offset_m: [1, 0, 0]}\n");
   EXPECT_THROW(validateFile(bad), ConfigError);
+}
+
+}  // namespace
+}  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(FaultStats, McNemarExactMatchesRsBinomTest) {
+  // R: binom.test(1, 10)$p.value = 0.02148438, binom.test(2, 14)$p.value = 0.01293945
+  EXPECT_DOUBLE_EQ(mcnemarExactP(1, 9), 22.0 / 1024.0);
+  EXPECT_DOUBLE_EQ(mcnemarExactP(12, 2), 212.0 / 16384.0);
+  EXPECT_NEAR(mcnemarExactP(1, 9), 0.02148438, 1e-8);
+  EXPECT_NEAR(mcnemarExactP(2, 12), 0.01293945, 1e-8);
+  EXPECT_EQ(mcnemarExactP(0, 0), 1.0);
+  EXPECT_EQ(mcnemarExactP(3, 3), 1.0);
+  // The smallest p with n discordant pairs all one way is 2^(1 - n): 6 are needed for p < 0.05
+  EXPECT_GT(mcnemarExactP(5, 0), 0.05);
+  EXPECT_LT(mcnemarExactP(6, 0), 0.05);
+}
+
+TEST(FaultStats, ClopperPearsonMatchesRsBinomTest) {
+  // R: binom.test(18, 20)$conf.int = 0.6830173 0.9876515; binom.test(0, 20): 0 0.1684335
+  const Proportion a = clopperPearson95(18, 20);
+  EXPECT_DOUBLE_EQ(a.rate, 0.9);
+  EXPECT_NEAR(a.lo, 0.6830173, 1e-7);
+  EXPECT_NEAR(a.hi, 0.9876515, 1e-7);
+  const Proportion b = clopperPearson95(0, 20);
+  EXPECT_EQ(b.lo, 0.0);
+  EXPECT_NEAR(b.hi, 0.1684335, 1e-7);
+  const Proportion c = clopperPearson95(20, 20);
+  EXPECT_NEAR(c.lo, 1.0 - 0.1684335, 1e-7);
+  EXPECT_EQ(c.hi, 1.0);
+}
+
+TEST(FaultCheck, FlagsABatchWhoseSurvivalDroppedWhenDetectionIsDisabled) {
+  // Given the Y6 rotor-loss Monte Carlo with the loss detected (baseline) and with the detection
+  // disabled (current), 8 paired seeds of one controller
+  auto variant = [](const std::string& folder, const std::string& detection) {
+    const fs::path file = scratch(folder) / "mc.yaml";
+    std::ofstream(file) << "include:\n  - " << test::sourcePath("scenarios/faults/y6_rotor_loss_mc.yaml")
+                        << "\nfaults:\n  - {t_s: {uniform: [12.0, 25.0]}, rotor: {choice: [1, 2, 3, 4, 5, 6]}, mode: loss, "
+                           "effectiveness: 0.0" << detection << "}\n";
+    return loadScenario(file.string());
+  };
+  const Scenario detected = variant("detected", ", detected: true, detection_delay_s: 0.1");
+  const Scenario blind = variant("blind", "");
+  std::vector<RunRecord> base, cur;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    base.push_back(runAndMeasure(detected, "pid_fcu", seed));
+    cur.push_back(runAndMeasure(blind, "pid_fcu", seed));
+  }
+  CheckOptions o;
+  const CheckResult same = checkBatches(base, base, o);
+  EXPECT_FALSE(same.worse());
+  const CheckResult r = checkBatches(base, cur, o);
+  // Then the survival row is worse by McNemar's exact test, and check says so
+  const auto row = std::find_if(r.rows.begin(), r.rows.end(), [](const CheckRow& x) { return x.metric == "survived"; });
+  ASSERT_NE(row, r.rows.end());
+  EXPECT_LT(row->current_mean, row->baseline_mean);
+  EXPECT_LT(row->p, 0.05);
+  EXPECT_EQ(row->verdict, CheckVerdict::kWorse);
+  EXPECT_TRUE(r.worse());
+  EXPECT_THAT(checkMarkdown(r, o, "a", "b"), ::testing::HasSubstr("| survived |"));
 }
 
 }  // namespace

@@ -78,7 +78,11 @@ std::string missingList(const std::vector<PairKey>& keys) {
 /// Why a gated row cannot be judged (then it is worse), or "".
 std::string unjudgeable(const CheckRow& r) {
   if (!r.gated) return "";
+  if (r.one_sided > 0 && r.metric == "recovery_s") {
+    return "recovered in the baseline, never in the current batch, for " + std::to_string(r.one_sided) + " seeds";
+  }
   if (r.one_sided > 0) return "defined in one batch only for " + std::to_string(r.one_sided) + " seeds: cannot be judged";
+  if (r.survival) return "";
   if (!(std::isfinite(r.baseline_mean) && std::isfinite(r.current_mean) && std::isfinite(r.mean_diff))) {
     return "means not finite: cannot be judged";
   }
@@ -90,6 +94,32 @@ const Metrics* segmentOf(const RunRecord& r, const std::string& name) {
     if (s.segment == name) return &s.m;
   }
   return nullptr;
+}
+
+/// The statistics and verdict of an error-like row (lower is better) from its paired values.
+void judgeLikeAnError(CheckRow& row, const std::vector<double>& diff, const std::vector<double>& bvals,
+                      const std::vector<double>& cvals, bool all_worse, bool all_better) {
+  row.baseline_mean = meanInterval95(bvals).mean;
+  row.current_mean = meanInterval95(cvals).mean;
+  const MeanInterval mi = meanInterval95(diff);
+  row.mean_diff = mi.mean;
+  row.half_width = mi.half_width;
+  row.relative = row.baseline_mean != 0.0 ? row.mean_diff / std::fabs(row.baseline_mean)
+                                          : (row.mean_diff == 0.0 ? 0.0 : std::copysign(INFINITY, row.mean_diff));
+  const WilcoxonResult w = wilcoxonSignedRank(diff);
+  row.p = row.p_holm = w.p_two_sided;
+  if (!row.gated) {
+    row.verdict = CheckVerdict::kReported;
+  } else if (!unjudgeable(row).empty()) {
+    row.verdict = CheckVerdict::kWorse;
+  } else if (w.n == 0) {
+    row.verdict = CheckVerdict::kSame;  // every difference is zero
+  } else if (row.n < kMinSeedsForTest) {
+    row.tolerance_only = true;
+    row.verdict = all_worse ? CheckVerdict::kWorse : all_better ? CheckVerdict::kBetter : CheckVerdict::kSame;
+  } else {
+    row.tested = true;
+  }
 }
 
 }  // namespace
@@ -115,8 +145,27 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
   // Groups (scenario, point, controller) in key order, each with its seeds' pairs.
   std::map<std::tuple<std::string, std::string, std::string>, std::vector<std::pair<const RunRecord*, const RunRecord*>>>
       groups;
+  // Groups (scenario, point, controller) in key order, each with its seeds' pairs.
+  // Scenarios with faults: survival is judged by McNemar's exact test over the paired seeds of
+  // each (scenario, point, controller), Holm-corrected with the rest (docs/faults.md); elsewhere
+  // any run that no longer completes is worse.
+  std::map<std::tuple<std::string, std::string, std::string>, std::pair<std::size_t, std::size_t>> survival;  // lost, gained
+  std::map<std::tuple<std::string, std::string, std::string>, std::pair<std::size_t, std::size_t>> survivors;  // base, cur
+  std::map<std::tuple<std::string, std::string, std::string>, std::size_t> group_pairs;
   for (const auto& [k, b] : base) {
     const RunRecord* c = cur.at(k);
+    if (!b->faults.empty() || !c->faults.empty()) {
+      const std::tuple<std::string, std::string, std::string> g{std::get<0>(k), std::get<1>(k), std::get<2>(k)};
+      const bool sb = b->status == RunStatus::kCompleted, sc = c->status == RunStatus::kCompleted;
+      auto& [lost, gained] = survival[g];
+      lost += sb && !sc;
+      gained += !sb && sc;
+      survivors[g].first += sb;
+      survivors[g].second += sc;
+      ++group_pairs[g];
+      if (sb && sc) groups[g].push_back({b, c});
+      continue;
+    }
     if (b->status == RunStatus::kCompleted && c->status != RunStatus::kCompleted) {
       res.status_changes.push_back(describe(k) + ": " + toString(c->status) + " (baseline completed)" +
                                    (c->message.empty() ? "" : ": " + c->message));
@@ -124,12 +173,67 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
     if (b->status != RunStatus::kCompleted || c->status != RunStatus::kCompleted) continue;
     groups[{std::get<0>(k), std::get<1>(k), std::get<2>(k)}].push_back({b, c});
   }
+  for (const auto& [g, counts] : survival) {
+    CheckRow row;
+    row.scenario = std::get<0>(g);
+    row.point = std::get<1>(g);
+    row.controller = std::get<2>(g);
+    row.segment = "whole";
+    row.metric = "survived";
+    row.gated = true;
+    row.n = group_pairs[g];
+    // Means are survival rates; the difference is current - baseline (negative: fewer survive).
+    row.baseline_mean = static_cast<double>(survivors[g].first) / static_cast<double>(row.n);
+    row.current_mean = static_cast<double>(survivors[g].second) / static_cast<double>(row.n);
+    row.mean_diff = row.current_mean - row.baseline_mean;
+    row.half_width = std::nan("");
+    row.relative = row.baseline_mean != 0.0 ? row.mean_diff / row.baseline_mean : 0.0;
+    row.p = row.p_holm = mcnemarExactP(counts.first, counts.second);
+    row.survival = true;
+    row.tested = counts.first + counts.second > 0;
+    if (!row.tested) row.verdict = CheckVerdict::kSame;
+    res.rows.push_back(row);
+  }
   for (const auto& [g, pairs] : groups) {
     std::vector<std::string> segment_names = {"whole"};
-    if (o.segments) {
-      for (const auto& s : pairs.front().first->metrics) {
-        if (s.segment != "whole") segment_names.push_back(s.segment);
+    for (const auto& s : pairs.front().first->metrics) {
+      const bool fault = std::any_of(pairs.front().first->faults.begin(), pairs.front().first->faults.end(),
+                                     [&](const FaultOutcome& f) { return f.name == s.segment; });
+      if (s.segment != "whole" && (o.segments || fault)) segment_names.push_back(s.segment);
+    }
+    // Each fault's recovery time, gated like an error metric over the seeds where both batches
+    // recovered; a seed that recovered in the baseline only is worse (docs/faults.md).
+    for (const FaultOutcome& fault : pairs.front().first->faults) {
+      CheckRow row;
+      row.scenario = std::get<0>(g);
+      row.point = std::get<1>(g);
+      row.controller = std::get<2>(g);
+      row.segment = fault.name;
+      row.metric = "recovery_s";
+      row.gated = true;
+      std::vector<double> diff, bvals, cvals;
+      bool all_worse = true, all_better = true;
+      for (const auto& [b, c] : pairs) {
+        const auto find = [&](const RunRecord& r) {
+          for (const FaultOutcome& f : r.faults) {
+            if (f.name == fault.name) return f.recovery_s;
+          }
+          return std::nan("");
+        };
+        const double vb = find(*b), vc = find(*c);
+        if (std::isfinite(vb) && !std::isfinite(vc)) ++row.one_sided;
+        if (!std::isfinite(vb) || !std::isfinite(vc)) continue;
+        bvals.push_back(vb);
+        cvals.push_back(vc);
+        diff.push_back(vc - vb);
+        const double threshold = o.tolerance * std::fabs(vb);
+        all_worse = all_worse && vc - vb > threshold;
+        all_better = all_better && vb - vc > threshold;
       }
+      row.n = diff.size();
+      if (row.n == 0 && row.one_sided == 0) continue;
+      judgeLikeAnError(row, diff, bvals, cvals, all_worse, all_better);
+      res.rows.push_back(row);
     }
     for (const auto& seg : segment_names) {
       for (const auto& d : reportedMetricDefinitions()) {
@@ -159,27 +263,7 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
         }
         row.n = diff.size();
         if (row.n == 0 && row.one_sided == 0) continue;
-        row.baseline_mean = meanInterval95(bvals).mean;
-        row.current_mean = meanInterval95(cvals).mean;
-        const MeanInterval mi = meanInterval95(diff);
-        row.mean_diff = mi.mean;
-        row.half_width = mi.half_width;
-        row.relative = row.baseline_mean != 0.0 ? row.mean_diff / std::fabs(row.baseline_mean)
-                                                : (row.mean_diff == 0.0 ? 0.0 : std::copysign(INFINITY, row.mean_diff));
-        const WilcoxonResult w = wilcoxonSignedRank(diff);
-        row.p = row.p_holm = w.p_two_sided;
-        if (!row.gated) {
-          row.verdict = CheckVerdict::kReported;
-        } else if (!unjudgeable(row).empty()) {
-          row.verdict = CheckVerdict::kWorse;
-        } else if (w.n == 0) {
-          row.verdict = CheckVerdict::kSame;  // every difference is zero
-        } else if (row.n < kMinSeedsForTest) {
-          row.tolerance_only = true;
-          row.verdict = all_worse ? CheckVerdict::kWorse : all_better ? CheckVerdict::kBetter : CheckVerdict::kSame;
-        } else {
-          row.tested = true;
-        }
+        judgeLikeAnError(row, diff, bvals, cvals, all_worse, all_better);
         res.rows.push_back(row);
       }
     }
@@ -194,6 +278,12 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
     if (!r.tested) continue;
     r.p_holm = adj[k++];
     const bool significant = r.p_holm < o.alpha;
+    if (r.survival) {  // fewer survivors is worse (higher is better)
+      r.verdict = significant && r.mean_diff < 0.0   ? CheckVerdict::kWorse
+                  : significant && r.mean_diff > 0.0 ? CheckVerdict::kBetter
+                                                     : CheckVerdict::kSame;
+      continue;
+    }
     r.verdict = significant && r.relative > o.tolerance    ? CheckVerdict::kWorse
                 : significant && r.relative < -o.tolerance ? CheckVerdict::kBetter
                                                            : CheckVerdict::kSame;
@@ -228,7 +318,10 @@ std::string summaryLine(const CheckRow& r) {
     s += " [" + formatNumber(r.mean_diff - r.half_width, 4) + ", " + formatNumber(r.mean_diff + r.half_width, 4) + "]";
   }
   s += " (" + formatNumber(100.0 * r.relative, 3) + " %) over " + std::to_string(r.n) + " seeds";
-  if (!unjudgeable(r).empty()) {
+  if (r.survival) {
+    s = "survival " + formatNumber(r.baseline_mean, 4) + " -> " + formatNumber(r.current_mean, 4) + " over " +
+        std::to_string(r.n) + " paired seeds; McNemar exact p " + formatNumber(r.p, 3) + ", Holm " + formatNumber(r.p_holm, 3);
+  } else if (!unjudgeable(r).empty()) {
     s += "; " + unjudgeable(r);
   } else if (r.tolerance_only) {
     s += "; fewer than " + std::to_string(kMinSeedsForTest) + " seeds: judged by the tolerance alone";
@@ -260,7 +353,8 @@ std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std
        "dropped). Gated: ";
   for (std::size_t i = 0; i < gatedMetricNames().size(); ++i) s << (i ? ", " : "") << "`" << gatedMetricNames()[i] << "`";
   s << "; every other metric (per-axis MAE, the `est_*` errors of the estimate, speed, acceleration, tilt, duration) "
-       "is reported only.\n\n";
+       "is reported only. Scenarios with faults (docs/faults.md): `survived` (the survival rate over the paired seeds, "
+       "McNemar's exact test on the seeds that changed) and each fault's `recovery_s` are gated too.\n\n";
   if (few > 0) {
     s << "Note: " << few << " gated tests have fewer than " << kMinSeedsForTest
       << " paired seeds, where no difference can reach p < 0.05; they are judged by the tolerance alone (worse "

@@ -1,12 +1,34 @@
 #include "y6sim/study/stats.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <numeric>
 
 namespace y6sim {
+
+double mcnemarExactP(std::size_t b, std::size_t c) {
+  const std::size_t n = b + c;
+  if (n == 0) return 1.0;
+  const boost::math::binomial dist(static_cast<double>(n), 0.5);
+  return std::min(1.0, 2.0 * boost::math::cdf(dist, static_cast<double>(std::min(b, c))));
+}
+
+Proportion clopperPearson95(std::size_t k, std::size_t n) {
+  Proportion p;
+  if (n == 0) {
+    p.rate = p.lo = p.hi = std::nan("");
+    return p;
+  }
+  const double kk = static_cast<double>(k), nn = static_cast<double>(n);
+  p.rate = kk / nn;
+  p.lo = k == 0 ? 0.0 : boost::math::quantile(boost::math::beta_distribution<double>(kk, nn - kk + 1.0), 0.025);
+  p.hi = k == n ? 1.0 : boost::math::quantile(boost::math::beta_distribution<double>(kk + 1.0, nn - kk), 0.975);
+  return p;
+}
 
 double studentT975(std::size_t dof) {
   const boost::math::students_t dist(static_cast<double>(dof));

@@ -54,6 +54,9 @@ struct CheckRow {
   /// Seeds whose value is defined (finite) in one batch only: a gated metric that appears or
   /// disappears is worse whatever the others say, as is one whose means are not finite.
   std::size_t one_sided = 0;
+  /// The survival row of a scenario with faults: means are survival rates, p is McNemar's exact
+  /// test over the seeds whose status changed (docs/faults.md).
+  bool survival = false;
   CheckVerdict verdict = CheckVerdict::kSame;
 };
 

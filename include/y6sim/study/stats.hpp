@@ -34,6 +34,20 @@ struct WilcoxonResult {
 constexpr std::size_t kWilcoxonExactMax = 1000;  ///< largest n counted exactly (O(n^3) work)
 WilcoxonResult wilcoxonSignedRank(const std::vector<double>& differences);
 
+/// McNemar's exact test of paired binary outcomes: `b` pairs changed one way (e.g. survived in
+/// the baseline, not in the current batch) and `c` the other. Under the null the b + c
+/// discordant pairs split as Binomial(b + c, 1/2): p = min(1, 2 P(X <= min(b, c))); 1 when
+/// b + c = 0. (R: binom.test(min(b, c), b + c)$p.value.)
+double mcnemarExactP(std::size_t b, std::size_t c);
+
+/// The exact (Clopper-Pearson) two-sided 95 % interval of a binomial proportion with `k`
+/// successes in `n` >= 1 trials: [Beta_0.025(k, n - k + 1), Beta_0.975(k + 1, n - k)], 0 and 1
+/// at the ends.
+struct Proportion {
+  double rate = 0.0, lo = 0.0, hi = 1.0;
+};
+Proportion clopperPearson95(std::size_t k, std::size_t n);
+
 /// Holm's step-down adjustment of `p` (same order): the i-th smallest p times (m - i + 1),
 /// made non-decreasing in that order and capped at 1.
 std::vector<double> holmAdjust(const std::vector<double>& p);
