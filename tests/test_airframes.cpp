@@ -1,13 +1,17 @@
 // Airframes from a rotor table: every preset's hover trim, geometry and symmetry, quad_x's
 // effectiveness matrix against the analytic one, rank-deficient and malformed tables refused, a
 // tilted-rotor table hovering, the generic mixer on the Y6 against the closed-form allocation of
-// the paper's eq. (1)-(2), and every built-in controller flying the paper circle on every preset.
+// the paper's eq. (1)-(2), every built-in controller flying the paper circle on every preset, and
+// the vehicles and scenarios of scenarios/airframes/ (each validates, each vehicle hovers well
+// inside its limits).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "test_helpers.hpp"
 #include "y6sim/model/airframe.hpp"
@@ -442,6 +446,69 @@ TEST_P(PaperCircleOn, EveryBuiltInControllerCompletesItOverFiveSeeds) {
 
 INSTANTIATE_TEST_SUITE_P(Airframes, PaperCircleOn,
                          ::testing::Values("y6", "quad_x", "quad_plus", "hex_x", "hex_plus", "octo_x", "x8"));
+
+// The vehicle fragments of scenarios/vehicles/ (docs/models.md, "Airframe vehicles of
+// scenarios/airframes/"): each hovers with every rotor well inside its speed range and enough
+// thrust to spare.
+class VehicleFragment : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VehicleFragment, HoversWellInsideItsLimits) {
+  const VehicleParams p = loadVehicleFile(test::sourcePath("scenarios/vehicles/" + GetParam() + ".yaml"));
+  const RotorArray trim = trimRotorSpeeds(p);
+  for (int i = 0; i < p.rotorCount(); ++i) {
+    EXPECT_GT(trim[i], p.rotors[i].omega_min_rad_s) << GetParam() << " rotor " << i + 1;
+    // Well inside: at most 80 % of Omega_max (the X500 and the Neo 9 hover at 77 %, the others below 70 %).
+    EXPECT_LT(trim[i], 0.8 * p.rotors[i].omega_max_rad_s) << GetParam() << " rotor " << i + 1;
+  }
+  const double weight = p.mass_kg * p.gravity_m_s2;
+  EXPECT_GT(Mixer(p).thrustLimit() / weight, 1.6) << GetParam();  // the X500 and the Neo 9: 1.69
+  // And the trim holds the hover (the equilibrium the flight starts from).
+  const StateVector x = hoverState(p, Eigen::Vector3d(0, 0, 10), 0.0);
+  const StateVector xdot = derivativeOf(p, x, trim);
+  EXPECT_LT(xdot.segment<3>(sx::kV).norm(), 1e-12) << GetParam();
+  EXPECT_LT(xdot.segment<3>(sx::kOmega).norm(), 1e-12) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Airframes, VehicleFragment, ::testing::Values("y6_default", "quad_x", "hex_x", "x8"));
+
+TEST(AirframeScenarios, EachValidatesAndFliesTheVehicleItNames) {
+  // Every file of scenarios/airframes/ is a scenario `y6sim validate` accepts, named
+  // <vehicle>_<paper scenario>, flying exactly scenarios/vehicles/<vehicle>.yaml (the include
+  // order: the vehicle after the paper scenario) on the paper scenario's trajectory.
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(test::sourcePath("scenarios/airframes"))) {
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 6u);
+  for (const fs::path& f : files) {
+    EXPECT_NO_THROW(validateFile(f.string())) << f;
+    const Scenario sc = loadScenario(f.string());
+    const std::string stem = f.stem().string();
+    EXPECT_EQ(sc.name, stem);
+    std::string vehicle, base;
+    for (const std::string v : {"quad_x", "hex_x", "x8"}) {
+      if (stem.rfind(v + "_", 0) == 0) vehicle = v, base = stem.substr(v.size() + 1);
+    }
+    ASSERT_FALSE(vehicle.empty()) << stem;
+    ASSERT_TRUE(base == "circle" || base == "zigzag_line") << stem;
+    const VehicleParams want = loadVehicleFile(test::sourcePath("scenarios/vehicles/" + vehicle + ".yaml"));
+    const VehicleParams& got = sc.setup.vehicle;
+    EXPECT_EQ(got.airframe, vehicle) << stem;
+    EXPECT_EQ(got.mass_kg, want.mass_kg) << stem;
+    EXPECT_EQ(got.inertia_kg_m2, want.inertia_kg_m2) << stem;
+    ASSERT_EQ(got.rotorCount(), want.rotorCount()) << stem;
+    for (int i = 0; i < got.rotorCount(); ++i) {
+      EXPECT_EQ(got.rotors[i].position_B_m, want.rotors[i].position_B_m) << stem << " rotor " << i + 1;
+      EXPECT_EQ(got.rotors[i].efficiency, want.rotors[i].efficiency) << stem << " rotor " << i + 1;
+      EXPECT_EQ(got.rotors[i].omega_max_rad_s, want.rotors[i].omega_max_rad_s) << stem << " rotor " << i + 1;
+    }
+    EXPECT_EQ(got.rotor_drag, want.rotor_drag) << stem;
+    const Scenario paper = loadScenario(test::sourcePath("scenarios/" + base + ".yaml"));
+    EXPECT_EQ(sc.setup.trajectory->duration_s(), paper.setup.trajectory->duration_s()) << stem;
+  }
+}
 
 }  // namespace
 }  // namespace y6sim
