@@ -700,6 +700,89 @@ def trajectories_md(results, mf):
 # --- end issue 23
 
 
+# --- issue 21: the paper's scenarios on other airframes (results/airframes/) --------------------
+AIRFRAME_METRICS = ["euclidean", "rmse", "contour", "max_deviation"]
+AIRFRAME_ORDER = ["quad_x", "hex_x", "x8"]  # by rotor count; others after, by name
+
+
+def summary_tables(path):
+    """{scenario: (columns, {controller: {column: cell}})} from the whole-flight "Summary" tables
+    that `y6sim compare` writes into tables.md (statistics as the C++ computed them)."""
+    out = {}
+    text = read_text(path)
+    if not text:
+        return out
+    scen, columns = None, None
+    for line in text.splitlines():
+        if line.startswith("### "):
+            scen, columns = None, None
+            if line.startswith("### Summary — scenario `") and line.endswith("`, whole flight"):
+                scen = line[len("### Summary — scenario `"):-len("`, whole flight")]
+            continue
+        if scen is None or not line.startswith("|") or line.startswith("|---"):
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if columns is None:
+            columns = [c.split(" (")[0] for c in cells]
+            continue
+        out.setdefault(scen, (columns, {}))[1][cells[0]] = dict(zip(columns, cells))
+    return out
+
+
+def mean_ci(cell):
+    """'2.881 ± 0.018 [2.859, 2.904]' -> '2.881 [2.859, 2.904]' (mean and 95 % interval)."""
+    if "±" not in cell:
+        return cell
+    mean, rest = cell.split("±", 1)
+    ci = rest[rest.find("["):] if "[" in rest else ""
+    return f"{mean.strip()} {ci}".strip()
+
+
+def airframes_md(results, mf):
+    """Per paper scenario, one row per controller and airframe: the Y6 from the main comparison's
+    tables.md, the other airframes from results/airframes/tables.md (C++ statistics)."""
+    path = os.path.join(results, "airframes", "tables.md")
+    other = summary_tables(path)
+    if not other:
+        return []
+    main = summary_tables(os.path.join(results, "tables.md"))
+    bases = sorted(main, key=len, reverse=True)
+    groups = {}  # base scenario -> [(airframe, controller rows)]
+    for scen, (_, rows) in other.items():
+        base = next((b for b in bases if scen.endswith("_" + b)), None)
+        if base is None:
+            continue
+        groups.setdefault(base, []).append((scen[:-len(base) - 1], rows))
+    out = ["## 5. The paper's scenarios on other airframes (scenarios/airframes/)", "",
+           "The paper's circle and zig-zag + line flown by a quad X, a hex X and a coaxial X8 of the "
+           "Y6's mass class (scenarios/vehicles/, sources and conversions in each file and in "
+           "docs/models.md, \"Airframe vehicles of scenarios/airframes/\"), every registered "
+           "controller with the paper gains (no tuning to an airframe), the same wind and noise per "
+           "seed. Cells: mean [95 % t-interval of the mean] over the completed runs, whole flight "
+           "after the start hover, as `y6sim compare` computed them: the y6 rows from "
+           f"`tables.md` (the main comparison, its seeds), the others from `{os.path.relpath(path, results)}`. "
+           "A run that crashed or diverged is a result: the statuses column counts them and the "
+           "means leave them out.", ""]
+    for base in [b for b in main if b in groups]:
+        order = lambda item: (AIRFRAME_ORDER.index(item[0]) if item[0] in AIRFRAME_ORDER else len(AIRFRAME_ORDER), item[0])
+        airframes = [("y6", main[base][1])] + sorted(groups[base], key=order)
+        ctrls = mf.ordered({c for _, rows in airframes for c in rows})
+        cols = AIRFRAME_METRICS
+        out += [f"### `{base}` by airframe", "",
+                "| Controller | airframe | runs | statuses | " + " | ".join(f"{m} (m)" for m in cols) + " |",
+                "|---|---|---|---|" + "---|" * len(cols)]
+        for c in ctrls:
+            for a, rows in airframes:
+                row = rows.get(c)
+                if row is None:
+                    continue
+                out += [f"| {c} | {a} | {row.get('runs', '-')} | {row.get('statuses', '-')} | "
+                        + " | ".join(mean_ci(row.get(m, "-")) for m in cols) + " |"]
+        out += [""]
+    return out
+# --- end issue 21
+
+
 def build_report(mf, results, scen_dir, series_dir, out_path):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     md = ["# y6sim: reproduction of Patel et al., *An ANN-Assisted Controller for Fast and "
@@ -710,7 +793,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     md += ["## 1. Scenarios and their assumptions", ""]
     headers = scenario_headers(scen_dir) if os.path.isdir(scen_dir) else []
     # scenarios/authors/ holds scenarios too (the authors' pipeline), not include fragments.
-    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep) or p.startswith("trajectories" + os.sep)  # issue 23
+    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep) or p.startswith("trajectories" + os.sep) or p.startswith("airframes" + os.sep)  # issues 23, 21
     top = [(p, h) for p, h in headers if is_top(p)]
     shared = [(p, h) for p, h in headers if not is_top(p)]
     for p, h in top:
@@ -844,6 +927,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
                 if os.path.exists(compare_csv) else [])
     md += [f"- {a}" for a in assumptions_list(mf, compared or mf.controllers)] + [""]
     md += trajectories_md(results, mf)  # issue 23
+    md += airframes_md(results, mf)  # issue 21
     return "\n".join(md)
 
 

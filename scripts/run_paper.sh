@@ -6,6 +6,9 @@
 #   results/series/<scenario>/...            time series of one seed per controller (figures)
 #   results/figures/*.png, results/REPORT.md  figures and the reproduction report
 #   results/vehicle.txt, results/bench.json  the vehicle's derived figures, the benchmarks
+#   results/trajectories/, results/airframes/ the trajectories of scenarios/trajectories/ and the
+#                                            paper's scenarios on the airframes of
+#                                            scenarios/airframes/ (5 seeds each; compare folders)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${BUILD_DIR:-build}
@@ -31,6 +34,17 @@ mkdir -p results
 "$y6sim" compare scenarios/trajectories/figure8.yaml scenarios/trajectories/race.yaml \
   scenarios/trajectories/cf_figure8.yaml --seeds "${Y6SIM_TRAJECTORY_SEEDS:-1-5}" --out results/trajectories
 # --- end issue 23
+# --- issue 21: the paper's circle and zig-zag + line on a quad X, a hex X and a coaxial X8
+# (scenarios/airframes/, vehicles in scenarios/vehicles/), every registered controller, into
+# results/airframes/ (its own manifest); report.py reads its tables.md beside the main one's.
+"$y6sim" compare scenarios/airframes/quad_x_circle.yaml scenarios/airframes/quad_x_zigzag_line.yaml \
+  scenarios/airframes/hex_x_circle.yaml scenarios/airframes/hex_x_zigzag_line.yaml \
+  scenarios/airframes/x8_circle.yaml scenarios/airframes/x8_zigzag_line.yaml \
+  --seeds "${Y6SIM_AIRFRAME_SEEDS:-1-5}" --out results/airframes
+# Their vehicles' derived figures (hover speeds, thrust and torque limits), written whole or not.
+for v in quad_x hex_x x8; do "$y6sim" vehicle-info "scenarios/vehicles/$v.yaml"; done > results/airframes/vehicles.txt.tmp
+mv results/airframes/vehicles.txt.tmp results/airframes/vehicles.txt
+# --- end issue 21
 # Table I: the paper's sweeps (scenario, key, controller, values) as compare's manifest gives
 # them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured. Each sweep
 # writes into results/table1/<scenario file>/, so that results/manifest.json and results/runs/
