@@ -783,6 +783,35 @@ def airframes_md(results, mf):
 # --- end issue 21
 
 
+# --- issue 22: faults on a schedule (results/faults/, results/faults_mc/) -------------------------
+def fault_sections(path):
+    """The "### Fault" tables of a tables.md as `y6sim compare` wrote them (C++ statistics)."""
+    text = read_text(path)
+    out, keep = [], False
+    for line in (text or "").splitlines():
+        if line.startswith("### "):
+            keep = line.startswith("### Fault `")
+        if keep:
+            out.append(line)
+    return out
+
+
+def faults_md(results):
+    folders = [f for f in ("faults", "faults_mc") if os.path.isfile(os.path.join(results, f, "tables.md"))]
+    if not folders:
+        return []
+    out = ["## 6. Faults on a schedule (scenarios/faults/)", "",
+           "Rotor losses (detected after 0.1 s, and undetected), a GPS outage and a Monte Carlo over the "
+           "lost rotor and the onset (docs/faults.md), every registered controller with the paper gains "
+           "(nothing tuned to survive). The tables are copied from each folder's `tables.md`, as "
+           "`y6sim compare` computed them: survival with its exact 95 % interval, recovery time over "
+           "the runs that recovered, and the errors from the onset to the end.", ""]
+    for f in folders:
+        out += [f"Source: `{f}/tables.md`.", ""] + fault_sections(os.path.join(results, f, "tables.md")) + [""]
+    return out
+# --- end issue 22
+
+
 def build_report(mf, results, scen_dir, series_dir, out_path):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     md = ["# y6sim: reproduction of Patel et al., *An ANN-Assisted Controller for Fast and "
@@ -793,7 +822,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     md += ["## 1. Scenarios and their assumptions", ""]
     headers = scenario_headers(scen_dir) if os.path.isdir(scen_dir) else []
     # scenarios/authors/ holds scenarios too (the authors' pipeline), not include fragments.
-    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep) or p.startswith("trajectories" + os.sep) or p.startswith("airframes" + os.sep)  # issues 23, 21
+    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep) or p.startswith("trajectories" + os.sep) or p.startswith("airframes" + os.sep) or p.startswith("faults" + os.sep)  # issues 23, 21, 22
     top = [(p, h) for p, h in headers if is_top(p)]
     shared = [(p, h) for p, h in headers if not is_top(p)]
     for p, h in top:
@@ -928,6 +957,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     md += [f"- {a}" for a in assumptions_list(mf, compared or mf.controllers)] + [""]
     md += trajectories_md(results, mf)  # issue 23
     md += airframes_md(results, mf)  # issue 21
+    md += faults_md(results)  # issue 22
     return "\n".join(md)
 
 

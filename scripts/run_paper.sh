@@ -6,6 +6,8 @@
 #   results/series/<scenario>/...            time series of one seed per controller (figures)
 #   results/figures/*.png, results/REPORT.md  figures and the reproduction report
 #   results/vehicle.txt, results/bench.json  the vehicle's derived figures, the benchmarks
+#   results/faults/, results/faults_mc/      the fault scenarios of scenarios/faults/ (5 seeds) and
+#                                            their Monte Carlo (20 seeds)
 #   results/trajectories/, results/airframes/ the trajectories of scenarios/trajectories/ and the
 #                                            paper's scenarios on the airframes of
 #                                            scenarios/airframes/ (5 seeds each; compare folders)
@@ -44,6 +46,15 @@ mkdir -p results
 # Their vehicles' derived figures (hover speeds, thrust and torque limits), written whole or not.
 for v in quad_x hex_x x8; do "$y6sim" vehicle-info "scenarios/vehicles/$v.yaml"; done > results/airframes/vehicles.txt.tmp
 mv results/airframes/vehicles.txt.tmp results/airframes/vehicles.txt
+# --- issue 22: faults on a schedule (scenarios/faults/: rotor losses of the Y6, detected and not,
+# of an x8 and a hex_x, a GPS outage on the zig-zag + line), every registered controller, into
+# results/faults/; and the Monte Carlo over the lost rotor and the onset (20 seeds) into
+# results/faults_mc/. report.py copies their fault tables.
+"$y6sim" compare scenarios/faults/y6_rotor_loss_circle.yaml scenarios/faults/y6_rotor_loss_undetected_circle.yaml \
+  scenarios/faults/x8_rotor_loss_circle.yaml scenarios/faults/hex_x_rotor_loss_circle.yaml \
+  scenarios/faults/gps_outage_zigzag_line.yaml --seeds "${Y6SIM_FAULT_SEEDS:-1-5}" --out results/faults
+"$y6sim" compare scenarios/faults/y6_rotor_loss_mc.yaml --seeds "${Y6SIM_FAULT_MC_SEEDS:-1-20}" --out results/faults_mc
+# --- end issue 22
 # --- end issue 21
 # Table I: the paper's sweeps (scenario, key, controller, values) as compare's manifest gives
 # them (scenarios/paper/paper_tables.yaml). One worker: the time column is measured. Each sweep

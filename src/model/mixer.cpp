@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 namespace y6sim {
 
@@ -47,6 +47,7 @@ Mixer::Mixer(const VehicleParams& params, const RotorArray& known)
     : params_(scaledByKnown(params, known)), geometry_(makeGeometry(params_)), B_(effectivenessMatrix(geometry_)) {
   const int n = geometry_.count;
   excluded_.assign(static_cast<std::size_t>(n), false);
+  zero_floor_ = true;
   for (int i = 0; i < n; ++i) {
     if (known[i] == 0.0) {
       excluded_[static_cast<std::size_t>(i)] = true;
@@ -59,8 +60,9 @@ Mixer::Mixer(const VehicleParams& params, const RotorArray& known)
     // Give up yaw: the minimum-norm thrusts of [T, tau_x, tau_y] alone.
     const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxRotors> B3 = B_.topRows<3>();
     const Eigen::Matrix3d BBt = B3 * B3.transpose();
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(BBt);
-    if (!(svd.singularValues()[2] > 1e-9 * svd.singularValues()[0])) {
+    // B3 B3^T is symmetric positive semi-definite: its eigenvalues (ascending) are its singular values.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(BBt, Eigen::EigenvaluesOnly);
+    if (!(eig.eigenvalues()[0] > 1e-9 * eig.eigenvalues()[2])) {
       throw std::invalid_argument("Mixer: the rotors left cannot control thrust, roll and pitch");
     }
     P_.setZero(n, 4);
@@ -84,8 +86,12 @@ void Mixer::finishConstruction() {
     const double k = geometry_.efficiency[i] * geometry_.k_f[i];
     inv_thrust_per_speed2_[i] = 1.0 / k;
     const bool out = excluded_[static_cast<std::size_t>(i)];
-    // A left-out rotor carries no thrust in the allocation: its range is {0}.
-    thrust_min_N_[i] = out ? 0.0 : k * geometry_.omega_min_rad_s[i] * geometry_.omega_min_rad_s[i];
+    // A left-out rotor carries no thrust in the allocation: its range is {0}. After a fault
+    // (zero_floor_) every range starts at 0: the minimum-norm thrusts of the rotors left can
+    // ask a rotor for nothing (a hexarotor's rotor opposite the lost one), which a floor at
+    // omega_min would make infeasible for every collective; the final clamp to omega_min then
+    // adds that rotor's idle thrust.
+    thrust_min_N_[i] = out || zero_floor_ ? 0.0 : k * geometry_.omega_min_rad_s[i] * geometry_.omega_min_rad_s[i];
     thrust_max_N_[i] = out ? 0.0 : k * geometry_.omega_max_rad_s[i] * geometry_.omega_max_rad_s[i];
   }
   double lo = 0.0, hi = 0.0;
@@ -188,7 +194,9 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
     const double force = base[i] + tz * P_(i, 3);
     // A left-out rotor (base and P row 0) gets omega_min: max(0, 0) * 1/k is 0.
     const double w = std::sqrt(std::max(force, 0.0) * inv_thrust_per_speed2_[i]);
-    out.omega_cmd_rad_s[i] = std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
+    // (NaN cannot reach the rotors: an empty range gives the lowest speed)
+    out.omega_cmd_rad_s[i] = std::isnan(w) ? geometry_.omega_min_rad_s[i]
+                                           : std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
   }
   out.achieved = forward(out.omega_cmd_rad_s);
   return out;

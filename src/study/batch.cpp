@@ -646,6 +646,44 @@ std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool se
       }
       o << "\n";
     }
+    // Faults (docs/faults.md): survival with its exact interval, recovery, and the errors after.
+    for (std::size_t k = 0; k < first->faults.size(); ++k) {
+      const std::string& fault = first->faults[k].name;
+      const bool drawn = std::any_of(first->parameters.begin(), first->parameters.end(), [k](const DrawnValue& p) {
+        return p.key_path.rfind("faults[" + std::to_string(k) + "]", 0) == 0;
+      });
+      o << "### Fault `" << fault << "` — scenario `" << g.first << "`" << point << "\n\n"
+        << (k < first->fault_specs.size() ? first->fault_specs[k].description : std::string("")) << " ("
+        << (drawn ? "values drawn per seed, shown here for the first run; compare.csv has each draw" : "every seed")
+        << "). Survived: the run completed; rate with its exact (Clopper-Pearson) 95 % interval. Recovery: from the "
+           "onset until |p - p_ref| stays within "
+        << (k < first->fault_specs.size() ? formatNumber(first->fault_specs[k].recovery_band_m, 4) : std::string("?"))
+        << " m for " << (k < first->fault_specs.size() ? formatNumber(first->fault_specs[k].recovery_hold_s, 4) : std::string("?"))
+        << " s, over the runs that recovered. Errors of the segment from the onset to the end, completed runs.\n\n"
+        << "| controller | survived | survival rate [95 % exact] | recovered | recovery_s (s) | max_deviation after (m) | "
+           "mae after (m) |\n|---|---|---|---|---|---|---|\n";
+      for (const auto& c : controllers) {
+        const auto it = by_controller.find(c);
+        if (it == by_controller.end()) continue;
+        const auto& runs = it->second;
+        std::size_t survived = 0, recovered = 0;
+        std::vector<double> recovery;
+        for (const RunRecord* r : runs) {
+          if (k >= r->faults.size()) continue;
+          survived += r->faults[k].survived;
+          if (std::isfinite(r->faults[k].recovery_s)) {
+            ++recovered;
+            recovery.push_back(r->faults[k].recovery_s);
+          }
+        }
+        const Proportion rate = clopperPearson95(survived, runs.size());
+        o << "| " << c << " | " << survived << "/" << runs.size() << " | " << formatNumber(rate.rate, 3) << " ["
+          << formatNumber(rate.lo, 3) << ", " << formatNumber(rate.hi, 3) << "] | " << recovered << "/" << runs.size() << " | "
+          << cell(sampleStats(recovery)) << " | " << cell(sampleStats(completedValues(runs, fault, "max_deviation"))) << " | "
+          << cell(sampleStats(completedValues(runs, fault, "mae"))) << " |\n";
+      }
+      o << "\n";
+    }
     // A Monte Carlo: the first error metric against each drawn key, by quantile bins of the draws.
     std::vector<std::string> keys;
     for (const auto& r : records) {

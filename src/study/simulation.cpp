@@ -130,6 +130,7 @@ class ClosedLoop {
   struct Recovery {
     double in_band_since_s = std::nan("");  ///< start of the current stay within the band
     bool done = false;
+    bool seen = false;  ///< a tick from the onset on was measured
   };
   std::vector<Recovery> recovery_;
   // Clock
@@ -424,11 +425,15 @@ void ClosedLoop::trackRecovery() {
     const FaultSpec& f = s_.faults[k];
     Recovery& rec = recovery_[k];
     if (rec.done || t_ < f.start_s - 1e-9) continue;
+    const bool first = !rec.seen;
+    rec.seen = true;
     if (!(e <= f.recovery_band_m)) {
       rec.in_band_since_s = std::nan("");
       continue;
     }
-    if (std::isnan(rec.in_band_since_s)) rec.in_band_since_s = t_;
+    // Within the band at the first tick from the onset on: it never left (recovery 0), whatever
+    // the onset's place between two ticks.
+    if (std::isnan(rec.in_band_since_s)) rec.in_band_since_s = first ? f.start_s : t_;
     // 1e-9 s: tick times are k / inner_hz up to rounding.
     if (t_ - rec.in_band_since_s >= f.recovery_hold_s - 1e-9) {
       rec.done = true;

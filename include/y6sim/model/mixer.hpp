@@ -42,6 +42,8 @@ class Mixer final {
   /// effectiveness 0 left out (its column of B zero, its command omega_min). When the rotors left
   /// cannot control yaw but still control thrust, roll and pitch, yaw is given up: P is the
   /// pseudo-inverse of B's first three rows and every yaw request saturates (`yawGivenUp()`).
+  /// Every rotor's thrust range starts at 0 here (omega_min is applied by the final clamp), as
+  /// the rotors left may be asked for no thrust at all.
   /// Throws std::invalid_argument when not even thrust, roll and pitch are controllable.
   Mixer(const VehicleParams& params, const RotorArray& known);
 
@@ -82,6 +84,7 @@ class Mixer final {
   Eigen::Vector3d max_torque_B_;  ///< see maxTorque() (N m)
   double thrust_limit_N_ = 0.0;   ///< see thrustLimit() (N)
   bool yaw_given_up_ = false;     ///< see yawGivenUp()
+  bool zero_floor_ = false;       ///< re-solved after a fault: every rotor's thrust range starts at 0
   std::vector<bool> excluded_;    ///< rotors left out of the allocation (known effectiveness 0)
 
   void finishConstruction();
