@@ -232,6 +232,45 @@ TEST(ExternalProcess, OneProcessServesTheRunsOfAWorkerAlsoForRandomScenarios) {
   expectNoChildren();
 }
 
+// Plugin ABI 3 and protocol 3 carry the reference jerk. On the circle (r = 2 m at 1 m/s, so
+// omega = 0.5 rad/s, counter-clockwise about c) the jerk is analytic once the speed ramp is over:
+// p - c = r (cos th, sin th) gives j = r omega^3 (sin th, -cos th) = omega^3 (p_y - c_y, -(p_x - c_x), 0),
+// of size v^3 / r^2 = 0.25 m/s^3. Each controller logs the time and the jerk of its last update:
+// they are the trajectory's at that time exactly (float64 end to end), and the analytic one.
+TEST(External, PluginAndProcessReceiveTheReferenceJerk) {
+  const std::string process = "echo:\n  process: [/usr/bin/python3, " +
+                              test::sourcePath("tests/data/controllers/reference_echo.py") +
+                              "]\n  level: acceleration\n";
+  const std::string plugin = std::string("plugin_echo:\n  plugin: ") + Y6SIM_TEST_REFERENCE_PLUGIN + "\n  level: acceleration\n";
+  const double omega = 0.5;
+  const Eigen::Vector3d centre(0.0, 0.0, 10.0);
+  {
+    const Scenario sc = shortCircle({writeFragment("jerk.yaml", process + plugin)}, 14.0, {{"metrics.start_s", "0"}});
+    for (const char* name : {"echo", "plugin_echo"}) {
+      RunResult result;
+      const RunRecord r = runAndMeasure(sc, name, 1, &result, true);
+      ASSERT_EQ(r.status, RunStatus::kCompleted) << name << ": " << r.message;
+      const std::vector<double> t = column(result, "t_in"), jx = column(result, "j_ref_x"), jy = column(result, "j_ref_y"),
+                                jz = column(result, "j_ref_z");
+      ASSERT_FALSE(t.empty()) << name;
+      int on_circle = 0;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const ReferenceSample ref = sc.setup.trajectory->sample(t[i]);
+        const Eigen::Vector3d j(jx[i], jy[i], jz[i]);
+        EXPECT_EQ(j, ref.j_W) << name << " at t = " << t[i];
+        if (t[i] < 10.5) continue;  // the hover and the speed ramp
+        const Eigen::Vector3d q = ref.p_W - centre;
+        const Eigen::Vector3d analytic = std::pow(omega, 3) * Eigen::Vector3d(q.y(), -q.x(), 0.0);
+        EXPECT_LT((j - analytic).norm(), 1e-9) << name << " at t = " << t[i] << ": " << j.transpose();
+        EXPECT_NEAR(j.norm(), 0.25, 1e-9) << name;
+        ++on_circle;
+      }
+      EXPECT_GT(on_circle, 100) << name;  // 3.5 s of the circle at the series' 50 Hz
+    }
+  }  // the scenario, and with it the process, is gone
+  expectNoChildren();
+}
+
 TEST(ExternalPlugin, FliesTheCircleAsTheBuiltInPd) {
   // fault_plugin.c with no fault is a PD with k_p 2, k_d 2.2 on every axis: my_pd's defaults.
   Scenario sc = loadScenario(kCircle, {}, {writeFragment("plugin.yaml", faultPlugin("plugin_pd", "none", 0))});
@@ -242,7 +281,7 @@ TEST(ExternalPlugin, FliesTheCircleAsTheBuiltInPd) {
 }
 
 TEST(ExternalPlugin, FliesAQuadXAsTheBuiltInPd) {
-  // ABI 2 describes any rotor table: the same PD flies a quad X in and out of the plugin.
+  // ABI 2 and later describe any rotor table: the same PD flies a quad X in and out of the plugin.
   Scenario sc = loadScenario(kCircle, {{"vehicle.airframe.preset", "quad_x"}},
                              {writeFragment("plugin_quad.yaml", faultPlugin("plugin_pd", "none", 0))});
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
@@ -303,8 +342,11 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadBlockCase{"missing_library", "mine:\n  plugin: libnothere.so\n  level: acceleration\n",
                      "2:11: mine.plugin: library not found, got '"},
-        BadBlockCase{"old_abi", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI_PLUGIN + "\n  level: acceleration\n",
-                     "mine.plugin: ABI version 1, this y6sim supports 2"},
+        // Every older ABI is refused, naming both versions (docs/external_controllers.md, "Versions").
+        BadBlockCase{"old_abi1", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI1_PLUGIN + "\n  level: acceleration\n",
+                     "mine.plugin: ABI version 1, this y6sim supports 3"},
+        BadBlockCase{"old_abi2", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI2_PLUGIN + "\n  level: acceleration\n",
+                     "mine.plugin: ABI version 2, this y6sim supports 3"},
         BadBlockCase{"builtin_name", "pid_pos:\n  process: [/usr/bin/python3]\n  level: acceleration\n",
                      "2:3: pid_pos.process: unknown key"},
         BadBlockCase{"unknown_key", "mine:\n  process: [/usr/bin/python3]\n  level: acceleration\n  rates: inner\n",

@@ -18,19 +18,19 @@ import socket
 import struct
 import sys
 
-PROTOCOL = 2
+PROTOCOL = 3  # docs/external_controllers.md, "Versions"
 
-# The tick request's values, in order (28 + N float64, N the vehicle's rotors: the init's
+# The tick request's values, in order (31 + N float64, N the vehicle's rotors: the init's
 # vehicle.rotor_count); rotor_speeds_rad_s takes the rest.
 TICK_FIELDS = ("t_s", "dt_s", "p_W", "v_W", "q_WB", "omega_B", "p_ref_W", "v_ref_W", "a_ref_W",
-               "yaw_ref_rad", "specific_force_B", "rotor_speeds_rad_s")
+               "j_ref_W", "yaw_ref_rad", "specific_force_B", "rotor_speeds_rad_s")
 _SIZES = {"p_W": 3, "v_W": 3, "q_WB": 4, "omega_B": 3, "p_ref_W": 3, "v_ref_W": 3, "a_ref_W": 3,
-          "specific_force_B": 3}
+          "j_ref_W": 3, "specific_force_B": 3}
 
 
 class Tick:
     """One controller input: t_s, dt_s, p_W, v_W, q_WB (w, x, y, z), omega_B, p_ref_W, v_ref_W,
-    a_ref_W (tuples), yaw_ref_rad, specific_force_B (the accelerometer, body frame FLU, m/s^2)
+    a_ref_W, j_ref_W (the reference jerk, m/s^3) (tuples), yaw_ref_rad, specific_force_B (the accelerometer, body frame FLU, m/s^2)
     and rotor_speeds_rad_s (N values) (SI units, world frame ENU)."""
 
     __slots__ = TICK_FIELDS
@@ -60,7 +60,7 @@ class _Channel:
         return data
 
     def receive(self):
-        """('init', dict) or ('tick', list of 28 + N floats); EOFError when y6sim closed the channel."""
+        """('init', dict) or ('tick', list of 31 + N floats); EOFError when y6sim closed the channel."""
         if self.json:
             line = self.reader.readline()
             if not line:

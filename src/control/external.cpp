@@ -212,6 +212,7 @@ class PluginController final : public Controller {
       c.p_ref_W[i] = in.p_ref_W[i];
       c.v_ref_W[i] = in.v_ref_W[i];
       c.a_ref_W[i] = in.a_ref_W[i];
+      c.j_ref_W[i] = in.j_ref_W[i];
     }
     c.q_WB[0] = in.q_WB.w();
     c.q_WB[1] = in.q_WB.x();

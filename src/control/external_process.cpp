@@ -52,8 +52,8 @@ int outputCount(ControlLevel level, int rotors) {
   return 0;
 }
 
-/// The tick request's values, in protocol order (docs/external_controllers.md, "tick"): 28 + N.
-constexpr int kTickFixedValues = 28;
+/// The tick request's values, in protocol order (docs/external_controllers.md, "tick"): 31 + N.
+constexpr int kTickFixedValues = 31;
 constexpr int kTickMaxValues = kTickFixedValues + kMaxRotors;
 int packTick(const ControllerInput& in, double dt, double* x) {
   int k = 0;
@@ -69,6 +69,7 @@ int packTick(const ControllerInput& in, double dt, double* x) {
   for (int i = 0; i < 3; ++i) x[k++] = in.p_ref_W[i];
   for (int i = 0; i < 3; ++i) x[k++] = in.v_ref_W[i];
   for (int i = 0; i < 3; ++i) x[k++] = in.a_ref_W[i];
+  for (int i = 0; i < 3; ++i) x[k++] = in.j_ref_W[i];
   x[k++] = in.yaw_ref_rad;
   for (int i = 0; i < 3; ++i) x[k++] = in.specific_force_B[i];
   for (int i = 0; i < in.rotor_speeds_rad_s.size(); ++i) x[k++] = in.rotor_speeds_rad_s[i];

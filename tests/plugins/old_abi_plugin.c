@@ -1,8 +1,15 @@
-/* A plugin built for ABI version 1 (six rotors, before issue 21), for tests/test_external.cpp:
- * y6sim must refuse it with a located error naming both versions when the scenario is loaded. */
+/* A plugin built for an older ABI, for tests/test_external.cpp: built once per old version
+ * (OLD_ABI 1: six rotors, before issue 21; OLD_ABI 2: no reference jerk, before issue 23; the
+ * versions of docs/external_controllers.md, "Versions"). y6sim must refuse each with a located
+ * error naming both versions when the scenario is loaded. */
 #include "y6sim/control/controller_plugin.h"
 
+#ifndef OLD_ABI
+#error "build with -DOLD_ABI=<version>"
+#endif
+
 __attribute__((visibility("default"))) const y6sim_plugin_api* y6sim_controller_plugin(void) {
-  static const y6sim_plugin_api api = {1u, 1u, 1u, 1u, 0, 0, 0, 0, 0, 0, 0};
+  /* What a plugin of that version reports: ABI 1 had every struct at 1; ABI 2 every struct at 2. */
+  static const y6sim_plugin_api api = {OLD_ABI, OLD_ABI, OLD_ABI, OLD_ABI, 0, 0, 0, 0, 0, 0, 0};
   return &api;
 }

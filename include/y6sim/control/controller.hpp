@@ -61,9 +61,8 @@ struct ControllerInput {
   Eigen::Vector3d p_ref_W = Eigen::Vector3d::Zero();             ///< reference position (m)
   Eigen::Vector3d v_ref_W = Eigen::Vector3d::Zero();             ///< reference velocity (m/s)
   Eigen::Vector3d a_ref_W = Eigen::Vector3d::Zero();             ///< reference acceleration (m/s^2)
-  /// Reference jerk (m/s^3): the trajectory's with `feedforward: reference`, else 0. Built-in
-  /// controllers only for now: plugins and processes do not receive it yet (their ABI and
-  /// protocol are unchanged; docs/external_controllers.md).
+  /// Reference jerk (m/s^3): the trajectory's with `feedforward: reference`, else 0 (plugins and
+  /// processes receive it too: docs/external_controllers.md).
   Eigen::Vector3d j_ref_W = Eigen::Vector3d::Zero();
   double yaw_ref_rad = 0.0;                                      ///< reference heading (rad)
 };

@@ -4,7 +4,8 @@
  * A plugin exports one function, `y6sim_controller_plugin`, which returns a table of function
  * pointers and the versions the plugin was built with. y6sim refuses a plugin whose ABI
  * version differs from its own, or whose input, output or context struct version it does not
- * know (a located error when the scenario is loaded). Per run y6sim calls:
+ * know (a located error when the scenario is loaded, naming both versions; what each version
+ * changed: docs/external_controllers.md, "Versions"). Per run y6sim calls:
  *   create(config_json, context, &instance, error, error_size)   the `config:` block as JSON
  *   internal_count / internal_name                                 logged internal signals
  *   update(instance, input, output) at the controller's rate      one setpoint per call
@@ -31,12 +32,9 @@
 extern "C" {
 #endif
 
-/* Version 2 (issue 21): any rotor table (rotor_count rotors, at most Y6SIM_PLUGIN_MAX_ROTORS),
- * and the inputs INDI-style controllers need (specific force, rotor speeds). Version 1 (six
- * rotors, one K_F) is refused with a message naming both versions. */
-#define Y6SIM_PLUGIN_ABI_VERSION 2u      /* the function table below */
+#define Y6SIM_PLUGIN_ABI_VERSION 3u      /* the function table below */
 #define Y6SIM_PLUGIN_CONTEXT_VERSION 2u  /* y6sim_plugin_context */
-#define Y6SIM_PLUGIN_INPUT_VERSION 2u    /* y6sim_plugin_input */
+#define Y6SIM_PLUGIN_INPUT_VERSION 3u    /* y6sim_plugin_input */
 #define Y6SIM_PLUGIN_OUTPUT_VERSION 2u   /* y6sim_plugin_output */
 #define Y6SIM_PLUGIN_MAX_ROTORS 16       /* capacity of the per-rotor arrays; rotor_count of them are used */
 
@@ -93,6 +91,7 @@ typedef struct y6sim_plugin_input {
   double p_ref_W[3];        /* reference position (m) */
   double v_ref_W[3];        /* reference velocity (m/s) */
   double a_ref_W[3];        /* reference acceleration (m/s^2) */
+  double j_ref_W[3];        /* reference jerk, da_ref/dt (m/s^3) */
   double yaw_ref_rad;       /* reference heading (rad) */
   double specific_force_B[3];  /* measured specific force (accelerometer, noise and bias included), B (m/s^2) */
   int32_t rotor_count;         /* N */

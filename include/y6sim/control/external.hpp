@@ -71,7 +71,8 @@ ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec);
 /// controller's, a missing plugin library or a plugin of another ABI version.
 std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root);
 
-/// The version of the external-process protocol, sent in every `init` and checked in the reply.
-constexpr int kExternalProtocolVersion = 2;
+/// The version of the external-process protocol, sent in every `init` and checked in the reply
+/// (what each version changed: docs/external_controllers.md, "Versions").
+constexpr int kExternalProtocolVersion = 3;
 
 }  // namespace y6sim

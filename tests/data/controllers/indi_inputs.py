@@ -1,5 +1,5 @@
 """A rotor_speeds-level external controller that checks the inputs INDI-style controllers need
-(protocol 2, docs/external_controllers.md), for tests/test_external.cpp.
+(docs/external_controllers.md, "Airframes and versions"), for tests/test_external.cpp.
 
 At init: the vehicle's rotor_count and a rotors list of that length. At every tick: rotor_speeds_rad_s
 has rotor_count values and specific_force_B three; at the first tick, in hover, the rotor speeds
