@@ -293,6 +293,103 @@ TEST(TrajectoryKinds, SamplesWithPositionsOnlyFollowTheCubicSpline) {
   }
 }
 
+/// A positions-only samples file `name`.csv of x = f(t) (y = 0, z = 10) and its YAML `name`.yaml
+/// with `extra` keys; returns the loaded trajectory.
+std::unique_ptr<Trajectory> positionSamples(const fs::path& d, const std::string& name, const std::vector<double>& t,
+                                            const std::vector<double>& x, const std::string& extra = "") {
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "t,x,y,z\n";
+  for (std::size_t i = 0; i < t.size(); ++i) csv << t[i] << "," << x[i] << ",0,10\n";
+  writeText(d / (name + ".csv"), csv.str());
+  writeText(d / (name + ".yaml"), "trajectory: {kind: samples, file: " + name + ".csv" + extra + "}\n");
+  return loadTrajectoryFile(d / (name + ".yaml"));
+}
+
+// The smoothing spline (docs/trajectories.md, "samples"). lambda -> 0: it passes through every
+// sample of a cubic (unevenly spaced) and is the interpolating spline; lambda_s3: 0 is today's
+// interpolating spline bit for bit.
+TEST(SamplesSmoothing, LambdaToZeroReproducesTheSamplesOfACubic) {
+  const fs::path d = freshDir("smooth0");
+  std::vector<double> t, x;
+  for (int i = 0; i <= 20; ++i) {
+    t.push_back(0.2 * i + 0.05 * std::sin(3.0 * i));
+    x.push_back(1.0 + 2.0 * t.back() - 0.5 * t.back() * t.back() + 0.3 * std::pow(t.back(), 3));
+  }
+  const auto interp = positionSamples(d, "interp", t, x);
+  const auto zero = positionSamples(d, "zero", t, x, ", smoothing: {lambda_s3: 0}");
+  const auto tiny = positionSamples(d, "tiny", t, x, ", smoothing: {lambda_s3: 1e-12}");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(tiny->sample(t[i] - t[0]).p_W.x(), x[i], 1e-9) << "sample " << i;
+  }
+  for (double tm = 0.0; tm <= t.back() - t[0]; tm += 0.01) {
+    const ReferenceSample a = interp->sample(tm), b = zero->sample(tm), c = tiny->sample(tm);
+    EXPECT_EQ(a.p_W, b.p_W) << tm;
+    EXPECT_EQ(a.v_W, b.v_W) << tm;
+    EXPECT_EQ(a.a_W, b.a_W) << tm;
+    EXPECT_LT(std::abs(a.p_W.x() - c.p_W.x()), 1e-9) << tm;
+    EXPECT_LT(std::abs(a.v_W.x() - c.v_W.x()), 1e-8) << tm;
+  }
+}
+
+// Noisy samples of a sine (100 Hz, sigma 1 cm): the interpolating spline's derivative amplifies
+// the noise by about 1 / h; the smoothing spline at lambda = 1 / (h (2 pi f_c)^4), f_c = 2 Hz
+// (its half-gain frequency, docs/trajectories.md), keeps the 0.5 Hz sine and drops the noise.
+TEST(SamplesSmoothing, NoisySineGivesASmallerVelocityErrorThanInterpolation) {
+  const fs::path d = freshDir("smoothsine");
+  const double h = 0.01, w = 2.0 * M_PI * 0.5;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<double> t, x;
+  for (int i = 0; i <= 400; ++i) {
+    t.push_back(i * h);
+    x.push_back(std::sin(w * t.back()) + noise(rng));
+  }
+  const double lambda = 1.0 / (h * std::pow(2.0 * M_PI * 2.0, 4));
+  const auto interp = positionSamples(d, "interp", t, x);
+  std::ostringstream key;
+  key.precision(17);
+  key << ", smoothing: {lambda_s3: " << lambda << "}";
+  const auto smooth = positionSamples(d, "smooth", t, x, key.str());
+  double e_interp = 0.0, e_smooth = 0.0, e_pos = 0.0;
+  int n = 0;
+  for (double tm = 0.5; tm <= 3.5; tm += 1e-3, ++n) {  // away from the natural ends (f'' = 0 there)
+    const double v = w * std::cos(w * tm);
+    e_interp += std::pow(interp->sample(tm).v_W.x() - v, 2);
+    e_smooth += std::pow(smooth->sample(tm).v_W.x() - v, 2);
+    e_pos += std::pow(smooth->sample(tm).p_W.x() - std::sin(w * tm), 2);
+  }
+  e_interp = std::sqrt(e_interp / n), e_smooth = std::sqrt(e_smooth / n), e_pos = std::sqrt(e_pos / n);
+  RecordProperty("velocity_rms_interpolating", std::to_string(e_interp));
+  RecordProperty("velocity_rms_smoothing", std::to_string(e_smooth));
+  EXPECT_LT(e_smooth, 0.1 * e_interp) << "velocity RMS error: interpolating " << e_interp << ", smoothing " << e_smooth;
+  EXPECT_LT(e_pos, 0.01) << "the smoothed position stays within the noise";
+}
+
+// lambda -> infinity: the penalty forces f'' = 0, and the spline is the least-squares line.
+TEST(SamplesSmoothing, LambdaToInfinityGivesTheLeastSquaresLine) {
+  const fs::path d = freshDir("smoothinf");
+  std::vector<double> t, x;
+  for (int i = 0; i < 30; ++i) {
+    t.push_back(0.1 * i + 0.02 * std::cos(i));
+    x.push_back(std::sin(1.7 * i) + 0.2 * t.back());  // far from a line
+  }
+  const auto line = positionSamples(d, "inf", t, x, ", smoothing: {lambda_s3: 1e9}");
+  Eigen::MatrixXd A(t.size(), 2);
+  Eigen::VectorXd b(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    A.row(i) << 1.0, t[i] - t[0];
+    b[i] = x[i];
+  }
+  const Eigen::Vector2d ls = A.colPivHouseholderQr().solve(b);
+  for (double tm = 0.005; tm <= t.back() - t[0]; tm += 0.01) {  // (at t = 0 the reference starts at rest)
+    const ReferenceSample s = line->sample(tm);
+    EXPECT_NEAR(s.p_W.x(), ls[0] + ls[1] * tm, 1e-6) << tm;
+    EXPECT_NEAR(s.v_W.x(), ls[1], 1e-6) << tm;
+    EXPECT_NEAR(s.a_W.x(), 0.0, 1e-6) << tm;
+  }
+}
+
 // ---- Hostile files ------------------------------------------------------------------------------
 
 struct HostileCase {
@@ -357,7 +454,16 @@ TEST(TrajectoryKinds, BadKeysAreLocatedErrors) {
        "trajectory.speed_profile: applies to the leg kinds only"},
       {"trajectory: {kind: waypoints, points_m: [[0,0,10],[1,0,10]], times_s: [0, 1], yaw: tangent, yaw_deg: 30}\n",
        "trajectory.yaw_deg: this waypoints has its own yaw"},
+      {"trajectory: {kind: samples, file: p.csv, smoothing: {lambda_s3: -1}}\n", "trajectory.smoothing.lambda_s3"},
+      {"trajectory: {kind: samples, file: p.csv, smoothing: {lambda_s3: .nan}}\n", "trajectory.smoothing.lambda_s3"},
+      {"trajectory: {kind: samples, file: p.csv, smoothing: {lambda: 1}}\n", "trajectory.smoothing.lambda"},
+      {"trajectory: {kind: samples, file: p.csv, smoothing: {}}\n", "trajectory.smoothing.lambda_s3"},
+      {"trajectory: {kind: samples, file: p.csv, smoothing: 0.1}\n", "trajectory.smoothing"},
+      {"trajectory: {kind: samples, file: pv.csv, smoothing: {lambda_s3: 1}}\n",
+       "trajectory.smoothing: applies to a file of positions only"},
   };
+  writeText(d / "p.csv", "t,x,y,z\n0,0,0,10\n1,1,0,10\n2,3,0,10\n");
+  writeText(d / "pv.csv", "t,x,y,z,vx,vy,vz\n0,0,0,10,0,0,0\n1,1,0,10,1,0,0\n");
   int i = 0;
   for (const auto& c : cases) {
     const fs::path yaml = d / ("k" + std::to_string(i++) + ".yaml");
