@@ -29,6 +29,7 @@
 #include "y6sim/scenario/min_snap.hpp"
 #include "y6sim/scenario/scenario.hpp"
 #include "y6sim/scenario/trajectory.hpp"
+#include "y6sim/study/batch.hpp"
 
 namespace y6sim {
 namespace {
@@ -559,6 +560,29 @@ TEST(Se3JerkFeedforward, TracksTheCommandedAttitudeCloserOnAFigureEight) {
   }
   const double off = std::hypot(rms[0][0], rms[0][1]), on = std::hypot(rms[1][0], rms[1][1]);
   EXPECT_LT(on, 0.5 * off) << "e_R RMS off " << off << ", on " << on;
+}
+
+// Why the position error rises with the option (docs/controllers.md, "se3"): the drag se3 does not
+// model, which the attitude lag without the option offsets. Without drag (calm air, ideal GPS,
+// truth estimate) the feed-forward brings the figure-8's mean error from 0.216 m to 0.015 m
+// (measured, seed 1); with the default drag it rises (0.188 -> 0.303 m).
+TEST(Se3JerkFeedforward, ImprovesThePositionOfAVehicleWithoutDrag) {
+  const std::vector<ConfigOverride> calm = {{"wind.speed_m_s", "0"},          {"wind.turbulence_w20_m_s", "0"},
+                                            {"gps.preset", "ideal"},          {"estimator.mode", "truth"},
+                                            {"vehicle.drag.rotor_drag", "0"}, {"vehicle.drag.body_cd_area_m2", "0"}};
+  double euclid[2][2];  // [drag][feed-forward]
+  for (int drag = 0; drag < 2; ++drag) {
+    for (int ff = 0; ff < 2; ++ff) {
+      std::vector<ConfigOverride> o(calm.begin(), calm.end() - (drag ? 2 : 0));
+      o.push_back({"se3.jerk_feedforward", ff ? "true" : "false"});
+      const Scenario sc = loadScenario(test::sourcePath("scenarios/trajectories/figure8.yaml"), o);
+      const RunRecord r = runAndMeasure(sc, "se3", 1);
+      ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+      euclid[drag][ff] = r.metrics.front().m.euclidean_m;
+    }
+  }
+  EXPECT_LT(euclid[0][1], 0.1 * euclid[0][0]) << "without drag: off " << euclid[0][0] << ", on " << euclid[0][1];
+  EXPECT_GT(euclid[1][1], euclid[1][0]) << "with drag: off " << euclid[1][0] << ", on " << euclid[1][1];
 }
 
 }  // namespace
