@@ -145,7 +145,7 @@ if(Y6SIM_BUILD_TESTS)
   # The in-tree route's example is compiled here and flown by tests/test_external.cpp.
   add_executable(y6sim_tests ${Y6SIM_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/examples/in_tree/my_pd.cpp)
   # Plugins that misbehave on purpose (tests/plugins/).
-  foreach(plugin fault_plugin reference_plugin old_abi1_plugin old_abi2_plugin)
+  foreach(plugin fault_plugin reference_plugin old_abi1_plugin old_abi2_plugin old_abi3_plugin)
     if(plugin MATCHES "^old_abi([0-9]+)_plugin$")  # one old_abi_plugin.c per refused ABI version
       add_library(y6sim_test_${plugin} MODULE ${CMAKE_CURRENT_SOURCE_DIR}/tests/plugins/old_abi_plugin.c)
       target_compile_definitions(y6sim_test_${plugin} PRIVATE OLD_ABI=${CMAKE_MATCH_1}u)
@@ -163,7 +163,8 @@ if(Y6SIM_BUILD_TESTS)
     Y6SIM_TEST_FAULT_PLUGIN="$<TARGET_FILE:y6sim_test_fault_plugin>"
     Y6SIM_TEST_REFERENCE_PLUGIN="$<TARGET_FILE:y6sim_test_reference_plugin>"
     Y6SIM_TEST_OLD_ABI1_PLUGIN="$<TARGET_FILE:y6sim_test_old_abi1_plugin>"
-    Y6SIM_TEST_OLD_ABI2_PLUGIN="$<TARGET_FILE:y6sim_test_old_abi2_plugin>")
+    Y6SIM_TEST_OLD_ABI2_PLUGIN="$<TARGET_FILE:y6sim_test_old_abi2_plugin>"
+    Y6SIM_TEST_OLD_ABI3_PLUGIN="$<TARGET_FILE:y6sim_test_old_abi3_plugin>")
   add_dependencies(y6sim_tests y6sim)
   include(GoogleTest)
   gtest_discover_tests(y6sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

@@ -232,7 +232,7 @@ TEST(ExternalProcess, OneProcessServesTheRunsOfAWorkerAlsoForRandomScenarios) {
   expectNoChildren();
 }
 
-// Plugin ABI 3 and protocol 3 carry the reference jerk. On the circle (r = 2 m at 1 m/s, so
+// Plugin ABI 3 and protocol 3 (and later) carry the reference jerk. On the circle (r = 2 m at 1 m/s, so
 // omega = 0.5 rad/s, counter-clockwise about c) the jerk is analytic once the speed ramp is over:
 // p - c = r (cos th, sin th) gives j = r omega^3 (sin th, -cos th) = omega^3 (p_y - c_y, -(p_x - c_x), 0),
 // of size v^3 / r^2 = 0.25 m/s^3. Each controller logs the time and the jerk of its last update:
@@ -268,6 +268,35 @@ TEST(External, PluginAndProcessReceiveTheReferenceJerk) {
       EXPECT_GT(on_circle, 100) << name;  // 3.5 s of the circle at the series' 50 Hz
     }
   }  // the scenario, and with it the process, is gone
+  expectNoChildren();
+}
+
+// Plugin ABI 4 and protocol 4 carry each rotor's known health: 1 until a detected fault is
+// told (docs/faults.md), then the fault's effectiveness (0 for a lost propeller).
+TEST(External, PluginAndProcessAreToldOfADetectedRotorFault) {
+  const std::string process = "echo:\n  process: [/usr/bin/python3, " +
+                              test::sourcePath("tests/data/controllers/reference_echo.py") +
+                              "]\n  level: acceleration\n";
+  const std::string plugin = std::string("plugin_echo:\n  plugin: ") + Y6SIM_TEST_REFERENCE_PLUGIN + "\n  level: acceleration\n";
+  {
+    const Scenario sc = shortCircle({writeFragment("health.yaml", process + plugin)}, 14.0,
+                                    {{"metrics.start_s", "0"},
+                                     {"faults", "[{t_s: 11, rotor: 1, mode: loss, effectiveness: 0.0, detected: true, "
+                                                "detection_delay_s: 0.1}]"}});
+    for (const char* name : {"echo", "plugin_echo"}) {
+      RunResult result;
+      const RunRecord r = runAndMeasure(sc, name, 1, &result, true);
+      ASSERT_EQ(r.status, RunStatus::kCompleted) << name << ": " << r.message;
+      const std::vector<double> t = column(result, "t_in"), h = column(result, "health_1");
+      ASSERT_FALSE(t.empty()) << name;
+      int told = 0;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        EXPECT_EQ(h[i], t[i] < 11.1 - 1e-9 ? 1.0 : 0.0) << name << " at t = " << t[i];
+        told += h[i] == 0.0;
+      }
+      EXPECT_GT(told, 100) << name;  // 2.9 s after the detection at the series' 50 Hz
+    }
+  }
   expectNoChildren();
 }
 
@@ -344,9 +373,11 @@ INSTANTIATE_TEST_SUITE_P(
                      "2:11: mine.plugin: library not found, got '"},
         // Every older ABI is refused, naming both versions (docs/external_controllers.md, "Versions").
         BadBlockCase{"old_abi1", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI1_PLUGIN + "\n  level: acceleration\n",
-                     "mine.plugin: ABI version 1, this y6sim supports 3"},
+                     "mine.plugin: ABI version 1, this y6sim supports 4"},
         BadBlockCase{"old_abi2", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI2_PLUGIN + "\n  level: acceleration\n",
-                     "mine.plugin: ABI version 2, this y6sim supports 3"},
+                     "mine.plugin: ABI version 2, this y6sim supports 4"},
+        BadBlockCase{"old_abi3", std::string("mine:\n  plugin: ") + Y6SIM_TEST_OLD_ABI3_PLUGIN + "\n  level: acceleration\n",
+                     "mine.plugin: ABI version 3, this y6sim supports 4"},
         BadBlockCase{"builtin_name", "pid_pos:\n  process: [/usr/bin/python3]\n  level: acceleration\n",
                      "2:3: pid_pos.process: unknown key"},
         BadBlockCase{"unknown_key", "mine:\n  process: [/usr/bin/python3]\n  level: acceleration\n  rates: inner\n",

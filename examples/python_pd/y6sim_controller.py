@@ -18,12 +18,12 @@ import socket
 import struct
 import sys
 
-PROTOCOL = 3  # docs/external_controllers.md, "Versions"
+PROTOCOL = 4  # docs/external_controllers.md, "Versions"
 
-# The tick request's values, in order (31 + N float64, N the vehicle's rotors: the init's
-# vehicle.rotor_count); rotor_speeds_rad_s takes the rest.
+# The tick request's values, in order (31 + 2N float64, N the vehicle's rotors: the init's
+# vehicle.rotor_count); rotor_speeds_rad_s and rotor_health share the rest, N each.
 TICK_FIELDS = ("t_s", "dt_s", "p_W", "v_W", "q_WB", "omega_B", "p_ref_W", "v_ref_W", "a_ref_W",
-               "j_ref_W", "yaw_ref_rad", "specific_force_B", "rotor_speeds_rad_s")
+               "j_ref_W", "yaw_ref_rad", "specific_force_B", "rotor_speeds_rad_s", "rotor_health")
 _SIZES = {"p_W": 3, "v_W": 3, "q_WB": 4, "omega_B": 3, "p_ref_W": 3, "v_ref_W": 3, "a_ref_W": 3,
           "j_ref_W": 3, "specific_force_B": 3}
 
@@ -31,7 +31,8 @@ _SIZES = {"p_W": 3, "v_W": 3, "q_WB": 4, "omega_B": 3, "p_ref_W": 3, "v_ref_W": 
 class Tick:
     """One controller input: t_s, dt_s, p_W, v_W, q_WB (w, x, y, z), omega_B, p_ref_W, v_ref_W,
     a_ref_W, j_ref_W (the reference jerk, m/s^3) (tuples), yaw_ref_rad, specific_force_B (the accelerometer, body frame FLU, m/s^2)
-    and rotor_speeds_rad_s (N values) (SI units, world frame ENU)."""
+    rotor_speeds_rad_s (N values) and rotor_health (N values in [0, 1]: each rotor's effectiveness as
+    the flight controller knows it, 1 healthy; docs/faults.md) (SI units, world frame ENU)."""
 
     __slots__ = TICK_FIELDS
 
@@ -39,7 +40,9 @@ class Tick:
         k = 0
         for name in TICK_FIELDS:
             if name == "rotor_speeds_rad_s":
-                setattr(self, name, tuple(values[k:]))
+                n = (len(values) - k) // 2
+                self.rotor_speeds_rad_s = tuple(values[k:k + n])
+                self.rotor_health = tuple(values[k + n:k + 2 * n])
                 break
             n = _SIZES.get(name, 1)
             setattr(self, name, values[k] if n == 1 else tuple(values[k:k + n]))
@@ -60,7 +63,7 @@ class _Channel:
         return data
 
     def receive(self):
-        """('init', dict) or ('tick', list of 31 + N floats); EOFError when y6sim closed the channel."""
+        """('init', dict) or ('tick', list of 31 + 2N floats); EOFError when y6sim closed the channel."""
         if self.json:
             line = self.reader.readline()
             if not line:

@@ -222,6 +222,7 @@ class PluginController final : public Controller {
     for (int i = 0; i < 3; ++i) c.specific_force_B[i] = in.specific_force_B[i];
     c.rotor_count = rotors_;
     for (int r = 0; r < rotors_ && r < in.rotor_speeds_rad_s.size(); ++r) c.rotor_speeds_rad_s[r] = in.rotor_speeds_rad_s[r];
+    for (int r = 0; r < rotors_; ++r) c.rotor_health[r] = r < in.rotor_health.size() ? in.rotor_health[r] : 1.0;
     out_c_.struct_version = Y6SIM_PLUGIN_OUTPUT_VERSION;
     const y6sim_status st = api_.update(instance_, &c, &out_c_);
     if (st != Y6SIM_OK) {

@@ -52,9 +52,10 @@ int outputCount(ControlLevel level, int rotors) {
   return 0;
 }
 
-/// The tick request's values, in protocol order (docs/external_controllers.md, "tick"): 31 + N.
+/// The tick request's values, in protocol order (docs/external_controllers.md, "tick"): 31 + 2N
+/// (the rotor speeds, then each rotor's known health).
 constexpr int kTickFixedValues = 31;
-constexpr int kTickMaxValues = kTickFixedValues + kMaxRotors;
+constexpr int kTickMaxValues = kTickFixedValues + 2 * kMaxRotors;
 int packTick(const ControllerInput& in, double dt, double* x) {
   int k = 0;
   x[k++] = in.t_s;
@@ -73,6 +74,7 @@ int packTick(const ControllerInput& in, double dt, double* x) {
   x[k++] = in.yaw_ref_rad;
   for (int i = 0; i < 3; ++i) x[k++] = in.specific_force_B[i];
   for (int i = 0; i < in.rotor_speeds_rad_s.size(); ++i) x[k++] = in.rotor_speeds_rad_s[i];
+  for (int i = 0; i < in.rotor_speeds_rad_s.size(); ++i) x[k++] = i < in.rotor_health.size() ? in.rotor_health[i] : 1.0;
   return k;
 }
 

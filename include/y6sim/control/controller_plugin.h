@@ -32,9 +32,9 @@
 extern "C" {
 #endif
 
-#define Y6SIM_PLUGIN_ABI_VERSION 3u      /* the function table below */
+#define Y6SIM_PLUGIN_ABI_VERSION 4u      /* the function table below */
 #define Y6SIM_PLUGIN_CONTEXT_VERSION 2u  /* y6sim_plugin_context */
-#define Y6SIM_PLUGIN_INPUT_VERSION 3u    /* y6sim_plugin_input */
+#define Y6SIM_PLUGIN_INPUT_VERSION 4u    /* y6sim_plugin_input */
 #define Y6SIM_PLUGIN_OUTPUT_VERSION 2u   /* y6sim_plugin_output */
 #define Y6SIM_PLUGIN_MAX_ROTORS 16       /* capacity of the per-rotor arrays; rotor_count of them are used */
 
@@ -96,6 +96,8 @@ typedef struct y6sim_plugin_input {
   double specific_force_B[3];  /* measured specific force (accelerometer, noise and bias included), B (m/s^2) */
   int32_t rotor_count;         /* N */
   double rotor_speeds_rad_s[Y6SIM_PLUGIN_MAX_ROTORS];  /* measured rotor speeds (rad/s), N of them */
+  double rotor_health[Y6SIM_PLUGIN_MAX_ROTORS];  /* each rotor's known effectiveness in [0, 1], N of them: 1 healthy,
+                                                    less after a detected rotor fault (docs/faults.md) */
 } y6sim_plugin_input;
 
 /* The setpoint; only the fields of the controller's level are read and must be finite. */

@@ -73,6 +73,6 @@ std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root);
 
 /// The version of the external-process protocol, sent in every `init` and checked in the reply
 /// (what each version changed: docs/external_controllers.md, "Versions").
-constexpr int kExternalProtocolVersion = 3;
+constexpr int kExternalProtocolVersion = 4;
 
 }  // namespace y6sim
