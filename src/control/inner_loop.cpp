@@ -98,7 +98,7 @@ const MixerOutput& InnerLoop::mix(double thrust_N, const Eigen::Vector3d& torque
   Wrench w;
   w.thrust_N = thrust_N;
   w.torque_B = torque_B;
-  out_ = mixer_.allocate(w);
+  mixer_.allocate(w, out_);
   return out_;
 }
 

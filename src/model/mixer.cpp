@@ -50,21 +50,38 @@ Mixer::Mixer(const VehicleParams& params)
 }
 
 void Mixer::interval(const double* base, int c, double& lo, double& hi) const {
-  lo = -kInf;
-  hi = kInf;
-  for (int i = 0; i < geometry_.count; ++i) {
+  switch (geometry_.count) {
+    case 4: return intervalOf<4>(base, c, lo, hi);
+    case 6: return intervalOf<6>(base, c, lo, hi);
+    case 8: return intervalOf<8>(base, c, lo, hi);
+    default: return intervalOf<0>(base, c, lo, hi);
+  }
+}
+
+template <int N>
+void Mixer::intervalOf(const double* base, int c, double& lo, double& hi) const {
+  const int n = N > 0 ? N : geometry_.count;
+  // In locals, stored once: through the references every rotor would store and reload them.
+  double l = -kInf, h = kInf;
+  bool none = false;
+  for (int i = 0; i < n; ++i) {
     const double inv = inv_P_(i, c);
     if (inv == 0.0) {
       // This rotor does not move with s: it fits for every s or for none.
       if (base[i] < thrust_min_N_[i] - kTiny * thrust_max_N_[i] || base[i] > thrust_max_N_[i] * (1.0 + kTiny)) {
-        lo = kInf;
-        hi = -kInf;
+        none = true;
       }
       continue;
     }
     const double a = (thrust_min_N_[i] - base[i]) * inv, b = (thrust_max_N_[i] - base[i]) * inv;
-    lo = std::max(lo, std::min(a, b));
-    hi = std::min(hi, std::max(a, b));
+    l = std::max(l, std::min(a, b));
+    h = std::min(h, std::max(a, b));
+  }
+  lo = l;
+  hi = h;
+  if (none) {
+    lo = kInf;
+    hi = -kInf;
   }
 }
 
@@ -100,9 +117,26 @@ double Mixer::rollPitchFraction(const double* rp) const {
 }
 
 MixerOutput Mixer::allocate(const Wrench& desired) const {
-  // Plain arrays and one pass per stage: this runs at every inner tick.
   MixerOutput out;
-  const int n = geometry_.count;
+  allocate(desired, out);
+  return out;
+}
+
+void Mixer::allocate(const Wrench& desired, MixerOutput& out) const {
+  // The common tables with their rotor count known at compile time (the loops unroll).
+  switch (geometry_.count) {
+    case 4: return allocateOf<4>(desired, out);
+    case 6: return allocateOf<6>(desired, out);
+    case 8: return allocateOf<8>(desired, out);
+    default: return allocateOf<0>(desired, out);
+  }
+}
+
+template <int N>
+void Mixer::allocateOf(const Wrench& desired, MixerOutput& out) const {
+  // Plain arrays and one pass per stage: this runs at every inner tick.
+  const int n = N > 0 ? N : geometry_.count;
+  out.roll_pitch_saturated = false;
   const double tx = desired.torque_B.x(), ty = desired.torque_B.y();
   double rp[kMaxRotors] = {};
   for (int i = 0; i < n; ++i) rp[i] = P_(i, 1) * tx + P_(i, 2) * ty;
@@ -110,12 +144,12 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
   // (1) Roll and pitch first: the largest fraction k of the roll/pitch part for which some
   // collective fits every rotor.
   double t_lo = 0.0, t_hi = 0.0;
-  interval(rp, 0, t_lo, t_hi);
+  intervalOf<N>(rp, 0, t_lo, t_hi);
   if (t_lo > t_hi) {
     const double k = rollPitchFraction(rp);
     for (int i = 0; i < n; ++i) rp[i] = k * rp[i];
     out.roll_pitch_saturated = true;
-    interval(rp, 0, t_lo, t_hi);
+    intervalOf<N>(rp, 0, t_lo, t_hi);
   }
 
   // (2) Thrust: the collective nearest the request that fits every rotor.
@@ -127,19 +161,35 @@ MixerOutput Mixer::allocate(const Wrench& desired) const {
 
   // (3) Yaw: clipped to what every rotor can still carry.
   double z_lo = 0.0, z_hi = 0.0;
-  interval(base, 3, z_lo, z_hi);
+  intervalOf<N>(base, 3, z_lo, z_hi);
   const double tz_wanted = desired.torque_B.z();
   const double tz = std::clamp(tz_wanted, std::min(z_lo, 0.0), std::max(z_hi, 0.0));
   out.yaw_saturated = std::abs(tz - tz_wanted) > 1e-12 * std::max(1.0, std::abs(tz_wanted));
 
   out.omega_cmd_rad_s.resize(n);
+  double* omega = out.omega_cmd_rad_s.data();
   for (int i = 0; i < n; ++i) {
     const double force = base[i] + tz * P_(i, 3);
     const double w = std::sqrt(std::max(force, 0.0) * inv_thrust_per_speed2_[i]);
-    out.omega_cmd_rad_s[i] = std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
+    omega[i] = std::clamp(w, geometry_.omega_min_rad_s[i], geometry_.omega_max_rad_s[i]);
   }
-  out.achieved = forward(out.omega_cmd_rad_s);
-  return out;
+  if (!geometry_.upright) {
+    out.achieved = forward(out.omega_cmd_rad_s);
+    return;
+  }
+  // forward() for upright rotors in one pass, the same operations in the same order as
+  // rotorForces then wrenchFromRotorForces (bit-identical).
+  double T = 0.0, ax = 0.0, ay = 0.0, az = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double F = geometry_.thrust_per_speed2[i] * (omega[i] * omega[i]);
+    T += F;
+    ax += geometry_.position_B(1, i) * F;
+    ay -= geometry_.position_B(0, i) * F;
+    az += geometry_.yaw_per_thrust_m[i] * F;
+  }
+  out.achieved.thrust_N = T;
+  out.achieved.torque_B = Eigen::Vector3d(ax, ay, az);
+  out.achieved.force_xy_B.setZero();
 }
 
 Wrench Mixer::forward(const RotorArray& omega_rad_s) const {

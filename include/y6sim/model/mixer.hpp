@@ -39,6 +39,8 @@ class Mixer final {
 
   /// Allocates a desired wrench to rotor speed commands with the documented priority.
   MixerOutput allocate(const Wrench& desired) const;
+  /// The same into `out` (every field written; the inner loop's per-tick path: no copies).
+  void allocate(const Wrench& desired, MixerOutput& out) const;
 
   /// Forward map: rotor speeds (rad/s) -> wrench, eq. (1), (2) and (6).
   Wrench forward(const RotorArray& omega_rad_s) const;
@@ -57,6 +59,11 @@ class Mixer final {
   /// The interval [lo, hi] of s for which every rotor thrust base + s P.col(c) stays within its
   /// range (lo > hi when none does).
   void interval(const double* base, int c, double& lo, double& hi) const;
+  /// The same with N rotors known at compile time (0: geometry_.count).
+  template <int N>
+  void intervalOf(const double* base, int c, double& lo, double& hi) const;
+  template <int N>
+  void allocateOf(const Wrench& desired, MixerOutput& out) const;
   /// Stage (1) when it saturates: the largest fraction of the roll/pitch thrusts `rp` (N rotor
   /// values) for which some collective fits every rotor.
   double rollPitchFraction(const double* rp) const;
