@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace y6sim {
 
@@ -77,8 +78,12 @@ RotorArray rotorForces(const VehicleParams& /*p*/, const RotorGeometry& g, const
   return (g.thrust_per_speed2.array() * omega_rad_s.array().square()).matrix();
 }
 
-Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
-                          double rotor_speed_sum_rad_s) {
+namespace {
+
+/// dragForce, inlined into the right-hand side (a call there made its arguments go through
+/// memory, and the vector loads of them wait for the scalar stores).
+inline Eigen::Vector3d drag(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
+                            double rotor_speed_sum_rad_s) {
   // Rotor (induced) drag acts on the air-relative velocity in the rotor plane only.
   const Eigen::Vector3d v_perp = v_rel_W - v_rel_W.dot(z_B_W) * z_B_W;
   const Eigen::Vector3d rotor = -p.rotor_drag * std::abs(rotor_speed_sum_rad_s) * v_perp;
@@ -86,9 +91,16 @@ Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W
   return rotor + body;
 }
 
+}  // namespace
+
+Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
+                          double rotor_speed_sum_rad_s) {
+  return drag(p, v_rel_W, z_B_W, rotor_speed_sum_rad_s);
+}
+
 void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                      const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot) {
-  const RotorArray omega = Eigen::Map<const Eigen::VectorXd>(x + sx::kRotor, g.count);
+  const double* omega = x + sx::kRotor;
   rigidBodyDerivative(p, g, x, omega, wind_W, xdot);
   // Motors: first-order lag toward the clamped command, faster spinning up than down.
   for (int i = 0; i < g.count; ++i) {
@@ -98,20 +110,45 @@ void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const doubl
   }
 }
 
-RotorLag::RotorLag(const RotorGeometry& g, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s)
-    : target_rad_s_(g.count), offset_rad_s_(g.count), spinning_up_(g.count), inv_tau_(g.count),
-      uniform_(g.uniform_motors), inv_tau_up_(g.inv_tau_up[0]), inv_tau_down_(g.inv_tau_down[0]) {
-  for (int i = 0; i < g.count; ++i) {
-    target_rad_s_[i] = std::clamp(omega_cmd_rad_s[i], g.omega_min_rad_s[i], g.omega_max_rad_s[i]);
-    offset_rad_s_[i] = omega0_rad_s[i] - target_rad_s_[i];
+namespace {
+
+/// RotorLag::restart's loop, N rotors known at compile time for the common tables, else `n`.
+template <int N>
+void lagStart(int n, const RotorGeometry& g, const double* omega0, const double* cmd, double* target, double* offset,
+              double* spinning_up, double* inv_tau) {
+  const int count = N > 0 ? N : n;
+  for (int i = 0; i < count; ++i) {
+    target[i] = std::clamp(cmd[i], g.omega_min_rad_s[i], g.omega_max_rad_s[i]);
+    offset[i] = omega0[i] - target[i];
     // The same rule as the lag equation: err = target - Omega > 0 spins up.
-    spinning_up_[i] = offset_rad_s_[i] < 0.0 ? 1.0 : 0.0;
-    inv_tau_[i] = spinning_up_[i] != 0.0 ? g.inv_tau_up[i] : g.inv_tau_down[i];
+    spinning_up[i] = offset[i] < 0.0 ? 1.0 : 0.0;
+    inv_tau[i] = spinning_up[i] != 0.0 ? g.inv_tau_up[i] : g.inv_tau_down[i];
+  }
+}
+
+}  // namespace
+
+RotorLag::RotorLag(const RotorGeometry& g, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s) {
+  restart(g, omega0_rad_s.data(), omega_cmd_rad_s.data());
+}
+
+void RotorLag::restart(const RotorGeometry& g, const double* omega0_rad_s, const double* omega_cmd_rad_s) {
+  count_ = g.count;
+  uniform_ = g.uniform_motors;
+  inv_tau_up_ = g.inv_tau_up[0];
+  inv_tau_down_ = g.inv_tau_down[0];
+  cached_elapsed_s_ = std::numeric_limits<double>::quiet_NaN();
+  double *t = target_rad_s_, *o = offset_rad_s_, *u = spinning_up_, *k = inv_tau_;
+  switch (count_) {
+    case 4: return lagStart<4>(count_, g, omega0_rad_s, omega_cmd_rad_s, t, o, u, k);
+    case 6: return lagStart<6>(count_, g, omega0_rad_s, omega_cmd_rad_s, t, o, u, k);
+    case 8: return lagStart<8>(count_, g, omega0_rad_s, omega_cmd_rad_s, t, o, u, k);
+    default: return lagStart<0>(count_, g, omega0_rad_s, omega_cmd_rad_s, t, o, u, k);
   }
 }
 
 RotorArray RotorLag::speedsAfter(double elapsed_s) const {
-  RotorArray out(target_rad_s_.size());
+  RotorArray out(count_);
   speedsAfter(elapsed_s, out.data());
   return out;
 }
@@ -133,12 +170,16 @@ void uniformSpeeds(int n, double decay_up, double decay_down, const double* targ
 }  // namespace
 
 void RotorLag::speedsAfter(double elapsed_s, double* out) const {
-  const int n = static_cast<int>(target_rad_s_.size());
+  const int n = count_;
   if (uniform_) {
     // Two time constants only: two exponentials per call whatever the number of rotors.
-    const double decay_up = std::exp(-elapsed_s * inv_tau_up_);
-    const double decay_down = std::exp(-elapsed_s * inv_tau_down_);
-    const double *t = target_rad_s_.data(), *o = offset_rad_s_.data(), *u = spinning_up_.data();
+    if (!(elapsed_s == cached_elapsed_s_)) {
+      cached_decay_up_ = std::exp(-elapsed_s * inv_tau_up_);
+      cached_decay_down_ = std::exp(-elapsed_s * inv_tau_down_);
+      cached_elapsed_s_ = elapsed_s;
+    }
+    const double decay_up = cached_decay_up_, decay_down = cached_decay_down_;
+    const double *t = target_rad_s_, *o = offset_rad_s_, *u = spinning_up_;
     switch (n) {
       case 4: return uniformSpeeds<4>(n, decay_up, decay_down, t, o, u, out);
       case 6: return uniformSpeeds<6>(n, decay_up, decay_down, t, o, u, out);
@@ -171,7 +212,7 @@ void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const d
 
   // Translation: thrust along z_B, gravity, drag against the air-relative velocity.
   const Eigen::Vector3d v_W(x[sx::kV], x[sx::kV + 1], x[sx::kV + 2]);
-  const Eigen::Vector3d drag = dragForce(p, v_W - wind_W, z_B, speed_sum);
+  const Eigen::Vector3d drag_W = drag(p, v_W - wind_W, z_B, speed_sum);
   Eigen::Vector3d thrust_W = w.thrust_N * z_B;
   if (!g.upright) {
     // Tilted rotors: the force across z_B, along the first two columns of R_WB.
@@ -181,7 +222,7 @@ void rigidBodyDerivative(const VehicleParams& p, const RotorGeometry& g, const d
                               2.0 * (qy * qz + qw * qx) * inv_n2);
     thrust_W += w.force_xy_B.x() * x_B + w.force_xy_B.y() * y_B;
   }
-  const Eigen::Vector3d a_W = (thrust_W + drag) / p.mass_kg - Eigen::Vector3d(0.0, 0.0, p.gravity_m_s2);
+  const Eigen::Vector3d a_W = (thrust_W + drag_W) / p.mass_kg - Eigen::Vector3d(0.0, 0.0, p.gravity_m_s2);
   for (int i = 0; i < 3; ++i) {
     xdot[sx::kP + i] = x[sx::kV + i];
     xdot[sx::kV + i] = a_W[i];

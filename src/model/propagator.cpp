@@ -41,12 +41,12 @@ void TruthPropagator::advance(const RotorArray& omega_cmd_rad_s, const WindRamp&
       << "] s must start at the current time " << t_s_ << " s and have a positive length";
     throw std::invalid_argument(m.str());
   }
-  lag_ = RotorLag(geometry_, x_.segment(sx::kRotor, geometry_.count), omega_cmd_rad_s);
+  lag_.restart(geometry_, x_.data() + sx::kRotor, omega_cmd_rad_s.data());
   wind_ = wind;
   integrator_->advanceTo(wind.t_end_s);
   const double* rigid = integrator_->state();
   for (int i = 0; i < sx::kRigidSize; ++i) x_[i] = rigid[i];
-  x_.segment(sx::kRotor, geometry_.count) = lag_.speedsAfter(wind.t_end_s - wind.t_start_s);
+  lag_.speedsAfter(wind.t_end_s - wind.t_start_s, x_.data() + sx::kRotor);
   t_s_ = wind.t_end_s;
 }
 

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 
 #include "y6sim/model/vehicle.hpp"
 
@@ -82,19 +83,31 @@ class RotorLag final {
  public:
   /// Starts the interval with speeds `omega0_rad_s` and the held command `omega_cmd_rad_s`.
   RotorLag(const RotorGeometry& g, const RotorArray& omega0_rad_s, const RotorArray& omega_cmd_rad_s);
+  /// Starts a new interval in place, as the constructor does; both point to g.count doubles
+  /// (the propagator's per-tick path: no temporaries).
+  void restart(const RotorGeometry& g, const double* omega0_rad_s, const double* omega_cmd_rad_s);
   /// Rotor speeds a time `elapsed_s` >= 0 after the start of the interval (rad/s).
   RotorArray speedsAfter(double elapsed_s) const;
   /// The same into `out` (N doubles).
   void speedsAfter(double elapsed_s, double* out) const;
 
  private:
-  RotorArray target_rad_s_;          ///< clamped command (rad/s)
-  RotorArray offset_rad_s_;          ///< Omega_i(t0) - target_i (rad/s)
-  RotorArray spinning_up_;           ///< 1 where the rotor spins up (tau_up), 0 where it slows (tau_down)
-  RotorArray inv_tau_;               ///< 1 / the time constant of each rotor over the interval (1/s)
+  // Plain arrays of fixed capacity, the first count_ used: restarting and reading them at every
+  // tick costs no size bookkeeping or copies of dynamic-size vectors.
+  int count_ = 0;                            ///< number of rotors N
+  double target_rad_s_[kMaxRotors] = {};     ///< clamped command (rad/s)
+  double offset_rad_s_[kMaxRotors] = {};     ///< Omega_i(t0) - target_i (rad/s)
+  double spinning_up_[kMaxRotors] = {};      ///< 1 where the rotor spins up (tau_up), 0 where it slows (tau_down)
+  double inv_tau_[kMaxRotors] = {};          ///< 1 / the time constant of each rotor over the interval (1/s)
   bool uniform_ = true;              ///< one tau_up and one tau_down for all: two exponentials per call
   double inv_tau_up_ = 0.0;          ///< uniform: 1 / tau_up (1/s)
   double inv_tau_down_ = 0.0;        ///< uniform: 1 / tau_down (1/s)
+  // Uniform: the two decays of the last elapsed time asked for. RK4 asks for the same time twice
+  // per step (its two midpoint stages) and once more as the next step's start, and the decays
+  // are pure functions of it: reusing them gives the same bits with half the exponentials.
+  mutable double cached_elapsed_s_ = std::numeric_limits<double>::quiet_NaN();  ///< NaN: none yet
+  mutable double cached_decay_up_ = 1.0;
+  mutable double cached_decay_down_ = 1.0;
 };
 
 /// Aerodynamic drag force in W (N) for air-relative velocity v_rel_W, body axis z_B (unit, in W)
