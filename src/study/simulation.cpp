@@ -228,9 +228,10 @@ EstimatorInput ClosedLoop::truthInput() const {
   in.v_W = x_.segment<3>(sx::kV);
   in.q_WB = quaternionOf(x_).normalized();
   in.omega_B = x_.segment<3>(sx::kOmega);
-  StateVector xdot(x_.size());
-  stateDerivative(vp_, geometry_, x_.data(), cmd_, wind_W_, xdot.data());
-  const Eigen::Vector3d a_W = xdot.segment<3>(sx::kV);
+  // The acceleration only: the rigid-body part of stateDerivative (the rotor lag is not needed).
+  double xdot[sx::kRigidSize];
+  rigidBodyDerivative(vp_, geometry_, x_.data(), x_.data() + sx::kRotor, wind_W_, xdot);
+  const Eigen::Vector3d a_W(xdot[sx::kV], xdot[sx::kV + 1], xdot[sx::kV + 2]);
   in.specific_force_B = in.q_WB.inverse() * (a_W + Eigen::Vector3d(0, 0, vp_.gravity_m_s2));
   return in;
 }
