@@ -230,6 +230,40 @@ TEST(Faults, ImuFaultsStepTheBiasAndScaleTheNoiseWithTheSameDraws) {
   }
 }
 
+TEST(Faults, AGustFaultIsTheWindModelsGustAndImuAndGpsFaultsReachTheirSensors) {
+  // A `wind: gust` fault flies exactly as the same gust written in the wind block
+  const Scenario fault = loadScenario(circleWith("gust_fault",
+      "faults:\n  - {t_s: 16, wind: gust, amplitude_m_s: 4, direction_from_deg: 30, climb_deg: 10, duration_s: 2}\n"));
+  const Scenario wind = loadScenario(circleWith("gust_wind",
+      "wind:\n  gusts:\n    - {start_s: 16, amplitude_m_s: 4, direction_from_deg: 30, climb_deg: 10, duration_s: 2}\n"));
+  const RunRecord a = runAndMeasure(fault, "pid_pos", 2), b = runAndMeasure(wind, "pid_pos", 2);
+  EXPECT_EQ(metricValue(a.metrics[0].m, "euclidean"), metricValue(b.metrics[0].m, "euclidean"));
+  EXPECT_EQ(metricValue(a.metrics[0].m, "max_deviation"), metricValue(b.metrics[0].m, "max_deviation"));
+  // and the faults land in the sensors' and the wind's own lists
+  const Scenario all = loadScenario(circleWith("all_sensors",
+      "faults:\n  - {t_s: 12, sensor: imu, mode: bias, accel_bias_m_s2: [0, 0, 0.5], duration_s: 4}\n"
+      "  - {t_s: 13, sensor: imu, mode: noise, gyro_noise_scale: 5}\n"
+      "  - {t_s: 14, sensor: gps, mode: delayed, extra_latency_s: 0.3, duration_s: 5}\n"
+      "  - {t_s: 15, sensor: gps, mode: jump, offset_m: [2, 0, 0], duration_s: 1}\n"
+      "  - {t_s: 16, rotor: 4, mode: stuck, speed_rad_s: 700, duration_s: 1}\n"));
+  ASSERT_EQ(all.setup.estimator.faults.size(), 2u);
+  EXPECT_EQ(all.setup.estimator.faults[0].end_s, 16.0);
+  EXPECT_TRUE(std::isinf(all.setup.estimator.faults[1].end_s));
+  EXPECT_EQ(all.setup.estimator.faults[1].gyro_noise_scale, 5.0);
+  ASSERT_EQ(all.setup.gps.faults.size(), 2u);
+  EXPECT_EQ(all.setup.gps.faults[0].extra_latency_s, 0.3);
+  ASSERT_EQ(all.setup.rotor_faults.size(), 1u);
+  EXPECT_EQ(all.setup.rotor_faults[0].rotor, 3);
+  EXPECT_EQ(*all.setup.rotor_faults[0].stuck_speed_rad_s, 700.0);
+  ASSERT_EQ(all.setup.faults.size(), 5u);
+  EXPECT_EQ(all.setup.faults[4].target, "rotor 4");
+  // and the flight with all of them still completes and reports each
+  const RunRecord c = runAndMeasure(all, "se3", 1);
+  EXPECT_EQ(c.status, RunStatus::kCompleted) << c.message;
+  EXPECT_EQ(c.faults.size(), 5u);
+  EXPECT_GT(c.integrator_stats.resets, 1);  // the stuck rotor's start and end restart CVODE
+}
+
 TEST(Faults, ADetectedY6RotorLossReSolvesTheAllocationAsWrittenOutByHand) {
   // Given the default Y6 (arms at 0, 120, 240 deg... as the preset lays them out) with rotor 1
   // known to be lost
