@@ -96,11 +96,40 @@ const Metrics* segmentOf(const RunRecord& r, const std::string& name) {
   return nullptr;
 }
 
+/// The finite paired values of one error-like row (lower is better), seed by seed.
+struct PairedValues {
+  std::vector<double> diff, base, cur;
+  bool all_worse = true, all_better = true;  ///< every difference beyond the tolerance, one way
+  void add(double vb, double vc, double tolerance) {
+    base.push_back(vb);
+    cur.push_back(vc);
+    diff.push_back(vc - vb);
+    const double threshold = tolerance * std::fabs(vb);
+    all_worse = all_worse && vc - vb > threshold;
+    all_better = all_better && vb - vc > threshold;
+  }
+};
+
+/// A row of the group (scenario, point, controller).
+CheckRow rowOf(const std::tuple<std::string, std::string, std::string>& g, const std::string& segment,
+               const std::string& metric, bool gated) {
+  CheckRow row;
+  row.scenario = std::get<0>(g);
+  row.point = std::get<1>(g);
+  row.controller = std::get<2>(g);
+  row.segment = segment;
+  row.metric = metric;
+  row.gated = gated;
+  return row;
+}
+
 /// The statistics and verdict of an error-like row (lower is better) from its paired values.
-void judgeLikeAnError(CheckRow& row, const std::vector<double>& diff, const std::vector<double>& bvals,
-                      const std::vector<double>& cvals, bool all_worse, bool all_better) {
-  row.baseline_mean = meanInterval95(bvals).mean;
-  row.current_mean = meanInterval95(cvals).mean;
+void judgeLikeAnError(CheckRow& row, const PairedValues& v) {
+  const std::vector<double>& diff = v.diff;
+  const bool all_worse = v.all_worse, all_better = v.all_better;
+  row.n = diff.size();
+  row.baseline_mean = meanInterval95(v.base).mean;
+  row.current_mean = meanInterval95(v.cur).mean;
   const MeanInterval mi = meanInterval95(diff);
   row.mean_diff = mi.mean;
   row.half_width = mi.half_width;
@@ -174,13 +203,7 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
     groups[{std::get<0>(k), std::get<1>(k), std::get<2>(k)}].push_back({b, c});
   }
   for (const auto& [g, counts] : survival) {
-    CheckRow row;
-    row.scenario = std::get<0>(g);
-    row.point = std::get<1>(g);
-    row.controller = std::get<2>(g);
-    row.segment = "whole";
-    row.metric = "survived";
-    row.gated = true;
+    CheckRow row = rowOf(g, "whole", "survived", true);
     row.n = group_pairs[g];
     // Means are survival rates; the difference is current - baseline (negative: fewer survive).
     row.baseline_mean = static_cast<double>(survivors[g].first) / static_cast<double>(row.n);
@@ -204,15 +227,8 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
     // Each fault's recovery time, gated like an error metric over the seeds where both batches
     // recovered; a seed that recovered in the baseline only is worse (docs/faults.md).
     for (const FaultOutcome& fault : pairs.front().first->faults) {
-      CheckRow row;
-      row.scenario = std::get<0>(g);
-      row.point = std::get<1>(g);
-      row.controller = std::get<2>(g);
-      row.segment = fault.name;
-      row.metric = "recovery_s";
-      row.gated = true;
-      std::vector<double> diff, bvals, cvals;
-      bool all_worse = true, all_better = true;
+      CheckRow row = rowOf(g, fault.name, "recovery_s", true);
+      PairedValues values;
       for (const auto& [b, c] : pairs) {
         const auto find = [&](const RunRecord& r) {
           for (const FaultOutcome& f : r.faults) {
@@ -222,48 +238,27 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
         };
         const double vb = find(*b), vc = find(*c);
         if (std::isfinite(vb) && !std::isfinite(vc)) ++row.one_sided;
-        if (!std::isfinite(vb) || !std::isfinite(vc)) continue;
-        bvals.push_back(vb);
-        cvals.push_back(vc);
-        diff.push_back(vc - vb);
-        const double threshold = o.tolerance * std::fabs(vb);
-        all_worse = all_worse && vc - vb > threshold;
-        all_better = all_better && vb - vc > threshold;
+        if (std::isfinite(vb) && std::isfinite(vc)) values.add(vb, vc, o.tolerance);
       }
-      row.n = diff.size();
-      if (row.n == 0 && row.one_sided == 0) continue;
-      judgeLikeAnError(row, diff, bvals, cvals, all_worse, all_better);
+      if (values.diff.empty() && row.one_sided == 0) continue;
+      judgeLikeAnError(row, values);
       res.rows.push_back(row);
     }
     for (const auto& seg : segment_names) {
       for (const auto& d : reportedMetricDefinitions()) {
         if (d.name == "samples") continue;
-        CheckRow row;
-        row.scenario = std::get<0>(g);
-        row.point = std::get<1>(g);
-        row.controller = std::get<2>(g);
-        row.segment = seg;
-        row.metric = d.name;
-        row.gated = isGatedMetric(d);
-        std::vector<double> diff, bvals, cvals;
-        bool all_worse = true, all_better = true;
+        CheckRow row = rowOf(g, seg, d.name, isGatedMetric(d));
+        PairedValues values;
         for (const auto& [b, c] : pairs) {
           const Metrics* mb = segmentOf(*b, seg);
           const Metrics* mc = segmentOf(*c, seg);
           if (!mb || !mc) continue;
           const double vb = metricValue(*mb, d.name), vc = metricValue(*mc, d.name);
           if (std::isfinite(vb) != std::isfinite(vc)) ++row.one_sided;
-          if (!std::isfinite(vb) || !std::isfinite(vc)) continue;
-          bvals.push_back(vb);
-          cvals.push_back(vc);
-          diff.push_back(vc - vb);
-          const double threshold = o.tolerance * std::fabs(vb);
-          all_worse = all_worse && vc - vb > threshold;
-          all_better = all_better && vb - vc > threshold;
+          if (std::isfinite(vb) && std::isfinite(vc)) values.add(vb, vc, o.tolerance);
         }
-        row.n = diff.size();
-        if (row.n == 0 && row.one_sided == 0) continue;
-        judgeLikeAnError(row, diff, bvals, cvals, all_worse, all_better);
+        if (values.diff.empty() && row.one_sided == 0) continue;
+        judgeLikeAnError(row, values);
         res.rows.push_back(row);
       }
     }
