@@ -19,6 +19,8 @@ find_package(SUNDIALS 6.4 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Boost.Math (header-only): the Student t, beta and binomial quantiles of study/stats.cpp.
+find_package(Boost 1.74 REQUIRED)
 
 # Warnings and sanitizers apply to our own targets only.
 add_library(y6sim_warnings INTERFACE)
@@ -122,7 +124,7 @@ target_include_directories(y6sim_core PUBLIC
 target_include_directories(y6sim_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(y6sim_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ${CMAKE_DL_LIBS}
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Boost::headers> ${CMAKE_DL_LIBS}
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           $<BUILD_INTERFACE:y6sim_warnings>)
 # The plugin ABI alone (control/controller_plugin.h): what a plugin needs, nothing to link.

@@ -64,35 +64,23 @@ FIGURES = [
      "GPS fix."),
 ]
 
-T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
-       9: 2.262, 10: 2.228, 15: 2.131, 20: 2.086, 30: 2.042, 60: 2.000}
-
-
 # ----------------------------------------------------------------------------- statistics
 
 class Stat:
-    """Mean, sample standard deviation and 95 % interval (Student t) of per-seed values."""
+    """Mean, sample standard deviation and 95 % interval of per-seed values, as `y6sim compare`
+    computed them (summary.csv: the C++ statistics module, exact Student t quantile); this script
+    computes no interval of its own."""
 
-    def __init__(self, values):
-        self.values = list(values)
-        self.n = len(self.values)
-        self.mean = sum(self.values) / self.n if self.n else math.nan
-        if self.n > 1:
-            var = sum((v - self.mean) ** 2 for v in self.values) / (self.n - 1)
-            self.std = math.sqrt(var)
-            df = self.n - 1
-            t = T95[max(k for k in T95 if k <= df)] if df < 120 else 1.96
-            self.half = t * self.std / math.sqrt(self.n)
-        else:
-            self.std, self.half = 0.0, 0.0
+    def __init__(self, n=0, mean=math.nan, std=math.nan, lo=math.nan, hi=math.nan):
+        self.n, self.mean, self.std, self._lo, self._hi = n, mean, std, lo, hi
 
     @property
     def lo(self):
-        return self.mean - self.half
+        return self._lo
 
     @property
     def hi(self):
-        return self.mean + self.half
+        return self._hi
 
     def text(self):
         if self.n == 0:
@@ -100,6 +88,30 @@ class Stat:
         if self.n == 1:
             return f"{fmt(self.mean)} (1 run)"
         return f"{fmt(self.mean)} [{fmt(self.lo)}, {fmt(self.hi)}]"
+
+
+class Values(defaultdict):
+    """{(scenario, controller, segment, metric): [values of completed runs]} (from compare.csv),
+    with `stat(key)`: the statistics of those values from summary.csv beside it."""
+
+    def __init__(self):
+        super().__init__(list)
+        self.summary = {}
+
+    def stat(self, key):
+        return self.summary.get(key, Stat())
+
+
+def read_summary(path, into):
+    """Adds summary.csv's rows (sweep points aside) to `into`: {(scenario, controller, segment,
+    metric): Stat}. A missing file adds nothing."""
+    if not os.path.exists(path):
+        return
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            num = lambda k: float(row[k]) if row[k] not in ("", "nan") else math.nan
+            into[(row["scenario"], row["controller"], row["segment"], row["metric"])] = Stat(
+                int(row["n"]), num("mean"), num("std"), num("ci95_lo"), num("ci95_hi"))
 
 
 def fmt(x):
@@ -116,13 +128,14 @@ def read_compare(path):
     """{(scenario, controller, segment, metric): [values of completed runs]} and the run counts
     {(scenario, controller): (completed, total, {status: count})}. The authors' pipeline's
     compare.csv (`authors/compare.csv` beside `path`, written by the main job) is read with it."""
-    values = defaultdict(list)
+    values = Values()
     runs = defaultdict(dict)
     paths = [path]
     extra = os.path.join(os.path.dirname(path), "authors", "compare.csv")
     if os.path.exists(extra):
         paths.append(extra)
     for p in paths:
+        read_summary(os.path.join(os.path.dirname(p), "summary.csv"), values.summary)
         with open(p, newline="") as f:
             for row in csv.DictReader(f):
                 runs[(row["scenario"], row["controller"])][row["seed"]] = row["status"]
@@ -209,7 +222,7 @@ def reading_tables(mf, values, counts, tables=None):
         for col in table["columns"]:
             label, metric, higher = col["title"], col["metric"], bool(col["higher_is_better"])
             paper = paper_values(col)
-            stats = {c: Stat(values.get((scen, c, "whole", metric), [])) for c in present}
+            stats = {c: values.stat((scen, c, "whole", metric)) for c in present}
             have = [c for c in present if stats[c].n > 0]
             if not have:
                 continue
@@ -281,8 +294,8 @@ def reading_max_deviation(mf, values, counts):
     found = False
     for seg, paper in segments.items():
         for c in present:
-            s = Stat(values.get((scen, c, seg, "max_deviation"), []))
-            m = Stat(values.get((scen, c, seg, "contour"), []))
+            s = values.stat((scen, c, seg, "max_deviation"))
+            m = values.stat((scen, c, seg, "contour"))
             if s.n == 0:
                 continue
             found = True
@@ -293,7 +306,7 @@ def reading_max_deviation(mf, values, counts):
     out = lines + [""]
     for seg, paper in segments.items():
         paper = {c: float(v) for c, v in paper.items()}
-        ours = {c: Stat(values.get((scen, c, seg, "max_deviation"), [])).mean for c in present
+        ours = {c: values.stat((scen, c, seg, "max_deviation")).mean for c in present
                 if values.get((scen, c, seg, "max_deviation"))}
         if len(ours) < 2:
             continue
@@ -329,7 +342,7 @@ def reading_other_definition(mf, values, counts, tables=None):
                 continue
             other = OTHER_DEFINITION[metric]
             higher = bool(col.get("higher_is_better"))
-            means = {c: Stat(values.get((scen, c, "whole", other), [])).mean for c in present
+            means = {c: values.stat((scen, c, "whole", other)).mean for c in present
                      if values.get((scen, c, "whole", other))}
             if len(means) < 2:
                 continue
@@ -579,7 +592,7 @@ def authors_table_md(mf, values, counts, table):
         cells = []
         for col in table["columns"]:
             paper = paper_values(col)
-            cells += [Stat(values.get((sc, c, "whole", col["metric"]), [])).text(),
+            cells += [values.stat((sc, c, "whole", col["metric"])).text(),
                       fmt(paper[c]) if c in paper else NOT_IN_PAPER]
         md.append(f"| {name} | {done}/{total} | " + " | ".join(cells) + " |")
     md += ["", "Columns:"]
@@ -598,9 +611,9 @@ def authors_why(mf, values, counts, tables):
         parts = []
         for col in table["columns"]:
             m = col["metric"]
-            ann = Stat(values.get((scen, "ann_pd", "whole", m), [])).mean
-            pd0 = Stat(values.get((ki0, "pid_pos", "whole", m), [])).mean
-            pid = Stat(values.get((scen, "pid_pos", "whole", m), [])).mean
+            ann = values.stat((scen, "ann_pd", "whole", m)).mean
+            pd0 = values.stat((ki0, "pid_pos", "whole", m)).mean
+            pid = values.stat((scen, "pid_pos", "whole", m)).mean
             if any(math.isnan(x) for x in (ann, pd0, pid)) or not pd0 or not pid:
                 continue
             parts.append(f"{col['title']}: ANN-PD vs PID_pos (k_i = 0) {pct((ann - pd0) / pd0)}, "

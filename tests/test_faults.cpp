@@ -349,6 +349,10 @@ TEST(Faults, OutcomesReachTheRunJsonAndCompareCsvAndReadBack) {
   EXPECT_EQ(back.record.fault_specs[0].description, r.fault_specs[0].description);
   EXPECT_TRUE(std::isinf(back.record.fault_specs[0].end_s));
   EXPECT_EQ(metricsJson(back.record), json);
+  // summary.csv has the fault's survival and recovery with the batch statistics
+  const std::string summary = summaryCsv({r});
+  EXPECT_THAT(summary, ::testing::HasSubstr(",fault_1,survived,1,1,nan,"));
+  EXPECT_THAT(summary, ::testing::HasSubstr(",whole,euclidean,1,"));
   const std::string csv = tidyCsv({r}, {});
   EXPECT_THAT(csv, ::testing::HasSubstr(",fault_1,survived,"));
   EXPECT_THAT(csv, ::testing::HasSubstr(",fault_1,recovery_s,"));

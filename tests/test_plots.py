@@ -412,6 +412,26 @@ def compare_with_extra(compare_csv, out_csv, source):
         w.writerows(rows + extra)
 
 
+def summary_with_extra(summary_csv, out_csv, source):
+    """summary.csv plus a copy of `source`'s rows as EXTRA's: the statistics of its compare.csv
+    rows times 1.1 (mean, std and interval bounds scale with the values; n stays)."""
+    with open(summary_csv, newline="") as f:
+        rows = list(csv.DictReader(f))
+        fields = list(rows[0].keys())
+    extra = []
+    for row in rows:
+        if row["controller"] == source:
+            new = dict(row, controller=EXTRA["name"])
+            for k in ("mean", "std", "ci95_lo", "ci95_hi"):
+                if new[k] != "nan":
+                    new[k] = repr(1.1 * float(new[k]))
+            extra.append(new)
+    with open(out_csv, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows + extra)
+
+
 def read_manifest(path):
     with open(path) as f:
         return json.load(f)
@@ -574,7 +594,7 @@ def main():
     c.check(not glob.glob(os.path.join(results, ".report.*")), "no temporary report left")
 
     # Given: a controller that exists only as data, a renamed copy of the last controller's run
-    # (moved 0.3 m in y) and of its compare.csv rows (times 1.1), listed last in copies of the
+    # (moved 0.3 m in y) and of its compare.csv and summary.csv rows (times 1.1), listed last in copies of the
     # manifests.
     extra_results = os.path.join(work, "extra")
     extra_series = os.path.join(extra_results, "series")
@@ -588,6 +608,8 @@ def main():
                           os.path.join(extra_results, "manifest.json"))
     compare_with_extra(os.path.join(results, "compare.csv"),
                        os.path.join(extra_results, "compare.csv"), source)
+    summary_with_extra(os.path.join(results, "summary.csv"),
+                       os.path.join(extra_results, "summary.csv"), source)
     shutil.copy(os.path.join(results, "tables.md"), extra_results)
     extra_mf = manifest_mod.load(os.path.join(extra_series, "manifest.json"))
     extra_colour = rgb_of(extra_mf.colour(EXTRA["name"]))

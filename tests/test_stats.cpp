@@ -14,7 +14,9 @@ namespace y6sim {
 namespace {
 
 TEST(Stats, StudentQuantilesMatchTables) {
-  // Two-sided 95 % critical values of Student's t (any statistics table).
+  // Two-sided 95 % critical values of Student's t, R's qt(0.975, df): qt(0.975, 1) = 12.7062047,
+  // qt(0.975, 5) = 2.5705818, qt(0.975, 19) = 2.0930241, qt(0.975, 29) = 2.0452296.
+  EXPECT_NEAR(studentT975(19), 2.093024054, 1e-8);
   EXPECT_NEAR(studentT975(1), 12.706204736, 1e-8);
   EXPECT_NEAR(studentT975(5), 2.570581836, 1e-8);
   EXPECT_NEAR(studentT975(29), 2.045229642, 1e-8);

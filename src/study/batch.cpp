@@ -380,27 +380,17 @@ std::vector<std::uint64_t> parseSeeds(const std::string& text) {
 }
 
 SampleStats sampleStats(const std::vector<double>& values) {
-  SampleStats st;
   std::vector<double> v;
   for (double x : values) {
     if (std::isfinite(x)) v.push_back(x);
   }
-  st.n = v.size();
-  if (v.empty()) {
-    st.mean = st.std = st.ci95 = std::nan("");
-    return st;
-  }
-  for (double x : v) st.mean += x;
-  st.mean /= static_cast<double>(v.size());
-  if (v.size() < 2) {
-    st.std = st.ci95 = std::nan("");
-    return st;
-  }
-  double ss = 0.0;
-  for (double x : v) ss += (x - st.mean) * (x - st.mean);
-  st.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
-  // The exact two-sided 95 % Student t quantile (stats.hpp), as the paired comparisons use.
-  st.ci95 = studentT975(v.size() - 1) * st.std / std::sqrt(static_cast<double>(v.size()));
+  // The one interval of the project (stats.hpp).
+  const MeanInterval mi = meanInterval95(v);
+  SampleStats st;
+  st.n = mi.n;
+  st.mean = mi.mean;
+  st.std = v.empty() ? std::nan("") : mi.std;
+  st.ci95 = v.empty() ? std::nan("") : mi.half_width;
   return st;
 }
 
@@ -743,6 +733,62 @@ std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool se
     }
   }
   return o.str();
+}
+
+std::string summaryCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys) {
+  const auto [groups, controllers] = groupsAndControllers(records);
+  std::string out = "scenario,";
+  for (const auto& k : sweep_keys) out += csvField(k) + ",";
+  out += "controller,runs,completed,segment,metric,n,mean,std,ci95_lo,ci95_hi\n";
+  const auto num = [](double x) { return std::isfinite(x) ? formatNumber(x, 17) : std::string("nan"); };
+  for (const auto& g : groups) {
+    for (const auto& c : controllers) {
+      std::vector<const RunRecord*> runs;
+      for (const auto& r : records) {
+        if (r.scenario == g.first && r.sweep_value == g.second && r.controller == c) runs.push_back(&r);
+      }
+      if (runs.empty()) continue;
+      const std::size_t completed = static_cast<std::size_t>(
+          std::count_if(runs.begin(), runs.end(), [](const RunRecord* r) { return r->status == RunStatus::kCompleted; }));
+      std::string lead = csvField(g.first) + ",";
+      for (std::size_t k = 0; k < sweep_keys.size(); ++k) {
+        lead += csvField(k < runs.front()->point_values.size() ? runs.front()->point_values[k] : "") + ",";
+      }
+      lead += csvField(c) + "," + std::to_string(runs.size()) + "," + std::to_string(completed) + ",";
+      const auto row = [&](const std::string& segment, const std::string& metric, std::size_t n, double mean, double sd,
+                           double lo, double hi) {
+        out += lead + csvField(segment) + "," + metric + "," + std::to_string(n) + "," + num(mean) + "," + num(sd) + "," +
+               num(lo) + "," + num(hi) + "\n";
+      };
+      // Every segment of the first run (whole, the trajectory's, each fault's), every metric.
+      for (const auto& seg : runs.front()->metrics) {
+        for (const auto& d : reportedMetricDefinitions()) {
+          std::vector<double> v;
+          for (const double x : completedValues(runs, seg.segment, d.name)) {
+            if (std::isfinite(x)) v.push_back(x);
+          }
+          const MeanInterval mi = meanInterval95(v);
+          row(seg.segment, d.name, mi.n, mi.mean, mi.std, mi.mean - mi.half_width, mi.mean + mi.half_width);
+        }
+      }
+      // Each fault's survival rate (exact interval over every run) and recovery (the runs that recovered).
+      for (std::size_t k = 0; k < runs.front()->faults.size(); ++k) {
+        const std::string& name = runs.front()->faults[k].name;
+        std::size_t survived = 0;
+        std::vector<double> recovery;
+        for (const RunRecord* r : runs) {
+          if (k >= r->faults.size()) continue;
+          survived += r->faults[k].survived;
+          if (std::isfinite(r->faults[k].recovery_s)) recovery.push_back(r->faults[k].recovery_s);
+        }
+        const Proportion p = clopperPearson95(survived, runs.size());
+        row(name, "survived", runs.size(), p.rate, std::nan(""), p.lo, p.hi);
+        const MeanInterval mi = meanInterval95(recovery);
+        row(name, "recovery_s", mi.n, mi.mean, mi.std, mi.mean - mi.half_width, mi.mean + mi.half_width);
+      }
+    }
+  }
+  return out;
 }
 
 std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys) {

@@ -44,12 +44,13 @@ MeanInterval meanInterval95(const std::vector<double>& values) {
   }
   r.mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(r.n);
   if (r.n < 2) {
-    r.half_width = std::nan("");
+    r.half_width = r.std = std::nan("");
     return r;
   }
   double ss = 0.0;
   for (const double x : values) ss += (x - r.mean) * (x - r.mean);
   const double s = std::sqrt(ss / static_cast<double>(r.n - 1));
+  r.std = s;
   r.half_width = studentT975(r.n - 1) * s / std::sqrt(static_cast<double>(r.n));
   return r;
 }

@@ -142,4 +142,12 @@ struct SampleStats {
 };
 SampleStats sampleStats(const std::vector<double>& values);
 
+/// summary.csv: the statistics tables.md prints, machine-readable, for the scripts (REPORT.md
+/// reads its intervals here instead of computing them): per scenario, sweep point, controller,
+/// segment and metric of the completed runs, n, mean, sample std and the 95 % t-interval
+/// (study/stats.hpp), numbers at 17 significant digits, `nan` where undefined; per fault, the
+/// survival rate over every run with its exact (Clopper-Pearson) interval and the recovery time
+/// over the runs that recovered.
+std::string summaryCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys = {});
+
 }  // namespace y6sim

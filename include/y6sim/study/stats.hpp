@@ -12,12 +12,15 @@
 
 namespace y6sim {
 
-/// Mean of `values` and the half-width of its two-sided 95 % Student t-interval
-/// (t_{0.975, n-1} * s / sqrt(n)); NaN half-width for fewer than two values, NaN mean for none.
+/// Mean of `values`, their sample standard deviation s (n - 1 in the denominator) and the
+/// half-width of the mean's two-sided 95 % Student t-interval (t_{0.975, n-1} * s / sqrt(n), the
+/// exact quantile); NaN s and half-width for fewer than two values, NaN mean for none. The one
+/// interval of the project: tables.md, summary.csv, check and (through summary.csv) REPORT.md.
 struct MeanInterval {
   double mean = 0.0;
   double half_width = 0.0;
   std::size_t n = 0;
+  double std = 0.0;
 };
 MeanInterval meanInterval95(const std::vector<double>& values);
 
