@@ -19,6 +19,8 @@ class MyPd final : public Controller {
     out.a_des_W = c_.kp * (in.p_ref_W - in.p_W) + c_.kd * (in.v_ref_W - in.v_W);
     return out;
   }
+  // Required of every controller (pure virtual): the tilt limit of the shared mapping; one not
+  // at the acceleration level returns {}.
   AttitudeMappingLimits mappingLimits() const override { return {50.0 * kDegToRad}; }
 
  private:

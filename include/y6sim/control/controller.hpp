@@ -125,8 +125,11 @@ class Controller {
   virtual ~Controller() = default;
   /// One step of length dt (s) since the previous one. Must not throw.
   virtual ControllerOutput update(const ControllerInput& in, double dt) = 0;
-  /// Acceleration level only: the tilt limit of the shared mapping for this controller.
-  virtual AttitudeMappingLimits mappingLimits() const { return {}; }
+  /// The tilt limit of the shared acceleration-to-attitude mapping for this controller. Every
+  /// controller states it (no default: a forgotten override would fly level, with a 0 rad limit);
+  /// one that does not fly at the acceleration level returns {} and says so (the mapping is
+  /// then never used).
+  virtual AttitudeMappingLimits mappingLimits() const = 0;
   /// Acceleration level only: the shared mapping's result for the output of this step, handed
   /// back at once (before the next update), for anti-windup. Must not throw.
   virtual void mapped(const AttitudeThrustSetpoint& /*sp*/) {}

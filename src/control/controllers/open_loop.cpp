@@ -17,6 +17,8 @@ namespace {
 class OpenLoop final : public Controller {
  public:
   explicit OpenLoop(std::shared_ptr<const RotorCommandSchedule> s) : schedule_(std::move(s)) {}
+  /// Not at the acceleration level (rotor speeds from a file): the shared mapping is not used.
+  AttitudeMappingLimits mappingLimits() const override { return {}; }
   ControllerOutput update(const ControllerInput& in, double) override {
     ControllerOutput out;
     out.omega_cmd_rad_s = schedule_->at(in.t_s);

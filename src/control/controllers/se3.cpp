@@ -50,6 +50,8 @@ class Se3 final : public Controller {
  public:
   Se3(const Se3Config& c, const ControllerContext& ctx) : c_(c), ctx_(ctx), J_(ctx.inertia_kg_m2) {}
 
+  /// Not at the acceleration level (thrust and torques): the shared mapping is not used.
+  AttitudeMappingLimits mappingLimits() const override { return {}; }
   ControllerOutput update(const ControllerInput& in, double dt) override {
     const Eigen::Vector3d z_W = Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d e = in.p_ref_W - in.p_W, de = in.v_ref_W - in.v_W;
