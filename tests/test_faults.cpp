@@ -431,7 +431,21 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFault{"{t_s: 15, sensor: gps, mode: delayed}", "extra_latency_s"},
                       BadFault{"{t_s: 15, wind: gust, amplitude_m_s: 3}", "duration_s"},
                       BadFault{"{t_s: 15, rotor: 2, mode: off, colour: red}", "colour"},
-                      BadFault{"{t_s: {uniform: [10, 900]}, rotor: 2, mode: off}", "t_s"}));
+                      BadFault{"{t_s: {uniform: [10, 900]}, rotor: 2, mode: off}", "t_s"},
+                      BadFault{"{t_s: 15, sensor: gps, mode: delayed, extra_latency_s: 61}", "extra_latency_s"},
+                      BadFault{"{t_s: 15, sensor: imu, mode: bias, accel_bias_m_s2: [0, 0, .inf]}", "accel_bias_m_s2"},
+                      BadFault{"[1, 2]", "faults[1]"}));
+
+TEST(Faults, AListOfMoreThanAHundredFaultsIsRefused) {
+  std::string list = "faults:\n";
+  for (int k = 0; k < 101; ++k) list += "  - {t_s: " + std::to_string(10 + 0.1 * k) + ", wind: gust, amplitude_m_s: 1, duration_s: 0.1}\n";
+  try {
+    validateFile(circleWith("many", list));
+    ADD_FAILURE() << "accepted 101 faults";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("faults: at most 100 faults per scenario, got 101 faults"));
+  }
+}
 
 TEST(Faults, OverlapsOnTheGpsAndRepeatedModesAreRefusedButGustsSuperpose) {
   const std::string ok = circleWith("ok_overlaps",

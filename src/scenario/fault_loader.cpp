@@ -12,6 +12,10 @@ namespace y6sim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Every tick visits every fault: a bounded list keeps a validated scenario's run time bounded.
+constexpr std::size_t kMaxFaults = 100;
+/// The GPS keeps the truth history a delayed fix needs: bounded memory.
+constexpr double kMaxExtraLatency_s = 60.0;
 
 /// One entry as read, with what the overlap check needs.
 struct Entry {
@@ -50,6 +54,9 @@ void loadFaults(ConfigMap& root, double flown_s, Scenario& sc) {
   const int rotors = vp.rotorCount();
   std::vector<Entry> entries;
   std::vector<ConfigMap> items = root.mapList("faults");
+  if (items.size() > kMaxFaults) {
+    root.fail("faults", "at most " + std::to_string(kMaxFaults) + " faults per scenario", std::to_string(items.size()) + " faults");
+  }
   for (std::size_t k = 0; k < items.size(); ++k) {
     ConfigMap& f = items[k];
     Entry e;
@@ -122,7 +129,7 @@ void loadFaults(ConfigMap& root, double flown_s, Scenario& sc) {
         g.end_s = spec.end_s;
         text << "gps " << spec.mode;
         if (g.mode == GpsFaultMode::kDelayed) {
-          g.extra_latency_s = f.inRange("extra_latency_s", 0.0, flown_s);
+          g.extra_latency_s = f.inRange("extra_latency_s", 0.0, std::min(flown_s, kMaxExtraLatency_s));
           text << " by " << numberText(g.extra_latency_s) << " s";
         }
         if (g.mode == GpsFaultMode::kNoise) {
