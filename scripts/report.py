@@ -97,9 +97,27 @@ class Values(defaultdict):
     def __init__(self):
         super().__init__(list)
         self.summary = {}
+        self.pairs = {}
 
     def stat(self, key):
         return self.summary.get(key, Stat())
+
+    def pair_p(self, scenario, a, b, metric):
+        """The exact Wilcoxon p of the per-seed difference a - b (pairs.csv), or None."""
+        return self.pairs.get((scenario, a, b, metric), self.pairs.get((scenario, b, a, metric)))
+
+
+def read_pairs(path, into):
+    """Adds pairs.csv's whole-flight Wilcoxon p-values to `into`: {(scenario, A, B, metric): p}."""
+    if not os.path.exists(path):
+        return
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row["point"]:
+                continue
+            p = row["wilcoxon_p"]
+            into[(row["scenario"], row["controller_a"], row["controller_b"], row["metric"])] = (
+                float(p) if p not in ("", "nan") else math.nan)
 
 
 def read_summary(path, into):
@@ -136,6 +154,7 @@ def read_compare(path):
         paths.append(extra)
     for p in paths:
         read_summary(os.path.join(os.path.dirname(p), "summary.csv"), values.summary)
+        read_pairs(os.path.join(os.path.dirname(p), "pairs.csv"), values.pairs)
         with open(p, newline="") as f:
             for row in csv.DictReader(f):
                 runs[(row["scenario"], row["controller"])][row["seed"]] = row["status"]
@@ -172,16 +191,6 @@ def missing_text(mf, names):
     return "".join(f", {mf.display(c)} {NOT_IN_PAPER}" for c in names)
 
 
-def separated(order, stats):
-    """Pairs of neighbours in `order` whose 95 % intervals overlap (not separated by the seeds)."""
-    ties = []
-    for a, b in zip(order, order[1:]):
-        sa, sb = stats[a], stats[b]
-        if sa.n > 1 and sb.n > 1 and not (sa.hi < sb.lo or sb.hi < sa.lo):
-            ties.append((a, b))
-    return ties
-
-
 def scenario_controllers(mf, counts, scen):
     """The controllers with runs of scen in compare.csv, in registry order."""
     return mf.ordered(c for s, c in counts if s == scen)
@@ -190,6 +199,42 @@ def scenario_controllers(mf, counts, scen):
 def paper_values(column):
     """{controller: the paper's value} of a column of the manifest's paper tables."""
     return {c: float(v) for c, v in (column.get("paper") or {}).items()}
+
+
+ALPHA = 0.05  # the report's significance level, as `y6sim check`'s default (docs/metrics.md)
+
+
+def holm(ps):
+    """Holm's step-down adjustment of `ps` (None or NaN: 1), in the same order."""
+    ps = [1.0 if p is None or math.isnan(p) else p for p in ps]
+    order = sorted(range(len(ps)), key=lambda i: ps[i])
+    out, running = [1.0] * len(ps), 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (len(ps) - rank) * ps[i]))
+        out[i] = running
+    return out
+
+
+def tested_verdict(o_ours, o_paper, p_of):
+    """The verdict of one paper column by rule 4 of the counts (docs/metrics.md, "Agreement
+    counts"): 'agrees' when our order is the paper's and every neighbouring pair of it is
+    separated by the paired test (Holm over those pairs, p < ALPHA); 'best agrees' when the best
+    is the paper's and separated from the second; 'disagrees' when our best is another and is
+    separated from the paper's best; else 'tie'. `p_of(a, b)` is the pair's Wilcoxon p. Returns
+    (verdict, [(a, b, Holm p)] of the neighbouring pairs)."""
+    pairs = list(zip(o_ours, o_ours[1:]))
+    adjusted = holm([p_of(a, b) for a, b in pairs])
+    tests = [(a, b, q) for (a, b), q in zip(pairs, adjusted)]
+    separated = [q < ALPHA for _, _, q in tests]
+    if o_ours == o_paper and all(separated):
+        return "agrees", tests
+    if o_ours[0] == o_paper[0] and separated[0]:
+        return "best agrees", tests
+    if o_ours[0] != o_paper[0]:
+        p = p_of(o_ours[0], o_paper[0])
+        if p is not None and not math.isnan(p) and p < ALPHA:
+            return "disagrees", tests
+    return "tie", tests
 
 
 def compare_orders(ours, paper, higher):
@@ -232,17 +277,19 @@ def reading_tables(mf, values, counts, tables=None):
             paper_text = (order_text(mf, ordering({c: paper[c] for c in in_paper}, higher), paper)
                           + missing_text(mf, [c for c in have if c not in paper])
                           if in_paper else NOT_IN_PAPER)
-            verdict = compare_orders(ours, paper, higher)[2]
+            o_ours, o_paper, verdict = compare_orders(ours, paper, higher)
+            tests = []
             if verdict:
+                verdict, tests = tested_verdict(o_ours, o_paper,
+                                                lambda a, b: values.pair_p(scen, a, b, metric))
                 tally["total"] += 1
                 tally["full"] += verdict == "agrees"
-                tally["best"] += verdict != "disagrees"
+                tally["best"] += verdict in ("agrees", "best agrees")
                 tally.setdefault(verdict, []).append(f"{title} {label}")
             else:
                 verdict = "not in the paper" if not in_paper else "one controller in the paper"
-            ties = separated(o_all, stats)
-            tie_text = "; ".join(f"{mf.display(a)}/{mf.display(b)} overlap"
-                                 for a, b in ties) or "-"
+            tie_text = "; ".join(f"{mf.display(a)} {'<' if q < ALPHA else '≈'} {mf.display(b)} (Holm p {fmt(q)})"
+                                 for a, b, q in tests) or "-"
             rel = ", ".join(f"{mf.display(c)} "
                             f"{fmt(ours[c] / paper[c]) if c in paper else NOT_IN_PAPER}"
                             for c in have) if in_paper else NOT_IN_PAPER
@@ -254,7 +301,7 @@ def reading_tables(mf, values, counts, tables=None):
                     pairs.append((title, label, a, b, (paper[a] - paper[b]) / paper[b],
                                   (ours[a] - ours[b]) / ours[b]))
     header = ["| Table | Paper column | our metric | better | paper (best first) | "
-              "ours, mean over seeds (best first) | ordering | 95 % intervals of neighbours | "
+              "ours, mean over seeds (best first) | ordering | neighbours, paired test | "
               "ours / paper |",
               "|---|---|---|---|---|---|---|---|---|"]
     return header + rows, lines, tally, pairs
@@ -635,10 +682,13 @@ def tally_md(tally, heading):
         return []
     md = [f"{heading}: of {tally['total']} paper columns, our ordering of the controllers the "
           f"paper flew matches the paper's in {tally['full']} and names the same best "
-          f"controller in {tally['best']}.", ""]
-    for verdict, text in (("agrees", "Same order as the paper"),
-                          ("best agrees", "Same best controller, different order"),
-                          ("disagrees", "Different best controller")):
+          f"controller in {tally['best']}, counting only what the paired tests separate "
+          f"(Holm-corrected p < {ALPHA} over each column's neighbouring pairs; a tie is not a "
+          f"match).", ""]
+    for verdict, text in (("agrees", "Same order as the paper, every step separated"),
+                          ("best agrees", "Same best controller, separated from the second"),
+                          ("disagrees", "Different best controller, separated from the paper's best"),
+                          ("tie", "Not separated by our seeds where the order matters")):
         items = tally.get(verdict, [])
         md += [f"- {text} ({len(items)}): {'; '.join(items) if items else 'none'}."]
     return md + [""]
@@ -901,9 +951,10 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
                f"names from `{os.path.relpath(mf.path, out_dir)}`. \"ordering\" compares the "
                "order (best first) of our means with the paper's, among the controllers the "
                f"paper flew; a controller it did not fly is ranked in ours and shown as "
-               f"\"{NOT_IN_PAPER}\" in the paper's column. \"95 % intervals of neighbours\" names "
-               "adjacent pairs in our order whose intervals overlap, i.e. that our seeds do not "
-               "separate.", ""]
+               f"\"{NOT_IN_PAPER}\" in the paper's column. \"neighbours, paired test\" gives "
+               "each adjacent pair in our order with the Holm-corrected exact Wilcoxon p of its "
+               "per-seed differences (pairs.csv): `<` separated, `≈` a tie our seeds do not "
+               "separate; the ordering verdict counts only separated steps.", ""]
         if unknown:
             md += [f"compare.csv also has runs of {', '.join(f'`{c}`' for c in unknown)}, which "
                    f"the manifest does not list: left out.", ""]

@@ -12,6 +12,11 @@ if(Y6SIM_BUILD_TESTS)
                      --source ${CMAKE_CURRENT_SOURCE_DIR}
                      --work ${CMAKE_CURRENT_BINARY_DIR}/plots_smoke)
     set_tests_properties(PlotsSmoke PROPERTIES TIMEOUT 300 LABELS plots)
+    # The agreement counts of REPORT.md on constructed tables (rule 4 of the counts).
+    add_test(NAME ReportCounts
+             COMMAND ${Y6SIM_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_counts.py
+                     --source ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(ReportCounts PROPERTIES TIMEOUT 60 LABELS plots)
   else()
     message(WARNING "/usr/bin/python3 not found: the PlotsSmoke test is not registered")
   endif()

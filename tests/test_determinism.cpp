@@ -47,8 +47,8 @@ TEST(Determinism, CompareIsByteIdenticalTwiceAndAcrossWorkerCounts) {
   ASSERT_EQ(runBinary(common + (work / "b").string() + " --jobs 2"), 0);
   ASSERT_EQ(runBinary(common + (work / "c").string() + " --jobs 2"), 0);
   const auto a = readTree(work / "a"), b = readTree(work / "b"), c = readTree(work / "c");
-  // compare.csv, tables.md, summary.csv, manifest.json, the resolved scenario and one JSON per run
-  EXPECT_EQ(a.size(), 5u + 9u);
+  // compare.csv, tables.md, summary.csv, pairs.csv, manifest.json, the resolved scenario and one JSON per run
+  EXPECT_EQ(a.size(), 6u + 9u);
   EXPECT_GT(a.at("compare.csv").size(), 1000u);
   // Every byte but the manifest's record of the process's own command line (argv, folder).
   for (const auto& [name, content] : a) {

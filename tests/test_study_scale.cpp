@@ -164,11 +164,11 @@ TEST(Merge, ShardsMergeByteIdenticalToOneProcessAndAMixIsRefused) {
     ASSERT_EQ(runBinary(batch + " --shard " + std::to_string(k) + "/3 --out " + (work / ("s" + std::to_string(k))).string()), 0);
     dirs += " " + (work / ("s" + std::to_string(k))).string();
   }
-  // Shard 2 of 3 holds runs 1 and 4 of the 6 (and the manifest, CSV, tables, summary, resolved scenario and its nominal values).
-  EXPECT_EQ(readTree(work / "s2").size(), 6u + 2u);
+  // Shard 2 of 3 holds runs 1 and 4 of the 6 (and the manifest, CSV, tables, summary, pairs, resolved scenario and its nominal values).
+  EXPECT_EQ(readTree(work / "s2").size(), 7u + 2u);
   ASSERT_EQ(runBinary("merge" + dirs + " --out " + (work / "merged").string()), 0);
   const auto local = readTree(work / "local"), merged = readTree(work / "merged");
-  EXPECT_EQ(local.size(), 6u + 6u);
+  EXPECT_EQ(local.size(), 7u + 6u);
   EXPECT_THAT(local.at("compare.csv"), HasSubstr("seed,vehicle.mass_kg,status"));
   ASSERT_EQ(local.size(), merged.size());
   // Everything byte-identical but the manifest's `invocation` line (each process's own command).

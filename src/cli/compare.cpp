@@ -398,13 +398,14 @@ void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>
   tryWrite(outputPath(out, {"compare.csv"}), tidyCsv(records), errors);
   tryWrite(outputPath(out, {"tables.md"}), tables, errors);
   tryWrite(outputPath(out, {"summary.csv"}), summaryCsv(records), errors);
+  tryWrite(outputPath(out, {"pairs.csv"}), pairsCsv(records), errors);
   std::cout << tables;
   std::size_t not_completed = 0;
   for (const auto& r : records) not_completed += r.status == RunStatus::kCompleted ? 0 : 1;
   std::cout << records.size() << " runs (" << not_completed << " not completed); ";
   if (errors.empty()) {
-    std::cout << "wrote " << out << "/compare.csv, " << out << "/tables.md, " << out << "/summary.csv and " << out
-              << "/runs/\n";
+    std::cout << "wrote " << out << "/compare.csv, " << out << "/tables.md, " << out << "/summary.csv, " << out
+              << "/pairs.csv and " << out << "/runs/\n";
   } else {
     std::cout << "not every file could be written (the errors follow)\n";
   }

@@ -859,6 +859,46 @@ std::string sweepTableMarkdown(const std::vector<RunRecord>& records, const std:
   return o.str();
 }
 
+std::string pairsCsv(const std::vector<RunRecord>& records) {
+  const auto [groups, controllers] = groupsAndControllers(records);
+  std::string out = "scenario,point,controller_a,controller_b,metric,n,mean_diff,ci95_lo,ci95_hi,wilcoxon_p\n";
+  const auto num = [](double x) { return std::isfinite(x) ? formatNumber(x, 17) : std::string("nan"); };
+  for (const auto& g : groups) {
+    std::vector<std::map<std::uint64_t, const Metrics*>> by_seed;
+    for (const auto& c : controllers) {
+      std::map<std::uint64_t, const Metrics*> m;
+      for (const auto& r : records) {
+        if (r.scenario == g.first && r.sweep_value == g.second && r.controller == c && r.status == RunStatus::kCompleted &&
+            !r.metrics.empty()) {
+          m[r.seed] = &r.metrics.front().m;
+        }
+      }
+      by_seed.push_back(std::move(m));
+    }
+    for (std::size_t a = 0; a < controllers.size(); ++a) {
+      for (std::size_t b = a + 1; b < controllers.size(); ++b) {
+        for (const auto& d : reportedMetricDefinitions()) {
+          if (d.name == "samples" || d.name == "duration") continue;
+          std::vector<double> diff;
+          for (const auto& [seed, m] : by_seed[a]) {
+            const auto it = by_seed[b].find(seed);
+            if (it == by_seed[b].end()) continue;
+            const double x = metricValue(*m, d.name) - metricValue(*it->second, d.name);
+            if (std::isfinite(x)) diff.push_back(x);
+          }
+          if (diff.empty()) continue;
+          const MeanInterval mi = meanInterval95(diff);
+          const WilcoxonResult w = wilcoxonSignedRank(diff);
+          out += csvField(g.first) + "," + csvField(g.second) + "," + csvField(controllers[a]) + "," +
+                 csvField(controllers[b]) + "," + d.name + "," + std::to_string(diff.size()) + "," + num(mi.mean) + "," +
+                 num(mi.mean - mi.half_width) + "," + num(mi.mean + mi.half_width) + "," + num(w.p_two_sided) + "\n";
+        }
+      }
+    }
+  }
+  return out;
+}
+
 std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records) {
   const auto [groups, controllers] = groupsAndControllers(records);
   /// seed -> whole-flight metrics of the completed runs of one group and controller.

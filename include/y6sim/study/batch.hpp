@@ -150,4 +150,10 @@ SampleStats sampleStats(const std::vector<double>& values);
 /// over the runs that recovered.
 std::string summaryCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& sweep_keys = {});
 
+/// pairs.csv: for each scenario (and sweep point) and pair of controllers A, B (A before B in
+/// the batch's order), the per-seed difference A - B of every reported whole-flight metric over
+/// the seeds both completed: n, mean, 95 % t-interval and the exact two-sided Wilcoxon p
+/// (study/stats.hpp). What REPORT.md's agreement counts test ties with.
+std::string pairsCsv(const std::vector<RunRecord>& records);
+
 }  // namespace y6sim
