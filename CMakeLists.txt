@@ -19,6 +19,7 @@ find_package(SUNDIALS 6.4 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)  # crc32 of the MCAP files (study/mcap_writer.hpp)
 
 # Warnings and sanitizers apply to our own targets only.
 add_library(y6sim_warnings INTERFACE)
@@ -122,7 +123,7 @@ target_include_directories(y6sim_core PUBLIC
 target_include_directories(y6sim_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(y6sim_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ${CMAKE_DL_LIBS}
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> ZLIB::ZLIB ${CMAKE_DL_LIBS}
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           $<BUILD_INTERFACE:y6sim_warnings>)
 # The plugin ABI alone (control/controller_plugin.h): what a plugin needs, nothing to link.
@@ -156,7 +157,7 @@ if(Y6SIM_BUILD_TESTS)
     set_target_properties(y6sim_test_${plugin} PROPERTIES C_VISIBILITY_PRESET hidden)
     add_dependencies(y6sim_tests y6sim_test_${plugin})
   endforeach()
-  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
+  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ZLIB::ZLIB ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
   target_compile_definitions(y6sim_tests PRIVATE
     Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     Y6SIM_BINARY="$<TARGET_FILE:y6sim>"

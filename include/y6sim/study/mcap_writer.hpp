@@ -1,0 +1,73 @@
+// An MCAP file writer (docs/replay.md, "The file"): the whole file is built in memory and
+// returned by `finish()`, so that the caller writes it whole or not at all (writeFileAtomic).
+//
+// Layout: magic, Header, the data section (Schema, Channel and Message records in uncompressed
+// chunks of about `chunk_bytes`, each chunk followed by one Message Index record per channel in
+// it; then Metadata and Attachment records), Data End (with the CRC-32 of everything before it),
+// the summary section (Schemas, Channels, Statistics, Chunk Indexes, Attachment Indexes, Metadata
+// Indexes), one Summary Offset record per group, Footer (summary start, summary offset start, CRC
+// of the summary through the footer's second field) and the magic again. Integers are
+// little-endian; CRCs are zlib's crc32. Nothing of the wall clock is written: the same calls give
+// byte-identical files.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace y6sim {
+
+/// The eight bytes that open and close every MCAP file.
+extern const char kMcapMagic[8];
+
+class McapWriter {
+ public:
+  /// `profile`: the Header's profile ("" for none); `library`: the writer's name and version.
+  explicit McapWriter(std::string profile, std::string library, std::size_t chunk_bytes = std::size_t{1} << 20);
+
+  /// A schema (encoding "jsonschema", data its JSON text); returns its id (1, 2, ...).
+  std::uint16_t addSchema(const std::string& name, const std::string& encoding, const std::string& data);
+  /// A channel on `topic` with messages in `message_encoding` ("json"); returns its id (1, 2, ...).
+  std::uint16_t addChannel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+                           const std::vector<std::pair<std::string, std::string>>& metadata = {});
+  /// One message; log times must not decrease per channel (the Message Indexes list them in order).
+  void addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+                  const std::string& data);
+  /// A Metadata record (written after the last chunk), keys in the given order.
+  void addMetadata(const std::string& name, const std::vector<std::pair<std::string, std::string>>& entries);
+  /// An Attachment record (written after the last chunk).
+  void addAttachment(const std::string& name, const std::string& media_type, std::uint64_t log_time_ns,
+                     const std::string& data);
+
+  /// Closes the file and returns its bytes; the writer is spent afterwards.
+  std::string finish();
+
+ private:
+  struct ChunkIndex {
+    std::uint64_t start_ns, end_ns, offset, length, index_length, records_size;
+    std::map<std::uint16_t, std::uint64_t> index_offsets;
+  };
+  void flushChunk();
+
+  std::string out_;                 ///< the file so far
+  std::string chunk_;               ///< records of the open chunk
+  std::size_t chunk_bytes_;
+  bool chunk_has_messages_ = false;
+  std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
+  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< channel: (time, offset)
+  std::vector<std::string> schemas_, channels_;  ///< record bodies, for the summary
+  std::vector<std::uint32_t> sequence_;          ///< next sequence number per channel (index id - 1)
+  std::map<std::uint16_t, std::uint64_t> channel_counts_;
+  std::vector<ChunkIndex> chunks_;
+  std::vector<std::string> metadata_, attachments_;  ///< record bodies, written at finish
+  std::vector<std::string> metadata_names_;
+  struct AttachmentInfo { std::string name, media_type; std::uint64_t log_time_ns, size; };
+  std::vector<AttachmentInfo> attachment_infos_;
+  std::uint64_t message_count_ = 0, start_ns_ = 0, end_ns_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace y6sim

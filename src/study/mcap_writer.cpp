@@ -1,0 +1,290 @@
+// The MCAP writer (include/y6sim/study/mcap_writer.hpp, docs/replay.md "The file").
+#include "y6sim/study/mcap_writer.hpp"
+
+#include <zlib.h>
+
+#include <stdexcept>
+
+namespace y6sim {
+
+const char kMcapMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+
+namespace {
+
+enum Opcode : std::uint8_t {
+  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
+  kMessageIndex = 0x07, kChunkIndex = 0x08, kAttachment = 0x09, kAttachmentIndex = 0x0A, kStatistics = 0x0B,
+  kMetadata = 0x0C, kMetadataIndex = 0x0D, kSummaryOffset = 0x0E, kDataEnd = 0x0F,
+};
+
+void put8(std::string& b, std::uint8_t v) { b.push_back(static_cast<char>(v)); }
+template <typename T>
+void putLE(std::string& b, T v) {
+  for (std::size_t i = 0; i < sizeof(T); ++i) b.push_back(static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF));
+}
+void put16(std::string& b, std::uint16_t v) { putLE(b, v); }
+void put32(std::string& b, std::uint32_t v) { putLE(b, v); }
+void put64(std::string& b, std::uint64_t v) { putLE(b, v); }
+void putString(std::string& b, const std::string& s) {
+  put32(b, static_cast<std::uint32_t>(s.size()));
+  b += s;
+}
+void putStringMap(std::string& b, const std::vector<std::pair<std::string, std::string>>& m) {
+  std::string body;
+  for (const auto& [k, v] : m) {
+    putString(body, k);
+    putString(body, v);
+  }
+  putString(b, body);
+}
+/// One record: opcode, u64 length, body.
+void putRecord(std::string& b, Opcode op, const std::string& body) {
+  put8(b, op);
+  put64(b, body.size());
+  b += body;
+}
+std::uint32_t crc(const std::string& s, std::size_t from = 0, std::size_t to = std::string::npos) {
+  if (to == std::string::npos) to = s.size();
+  uLong c = crc32(0L, Z_NULL, 0);
+  const auto* p = reinterpret_cast<const Bytef*>(s.data()) + from;
+  std::size_t n = to - from;
+  while (n > 0) {  // crc32 takes a uInt length
+    const uInt step = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
+    c = crc32(c, p, step);
+    p += step;
+    n -= step;
+  }
+  return static_cast<std::uint32_t>(c);
+}
+
+}  // namespace
+
+McapWriter::McapWriter(std::string profile, std::string library, std::size_t chunk_bytes) : chunk_bytes_(chunk_bytes) {
+  out_.append(kMcapMagic, sizeof(kMcapMagic));
+  std::string body;
+  putString(body, profile);
+  putString(body, library);
+  putRecord(out_, kHeader, body);
+}
+
+std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& encoding, const std::string& data) {
+  if (schemas_.size() >= 0xFFFE) throw std::runtime_error("MCAP: too many schemas");
+  const auto id = static_cast<std::uint16_t>(schemas_.size() + 1);  // 0 means "no schema"
+  std::string body;
+  put16(body, id);
+  putString(body, name);
+  putString(body, encoding);
+  putString(body, data);
+  putRecord(chunk_, kSchema, body);
+  schemas_.push_back(body);
+  return id;
+}
+
+std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+                                     const std::vector<std::pair<std::string, std::string>>& metadata) {
+  if (channels_.size() >= 0xFFFE) throw std::runtime_error("MCAP: too many channels");
+  const auto id = static_cast<std::uint16_t>(channels_.size() + 1);
+  std::string body;
+  put16(body, id);
+  put16(body, schema_id);
+  putString(body, topic);
+  putString(body, message_encoding);
+  putStringMap(body, metadata);
+  putRecord(chunk_, kChannel, body);
+  channels_.push_back(body);
+  sequence_.push_back(0);
+  return id;
+}
+
+void McapWriter::addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+                            const std::string& data) {
+  if (channel_id == 0 || channel_id > channels_.size()) throw std::runtime_error("MCAP: unknown channel");
+  const std::uint64_t offset = chunk_.size();
+  put8(chunk_, kMessage);
+  put64(chunk_, 2 + 4 + 8 + 8 + data.size());
+  put16(chunk_, channel_id);
+  put32(chunk_, sequence_[channel_id - 1u]++);
+  put64(chunk_, log_time_ns);
+  put64(chunk_, publish_time_ns);
+  chunk_ += data;
+  chunk_index_[channel_id].emplace_back(log_time_ns, offset);
+  if (!chunk_has_messages_ || log_time_ns < chunk_start_ns_) chunk_start_ns_ = log_time_ns;
+  if (!chunk_has_messages_ || log_time_ns > chunk_end_ns_) chunk_end_ns_ = log_time_ns;
+  if (message_count_ == 0 || log_time_ns < start_ns_) start_ns_ = log_time_ns;
+  if (message_count_ == 0 || log_time_ns > end_ns_) end_ns_ = log_time_ns;
+  chunk_has_messages_ = true;
+  ++message_count_;
+  ++channel_counts_[channel_id];
+  if (chunk_.size() >= chunk_bytes_) flushChunk();
+}
+
+void McapWriter::flushChunk() {
+  if (chunk_.empty()) return;
+  ChunkIndex ci{};
+  ci.start_ns = chunk_has_messages_ ? chunk_start_ns_ : 0;
+  ci.end_ns = chunk_has_messages_ ? chunk_end_ns_ : 0;
+  ci.offset = out_.size();
+  ci.records_size = chunk_.size();
+  std::string body;
+  put64(body, ci.start_ns);
+  put64(body, ci.end_ns);
+  put64(body, chunk_.size());  // uncompressed size
+  put32(body, crc(chunk_));    // uncompressed CRC
+  putString(body, "");         // compression: none
+  put64(body, chunk_.size());
+  body += chunk_;
+  putRecord(out_, kChunk, body);
+  ci.length = out_.size() - ci.offset;
+  const std::uint64_t index_start = out_.size();
+  for (const auto& [channel, entries] : chunk_index_) {  // channel order
+    ci.index_offsets[channel] = out_.size();
+    std::string idx;
+    put16(idx, channel);
+    put32(idx, static_cast<std::uint32_t>(entries.size() * 16));
+    for (const auto& [t, off] : entries) {
+      put64(idx, t);
+      put64(idx, off);
+    }
+    putRecord(out_, kMessageIndex, idx);
+  }
+  ci.index_length = out_.size() - index_start;
+  chunks_.push_back(std::move(ci));
+  chunk_.clear();
+  chunk_index_.clear();
+  chunk_has_messages_ = false;
+}
+
+void McapWriter::addMetadata(const std::string& name, const std::vector<std::pair<std::string, std::string>>& entries) {
+  std::string body;
+  putString(body, name);
+  putStringMap(body, entries);
+  metadata_.push_back(body);
+  metadata_names_.push_back(name);
+}
+
+void McapWriter::addAttachment(const std::string& name, const std::string& media_type, std::uint64_t log_time_ns,
+                               const std::string& data) {
+  std::string body;
+  put64(body, log_time_ns);
+  put64(body, log_time_ns);  // create time: the log time (no wall clock in the file)
+  putString(body, name);
+  putString(body, media_type);
+  put64(body, data.size());
+  body += data;
+  put32(body, crc(body));  // CRC of every field before it
+  attachments_.push_back(body);
+  attachment_infos_.push_back({name, media_type, log_time_ns, data.size()});
+}
+
+std::string McapWriter::finish() {
+  if (finished_) throw std::logic_error("McapWriter::finish called twice");
+  finished_ = true;
+  flushChunk();
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> attachment_at, metadata_at;  // offset, length
+  for (const auto& a : attachments_) {
+    const std::uint64_t at = out_.size();
+    putRecord(out_, kAttachment, a);
+    attachment_at.emplace_back(at, out_.size() - at);
+  }
+  for (const auto& m : metadata_) {
+    const std::uint64_t at = out_.size();
+    putRecord(out_, kMetadata, m);
+    metadata_at.emplace_back(at, out_.size() - at);
+  }
+  {
+    std::string body;
+    put32(body, crc(out_));  // the data section's CRC: every byte before Data End
+    putRecord(out_, kDataEnd, body);
+  }
+
+  // Summary: one group per record kind, each listed in a Summary Offset record.
+  const std::uint64_t summary_start = out_.size();
+  std::vector<std::pair<Opcode, std::pair<std::uint64_t, std::uint64_t>>> groups;
+  auto group = [&](Opcode op, const std::vector<std::string>& bodies) {
+    if (bodies.empty()) return;
+    const std::uint64_t at = out_.size();
+    for (const auto& b : bodies) putRecord(out_, op, b);
+    groups.push_back({op, {at, out_.size() - at}});
+  };
+  group(kSchema, schemas_);
+  group(kChannel, channels_);
+  {
+    std::string s;
+    put64(s, message_count_);
+    put16(s, static_cast<std::uint16_t>(schemas_.size()));
+    put32(s, static_cast<std::uint32_t>(channels_.size()));
+    put32(s, static_cast<std::uint32_t>(attachments_.size()));
+    put32(s, static_cast<std::uint32_t>(metadata_.size()));
+    put32(s, static_cast<std::uint32_t>(chunks_.size()));
+    put64(s, start_ns_);
+    put64(s, end_ns_);
+    std::string counts;
+    for (const auto& [channel, n] : channel_counts_) {
+      put16(counts, channel);
+      put64(counts, n);
+    }
+    putString(s, counts);
+    group(kStatistics, {s});
+  }
+  std::vector<std::string> chunk_indexes;
+  for (const auto& ci : chunks_) {
+    std::string b;
+    put64(b, ci.start_ns);
+    put64(b, ci.end_ns);
+    put64(b, ci.offset);
+    put64(b, ci.length);
+    std::string offsets;
+    for (const auto& [channel, at] : ci.index_offsets) {
+      put16(offsets, channel);
+      put64(offsets, at);
+    }
+    putString(b, offsets);
+    put64(b, ci.index_length);
+    putString(b, "");       // compression
+    put64(b, ci.records_size);  // compressed size
+    put64(b, ci.records_size);  // uncompressed size
+    chunk_indexes.push_back(b);
+  }
+  group(kChunkIndex, chunk_indexes);
+  std::vector<std::string> attachment_indexes;
+  for (std::size_t i = 0; i < attachments_.size(); ++i) {
+    std::string b;
+    put64(b, attachment_at[i].first);
+    put64(b, attachment_at[i].second);
+    put64(b, attachment_infos_[i].log_time_ns);
+    put64(b, attachment_infos_[i].log_time_ns);
+    put64(b, attachment_infos_[i].size);
+    putString(b, attachment_infos_[i].name);
+    putString(b, attachment_infos_[i].media_type);
+    attachment_indexes.push_back(b);
+  }
+  group(kAttachmentIndex, attachment_indexes);
+  std::vector<std::string> metadata_indexes;
+  for (std::size_t i = 0; i < metadata_.size(); ++i) {
+    std::string b;
+    put64(b, metadata_at[i].first);
+    put64(b, metadata_at[i].second);
+    putString(b, metadata_names_[i]);
+    metadata_indexes.push_back(b);
+  }
+  group(kMetadataIndex, metadata_indexes);
+
+  const std::uint64_t summary_offset_start = out_.size();
+  for (const auto& [op, span] : groups) {
+    std::string b;
+    put8(b, op);
+    put64(b, span.first);
+    put64(b, span.second);
+    putRecord(out_, kSummaryOffset, b);
+  }
+  // Footer: its CRC covers the summary start through the footer's summary_offset_start field.
+  put8(out_, kFooter);
+  put64(out_, 8 + 8 + 4);
+  put64(out_, summary_start);
+  put64(out_, summary_offset_start);
+  put32(out_, crc(out_, summary_start));
+  out_.append(kMcapMagic, sizeof(kMcapMagic));
+  return std::move(out_);
+}
+
+}  // namespace y6sim

@@ -1,0 +1,146 @@
+// The MCAP writer's record layout (study/mcap_writer.hpp, docs/replay.md "The file"): magic at
+// both ends, the footer pointing at the summary, the CRCs verified with zlib, chunk indexes
+// pointing at chunks and message indexes pointing at messages.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstring>
+#include <map>
+#include <string>
+
+#include "y6sim/study/mcap_writer.hpp"
+
+namespace y6sim {
+namespace {
+
+std::uint64_t le(const std::string& b, std::size_t at, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(b.at(at + static_cast<std::size_t>(i)));
+  return v;
+}
+std::uint32_t zcrc(const std::string& b, std::size_t from, std::size_t to) {
+  return static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(b.data()) + from,
+                                          static_cast<uInt>(to - from)));
+}
+struct Record {
+  std::uint8_t op;
+  std::size_t at, body, length;  ///< record start, body start, body length
+};
+/// The records of [from, to).
+std::vector<Record> records(const std::string& b, std::size_t from, std::size_t to) {
+  std::vector<Record> out;
+  for (std::size_t at = from; at < to;) {
+    const auto op = static_cast<std::uint8_t>(b.at(at));
+    const std::size_t n = le(b, at + 1, 8);
+    out.push_back({op, at, at + 9, n});
+    at += 9 + n;
+    EXPECT_LE(at, to);
+  }
+  return out;
+}
+
+std::string tinyFile(std::size_t chunk_bytes) {
+  McapWriter w("", "test", chunk_bytes);
+  const auto s = w.addSchema("t.S", "jsonschema", "{}");
+  const auto a = w.addChannel(s, "/a", "json");
+  const auto c = w.addChannel(s, "/b", "json");
+  for (int i = 0; i < 100; ++i) {
+    w.addMessage(a, 1000u * i, 1000u * i, "{\"i\":" + std::to_string(i) + "}");
+    if (i % 2 == 0) w.addMessage(c, 1000u * i, 1000u * i, "{}");
+  }
+  w.addMetadata("m", {{"k", "v"}});
+  w.addAttachment("x.txt", "text/plain", 0, "hello");
+  return w.finish();
+}
+
+TEST(McapWriter, MagicFooterSummaryAndCrcs) {
+  const std::string f = tinyFile(256);  // small chunks: several of them
+  ASSERT_GT(f.size(), 16u + 9u + 20u);
+  EXPECT_EQ(0, std::memcmp(f.data(), kMcapMagic, 8));
+  EXPECT_EQ(0, std::memcmp(f.data() + f.size() - 8, kMcapMagic, 8));
+  EXPECT_EQ(static_cast<unsigned char>(f[0]), 0x89u);
+  EXPECT_EQ(f.substr(1, 4), "MCAP");
+  // Footer: opcode 0x02, length 20, then summary start, summary offset start, summary CRC.
+  const std::size_t footer = f.size() - 8 - 29;
+  ASSERT_EQ(f[footer], '\x02');
+  EXPECT_EQ(le(f, footer + 1, 8), 20u);
+  const std::size_t summary = le(f, footer + 9, 8), offsets = le(f, footer + 17, 8);
+  ASSERT_GT(summary, 0u);
+  ASSERT_LT(summary, offsets);
+  ASSERT_LT(offsets, footer);
+  EXPECT_EQ(le(f, footer + 25, 4), zcrc(f, summary, footer + 25));
+  // Data End just before the summary, its CRC over everything before it.
+  const std::vector<Record> data = records(f, 8, summary);
+  ASSERT_FALSE(data.empty());
+  EXPECT_EQ(data.front().op, 0x01);  // Header
+  const Record& end = data.back();
+  ASSERT_EQ(end.op, 0x0F);
+  EXPECT_EQ(le(f, end.body, 4), zcrc(f, 0, end.at));
+
+  // The summary: schemas, channels, statistics, chunk indexes, attachment and metadata indexes.
+  std::map<int, int> count;
+  std::vector<Record> chunk_indexes;
+  for (const Record& r : records(f, summary, offsets)) {
+    ++count[r.op];
+    if (r.op == 0x08) chunk_indexes.push_back(r);
+    if (r.op == 0x0B) {
+      EXPECT_EQ(le(f, r.body, 8), 150u);     // messages
+      EXPECT_EQ(le(f, r.body + 8, 2), 1u);   // schemas
+      EXPECT_EQ(le(f, r.body + 10, 4), 2u);  // channels
+      EXPECT_EQ(le(f, r.body + 14, 4), 1u);  // attachments
+      EXPECT_EQ(le(f, r.body + 18, 4), 1u);  // metadata
+      EXPECT_EQ(le(f, r.body + 26, 8), 0u);      // first log time
+      EXPECT_EQ(le(f, r.body + 34, 8), 99000u);  // last log time
+    }
+  }
+  EXPECT_EQ(count[0x03], 1);
+  EXPECT_EQ(count[0x04], 2);
+  EXPECT_EQ(count[0x0B], 1);
+  EXPECT_EQ(count[0x0A], 1);
+  EXPECT_EQ(count[0x0D], 1);
+  ASSERT_GT(chunk_indexes.size(), 2u);
+  // Summary offsets: one per group, each pointing at records of its opcode.
+  for (const Record& r : records(f, offsets, footer)) {
+    ASSERT_EQ(r.op, 0x0E);
+    const auto group = static_cast<std::uint8_t>(f[r.body]);
+    const std::size_t start = le(f, r.body + 1, 8), length = le(f, r.body + 9, 8);
+    for (const Record& g : records(f, start, start + length)) EXPECT_EQ(g.op, group);
+  }
+  // Each chunk index points at a chunk whose CRC verifies, and its message indexes at messages.
+  std::size_t messages = 0;
+  for (const Record& ci : chunk_indexes) {
+    const std::size_t chunk = le(f, ci.body + 16, 8);
+    ASSERT_EQ(f[chunk], '\x06');
+    EXPECT_EQ(9 + le(f, chunk + 1, 8), le(f, ci.body + 24, 8));
+    const std::size_t c = chunk + 9;
+    const std::size_t size = le(f, c + 16, 8);
+    const std::size_t compression_length = le(f, c + 28, 4);
+    EXPECT_EQ(compression_length, 0u);
+    const std::size_t recs = c + 32 + compression_length + 8;
+    EXPECT_EQ(le(f, c + 32 + compression_length, 8), size);
+    EXPECT_EQ(le(f, c + 24, 4), zcrc(f, recs, recs + size));
+    const std::size_t map_bytes = le(f, ci.body + 32, 4);
+    for (std::size_t e = ci.body + 36; e < ci.body + 36 + map_bytes; e += 10) {
+      const std::size_t idx = le(f, e + 2, 8);
+      ASSERT_EQ(f[idx], '\x07');
+      EXPECT_EQ(le(f, idx + 9, 2), le(f, e, 2));  // channel id
+      const std::size_t n = le(f, idx + 11, 4);
+      for (std::size_t k = idx + 15; k < idx + 15 + n; k += 16) {
+        const std::size_t m = recs + le(f, k + 8, 8);
+        EXPECT_EQ(f[m], '\x05');
+        EXPECT_EQ(le(f, m + 9, 2), le(f, e, 2));    // the message's channel
+        EXPECT_EQ(le(f, m + 15, 8), le(f, k, 8));   // its log time
+        ++messages;
+      }
+    }
+  }
+  EXPECT_EQ(messages, 150u);
+}
+
+TEST(McapWriter, SameCallsSameBytes) {
+  EXPECT_EQ(tinyFile(1 << 20), tinyFile(1 << 20));
+  EXPECT_NE(tinyFile(1 << 20), tinyFile(256));
+}
+
+}  // namespace
+}  // namespace y6sim
