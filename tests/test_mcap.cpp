@@ -1,13 +1,14 @@
 // The MCAP writer's record layout (study/mcap_writer.hpp, docs/replay.md "The file"): magic at
 // both ends, the footer pointing at the summary, the CRCs verified with zlib, chunk indexes
-// pointing at chunks and message indexes pointing at messages.
-#include <gtest/gtest.h>
+// pointing at chunks and message indexes pointing at messages; and a flight's file.
 #include <zlib.h>
 
 #include <cstring>
 #include <map>
 #include <string>
 
+#include "test_helpers.hpp"
+#include "y6sim/study/flight_mcap.hpp"
 #include "y6sim/study/mcap_writer.hpp"
 
 namespace y6sim {
@@ -140,6 +141,28 @@ TEST(McapWriter, MagicFooterSummaryAndCrcs) {
 TEST(McapWriter, SameCallsSameBytes) {
   EXPECT_EQ(tinyFile(1 << 20), tinyFile(1 << 20));
   EXPECT_NE(tinyFile(1 << 20), tinyFile(256));
+}
+
+TEST(FlightMcap, WritesEveryTopicOncePerRow) {
+  const VehicleParams vp = test::defaultVehicle();
+  TimeSeries ts;
+  ts.columns = {"t", "p_x", "p_y", "p_z", "p_ref_x", "p_ref_y", "p_ref_z", "roll_deg", "pitch_deg", "yaw_deg", "thrust_sp"};
+  for (int i = 0; i < vp.rotorCount(); ++i) ts.columns.push_back("rotor_" + std::to_string(i + 1));
+  for (int k = 0; k < 10; ++k) {
+    std::vector<double> row(ts.columns.size(), 1.0);
+    row[0] = 0.01 * k;
+    ts.rows.push_back(row);
+  }
+  FlightMcapInput in;
+  in.series = &ts;
+  in.vehicle = &vp;
+  in.reference_path = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
+  in.end_status = "completed";
+  const std::string f = flightMcap(in);
+  EXPECT_EQ(0, std::memcmp(f.data() + f.size() - 8, kMcapMagic, 8));
+  EXPECT_NE(f.find("\"child_frame_id\":\"base_link\""), std::string::npos);
+  EXPECT_NE(f.find("/vehicle/model"), std::string::npos);
+  EXPECT_EQ(f, flightMcap(in));
 }
 
 }  // namespace

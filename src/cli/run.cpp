@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/batch.hpp"
+#include "y6sim/study/flight_mcap.hpp"
 #include "y6sim/study/paper.hpp"
 
 namespace y6sim::cli {
@@ -22,6 +23,7 @@ struct RunOptions {
   std::string integrator;               ///< empty: the scenario's
   std::vector<std::string> sets;
   std::vector<std::string> includes;    ///< --include FILE: fragments merged into the scenario
+  std::string mcap;                     ///< --mcap FILE: the flight as MCAP (docs/replay.md); "" for none
 };
 
 /// The folder's manifest.json, grown by this run: `run` is called once per flight into one
@@ -93,6 +95,7 @@ int runRun(const RunOptions& o) {
   writeFileAtomic(stem + ".csv", timeSeriesCsv(run.series));
   writeFileAtomic(stem + ".json", metricsJson(r));
   writeManifest(o.out, sc.name, sc.controller_set, controller, seed);
+  if (!o.mcap.empty()) writeFileAtomic(o.mcap, runMcap(sc, r, run));
 
   std::printf("%s / %s / seed %llu: %s at t = %.2f s%s%s\n", sc.name.c_str(), controller.c_str(),
               static_cast<unsigned long long>(seed), toString(r.status), r.end_time_s, r.message.empty() ? "" : ": ",
@@ -109,6 +112,7 @@ int runRun(const RunOptions& o) {
               r.integrator_stats.steps, r.integrator_stats.rhs_evals, r.wall_s,
               r.wall_s > 0 ? r.end_time_s / r.wall_s : 0.0);
   std::printf("wrote %s.csv and %s.json\n", stem.c_str(), stem.c_str());
+  if (!o.mcap.empty()) std::printf("wrote %s\n", o.mcap.c_str());
   return 0;
 }
 
@@ -127,6 +131,7 @@ void setupRun(CLI::App& app, int& exit_code) {
   sub->add_option("--include", opt->includes,
                   "a YAML fragment merged into the scenario (e.g. an external controller's block; repeatable)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--mcap", opt->mcap, "also write the flight as an MCAP file for Foxglove (docs/replay.md)");
   sub->callback([opt, &exit_code]() { exit_code = runRun(*opt); });
 }
 

@@ -1,0 +1,38 @@
+// One flight as an MCAP file for Foxglove (docs/replay.md): the time series at the log rate as
+// JSON messages with JSON schemas, the reference path, the airframe and the run's identity.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "y6sim/model/vehicle.hpp"
+#include "y6sim/study/time_series.hpp"
+
+namespace y6sim {
+
+struct FlightMcapInput {
+  const TimeSeries* series = nullptr;           ///< the run's time series (columns of simulation.hpp)
+  const VehicleParams* vehicle = nullptr;       ///< the truth airframe: its rotor table
+  std::vector<Eigen::Vector3d> reference_path;  ///< the whole reference (m, world ENU)
+  std::vector<std::pair<std::string, std::string>> metadata;  ///< the "y6sim" Metadata record
+  std::string config_text;                      ///< attached as config.txt ("" for none)
+  std::string end_status;                       ///< the /events message at the last time ("" for none)
+  bool end_ok = true;                           ///< its level: INFO when true, ERROR otherwise
+  std::size_t chunk_bytes = std::size_t{1} << 20;
+};
+
+/// The MCAP file's bytes (deterministic: the same input gives the same bytes). Topics:
+/// /tf, /vehicle/pose, /reference/pose, /reference/path (once), /vehicle/model, /state, /events.
+std::string flightMcap(const FlightMcapInput& in);
+
+struct Scenario;
+struct RunRecord;
+struct RunResult;
+/// The MCAP file of one run of `scenario` (RunRecord and RunResult of runAndMeasure with the
+/// series kept): the seed's drawn vehicle, the reference path, the run's identity as metadata
+/// (scenario, controller, seed, version, config hash) and the canonical config as attachment.
+std::string runMcap(const Scenario& scenario, const RunRecord& record, const RunResult& run);
+
+}  // namespace y6sim
