@@ -125,15 +125,16 @@ void McapWriter::flushChunk() {
   ci.end_ns = chunk_has_messages_ ? chunk_end_ns_ : 0;
   ci.offset = out_.size();
   ci.records_size = chunk_.size();
-  std::string body;
-  put64(body, ci.start_ns);
-  put64(body, ci.end_ns);
-  put64(body, chunk_.size());  // uncompressed size
-  put32(body, crc(chunk_));    // uncompressed CRC
-  putString(body, "");         // compression: none
-  put64(body, chunk_.size());
-  body += chunk_;
-  putRecord(out_, kChunk, body);
+  // The chunk's fields, then its records appended straight into the file (no copy of a body).
+  put8(out_, kChunk);
+  put64(out_, 8 + 8 + 8 + 4 + 4 + 8 + chunk_.size());
+  put64(out_, ci.start_ns);
+  put64(out_, ci.end_ns);
+  put64(out_, chunk_.size());  // uncompressed size
+  put32(out_, crc(chunk_));    // uncompressed CRC
+  putString(out_, "");         // compression: none
+  put64(out_, chunk_.size());
+  out_ += chunk_;
   ci.length = out_.size() - ci.offset;
   const std::uint64_t index_start = out_.size();
   for (const auto& [channel, entries] : chunk_index_) {  // channel order
