@@ -172,6 +172,7 @@ if(Y6SIM_BUILD_TESTS)
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/plots.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap_reader.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm.cmake)

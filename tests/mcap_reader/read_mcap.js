@@ -1,0 +1,127 @@
+// Reads one y6sim MCAP file with @mcap/core's indexed reader and checks it (docs/replay.md,
+// "Tests"): the summary CRC (checked by the reader on opening), the chunk CRCs (validateCrcs),
+// the data section CRC, the statistics, message counts per topic against the run's CSV, a
+// time-window query, every foxglove.* message against @foxglove/schemas' JSON schema, the
+// metadata and the attachment.
+//
+// Usage: node read_mcap.js FILE.mcap RUN.csv
+"use strict";
+const fs = require("fs");
+const { McapIndexedReader } = require("@mcap/core");
+const { crc32 } = require("@foxglove/crc");
+const foxglove = require("@foxglove/schemas/jsonschema");
+
+const [file, csv] = process.argv.slice(2);
+let failures = 0;
+function check(ok, what) {
+  if (!ok) {
+    failures++;
+    console.error("FAIL: " + what);
+  }
+}
+
+/// The few JSON-schema keywords Foxglove's schemas use: type, properties (no others allowed),
+/// required, items, oneOf of consts, minimum, maximum.
+function validate(schema, value, path, errors) {
+  if (schema.oneOf) {
+    if (!schema.oneOf.some((s) => s.const === value)) errors.push(`${path}: ${JSON.stringify(value)} is none of oneOf`);
+    return;
+  }
+  const types = [].concat(schema.type || []);
+  const typeOf = (v) =>
+    v === null ? "null" : Array.isArray(v) ? "array" : Number.isInteger(v) ? "integer" : typeof v;
+  const t = typeOf(value);
+  if (types.length && !types.some((x) => x === t || (x === "number" && t === "integer"))) {
+    errors.push(`${path}: type ${t}, schema wants ${types.join("|")}`);
+    return;
+  }
+  if (schema.minimum !== undefined && value < schema.minimum) errors.push(`${path}: below minimum`);
+  if (schema.maximum !== undefined && value > schema.maximum) errors.push(`${path}: above maximum`);
+  if (t === "object" && schema.properties) {
+    for (const r of schema.required || []) if (!(r in value)) errors.push(`${path}: no field ${r}`);
+    for (const [k, v] of Object.entries(value)) {
+      if (!(k in schema.properties)) errors.push(`${path}: unknown field ${k}`);
+      else validate(schema.properties[k], v, `${path}.${k}`, errors);
+    }
+  }
+  if (t === "array" && schema.items) value.forEach((v, i) => validate(schema.items, v, `${path}[${i}]`, errors));
+}
+
+async function main() {
+  const bytes = fs.readFileSync(file);
+  const readable = {
+    size: async () => BigInt(bytes.length),
+    read: async (offset, length) => new Uint8Array(bytes.buffer, bytes.byteOffset + Number(offset), Number(length)),
+  };
+  const reader = await McapIndexedReader.Initialize({ readable });
+  const stats = reader.statistics;
+  check(stats !== undefined, "the summary has statistics");
+  check(reader.chunkIndexes.length >= 1, "the summary has chunk indexes");
+  // Data End's CRC: every byte before it (Data End is 13 bytes, just before the summary).
+  const dataEnd = Number(reader.footer.summaryStart) - 13;
+  check(reader.dataSectionCrc === crc32(bytes.subarray(0, dataEnd)), "data section CRC");
+
+  const rows = fs.readFileSync(csv, "utf8").trim().split("\n").length - 1;
+  const topics = new Map([...reader.channelsById.values()].map((c) => [c.id, c.topic]));
+  const count = {};
+  const times = [];
+  const errors = [];
+  let total = 0;
+  for await (const m of reader.readMessages({ validateCrcs: true })) {
+    const topic = topics.get(m.channelId);
+    count[topic] = (count[topic] || 0) + 1;
+    total++;
+    if (topic === "/tf") times.push(m.logTime);
+    const channel = reader.channelsById.get(m.channelId);
+    const schema = reader.schemasById.get(channel.schemaId);
+    check(channel.messageEncoding === "json" && schema.encoding === "jsonschema", `${topic}: json with jsonschema`);
+    const value = JSON.parse(new TextDecoder().decode(m.data));
+    if (schema.name.startsWith("foxglove.")) {
+      const published = foxglove[schema.name.slice("foxglove.".length)];
+      check(published !== undefined, `${schema.name} is one of @foxglove/schemas`);
+      if (published && errors.length < 10) validate(published, value, topic, errors);
+    }
+    if (topic === "/tf") {
+      check(value.parent_frame_id === "world" && value.child_frame_id === "base_link", "/tf: world -> base_link");
+      const ns = BigInt(value.timestamp.sec) * 1000000000n + BigInt(value.timestamp.nsec);
+      check(ns === m.logTime, "/tf: timestamp = log time");
+    }
+    if (topic === "/state") check("t" in value && "p_x" in value && "rotor_1" in value, "/state: columns");
+  }
+  for (const e of errors) check(false, e);
+  check(BigInt(total) === stats.messageCount, `statistics: ${stats.messageCount} messages, read ${total}`);
+  for (const [id, n] of stats.channelMessageCounts) check(BigInt(count[topics.get(id)] || 0) === n, `count of ${topics.get(id)}`);
+  for (const t of ["/tf", "/vehicle/pose", "/reference/pose", "/vehicle/model", "/state"]) {
+    check(count[t] === rows, `${t}: ${count[t]} messages, the CSV has ${rows} rows`);
+  }
+  check(count["/reference/path"] === 1, "/reference/path: once");
+  check(count["/events"] === 1, "/events: the end status");
+
+  // A time window over the middle third: as many /tf messages as the full read has there.
+  const t0 = times[Math.floor(times.length / 3)], t1 = times[Math.floor((2 * times.length) / 3)];
+  const expected = times.filter((t) => t >= t0 && t <= t1).length;
+  let windowed = 0;
+  for await (const m of reader.readMessages({ topics: ["/tf"], startTime: t0, endTime: t1 })) {
+    check(m.logTime >= t0 && m.logTime <= t1, "window: log time inside");
+    windowed++;
+  }
+  check(windowed > 0 && windowed === expected, `window [${t0}, ${t1}]: ${windowed} /tf messages, expected ${expected}`);
+
+  const metadata = [];
+  for await (const m of reader.readMetadata({ name: "y6sim" })) metadata.push(m);
+  check(metadata.length === 1, "one y6sim metadata record");
+  if (metadata.length === 1) {
+    for (const k of ["scenario", "controller", "seed", "version", "config_hash"]) check(metadata[0].metadata.has(k), `metadata ${k}`);
+  }
+  const attachments = [];
+  for await (const a of reader.readAttachments({ validateCrcs: true })) attachments.push(a);
+  check(attachments.length === 1 && attachments[0].name === "config.txt" && attachments[0].data.length > 0, "attachment config.txt");
+
+  console.log(`${file}: ${bytes.length} bytes, ${total} messages in ${reader.chunkIndexes.length} chunks, ` +
+              `${rows} rows; window ${windowed}; ${failures} failures`);
+  process.exit(failures ? 1 : 0);
+}
+main().catch((e) => {
+  console.error("FAIL: " + (e && e.stack ? e.stack : e));
+  process.exit(1);
+});
