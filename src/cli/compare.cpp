@@ -81,6 +81,8 @@ struct BatchOptions {
   bool resume = false;              ///< skip runs whose JSON is there, complete and of the same config
   bool list_runs = false;           ///< print the batch's runs and stop
   bool segments = false;            ///< summary tables per trajectory segment too
+  bool mcap = false;                ///< --mcap: each run's flight as MCAP beside its JSON (docs/replay.md)
+  std::string mcap_seeds;           ///< --mcap-seeds: only these seeds' runs ("": every run)
   // `y6sim rerun` (rerun.cpp): the scenarios are the folder's snapshots, loaded with these
   // (one per scenario file), and the manifest keeps the original batch's description.
   std::vector<ScenarioSnapshot> snapshots;
@@ -305,7 +307,15 @@ int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
 /// could not be written, else 0.
 int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
             const std::function<void(const std::vector<RunRecord>&, std::vector<std::string>&)>& write_aggregates) {
-  const std::vector<BatchJob>& jobs = plan.to_run;
+  std::vector<BatchJob> jobs = plan.to_run;
+  const std::vector<std::uint64_t> mcap_seeds = o.mcap_seeds.empty() ? std::vector<std::uint64_t>{} : parseSeeds(o.mcap_seeds);
+  for (auto& j : jobs) {
+    const bool seed_wanted = mcap_seeds.empty() || std::find(mcap_seeds.begin(), mcap_seeds.end(), j.seed) != mcap_seeds.end();
+    if (o.mcap && seed_wanted) {
+      std::string path = runJsonPath(o.out, j.scenario->name, j.controller, j.sweep_value, j.seed);
+      j.mcap_path = path.substr(0, path.size() - 5) + ".mcap";  // beside the run's JSON
+    }
+  }
   for (const auto& j : jobs) makeFolder(outputPath(o.out, {"runs", j.scenario->name}));
   if (!plan.resumed.empty()) {
     std::cerr << "resume: " << plan.resumed.size() << " of " << plan.in_shard << " runs already done\n";
@@ -650,6 +660,8 @@ void addBatchOptions(CLI::App* sub, BatchOptions& o) {
                   "fly only shard K of N: run i of the batch's order goes to shard (i mod N) + 1 (default: from "
                   "SLURM_ARRAY_TASK_ID/MIN/STEP/COUNT when set, else the whole batch)");
   sub->add_flag("--segments", o.segments, "summary tables of each trajectory segment too, not only the whole flight");
+  CLI::Option* mcap = sub->add_flag("--mcap", o.mcap, "also write each run's flight as MCAP beside its JSON, for Foxglove (docs/replay.md)");
+  sub->add_option("--mcap-seeds", o.mcap_seeds, "with --mcap: only the runs of these seeds (N, A-B or a comma list)")->needs(mcap);
   sub->add_flag("--resume", o.resume, "skip runs whose JSON in --out is complete and of the same config hash");
   sub->add_flag("--list-runs", o.list_runs, "print the batch's runs, one line each (index, scenario, point, "
                                             "controller, seed, JSON path), and fly none");

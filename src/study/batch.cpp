@@ -1,5 +1,6 @@
 #include "y6sim/model/version.hpp"
 #include "y6sim/study/batch.hpp"
+#include "y6sim/study/flight_mcap.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -190,7 +191,13 @@ void batchWorker(const std::shared_ptr<BatchState>& st) {
     const BatchJob& job = st->jobs[i];
     RunRecord r;
     try {
-      r = runAndMeasure(*job.scenario, job.controller, job.seed);
+      if (job.mcap_path.empty()) {
+        r = runAndMeasure(*job.scenario, job.controller, job.seed);
+      } else {
+        RunResult run;
+        r = runAndMeasure(*job.scenario, job.controller, job.seed, &run, true);
+        writeFileAtomic(job.mcap_path, runMcap(*job.scenario, r, run));
+      }
     } catch (const std::exception& e) {
       r = RunRecord{};
       r.scenario = job.scenario->name;

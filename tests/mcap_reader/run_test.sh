@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The MCAP reader test (docs/replay.md, "Tests"): flies scenarios/circle.yaml with se3 and
-# --mcap (twice: the files must be byte-identical), installs the exact versions of
+# --mcap (twice: the files must be byte-identical), then a compare with --mcap under --jobs 1 and
+# 2 (identical, and its se3 file the same as run's), installs the exact versions of
 # tests/mcap_reader/package.json into WORK (never the source tree; no lockfile) and reads the
 # file with read_mcap.js. Exits 77 (ctest SKIP_RETURN_CODE) only when npm's registry cannot be
 # reached; a missing node or npm is a failure (scripts/install_deps.sh installs them).
@@ -22,6 +23,17 @@ mkdir -p "$work/reader"
 "$y6sim" run "$src/scenarios/circle.yaml" --controller se3 --seed 1 --out "$work/out2" --mcap "$work/circle_again.mcap"
 cmp "$work/circle.mcap" "$work/circle_again.mcap" || { echo "FAIL: the same run gave different MCAP files"; exit 1; }
 csv=$(ls "$work"/out/*/se3_seed1.csv)
+# compare --mcap: one file per run of --mcap-seeds, beside its JSON, the same whatever --jobs, and
+# the same bytes as `run` gives for that flight.
+for jobs in 1 2; do
+  rm -rf "$work/compare$jobs"
+  "$y6sim" compare "$src/scenarios/circle.yaml" --controllers se3,pid_pos --seeds 1-2 --mcap --mcap-seeds 1 \
+    --jobs $jobs --out "$work/compare$jobs" > /dev/null
+done
+diff -r "$work/compare1/runs" "$work/compare2/runs" || { echo "FAIL: compare --mcap differs between --jobs 1 and 2"; exit 1; }
+[ "$(cd "$work/compare1/runs" && find . -name '*.mcap' | sort | tr '\n' ' ')" = "./circle/pid_pos_seed1.mcap ./circle/se3_seed1.mcap " ] ||
+  { echo "FAIL: compare --mcap --mcap-seeds 1 wrote other files than one per seed-1 run"; exit 1; }
+cmp "$work/compare1/runs/circle/se3_seed1.mcap" "$work/circle.mcap" || { echo "FAIL: compare's MCAP differs from run's"; exit 1; }
 
 cp "$here/package.json" "$here/read_mcap.js" "$work/reader/"
 if ! timeout 60 npm ping > /dev/null 2>&1; then

@@ -71,6 +71,9 @@ struct BatchJob {
   std::string sweep_value;                 ///< point id ("" outside sweeps)
   std::vector<std::string> point_values = {};  ///< the point's values of the swept keys
   std::size_t index = 0;                   ///< position in the whole batch's canonical order
+  /// Also write the flight as MCAP here (flight_mcap.hpp, docs/replay.md); "" for none. A file
+  /// that cannot be written fails the run.
+  std::string mcap_path = {};
 };
 
 /// How a batch went besides its records.
