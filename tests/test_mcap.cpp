@@ -163,6 +163,8 @@ TEST(FlightMcap, WritesEveryTopicOncePerRow) {
   EXPECT_NE(f.find("\"child_frame_id\":\"base_link\""), std::string::npos);
   EXPECT_NE(f.find("/vehicle/model"), std::string::npos);
   EXPECT_EQ(f, flightMcap(in));
+  ts.rows.clear();  // rates.log_hz: 0
+  EXPECT_THROW(flightMcap(in), std::runtime_error);
 }
 
 }  // namespace

@@ -119,6 +119,7 @@ std::string flightMcap(const FlightMcapInput& in) {
   if (!in.series || !in.vehicle) throw std::invalid_argument("flightMcap: no series or vehicle");
   const TimeSeries& ts = *in.series;
   const VehicleParams& vp = *in.vehicle;
+  if (ts.rows.empty()) throw std::runtime_error("MCAP: the run has no time series to write (rates.log_hz: 0?)");
   auto col = [&ts](const std::string& name) {
     const int c = ts.column(name);
     if (c < 0) throw std::runtime_error("flightMcap: the time series has no column " + name);
