@@ -138,6 +138,31 @@ TEST(McapWriter, MagicFooterSummaryAndCrcs) {
   EXPECT_EQ(messages, 150u);
 }
 
+TEST(McapWriter, KnownBytesOfAnEmptyFile) {
+  McapWriter w("", "ab");
+  const std::string f = w.finish();
+  // Magic; Header (opcode 1, length 10: profile "" and library "ab").
+  const std::string head("\x89MCAP0\r\n\x01\x0a\0\0\0\0\0\0\0\0\0\0\0\x02\0\0\0ab", 8 + 9 + 10);
+  EXPECT_EQ(f.substr(0, head.size()), head);
+  // Then Data End (opcode 0x0F, length 4, the CRC of the 27 bytes before it).
+  ASSERT_EQ(f[27], '\x0f');
+  EXPECT_EQ(le(f, 28, 8), 4u);
+  EXPECT_EQ(le(f, 36, 4), zcrc(f, 0, 27));
+  // Summary: the Statistics alone (no schema, channel or chunk), one Summary Offset, Footer, magic.
+  ASSERT_EQ(f[40], '\x0b');
+  const std::size_t stats_length = 8 + 2 + 4 * 4 + 8 + 8 + 4;
+  EXPECT_EQ(le(f, 41, 8), stats_length);
+  const std::size_t offsets = 40 + 9 + stats_length;
+  ASSERT_EQ(f[offsets], '\x0e');
+  EXPECT_EQ(f[offsets + 9], '\x0b');
+  EXPECT_EQ(le(f, offsets + 10, 8), 40u);
+  EXPECT_EQ(le(f, offsets + 18, 8), 9 + stats_length);
+  const std::size_t footer = offsets + 9 + 17;
+  ASSERT_EQ(f.size(), footer + 29 + 8);
+  EXPECT_EQ(le(f, footer + 9, 8), 40u);
+  EXPECT_EQ(le(f, footer + 17, 8), offsets);
+}
+
 TEST(McapWriter, SameCallsSameBytes) {
   EXPECT_EQ(tinyFile(1 << 20), tinyFile(1 << 20));
   EXPECT_NE(tinyFile(1 << 20), tinyFile(256));

@@ -61,6 +61,13 @@ async function main() {
   const dataEnd = Number(reader.footer.summaryStart) - 13;
   check(reader.dataSectionCrc === crc32(bytes.subarray(0, dataEnd)), "data section CRC");
 
+  for (const schema of reader.schemasById.values()) {
+    try {
+      JSON.parse(new TextDecoder().decode(schema.data));
+    } catch (e) {
+      check(false, `schema ${schema.name} is not JSON: ${e}`);
+    }
+  }
   const rows = fs.readFileSync(csv, "utf8").trim().split("\n").length - 1;
   const topics = new Map([...reader.channelsById.values()].map((c) => [c.id, c.topic]));
   const count = {};
