@@ -7,7 +7,7 @@
 // Usage: node read_mcap.js FILE.mcap RUN.csv
 "use strict";
 const fs = require("fs");
-const { McapIndexedReader } = require("@mcap/core");
+const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { crc32 } = require("@foxglove/crc");
 const foxglove = require("@foxglove/schemas/jsonschema");
 
@@ -113,6 +113,17 @@ async function main() {
     windowed++;
   }
   check(windowed > 0 && windowed === expected, `window [${t0}, ${t1}]: ${windowed} /tf messages, expected ${expected}`);
+
+  // The whole file again, record by record, with the stream reader (chunk CRCs on).
+  const stream = new McapStreamReader({ validateCrcs: true });
+  stream.append(bytes);
+  const seen = {};
+  for (let r; (r = stream.nextRecord()) !== undefined; ) seen[r.type] = (seen[r.type] || 0) + 1;
+  check(stream.done(), "stream reader: reached the end magic");
+  check(seen.Message === total, `stream reader: ${seen.Message} messages, the indexed reader ${total}`);
+  check(seen.DataEnd === 1 && seen.Footer === 1 && seen.Statistics === 1, "stream reader: Data End, Statistics, Footer");
+  check(seen.MessageIndex >= reader.chunkIndexes.length && seen.ChunkIndex === reader.chunkIndexes.length,
+        "stream reader: message indexes and chunk indexes");
 
   const metadata = [];
   for await (const m of reader.readMetadata({ name: "y6sim" })) metadata.push(m);
