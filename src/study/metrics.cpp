@@ -552,7 +552,9 @@ double metricValue(const Metrics& m, const std::string& name) {
 
 void setMetricValue(Metrics& m, const std::string& name, double value) {
   if (name == "samples") {
-    m.samples = std::isfinite(value) && value >= 0.0 ? static_cast<std::size_t>(value) : 0;
+    // 0 for what no count can be (negative, NaN, beyond std::size_t: the cast would be undefined).
+    const bool count = value >= 0.0 && value < static_cast<double>(std::numeric_limits<std::size_t>::max());
+    m.samples = count ? static_cast<std::size_t>(value) : 0;
     return;
   }
   double* field = name == "euclidean"       ? &m.euclidean_m

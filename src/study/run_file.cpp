@@ -1,13 +1,14 @@
 #include "y6sim/study/run_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
+#include <set>
 #include <stdexcept>
-#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "y6sim/config/canonical.hpp"
 #include "y6sim/study/metrics.hpp"
@@ -30,49 +31,78 @@ std::string batchHash(const std::string& command, const std::vector<std::string>
 
 namespace {
 
+using Json = nlohmann::ordered_json;  // keeps the file's key order (parameters, sweep_values)
+
 [[noreturn]] void bad(const std::string& path, const std::string& what) {
   throw std::runtime_error(path + ": not a complete y6sim run file: " + what);
 }
 
-YAML::Node need(const std::string& path, const YAML::Node& parent, const std::string& key) {
-  const YAML::Node n = parent[key];
-  if (!n) bad(path, "no '" + key + "'");
-  return n;
+/// A key as messages show it: at most 80 characters.
+std::string shown(const std::string& key) { return key.size() <= 80 ? key : key.substr(0, 80) + "..."; }
+
+const Json& need(const std::string& path, const Json& parent, const std::string& key) {
+  const auto it = parent.find(key);
+  if (it == parent.end()) bad(path, "no '" + key + "'");
+  return *it;
 }
 
-template <class T>
-T as(const std::string& path, const YAML::Node& parent, const std::string& key) {
-  const YAML::Node n = need(path, parent, key);
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    bad(path, "'" + key + "' has the wrong type");
-  }
+const Json* find(const Json& parent, const std::string& key) {
+  const auto it = parent.find(key);
+  return it == parent.end() ? nullptr : &*it;
 }
 
-/// How many of the reported metrics existed before mae_x/y/z, max_tangential_accel and the est_
-/// metrics: files written earlier lack the later ones.
-constexpr std::size_t kMetricsBeforeIssue10 = 11;
+std::string text(const std::string& path, const Json& parent, const std::string& key) {
+  const Json& n = need(path, parent, key);
+  if (!n.is_string()) bad(path, "'" + key + "' has the wrong type (a string is expected)");
+  return n.get<std::string>();
+}
 
-/// A metric value: a number, or null for NaN.
-double number(const std::string& path, const YAML::Node& parent, const std::string& key) {
-  const YAML::Node n = need(path, parent, key);
-  if (n.IsNull()) return std::nan("");
-  if (!n.IsScalar()) bad(path, "'" + key + "' is not a number");
-  const std::string& text = n.Scalar();
-  std::istringstream in(text);
-  in.imbue(std::locale::classic());
-  double v = 0.0;
-  in >> v;
-  if (in.fail() || !in.eof()) bad(path, "'" + key + "' is not a number, got '" + text + "'");
+bool flag(const std::string& path, const Json& parent, const std::string& key) {
+  const Json& n = need(path, parent, key);
+  if (!n.is_boolean()) bad(path, "'" + key + "' has the wrong type (true or false is expected)");
+  return n.get<bool>();
+}
+
+/// A whole number in [0, max].
+std::uint64_t count(const std::string& path, const Json& parent, const std::string& key,
+                    std::uint64_t max = std::numeric_limits<std::uint64_t>::max()) {
+  const Json& n = need(path, parent, key);
+  if (!n.is_number_unsigned()) bad(path, "'" + key + "' has the wrong type (a whole number >= 0 is expected)");
+  const std::uint64_t v = n.get<std::uint64_t>();
+  if (v > max) bad(path, "'" + key + "' is out of range (at most " + std::to_string(max) + ")");
   return v;
 }
 
-std::vector<std::string> strings(const std::string& path, const YAML::Node& parent, const std::string& key) {
-  const YAML::Node n = need(path, parent, key);
-  if (!n.IsSequence()) bad(path, "'" + key + "' is not a list");
+/// A metric value: a number, or null for NaN.
+double numberOf(const std::string& path, const Json& n, const std::string& key) {
+  if (n.is_null()) return std::nan("");
+  if (!n.is_number()) bad(path, "'" + shown(key) + "' is not a number");
+  return n.get<double>();
+}
+double number(const std::string& path, const Json& parent, const std::string& key) {
+  return numberOf(path, need(path, parent, key), key);
+}
+
+const Json& object(const std::string& path, const Json& parent, const std::string& key) {
+  const Json& n = need(path, parent, key);
+  if (!n.is_object()) bad(path, "'" + key + "' is not an object");
+  return n;
+}
+
+/// A list of at most `max` entries.
+const Json& list(const std::string& path, const Json& parent, const std::string& key, std::size_t max) {
+  const Json& n = need(path, parent, key);
+  if (!n.is_array()) bad(path, "'" + key + "' is not a list");
+  if (n.size() > max) bad(path, "'" + key + "' has " + std::to_string(n.size()) + " entries, at most " + std::to_string(max));
+  return n;
+}
+
+std::vector<std::string> strings(const std::string& path, const Json& parent, const std::string& key) {
   std::vector<std::string> out;
-  for (const auto& item : n) out.push_back(item.Scalar());
+  for (const Json& item : list(path, parent, key, kRunFileMaxEntries)) {
+    if (!item.is_string()) bad(path, "an entry of '" + key + "' is not a string");
+    out.push_back(item.get<std::string>());
+  }
   return out;
 }
 
@@ -81,116 +111,200 @@ RunStatus statusOf(const std::string& path, const std::string& text) {
                             RunStatus::kControllerError, RunStatus::kFailed}) {
     if (text == toString(s)) return s;
   }
-  bad(path, "unknown status '" + text + "'");
+  bad(path, "unknown status '" + shown(text) + "'");
+}
+
+/// The file's bytes: a regular file (a FIFO or a device would block or never end) of at most
+/// kRunFileMaxBytes, checked before reading and while reading.
+std::string readBounded(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) bad(path, "cannot be read (no such file)");
+  if (!fs::is_regular_file(st)) bad(path, "not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  const std::string too_big = "larger than " + std::to_string(kRunFileMaxBytes) + " bytes";
+  if (!ec && size > kRunFileMaxBytes) bad(path, too_big);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) bad(path, "cannot be read");
+  std::string bytes;
+  std::array<char, 65536> buf{};
+  while (in) {
+    in.read(buf.data(), buf.size());
+    bytes.append(buf.data(), static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > kRunFileMaxBytes) bad(path, too_big);  // grew since the check
+  }
+  if (in.bad()) bad(path, "cannot be read");
+  return bytes;
+}
+
+/// A first pass over the text that builds nothing (nlohmann's SAX interface): nesting at most
+/// kRunFileMaxDepth deep, at most kRunFileMaxValues values, no key twice in one object. Only
+/// then is the text parsed into a tree. (A parser callback would do the same in one pass, but
+/// nlohmann 3.11's callback parser walks the parent at each object's end: quadratic in a list
+/// of objects.)
+struct BoundsCheck {
+  std::size_t depth = 0, values = 0;
+  std::vector<std::set<std::string>> keys;  // of each open object
+  std::vector<bool> in_object;  // of each open object or list: which it is
+  std::string problem;
+
+  bool value() {
+    if (++values <= kRunFileMaxValues) return true;
+    problem = "more than " + std::to_string(kRunFileMaxValues) + " values";
+    return false;
+  }
+  bool open(bool object) {
+    if (!value()) return false;
+    if (++depth > static_cast<std::size_t>(kRunFileMaxDepth)) {
+      problem = "nested more than " + std::to_string(kRunFileMaxDepth) + " deep";
+      return false;
+    }
+    in_object.push_back(object);
+    if (object) keys.emplace_back();
+    return true;
+  }
+  bool close() {
+    --depth;
+    if (in_object.back()) keys.pop_back();
+    in_object.pop_back();
+    return true;
+  }
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(Json::number_integer_t) { return value(); }
+  bool number_unsigned(Json::number_unsigned_t) { return value(); }
+  bool number_float(Json::number_float_t, const std::string&) { return value(); }
+  bool string(std::string&) { return value(); }
+  bool binary(Json::binary_t&) { return value(); }
+  bool start_object(std::size_t) { return open(true); }
+  bool end_object() { return close(); }
+  bool start_array(std::size_t) { return open(false); }
+  bool end_array() { return close(); }
+  bool key(std::string& k) {
+    if (keys.back().insert(k).second) return true;
+    problem = "the key '" + shown(k) + "' twice in one object";
+    return false;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    problem = std::string("not valid JSON (") + e.what() + ")";
+    return false;
+  }
+};
+
+Json parseBounded(const std::string& path, const std::string& bytes) {
+  BoundsCheck check;
+  if (!Json::sax_parse(bytes, &check)) bad(path, check.problem.empty() ? "not valid JSON" : check.problem);
+  try {
+    return Json::parse(bytes);
+  } catch (const Json::exception& e) {
+    bad(path, std::string("not valid JSON (") + e.what() + ")");
+  }
 }
 
 }  // namespace
 
 RunFile readRunFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    bad(path, e.what());
-  }
-  if (!root.IsMap()) bad(path, "not a JSON object");
+  const Json root = parseBounded(path, readBounded(path));
+  if (!root.is_object()) bad(path, "not a JSON object");
   RunFile f;
   RunRecord& r = f.record;
-  f.version = as<std::string>(path, root, "y6sim_version");
-  r.config_hash = as<std::string>(path, root, "config_hash");
-  r.scenario = as<std::string>(path, root, "scenario");
-  r.controller = as<std::string>(path, root, "controller");
-  r.seed = as<std::uint64_t>(path, root, "seed");
-  const YAML::Node info = root["controller_info"];
-  if (info && info.IsMap() && info["external"]) {  // an external controller: what merge's manifest lists
-    r.controller_external = as<std::string>(path, info, "external");
-    const auto level = parseControlLevel(as<std::string>(path, info, "level"));
-    const auto rate = parseControlRate(as<std::string>(path, info, "rate"));
+  f.version = text(path, root, "y6sim_version");
+  r.config_hash = text(path, root, "config_hash");
+  r.scenario = text(path, root, "scenario");
+  r.controller = text(path, root, "controller");
+  r.seed = count(path, root, "seed");
+  const Json* info = find(root, "controller_info");
+  if (info && info->is_object() && find(*info, "external")) {  // an external controller: what merge's manifest lists
+    r.controller_external = text(path, *info, "external");
+    const auto level = parseControlLevel(text(path, *info, "level"));
+    const auto rate = parseControlRate(text(path, *info, "rate"));
     if (!level || !rate) bad(path, "'controller_info' has an unknown level or rate");
     r.controller_level = *level;
     r.controller_rate = *rate;
   }
-  if (root["batch"]) {
-    const YAML::Node b = root["batch"];
+  if (find(root, "batch")) {
+    const Json& b = object(path, root, "batch");
     f.has_batch = true;
-    f.batch.command = as<std::string>(path, b, "command");
-    r.run_index = as<std::size_t>(path, b, "run_index");
-    f.batch.runs = as<std::size_t>(path, b, "runs");
-    f.batch.hash = as<std::string>(path, b, "hash");
+    f.batch.command = text(path, b, "command");
+    f.batch.runs = count(path, b, "runs", std::numeric_limits<std::size_t>::max());
+    r.run_index = count(path, b, "run_index", std::numeric_limits<std::size_t>::max());
+    f.batch.hash = text(path, b, "hash");
     f.batch.scenarios = strings(path, b, "scenarios");
     f.batch.controllers = strings(path, b, "controllers");
     f.batch.sweep_keys = strings(path, b, "sweep_keys");
-    f.batch.sweep_scenario = as<std::string>(path, b, "sweep_scenario");
+    const std::set<std::string> distinct(f.batch.sweep_keys.begin(), f.batch.sweep_keys.end());
+    if (distinct.size() != f.batch.sweep_keys.size()) bad(path, "'sweep_keys' names a key twice");
+    f.batch.sweep_scenario = text(path, b, "sweep_scenario");
     f.batch.version = f.version;
   }
-  if (root["sweep_point"]) {
-    r.sweep_value = as<std::string>(path, root, "sweep_point");
-    const YAML::Node values = need(path, root, "sweep_values");
-    if (!values.IsMap()) bad(path, "'sweep_values' is not an object");
+  if (find(root, "sweep_point")) {
+    r.sweep_value = text(path, root, "sweep_point");
+    const Json& values = object(path, root, "sweep_values");
+    if (values.size() > kRunFileMaxEntries) bad(path, "'sweep_values' has too many entries");
     if (f.has_batch) {
-      for (const auto& k : f.batch.sweep_keys) r.point_values.push_back(as<std::string>(path, values, k));
+      for (const auto& k : f.batch.sweep_keys) r.point_values.push_back(text(path, values, k));
     } else {
-      for (const auto& kv : values) r.point_values.push_back(kv.second.Scalar());
+      for (const auto& kv : values.items()) {
+        if (!kv.value().is_string()) bad(path, "'" + shown(kv.key()) + "' has the wrong type (a string is expected)");
+        r.point_values.push_back(kv.value().get<std::string>());
+      }
     }
   }
-  r.status = statusOf(path, as<std::string>(path, root, "status"));
-  r.message = as<std::string>(path, root, "message");
+  r.status = statusOf(path, text(path, root, "status"));
+  r.message = text(path, root, "message");
   r.end_time_s = number(path, root, "end_time_s");
-  const YAML::Node integ = need(path, root, "integrator");
-  r.integrator_stats.steps = as<decltype(r.integrator_stats.steps)>(path, integ, "steps");
-  r.integrator_stats.rhs_evals = as<decltype(r.integrator_stats.rhs_evals)>(path, integ, "rhs_evals");
-  r.integrator_stats.resets = as<decltype(r.integrator_stats.resets)>(path, integ, "resets");
+  const Json& integ = object(path, root, "integrator");
+  constexpr auto kLong = static_cast<std::uint64_t>(std::numeric_limits<long>::max());
+  r.integrator_stats.steps = static_cast<long>(count(path, integ, "steps", kLong));
+  r.integrator_stats.rhs_evals = static_cast<long>(count(path, integ, "rhs_evals", kLong));
+  r.integrator_stats.resets = static_cast<long>(count(path, integ, "resets", kLong));
   r.metrics_start_s = number(path, root, "metrics_start_s");
-  if (root["parameters"]) {
-    const YAML::Node params = root["parameters"];
-    if (!params.IsMap()) bad(path, "'parameters' is not an object");
-    for (const auto& kv : params) {  // yaml-cpp keeps the file's key order
-      const std::string key = kv.first.Scalar();
-      r.parameters.push_back({key, number(path, params, key)});
+  if (find(root, "parameters")) {
+    const Json& params = object(path, root, "parameters");
+    if (params.size() > kRunFileMaxEntries) {
+      bad(path, "'parameters' has " + std::to_string(params.size()) + " entries, at most " +
+                    std::to_string(kRunFileMaxEntries));
     }
-    if (root["controllers_know"]) r.controllers_know = as<std::string>(path, root, "controllers_know");
+    for (const auto& kv : params.items()) r.parameters.push_back({kv.key(), numberOf(path, kv.value(), kv.key())});
+    if (find(root, "controllers_know")) r.controllers_know = text(path, root, "controllers_know");
   }
-  if (root["faults"]) {
-    const YAML::Node faults = root["faults"];
-    if (!faults.IsSequence()) bad(path, "'faults' is not a list");
-    for (const auto& f : faults) {
-      if (!f.IsMap()) bad(path, "an entry of 'faults' is not an object");
+  if (find(root, "faults")) {
+    for (const Json& fault : list(path, root, "faults", kRunFileMaxEntries)) {
+      if (!fault.is_object()) bad(path, "an entry of 'faults' is not an object");
       FaultSpec spec;
       FaultOutcome out;
-      spec.name = out.name = as<std::string>(path, f, "name");
-      spec.target = as<std::string>(path, f, "target");
-      spec.mode = as<std::string>(path, f, "mode");
-      spec.description = as<std::string>(path, f, "description");
-      spec.start_s = number(path, f, "t_s");
-      spec.end_s = number(path, f, "end_s");
+      spec.name = out.name = text(path, fault, "name");
+      spec.target = text(path, fault, "target");
+      spec.mode = text(path, fault, "mode");
+      spec.description = text(path, fault, "description");
+      spec.start_s = number(path, fault, "t_s");
+      spec.end_s = number(path, fault, "end_s");
       if (std::isnan(spec.end_s)) spec.end_s = std::numeric_limits<double>::infinity();  // null: to the end
-      spec.recovery_band_m = number(path, f, "recovery_band_m");
-      spec.recovery_hold_s = number(path, f, "recovery_hold_s");
-      out.survived = as<bool>(path, f, "survived");
-      out.recovery_s = number(path, f, "recovery_s");
+      spec.recovery_band_m = number(path, fault, "recovery_band_m");
+      spec.recovery_hold_s = number(path, fault, "recovery_hold_s");
+      out.survived = flag(path, fault, "survived");
+      out.recovery_s = number(path, fault, "recovery_s");
       r.fault_specs.push_back(spec);
       r.faults.push_back(out);
     }
   }
-  for (const auto& seg : need(path, root, "trajectory_segments")) {
+  for (const Json& seg : list(path, root, "trajectory_segments", kRunFileMaxEntries)) {
+    if (!seg.is_object()) bad(path, "an entry of 'trajectory_segments' is not an object");
     TrajectorySegment t;
-    t.name = as<std::string>(path, seg, "name");
+    t.name = text(path, seg, "name");
     t.t_start_s = number(path, seg, "t_start_s");
     t.t_end_s = number(path, seg, "t_end_s");
     r.segments.push_back(t);
   }
-  const YAML::Node segments = need(path, root, "segments");
-  if (!segments.IsSequence()) bad(path, "'segments' is not a list");
-  for (const auto& seg : segments) {
+  for (const Json& seg : list(path, root, "segments", kRunFileMaxEntries)) {
+    if (!seg.is_object()) bad(path, "an entry of 'segments' is not an object");
     SegmentMetrics s;
-    s.segment = as<std::string>(path, seg, "segment");
-    // The metrics added by issue 10 (after the first 11: mae_x/y/z, max_tangential_accel, est_*)
-    // read as NaN from a file written before them.
-    const auto& defs = reportedMetricDefinitions();
-    for (std::size_t i = 0; i < defs.size(); ++i) {
-      const std::string& name = defs[i].name;
-      const bool optional = i >= kMetricsBeforeIssue10;
-      setMetricValue(s.m, name, optional && !seg[name] ? std::nan("") : number(path, seg, name));
+    s.segment = text(path, seg, "segment");
+    // Each metric by its name; one the file lacks (written before the metric existed) reads as
+    // NaN, as null does.
+    for (const auto& d : reportedMetricDefinitions()) {
+      const Json* v = find(seg, d.name);
+      setMetricValue(s.m, d.name, v ? numberOf(path, *v, d.name) : std::nan(""));
     }
     r.metrics.push_back(s);
   }

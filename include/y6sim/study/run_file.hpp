@@ -9,6 +9,7 @@
 // gives the RunRecord the batch's CSV and tables were built from, bit for bit.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -37,7 +38,16 @@ std::string configHash(const std::string& canonical_scenario, const std::string&
 std::string batchHash(const std::string& command, const std::vector<std::string>& sweep_keys,
                       const std::vector<std::string>& config_hashes);
 
-/// A run JSON read back (metricsJson's format). std::runtime_error naming the file and the
+/// What readRunFile accepts at most: the file's size (checked before reading), the nesting
+/// of its objects and lists, its values in all and the entries of one list or object (segments,
+/// parameters, faults, sweep values, a batch's scenarios and controllers).
+constexpr std::uintmax_t kRunFileMaxBytes = std::uintmax_t{64} << 20;
+constexpr int kRunFileMaxDepth = 16;
+constexpr std::size_t kRunFileMaxValues = 8'000'000;
+constexpr std::size_t kRunFileMaxEntries = 100'000;
+
+/// A run JSON read back (metricsJson's format) with nlohmann's JSON parser within the bounds
+/// above; a metric the file lacks (written before it existed) reads as NaN. std::runtime_error naming the file and the
 /// problem when it cannot be read, is incomplete or is not a run JSON of this format.
 struct RunFile {
   RunRecord record;
