@@ -90,7 +90,9 @@ list(APPEND Y6SIM_CORE_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_table
 file(GLOB Y6SIM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 
 # The source revision at configure time (`git describe`; "unknown" outside a git checkout):
-# informational, recorded in the manifests' `invocation` (re-run cmake to refresh it).
+# informational, recorded in the manifests' `invocation` (re-run cmake to refresh it). What
+# decides whether runs belong together is the build id, a content hash of the sources computed at
+# every build (cmake/build_id.cmake, y6sim::buildId()).
 execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                 OUTPUT_VARIABLE Y6SIM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
 if(NOT git_result EQUAL 0 OR Y6SIM_GIT_DESCRIBE STREQUAL "")
@@ -104,13 +106,30 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/include/y6sim/model/
 #define Y6SIM_VERSION_MAJOR ${PROJECT_VERSION_MAJOR}
 #define Y6SIM_VERSION_MINOR ${PROJECT_VERSION_MINOR}
 #define Y6SIM_VERSION_PATCH ${PROJECT_VERSION_PATCH}
-#define Y6SIM_BUILD \"${Y6SIM_GIT_DESCRIBE}\"
+#define Y6SIM_REVISION \"${Y6SIM_GIT_DESCRIBE}\"
+#ifdef __cplusplus
+namespace y6sim {
+/// The build: 16 hex digits of a SHA-256 of the sources compiled in (src/, include/, the CMake
+/// files, the paper tables), computed at build time -- the same sources, the same id, with or
+/// without git. Run files carry it as `y6sim_build`.
+const char* buildId();
+}  // namespace y6sim
+#endif
 ")
+# The build id, regenerated at every build (rewritten only when it changes).
+set(Y6SIM_BUILD_ID_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.cpp)
+add_custom_target(y6sim_build_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUTPUT=${Y6SIM_BUILD_ID_SOURCE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${Y6SIM_BUILD_ID_SOURCE}
+  COMMENT "Build id (content hash of the sources)" VERBATIM)
+list(APPEND Y6SIM_CORE_SOURCES ${Y6SIM_BUILD_ID_SOURCE})
 
 # The library (installed as liby6sim.a with the package y6sim::core; docs/architecture.md,
 # "Installing"). yaml-cpp and nlohmann_json are private: no installed header includes them.
 add_library(y6sim_core STATIC ${Y6SIM_CORE_SOURCES})
 add_library(y6sim::core ALIAS y6sim_core)
+add_dependencies(y6sim_core y6sim_build_id)
 # Not position-independent: nothing links it into a shared object, and PIC cost the closed loop
 # 7-9 % with RK4 (1-2 % with CVODE) in BM_ClosedLoopZigzag (docs/models.md).
 set_target_properties(y6sim_core PROPERTIES OUTPUT_NAME y6sim EXPORT_NAME core)
@@ -160,6 +179,7 @@ if(Y6SIM_BUILD_TESTS)
   target_compile_definitions(y6sim_tests PRIVATE
     Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     Y6SIM_BINARY="$<TARGET_FILE:y6sim>"
+    Y6SIM_CMAKE="${CMAKE_COMMAND}"
     Y6SIM_TEST_FAULT_PLUGIN="$<TARGET_FILE:y6sim_test_fault_plugin>"
     Y6SIM_TEST_REFERENCE_PLUGIN="$<TARGET_FILE:y6sim_test_reference_plugin>"
     Y6SIM_TEST_OLD_ABI1_PLUGIN="$<TARGET_FILE:y6sim_test_old_abi1_plugin>"

@@ -305,7 +305,7 @@ TEST(ExternalPlugin, FliesTheCircleAsTheBuiltInPd) {
   Scenario sc = loadScenario(kCircle, {}, {writeFragment("plugin.yaml", faultPlugin("plugin_pd", "none", 0))});
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
   const ControllerSpec& spec = registered::my_pd();
-  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt});
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt, {}});
   expectSameFlight(runAndMeasure(sc, "plugin_pd", 1), runAndMeasure(sc, "my_pd", 1), 1e-9);
 }
 
@@ -315,7 +315,7 @@ TEST(ExternalPlugin, FliesAQuadXAsTheBuiltInPd) {
                              {writeFragment("plugin_quad.yaml", faultPlugin("plugin_pd", "none", 0))});
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
   const ControllerSpec& spec = registered::my_pd();
-  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt});
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt, {}});
   const RunRecord builtin = runAndMeasure(sc, "my_pd", 1);
   ASSERT_EQ(builtin.status, RunStatus::kCompleted) << builtin.message;
   expectSameFlight(runAndMeasure(sc, "plugin_pd", 1), builtin, 1e-9);
@@ -325,7 +325,7 @@ TEST(InTree, ExampleControllerFliesTheCircle) {
   Scenario sc = loadScenario(kCircle);
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
   const ControllerSpec& spec = registered::my_pd();
-  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt});
+  sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt, {}});
   const RunRecord r = runAndMeasure(sc, "my_pd", 1);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
   // A PD without integral lags the 1 m/s circle in the paper's wind, but stays within 1.5 m.

@@ -63,7 +63,7 @@ RunResult flyRecorder(const SetpointOptions& setpoint, std::optional<ControllerM
   s.duration_s = 3.0;
   s.controller = {"recorder", ControlLevel::kAcceleration, ControlRate::kPosition,
                   [rec](const ControllerContext&) { return std::make_unique<Recorder>(rec); }, {}, setpoint,
-                  std::move(model)};
+                  std::move(model), {}};
   return runSimulation(s);
 }
 

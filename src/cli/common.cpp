@@ -24,7 +24,8 @@ std::string invocationJson(const std::string& shard) {
   std::error_code ec;
   j["cwd"] = std::filesystem::current_path(ec).string();
   j["version"] = Y6SIM_VERSION;
-  j["build"] = Y6SIM_BUILD;
+  j["build"] = buildId();
+  j["revision"] = Y6SIM_REVISION;
   j["shard"] = shard.empty() ? nlohmann::json() : nlohmann::json(shard);
   return j.dump();
 }

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <thread>
@@ -210,6 +211,9 @@ BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vect
   const Shard& shard = plan.shard;
   if (o.resume) refuseOtherBatch(o.out, id);
   std::size_t other_version = 0;
+  // Run files of another build (or whose external controller's files changed since): flown again.
+  std::map<std::string, std::size_t> other_builds;  // the other build -> its run files
+  std::size_t other_external = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     const BatchJob& j = all[i];
     if (!shard.holds(i)) continue;
@@ -221,8 +225,13 @@ BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vect
         try {
           RunFile f = readRunFile(path);
           other_version += f.version != Y6SIM_VERSION;
-          if (f.record.config_hash == hashes[i] && f.version == Y6SIM_VERSION && f.has_batch &&
-              f.batch.hash == id.hash && f.record.run_index == i) {
+          const bool this_build = f.build == buildId();
+          if (f.version == Y6SIM_VERSION && !this_build) ++other_builds[f.build.empty() ? "(none recorded)" : f.build];
+          const ControllerDefinition* d = j.scenario->controller_set.find(j.controller);
+          const bool same_external = !d || d->external.empty() || d->external_hash == f.record.controller_external_hash;
+          if (f.version == Y6SIM_VERSION && this_build && !same_external) ++other_external;
+          if (f.record.config_hash == hashes[i] && f.version == Y6SIM_VERSION && this_build && same_external &&
+              f.has_batch && f.batch.hash == id.hash && f.record.run_index == i) {
             f.record.controller_ms_per_update = std::nan("");  // not measured in this process
             plan.resumed.push_back(std::move(f.record));
             continue;
@@ -237,6 +246,14 @@ BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vect
   if (other_version > 0) {
     std::cerr << "resume: " << other_version << " run files were written by another y6sim version than "
               << Y6SIM_VERSION << ": flown again\n";
+  }
+  for (const auto& [build, n] : other_builds) {
+    std::cerr << "resume: re-flying " << n << " run" << (n == 1 ? "" : "s") << " written by build " << build
+              << " (this build " << buildId() << ")\n";
+  }
+  if (other_external > 0) {
+    std::cerr << "resume: re-flying " << other_external << " run" << (other_external == 1 ? "" : "s")
+              << " whose external controller's files changed since (controller_info's external_hash)\n";
   }
   return plan;
 }

@@ -120,10 +120,27 @@ int runMerge(const MergeOptions& o) {
     }
   }
   const Entry& first = entries.front();
+  std::map<std::string, const Entry*> external;  // an external controller -> the first file of it
   for (const auto& e : entries) {
     if (e.file.version != first.file.version) {
       throw std::invalid_argument("merge: refusing a mix of y6sim versions: " + first.path + " was written by y6sim " +
                                   first.file.version + ", " + e.path + " by y6sim " + e.file.version);
+    }
+    if (e.file.build != first.file.build) {
+      const auto shown = [](const std::string& b) { return b.empty() ? std::string("(none recorded)") : b; };
+      throw std::invalid_argument("merge: refusing a mix of builds: " + first.path + " was written by build " +
+                                  shown(first.file.build) + ", " + e.path + " by build " + shown(e.file.build) +
+                                  " (fly the other shards again with this build, or all with one)");
+    }
+    if (!e.file.record.controller_external.empty()) {
+      const Entry*& seen = external[e.file.record.controller];
+      if (!seen) seen = &e;
+      if (seen->file.record.controller_external_hash != e.file.record.controller_external_hash) {
+        throw std::invalid_argument("merge: refusing a mix of external controller files: " + seen->path + " flew " +
+                                    e.file.record.controller + " with files of hash " +
+                                    seen->file.record.controller_external_hash + ", " + e.path + " with " +
+                                    e.file.record.controller_external_hash + " (controller_info's external_hash)");
+      }
     }
     if (e.file.batch.hash != first.file.batch.hash) {
       throw std::invalid_argument("merge: refusing a mix of batches: " + first.path + " belongs to batch " +

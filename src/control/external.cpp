@@ -8,11 +8,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "y6sim/config/canonical.hpp"
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/controller_plugin.h"
 #include "y6sim/model/number_format.hpp"
@@ -302,6 +304,7 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
     if (!fs::is_regular_file(spec.plugin_path, ec)) {
       m.fail("plugin", "library not found", "'" + spec.plugin_path + "'");
     }
+    spec.files_hash = filesHash({spec.plugin_path});
   } else {
     const YAML::Node argv = m.node("process");
     if (!argv.IsSequence() || argv.size() == 0) {
@@ -313,10 +316,12 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
     }
     spec.working_dir = fs::path(file).parent_path().string();
     if (spec.working_dir.empty()) spec.working_dir = ".";
+    std::vector<std::string> files;  // hashed: the program, then each argument naming a file
     if (spec.argv[0].find('/') != std::string::npos) {
       std::error_code ec;
       const std::string exe = relativeTo(file, spec.argv[0]);
       if (!fs::is_regular_file(exe, ec)) m.fail("process", "program not found", "'" + exe + "'");
+      files.push_back(exe);
     } else {
       // Looked up in PATH as posix_spawnp will: found now, or every run would fail.
       const char* path_env = std::getenv("PATH");
@@ -327,9 +332,16 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
         const fs::path candidate = fs::path(dir.empty() ? "." : dir) / spec.argv[0];
         std::error_code ec;
         found = fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0;
+        if (found) files.push_back(candidate.string());
       }
       if (!found) m.fail("process", "program not found in PATH", "'" + spec.argv[0] + "'");
     }
+    for (std::size_t i = 1; i < spec.argv.size(); ++i) {
+      const fs::path arg = fs::path(spec.working_dir) / spec.argv[i];  // an absolute argument stays itself
+      std::error_code ec;
+      if (fs::is_regular_file(arg, ec)) files.push_back(arg.string());
+    }
+    spec.files_hash = filesHash(files);
     spec.timeout_s = m.inRange("timeout_s", 1e-3, 3600.0, spec.timeout_s);
     spec.init_timeout_s = m.inRange("init_timeout_s", 1e-3, 3600.0, spec.init_timeout_s);
     spec.json_framing = m.choice("framing", {"binary", "json"}, "binary") == "json";
@@ -339,6 +351,19 @@ ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
 }
 
 }  // namespace
+
+std::string filesHash(const std::vector<std::string>& files) {
+  // Each file's bytes after its place and size, so that the same bytes split otherwise differ.
+  std::string text;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::ifstream in(files[i], std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string b = in ? bytes.str() : std::string();
+    text += std::to_string(i) + ":" + std::to_string(b.size()) + ":" + b;
+  }
+  return fnv1aHex(text);
+}
 
 std::string internalNamesProblem(const std::vector<std::string>& names) {
   if (names.size() > kMaxExternalInternals) {
@@ -377,6 +402,7 @@ std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root) {
     d.name = spec.name;
     d.level = spec.level;
     d.rate = spec.rate;
+    d.external_hash = spec.files_hash;
     if (!spec.plugin_path.empty()) {
       try {
         d.make = makePluginFactory(spec);

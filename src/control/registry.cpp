@@ -116,7 +116,7 @@ ControllerSet loadControllerSet(ConfigMap& root, const VehicleParams* nominal) {
   for (std::size_t i = 0; i < table.size(); ++i) {
     const ControllerSpec& spec = table[i];
     if (auto make = spec.load(root)) {
-      set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make), {}, shared[i].setpoint, shared[i].model});
+      set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make), {}, shared[i].setpoint, shared[i].model, {}});
     }
   }
   for (auto& d : loadExternalControllers(root)) set.definitions.push_back(std::move(d));

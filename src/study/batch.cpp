@@ -27,6 +27,7 @@ void describeController(RunRecord& r, const ControllerDefinition& d) {
   r.controller_level = d.level;
   r.controller_rate = d.rate;
   r.controller_external = d.external;
+  r.controller_external_hash = d.external_hash;
 }
 
 RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
@@ -88,7 +89,8 @@ std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
     return out + "]";
   };
   std::ostringstream o;
-  o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"config_hash\": " << jsonString(r.config_hash)
+  o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"y6sim_build\": " << jsonString(buildId())
+    << ",\n  \"config_hash\": " << jsonString(r.config_hash)
     << ",\n  \"scenario\": " << jsonString(r.scenario) << ",\n  \"controller\": " << jsonString(r.controller)
     << ",\n  \"controller_info\": " << controllerInfoJson(r) << ",\n  \"seed\": " << r.seed << ",\n";
   if (!r.sweep_value.empty()) {

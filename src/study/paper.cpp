@@ -160,7 +160,8 @@ std::string controllerInfoJson(const RunRecord& r) {
   if (r.controller_external.empty()) return "null";
   return std::string("{\"name\": ") + jsonString(r.controller) + ", \"display_name\": " + jsonString(r.controller) +
          ", \"level\": " + jsonString(toString(r.controller_level)) + ", \"rate\": " +
-         jsonString(toString(r.controller_rate)) + ", \"external\": " + jsonString(r.controller_external) + "}";
+         jsonString(toString(r.controller_rate)) + ", \"external\": " + jsonString(r.controller_external) +
+         (r.controller_external_hash.empty() ? "" : ", \"external_hash\": " + jsonString(r.controller_external_hash)) + "}";
 }
 
 void addExternal(ManifestBatch& batch, const RunRecord& r) {
@@ -171,6 +172,7 @@ void addExternal(ManifestBatch& batch, const RunRecord& r) {
   d.level = r.controller_level;
   d.rate = r.controller_rate;
   d.external = r.controller_external;
+  d.external_hash = r.controller_external_hash;
   addExternal(batch, d);
 }
 

@@ -209,6 +209,7 @@ RunFile readRunFile(const std::string& path) {
   RunFile f;
   RunRecord& r = f.record;
   f.version = text(path, root, "y6sim_version");
+  if (find(root, "y6sim_build")) f.build = text(path, root, "y6sim_build");
   r.config_hash = text(path, root, "config_hash");
   r.scenario = text(path, root, "scenario");
   r.controller = text(path, root, "controller");
@@ -221,6 +222,7 @@ RunFile readRunFile(const std::string& path) {
     if (!level || !rate) bad(path, "'controller_info' has an unknown level or rate");
     r.controller_level = *level;
     r.controller_rate = *rate;
+    if (find(*info, "external_hash")) r.controller_external_hash = text(path, *info, "external_hash");
   }
   if (find(root, "batch")) {
     const Json& b = object(path, root, "batch");

@@ -49,6 +49,11 @@ struct ExternalControllerSpec {
   double timeout_s = 10.0;             ///< longest wait for one tick reply (s)
   double init_timeout_s = 30.0;        ///< longest wait for the init reply (s): start-up and imports
   bool json_framing = false;           ///< JSON lines instead of length-prefixed binary frames
+  /// What runs it, hashed when the block was read (16 hex digits of FNV-1a 64 over the bytes):
+  /// the plugin file; for a process its program (as resolved, PATH included) and each argument
+  /// naming a file (relative to working_dir), e.g. the script an interpreter runs. Run files
+  /// carry it as controller_info's `external_hash`.
+  std::string files_hash;
 };
 
 /// Most internal signals an external controller may log: each is a column of every time-series
@@ -59,6 +64,10 @@ constexpr std::size_t kMaxExternalInternals = 64;
 /// names), or "": at most kMaxExternalInternals, each 1 to 64 characters of letters, digits,
 /// '_', '.' and '-', none twice.
 std::string internalNamesProblem(const std::vector<std::string>& names);
+
+/// 16 hex digits of FNV-1a 64 over the files' bytes, in order (an unreadable file counts as
+/// empty): ExternalControllerSpec::files_hash.
+std::string filesHash(const std::vector<std::string>& files);
 
 /// A factory flying a plugin: loads the library now (ConfigError-free: std::runtime_error with
 /// the dlopen message, or a version mismatch), one instance per run.

@@ -38,6 +38,9 @@ struct ControllerDefinition {
   std::string external;
   SetpointOptions setpoint;              ///< the feed-forward it sees (controller_model.hpp)
   std::optional<ControllerModel> model;  ///< the vehicle it assumes; absent: the nominal vehicle
+  /// External controllers only: filesHash (control/external.hpp) of the plugin file, or
+  /// of the program and the arguments naming files (a script), when it was loaded.
+  std::string external_hash;
 };
 
 /// One built-in controller.

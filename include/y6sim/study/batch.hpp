@@ -27,6 +27,7 @@ struct RunRecord {
   ControlLevel controller_level = ControlLevel::kAcceleration;  ///< where its output enters the cascade
   ControlRate controller_rate = ControlRate::kPosition;         ///< when it runs
   std::string controller_external;  ///< what runs an external controller ("process: ..."), "" when built in
+  std::string controller_external_hash;  ///< externalFilesHash of what runs it ("" when built in)
   std::uint64_t seed = 0;
   std::string sweep_value;  ///< id of the sweep's point, e.g. "p0007" ("" outside sweeps)
   std::vector<std::string> point_values;  ///< the point's value of each swept key (design.hpp)

@@ -54,6 +54,7 @@ struct RunFile {
   bool has_batch = false;
   BatchIdentity batch;
   std::string version;
+  std::string build;  ///< `y6sim_build`, the buildId() that wrote it ("" in files written before builds were recorded)
 };
 RunFile readRunFile(const std::string& path);
 

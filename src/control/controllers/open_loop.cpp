@@ -45,7 +45,7 @@ ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedu
                                 }
                                 return std::make_unique<OpenLoop>(schedule);
                               },
-                              {}, SetpointOptions{}, std::nullopt};
+                              {}, SetpointOptions{}, std::nullopt, {}};
 }
 
 namespace registered {
