@@ -218,11 +218,15 @@ TEST(RunFileReader, RefusesWhatIsNotJsonOrNotOfThisFormatNamingTheFile) {
     EXPECT_THAT(why, HasSubstr(p.string() + ": not a complete y6sim run file: ")) << c.name;
     EXPECT_THAT(why, HasSubstr(c.expect)) << c.name;
   }
-  // Counts: more segments than a run file holds (timed: the bounds must not make reading slow).
+  // Counts, refused in the first pass: more segments than a run file holds, more parameters.
   std::string many = "[";
   for (std::size_t i = 0; i <= kRunFileMaxEntries; ++i) many += i ? ",{}" : "{}";
-  const fs::path p = write(dir, "many.json", replaced(text, "\"segments\": [", "\"segments\": " + many + "], \"x\": ["));
-  EXPECT_THAT(refusal(p), HasSubstr("'segments' has 100001 entries, at most 100000"));
+  fs::path p = write(dir, "many.json", replaced(text, "\"segments\": [", "\"segments\": " + many + "], \"x\": ["));
+  EXPECT_THAT(refusal(p), HasSubstr("not a complete y6sim run file: a list of more than 100000 entries"));
+  std::string keys = "{";
+  for (std::size_t i = 0; i <= kRunFileMaxKeys; ++i) keys += (i ? ", \"k" : "\"k") + std::to_string(i) + "\": 1";
+  p = write(dir, "keys.json", replaced(text, "\"parameters\": {", "\"parameters\": " + keys + "}, \"x\": {"));
+  EXPECT_THAT(refusal(p), HasSubstr("not a complete y6sim run file: an object of more than 10000 keys"));
   fs::remove_all(dir);
 }
 

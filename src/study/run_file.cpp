@@ -146,12 +146,19 @@ struct BoundsCheck {
   std::size_t depth = 0, values = 0;
   std::vector<std::set<std::string>> keys;  // of each open object
   std::vector<bool> in_object;  // of each open object or list: which it is
+  std::vector<std::size_t> entries;  // of each open list: its entries so far
   std::string problem;
 
   bool value() {
-    if (++values <= kRunFileMaxValues) return true;
-    problem = "more than " + std::to_string(kRunFileMaxValues) + " values";
-    return false;
+    if (++values > kRunFileMaxValues) {
+      problem = "more than " + std::to_string(kRunFileMaxValues) + " values";
+      return false;
+    }
+    if (!in_object.empty() && !in_object.back() && ++entries.back() > kRunFileMaxEntries) {
+      problem = "a list of more than " + std::to_string(kRunFileMaxEntries) + " entries";
+      return false;
+    }
+    return true;
   }
   bool open(bool object) {
     if (!value()) return false;
@@ -160,12 +167,20 @@ struct BoundsCheck {
       return false;
     }
     in_object.push_back(object);
-    if (object) keys.emplace_back();
+    if (object) {
+      keys.emplace_back();
+    } else {
+      entries.push_back(0);
+    }
     return true;
   }
   bool close() {
     --depth;
-    if (in_object.back()) keys.pop_back();
+    if (in_object.back()) {
+      keys.pop_back();
+    } else {
+      entries.pop_back();
+    }
     in_object.pop_back();
     return true;
   }
@@ -181,9 +196,15 @@ struct BoundsCheck {
   bool start_array(std::size_t) { return open(false); }
   bool end_array() { return close(); }
   bool key(std::string& k) {
-    if (keys.back().insert(k).second) return true;
-    problem = "the key '" + shown(k) + "' twice in one object";
-    return false;
+    if (!keys.back().insert(k).second) {
+      problem = "the key '" + shown(k) + "' twice in one object";
+      return false;
+    }
+    if (keys.back().size() > kRunFileMaxKeys) {  // the tree's objects keep their order: a linear search per key
+      problem = "an object of more than " + std::to_string(kRunFileMaxKeys) + " keys";
+      return false;
+    }
+    return true;
   }
   bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
     problem = std::string("not valid JSON (") + e.what() + ")";
@@ -234,6 +255,7 @@ RunFile readRunFile(const std::string& path) {
     f.batch.scenarios = strings(path, b, "scenarios");
     f.batch.controllers = strings(path, b, "controllers");
     f.batch.sweep_keys = strings(path, b, "sweep_keys");
+    if (f.batch.sweep_keys.size() > kRunFileMaxKeys) bad(path, "'sweep_keys' names more keys than an object holds");
     const std::set<std::string> distinct(f.batch.sweep_keys.begin(), f.batch.sweep_keys.end());
     if (distinct.size() != f.batch.sweep_keys.size()) bad(path, "'sweep_keys' names a key twice");
     f.batch.sweep_scenario = text(path, b, "sweep_scenario");
@@ -242,9 +264,8 @@ RunFile readRunFile(const std::string& path) {
   if (find(root, "sweep_point")) {
     r.sweep_value = text(path, root, "sweep_point");
     const Json& values = object(path, root, "sweep_values");
-    if (values.size() > kRunFileMaxEntries) bad(path, "'sweep_values' has too many entries");
     if (f.has_batch) {
-      for (const auto& k : f.batch.sweep_keys) r.point_values.push_back(text(path, values, k));
+      for (const auto& k : f.batch.sweep_keys) r.point_values.push_back(text(path, values, k));  // <= kRunFileMaxKeys
     } else {
       for (const auto& kv : values.items()) {
         if (!kv.value().is_string()) bad(path, "'" + shown(kv.key()) + "' has the wrong type (a string is expected)");
@@ -263,10 +284,6 @@ RunFile readRunFile(const std::string& path) {
   r.metrics_start_s = number(path, root, "metrics_start_s");
   if (find(root, "parameters")) {
     const Json& params = object(path, root, "parameters");
-    if (params.size() > kRunFileMaxEntries) {
-      bad(path, "'parameters' has " + std::to_string(params.size()) + " entries, at most " +
-                    std::to_string(kRunFileMaxEntries));
-    }
     for (const auto& kv : params.items()) r.parameters.push_back({kv.key(), numberOf(path, kv.value(), kv.key())});
     if (find(root, "controllers_know")) r.controllers_know = text(path, root, "controllers_know");
   }

@@ -39,12 +39,14 @@ std::string batchHash(const std::string& command, const std::vector<std::string>
                       const std::vector<std::string>& config_hashes);
 
 /// What readRunFile accepts at most: the file's size (checked before reading), the nesting
-/// of its objects and lists, its values in all and the entries of one list or object (segments,
-/// parameters, faults, sweep values, a batch's scenarios and controllers).
+/// of its objects and lists, its values in all, the entries of one list (segments, faults, a
+/// batch's scenarios, controllers and swept keys) and the keys of one object (parameters, sweep
+/// values, a segment's metrics).
 constexpr std::uintmax_t kRunFileMaxBytes = std::uintmax_t{64} << 20;
 constexpr int kRunFileMaxDepth = 16;
 constexpr std::size_t kRunFileMaxValues = 8'000'000;
 constexpr std::size_t kRunFileMaxEntries = 100'000;
+constexpr std::size_t kRunFileMaxKeys = 10'000;
 
 /// A run JSON read back (metricsJson's format) with nlohmann's JSON parser within the bounds
 /// above; a metric the file lacks (written before it existed) reads as NaN. std::runtime_error naming the file and the
