@@ -261,7 +261,8 @@ TEST(Faults, AGustFaultIsTheWindModelsGustAndImuAndGpsFaultsReachTheirSensors) {
   const RunRecord c = runAndMeasure(all, "se3", 1);
   EXPECT_EQ(c.status, RunStatus::kCompleted) << c.message;
   EXPECT_EQ(c.faults.size(), 5u);
-  EXPECT_GT(c.integrator_stats.resets, 1);  // the stuck rotor's start and end restart CVODE
+  // A stuck rotor only replaces a command (an ordinary change at a tick): CVODE is not restarted.
+  EXPECT_EQ(c.integrator_stats.resets, 1);
 }
 
 TEST(Faults, ADetectedY6RotorLossReSolvesTheAllocationAsWrittenOutByHand) {

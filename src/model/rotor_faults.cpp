@@ -15,16 +15,6 @@ const char* toString(RotorFaultMode mode) {
   return "?";
 }
 
-bool RotorCondition::operator==(const RotorCondition& o) const {
-  if (effectiveness.size() != o.effectiveness.size() || stopped != o.stopped) return false;
-  for (int i = 0; i < effectiveness.size(); ++i) {
-    if (effectiveness[i] != o.effectiveness[i]) return false;
-    const bool a = std::isnan(command[i]), b = std::isnan(o.command[i]);
-    if (a != b || (!a && command[i] != o.command[i])) return false;
-  }
-  return true;
-}
-
 RotorFaultSchedule::RotorFaultSchedule(std::vector<RotorFault> faults, int rotors)
     : faults_(std::move(faults)), held_rad_s_(faults_.size()), rotors_(rotors) {
   for (const RotorFault& f : faults_) {

@@ -411,10 +411,11 @@ void ClosedLoop::applyKnownFaults() {
 
 void ClosedLoop::applyRotorFaults() {
   const RotorCondition c = rotor_faults_.conditionAt(t_, x_.segment(sx::kRotor, vp_.rotorCount()));
-  if (c != condition_) {
-    condition_ = c;
-    truth_->setVehicle(faultedVehicle(vp_, condition_));
-  }
+  // Only a change of the truth vehicle (effectiveness, a stopped motor) restarts the integrator;
+  // a replaced command (stuck) is an ordinary command change at the tick.
+  const bool vehicle_changed = c.effectiveness != condition_.effectiveness || c.stopped != condition_.stopped;
+  condition_ = c;
+  if (vehicle_changed) truth_->setVehicle(faultedVehicle(vp_, condition_));
   for (int i = 0; i < cmd_.size(); ++i) {
     if (!std::isnan(condition_.command[i])) cmd_[i] = condition_.command[i];
   }

@@ -49,8 +49,6 @@ struct RotorCondition {
   RotorArray effectiveness;  ///< truth scale of each rotor's thrust and torque (1: healthy)
   RotorArray command;        ///< the command that replaces the controller's; NaN: the controller's
   std::vector<bool> stopped; ///< the rotor's motor is off (omega_min lifted)
-  bool operator==(const RotorCondition& o) const;
-  bool operator!=(const RotorCondition& o) const { return !(*this == o); }
 };
 
 /// The schedule of one run's rotor faults on a vehicle of `rotors` rotors.
