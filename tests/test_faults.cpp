@@ -525,3 +525,22 @@ TEST(FaultCheck, FlagsABatchWhoseSurvivalDroppedWhenDetectionIsDisabled) {
 
 }  // namespace
 }  // namespace y6sim
+
+namespace y6sim {
+namespace {
+
+TEST(OutputHardening, AnOutputPathThatIsADeviceOrAFolderIsRefusedNotReplaced) {
+  // `run --mcap /dev/full` once renamed a regular file over the device node (as root).
+  const fs::path dir = scratch("special");
+  const std::string cmd = std::string(Y6SIM_BINARY) + " run " + test::sourcePath("scenarios/faults/gps_outage_zigzag_line.yaml") +
+                          " --controller se3 --set duration_s=2 --out " + (dir / "out").string() + " --mcap ";
+  EXPECT_NE(std::system((cmd + "/dev/null > /dev/null 2>&1").c_str()), 0);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  fs::create_directories(dir / "a_folder");
+  EXPECT_NE(std::system((cmd + (dir / "a_folder").string() + " > /dev/null 2>&1").c_str()), 0);
+  EXPECT_TRUE(fs::is_directory(dir / "a_folder"));
+}
+
+}  // namespace
+}  // namespace y6sim
+

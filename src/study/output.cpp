@@ -33,6 +33,15 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     std::filesystem::create_directories(p.parent_path(), ec);
     if (ec) throw std::runtime_error("cannot create folder " + p.parent_path().string() + ": " + ec.message());
   }
+  {
+    // The rename below would replace whatever is there: a device (/dev/full), a FIFO or a
+    // folder in the way is refused, never overwritten.
+    std::error_code ec;
+    const auto st = std::filesystem::symlink_status(p, ec);
+    if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+      throw std::runtime_error("cannot write " + path + ": it exists and is not a regular file");
+    }
+  }
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + errnoText(errno));
