@@ -37,7 +37,7 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     // The rename below would replace whatever is there: a device (/dev/full), a FIFO or a
     // folder in the way is refused, never overwritten.
     std::error_code ec;
-    const auto st = std::filesystem::symlink_status(p, ec);
+    const auto st = std::filesystem::status(p, ec);
     if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
       throw std::runtime_error("cannot write " + path + ": it exists and is not a regular file");
     }
