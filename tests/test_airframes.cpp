@@ -439,7 +439,7 @@ TEST_P(PaperCircleOn, EveryBuiltInControllerCompletesItOverFiveSeeds) {
       const SegmentMetrics& whole = r.metrics.front();
       ASSERT_EQ(whole.segment, "whole");
       // Within a metre of the path on average (the Y6 flies it at 0.24-0.9 m, docs/models.md).
-      EXPECT_LT(whole.m.contour_m, 1.0) << GetParam() << " / " << c << " / seed " << seed;
+      EXPECT_LT(whole.m["contour"], 1.0) << GetParam() << " / " << c << " / seed " << seed;
     }
   }
 }

@@ -95,7 +95,7 @@ TEST(Check, FewerThanSixSeedsJudgeByTheToleranceAlone) {
   for (const auto& row : r.rows) EXPECT_TRUE(!row.gated || row.tolerance_only);
   EXPECT_THAT(checkMarkdown(r, CheckOptions{}, "b", "c"), HasSubstr("judged by the tolerance alone"));
   // One seed of the five within the tolerance: not every pair is worse, so same.
-  c[2] = run("x", 3, b[2].metrics.front().m.contour_m * 1.01);
+  c[2] = run("x", 3, b[2].metrics.front().m["contour"] * 1.01);
   EXPECT_FALSE(checkBatches(b, c, CheckOptions{}).worse());
 }
 

@@ -73,9 +73,9 @@ void expectSameFlight(const RunRecord& a, const RunRecord& b, double rel) {
   const Metrics& x = a.metrics.front().m;
   const Metrics& y = b.metrics.front().m;
   const std::pair<const char*, std::pair<double, double>> values[] = {
-      {"rmse_m", {x.rmse_m, y.rmse_m}},           {"contour_m", {x.contour_m, y.contour_m}},
-      {"max_deviation_m", {x.max_deviation_m, y.max_deviation_m}}, {"max_accel_m_s2", {x.max_accel_m_s2, y.max_accel_m_s2}},
-      {"max_tilt_deg", {x.max_tilt_deg, y.max_tilt_deg}}};
+      {"rmse_m", {x["rmse"], y["rmse"]}},           {"contour_m", {x["contour"], y["contour"]}},
+      {"max_deviation_m", {x["max_deviation"], y["max_deviation"]}}, {"max_accel_m_s2", {x["max_accel"], y["max_accel"]}},
+      {"max_tilt_deg", {x["max_tilt_deg"], y["max_tilt_deg"]}}};
   for (const auto& [name, v] : values) {
     EXPECT_NEAR(v.first, v.second, rel * std::abs(v.second) + 1e-12) << name << ": " << a.controller << " vs " << b.controller;
   }
@@ -94,7 +94,7 @@ TEST(ExternalProcess, PythonPdFliesTheCircleAsTheBuiltInPd) {
   // With its integral pid_pos flies another flight: the comparison can tell them apart.
   const Scenario with_integral = loadScenario(kCircle, {}, {kPythonPd});
   const RunRecord pid = runAndMeasure(with_integral, "pid_pos", 1);
-  EXPECT_GT(std::abs(pid.metrics.front().m.rmse_m - python.metrics.front().m.rmse_m), 1e-4);
+  EXPECT_GT(std::abs(pid.metrics.front().m["rmse"] - python.metrics.front().m["rmse"]), 1e-4);
 }
 
 // Protocol 2 carries any rotor table: the Python PD flies a quad X as pid_pos without its
@@ -329,7 +329,7 @@ TEST(InTree, ExampleControllerFliesTheCircle) {
   const RunRecord r = runAndMeasure(sc, "my_pd", 1);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
   // A PD without integral lags the 1 m/s circle in the paper's wind, but stays within 1.5 m.
-  EXPECT_LT(r.metrics.front().m.max_deviation_m, 1.5);
+  EXPECT_LT(r.metrics.front().m["max_deviation"], 1.5);
 }
 
 TEST(ExternalPlugin, ErrorCodeAndNanOutputAreRunStatuses) {

@@ -108,17 +108,17 @@ TEST(MetricsKnownAnswer, ConstantOffsetFromStraightLine) {
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].segment, "whole");
   const Metrics& m = out[0].m;
-  EXPECT_NEAR(m.euclidean_m, 0.5, 1e-12);
-  EXPECT_NEAR(m.rmse_m, 0.5, 1e-12);
-  EXPECT_NEAR(m.mae_m, 0.7, 1e-12);
-  EXPECT_NEAR(m.std_m, 0.0, 1e-12);
-  EXPECT_NEAR(m.contour_m, 0.5, 1e-12);
-  EXPECT_NEAR(m.max_deviation_m, 0.5, 1e-12);
-  EXPECT_NEAR(m.max_speed_m_s, 2.0, 1e-12);
-  EXPECT_NEAR(m.max_accel_m_s2, 0.0, 1e-9);
-  EXPECT_NEAR(m.max_tilt_deg, 3.0, 1e-12);
-  EXPECT_NEAR(m.duration_s, 10.0, 1e-12);
-  EXPECT_EQ(m.samples, 501u);  // t = 0, 0.02, ..., 10 s
+  EXPECT_NEAR(m["euclidean"], 0.5, 1e-12);
+  EXPECT_NEAR(m["rmse"], 0.5, 1e-12);
+  EXPECT_NEAR(m["mae"], 0.7, 1e-12);
+  EXPECT_NEAR(m["std"], 0.0, 1e-12);
+  EXPECT_NEAR(m["contour"], 0.5, 1e-12);
+  EXPECT_NEAR(m["max_deviation"], 0.5, 1e-12);
+  EXPECT_NEAR(m["max_speed"], 2.0, 1e-12);
+  EXPECT_NEAR(m["max_accel"], 0.0, 1e-9);
+  EXPECT_NEAR(m["max_tilt_deg"], 3.0, 1e-12);
+  EXPECT_NEAR(m["duration"], 10.0, 1e-12);
+  EXPECT_EQ(m["samples"], 501u);  // t = 0, 0.02, ..., 10 s
 }
 
 TEST(MetricsKnownAnswer, TimeLagOnCircleIsTimeErrorNotPathError) {
@@ -145,18 +145,18 @@ TEST(MetricsKnownAnswer, TimeLagOnCircleIsTimeErrorNotPathError) {
   // the path is only the sagitta of the polyline's chords, spacing^2 / (8 R) = 2.5e-6 m.
   const double chord = 2.0 * r * std::sin(w * lag / 2.0);
   // Linear interpolation between 4 ms ticks moves points off the circle by R (w dt)^2 / 8 = 4e-10 m.
-  EXPECT_NEAR(m.euclidean_m, chord, 1e-9);
-  EXPECT_NEAR(m.rmse_m, chord, 1e-9);
-  EXPECT_NEAR(m.std_m, 0.0, 1e-9);
-  EXPECT_LT(m.contour_m, 1e-3);
-  EXPECT_LT(m.max_deviation_m, 1e-3);
-  EXPECT_LT(m.max_deviation_m, 2.6e-6);
+  EXPECT_NEAR(m["euclidean"], chord, 1e-9);
+  EXPECT_NEAR(m["rmse"], chord, 1e-9);
+  EXPECT_NEAR(m["std"], 0.0, 1e-9);
+  EXPECT_LT(m["contour"], 1e-3);
+  EXPECT_LT(m["max_deviation"], 1e-3);
+  EXPECT_LT(m["max_deviation"], 2.6e-6);
   // The error vector turns uniformly: mean(|cos| + |sin|) = 4 / pi over whole turns (the grid of
   // 4713 samples over 3 turns resolves it to 2e-5 relative).
-  EXPECT_NEAR(m.mae_m, chord * 4.0 / M_PI, 1e-4 * chord);
-  EXPECT_NEAR(m.max_speed_m_s, r * w, 1e-9);
+  EXPECT_NEAR(m["mae"], chord * 4.0 / M_PI, 1e-4 * chord);
+  EXPECT_NEAR(m["max_speed"], r * w, 1e-9);
   // Centripetal acceleration w^2 R, times the difference's factor sin(w h) / (w h) = 1 - 2.7e-6.
-  EXPECT_NEAR(m.max_accel_m_s2, w * w * r, 1e-6);
+  EXPECT_NEAR(m["max_accel"], w * w * r, 1e-6);
 }
 
 TEST(MetricsKnownAnswer, SinusoidSpeedAccelerationAndTilt) {
@@ -178,14 +178,14 @@ TEST(MetricsKnownAnswer, SinusoidSpeedAccelerationAndTilt) {
   // Then max |v| = A w = 4 m/s, missed between grid points by at most A w (w h)^2 / 8 = 8e-4 m/s;
   // max |a| = A w^2 = 8 m/s^2, the central difference reads A w^2 sin(w h) / (w h) (2e-3 low) and the
   // grid misses the peak by at most A w^2 (w h)^2 / 8 (1.6e-3).
-  EXPECT_NEAR(m.max_speed_m_s, a * w, 1e-3);
-  EXPECT_NEAR(m.max_accel_m_s2, a * w * w, 5e-3);
-  EXPECT_LE(m.max_accel_m_s2, a * w * w);
+  EXPECT_NEAR(m["max_speed"], a * w, 1e-3);
+  EXPECT_NEAR(m["max_accel"], a * w * w, 5e-3);
+  EXPECT_LE(m["max_accel"], a * w * w);
   // The tilt passes through: its peak of 30 deg is at t = pi s, within h/2 of a grid point.
-  EXPECT_NEAR(m.max_tilt_deg, 30.0, 1e-3);
-  EXPECT_NEAR(m.euclidean_m, 0.0, 1e-15);
-  EXPECT_TRUE(std::isnan(m.contour_m)) << "no path given: contour is " << m.contour_m;
-  EXPECT_TRUE(std::isnan(m.max_deviation_m));
+  EXPECT_NEAR(m["max_tilt_deg"], 30.0, 1e-3);
+  EXPECT_NEAR(m["euclidean"], 0.0, 1e-15);
+  EXPECT_TRUE(std::isnan(m["contour"])) << "no path given: contour is " << m["contour"];
+  EXPECT_TRUE(std::isnan(m["max_deviation"]));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -207,24 +207,24 @@ TEST(MetricsSegments, TwoOffsetsGiveTheirOwnValuesAndWholeCoversAll) {
   EXPECT_EQ(out[1].segment, "first");
   EXPECT_EQ(out[2].segment, "second");
   const Metrics &whole = out[0].m, &first = out[1].m, &second = out[2].m;
-  EXPECT_EQ(first.samples, 250u);
-  EXPECT_EQ(second.samples, 250u);
-  EXPECT_EQ(whole.samples, 501u);
-  EXPECT_NEAR(first.euclidean_m, 0.5, 1e-12);
-  EXPECT_NEAR(first.mae_m, 0.7, 1e-12);
-  EXPECT_NEAR(first.contour_m, 0.5, 1e-12);
-  EXPECT_NEAR(second.euclidean_m, 1.2, 1e-12);
-  EXPECT_NEAR(second.mae_m, 1.2, 1e-12);
-  EXPECT_NEAR(second.contour_m, 1.2, 1e-12);
-  EXPECT_NEAR(second.std_m, 0.0, 1e-12);
-  EXPECT_NEAR(first.duration_s, 5.0, 1e-12);
-  EXPECT_NEAR(second.duration_s, 5.0, 1e-12);
+  EXPECT_EQ(first["samples"], 250u);
+  EXPECT_EQ(second["samples"], 250u);
+  EXPECT_EQ(whole["samples"], 501u);
+  EXPECT_NEAR(first["euclidean"], 0.5, 1e-12);
+  EXPECT_NEAR(first["mae"], 0.7, 1e-12);
+  EXPECT_NEAR(first["contour"], 0.5, 1e-12);
+  EXPECT_NEAR(second["euclidean"], 1.2, 1e-12);
+  EXPECT_NEAR(second["mae"], 1.2, 1e-12);
+  EXPECT_NEAR(second["contour"], 1.2, 1e-12);
+  EXPECT_NEAR(second["std"], 0.0, 1e-12);
+  EXPECT_NEAR(first["duration"], 5.0, 1e-12);
+  EXPECT_NEAR(second["duration"], 5.0, 1e-12);
 
   const double p = 250.0 / 501.0;  // share of samples at 0.5 m
-  EXPECT_NEAR(whole.euclidean_m, p * 0.5 + (1 - p) * 1.2, 1e-12);
-  EXPECT_NEAR(whole.rmse_m, std::sqrt(p * 0.25 + (1 - p) * 1.44), 1e-12);
-  EXPECT_NEAR(whole.std_m, std::sqrt(p * (1 - p)) * 0.7, 1e-12);  // two values 0.7 apart
-  EXPECT_NEAR(whole.max_deviation_m, 1.2, 1e-12);
+  EXPECT_NEAR(whole["euclidean"], p * 0.5 + (1 - p) * 1.2, 1e-12);
+  EXPECT_NEAR(whole["rmse"], std::sqrt(p * 0.25 + (1 - p) * 1.44), 1e-12);
+  EXPECT_NEAR(whole["std"], std::sqrt(p * (1 - p)) * 0.7, 1e-12);  // two values 0.7 apart
+  EXPECT_NEAR(whole["max_deviation"], 1.2, 1e-12);
 }
 
 TEST(MetricsSegments, EmptySegmentIsNaNWithZeroSamples) {
@@ -238,16 +238,16 @@ TEST(MetricsSegments, EmptySegmentIsNaNWithZeroSamples) {
   ASSERT_EQ(out.size(), 3u);
   for (std::size_t k = 1; k < out.size(); ++k) {
     const Metrics& m = out[k].m;
-    EXPECT_EQ(m.samples, 0u) << out[k].segment;
+    EXPECT_EQ(m["samples"], 0u) << out[k].segment;
     for (const MetricDefinition& d : metricDefinitions()) {
       if (d.name == "duration" || d.name == "samples") continue;
       EXPECT_TRUE(std::isnan(metricValue(m, d.name))) << out[k].segment << " " << d.name << " = "
                                                        << metricValue(m, d.name);
     }
   }
-  EXPECT_EQ(out[1].m.duration_s, 0.0);  // nothing of it was flown
-  EXPECT_NEAR(out[2].m.duration_s, 0.001, 1e-12);
-  EXPECT_NEAR(out[0].m.euclidean_m, 0.5, 1e-12);
+  EXPECT_EQ(out[1].m["duration"], 0.0);  // nothing of it was flown
+  EXPECT_NEAR(out[2].m["duration"], 0.001, 1e-12);
+  EXPECT_NEAR(out[0].m["euclidean"], 0.5, 1e-12);
 }
 
 TEST(MetricsSegments, NoSamplesAtAllIsNaNNotACrash) {
@@ -255,10 +255,10 @@ TEST(MetricsSegments, NoSamplesAtAllIsNaNNotACrash) {
   const auto out = computeMetrics(f.samples(), {{"a", 0.0, 1.0}}, {}, kRateHz);
   ASSERT_EQ(out.size(), 2u);
   for (const SegmentMetrics& s : out) {
-    EXPECT_EQ(s.m.samples, 0u);
-    EXPECT_TRUE(std::isnan(s.m.euclidean_m));
-    EXPECT_TRUE(std::isnan(s.m.max_speed_m_s));
-    EXPECT_EQ(s.m.duration_s, 0.0);
+    EXPECT_EQ(s.m["samples"], 0u);
+    EXPECT_TRUE(std::isnan(s.m["euclidean"]));
+    EXPECT_TRUE(std::isnan(s.m["max_speed"]));
+    EXPECT_EQ(s.m["duration"], 0.0);
   }
 }
 
@@ -272,10 +272,10 @@ TEST(MetricsSegments, NonFiniteTailOfADivergedRunIsDropped) {
   const Metrics m = computeMetrics(f.samples(), {}, {kLineStart_W, kLineStart_W + 20.0 * kLineDir_W}, kRateHz).at(0).m;
 
   // Then the metrics cover the finite samples only
-  EXPECT_NEAR(m.euclidean_m, 0.5, 1e-12);
-  EXPECT_NEAR(m.contour_m, 0.5, 1e-12);
-  EXPECT_NEAR(m.duration_s, 4.0, 1e-12);
-  EXPECT_EQ(m.samples, 201u);
+  EXPECT_NEAR(m["euclidean"], 0.5, 1e-12);
+  EXPECT_NEAR(m["contour"], 0.5, 1e-12);
+  EXPECT_NEAR(m["duration"], 4.0, 1e-12);
+  EXPECT_EQ(m["samples"], 201u);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -336,8 +336,8 @@ TEST(MetricsSampling, ShortTickAndRepeatedTimeDoNotSpikeTheAcceleration) {
   const Metrics m = computeMetrics(f.samples(), {}, {}, kRateHz).at(0).m;
 
   // Then the acceleration is the mean over one grid step at the end, (0.02 + 0.001) / 0.02 m/s^2
-  EXPECT_NEAR(m.max_accel_m_s2, 1.05, 1e-9);
-  EXPECT_EQ(m.samples, 201u);
+  EXPECT_NEAR(m["max_accel"], 1.05, 1e-9);
+  EXPECT_EQ(m["samples"], 201u);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -362,9 +362,9 @@ TEST(MetricsIdentities, RmseStdEuclideanAndMaeBoundsOnRandomFlights) {
         8.0, 250.0);
     const Metrics m = computeMetrics(f.samples(), {}, {}, kRateHz).at(0).m;
     SCOPED_TRACE("trial " + std::to_string(trial));
-    EXPECT_NEAR(m.rmse_m * m.rmse_m, m.euclidean_m * m.euclidean_m + m.std_m * m.std_m, 1e-12);
-    EXPECT_GE(m.mae_m, m.euclidean_m - 1e-12);
-    EXPECT_LE(m.mae_m, std::sqrt(3.0) * m.euclidean_m + 1e-12);
+    EXPECT_NEAR(m["rmse"] * m["rmse"], m["euclidean"] * m["euclidean"] + m["std"] * m["std"], 1e-12);
+    EXPECT_GE(m["mae"], m["euclidean"] - 1e-12);
+    EXPECT_LE(m["mae"], std::sqrt(3.0) * m["euclidean"] + 1e-12);
   }
 }
 
@@ -396,27 +396,21 @@ TEST(MetricsPolylineDistance, SinglePointAndNonFiniteQuery) {
 // ---------------------------------------------------------------------------------------------
 // Names and errors
 
-TEST(MetricsNames, EveryDefinitionReadsItsOwnField) {
+TEST(MetricsNames, EveryDefinitionReadsItsOwnValue) {
   Metrics m;
-  m.euclidean_m = 1;
-  m.rmse_m = 2;
-  m.mae_m = 3;
-  m.std_m = 4;
-  m.contour_m = 5;
-  m.max_deviation_m = 6;
-  m.max_speed_m_s = 7;
-  m.max_accel_m_s2 = 8;
-  m.max_tilt_deg = 9;
-  m.duration_s = 10;
-  m.samples = 11;
-  m.mae_axis_m = Eigen::Vector3d(12, 13, 14);
-  m.max_tangential_accel_m_s2 = 15;
-  const auto& defs = metricDefinitions();
-  ASSERT_EQ(defs.size(), 15u);
+  const auto& defs = reportedMetricDefinitions();
+  ASSERT_EQ(m.values.size(), defs.size());
+  for (std::size_t k = 0; k < defs.size(); ++k) setMetricValue(m, defs[k].name, static_cast<double>(k + 1));
   for (std::size_t k = 0; k < defs.size(); ++k) {
     EXPECT_EQ(metricValue(m, defs[k].name), static_cast<double>(k + 1)) << defs[k].name;
+    EXPECT_EQ(metricIndex(defs[k].name), k) << defs[k].name;
     EXPECT_FALSE(defs[k].definition.empty()) << defs[k].name;
   }
+  // The first fifteen keep the row order of the files written before the registry.
+  const std::vector<std::string> first = {"euclidean", "rmse", "mae", "std", "contour", "max_deviation",
+                                          "max_speed", "max_accel", "max_tilt_deg", "duration", "samples",
+                                          "mae_x", "mae_y", "mae_z", "max_tangential_accel"};
+  for (std::size_t k = 0; k < first.size(); ++k) EXPECT_EQ(metricDefinitions().at(k).name, first[k]);
   EXPECT_EQ(defs[4].name, "contour");
   EXPECT_EQ(defs[7].unit, "m/s^2");
 }

@@ -76,7 +76,7 @@ TEST(OnlineMetrics, BitIdenticalToComputeMetricsOnAPaperFlight) {
   const auto stored = computeMetrics(tail.view(), segments, ms.path_polyline, ms.sample_rate_hz);
   // Then the metrics computed online during the flight are the same to the last bit
   expectIdentical(stored, r.metrics);
-  EXPECT_GT(r.metrics.at(0).m.samples, 1500u);
+  EXPECT_GT(r.metrics.at(0).m["samples"], 1500u);
 }
 
 TEST(OnlineMetrics, BitIdenticalOnRepeatedTimesShortLastTickAndPartialSegments) {

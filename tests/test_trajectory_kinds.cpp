@@ -578,7 +578,7 @@ TEST(Se3JerkFeedforward, ImprovesThePositionOfAVehicleWithoutDrag) {
       const Scenario sc = loadScenario(test::sourcePath("scenarios/trajectories/figure8.yaml"), o);
       const RunRecord r = runAndMeasure(sc, "se3", 1);
       ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
-      euclid[drag][ff] = r.metrics.front().m.euclidean_m;
+      euclid[drag][ff] = r.metrics.front().m["euclidean"];
     }
   }
   EXPECT_LT(euclid[0][1], 0.1 * euclid[0][0]) << "without drag: off " << euclid[0][0] << ", on " << euclid[0][1];

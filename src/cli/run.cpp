@@ -104,9 +104,9 @@ int runRun(const RunOptions& o) {
               "mae", "std", "max_v", "max_a", "tilt");
   for (const auto& s : r.metrics) {
     const Metrics& m = s.m;
-    std::printf("%-14s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %9.2f %9.2f %8.1f\n", s.segment.c_str(), m.contour_m,
-                m.max_deviation_m, m.euclidean_m, m.rmse_m, m.mae_m, m.std_m, m.max_speed_m_s, m.max_accel_m_s2,
-                m.max_tilt_deg);
+    std::printf("%-14s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %9.2f %9.2f %8.1f\n", s.segment.c_str(), m["contour"],
+                m["max_deviation"], m["euclidean"], m["rmse"], m["mae"], m["std"], m["max_speed"], m["max_accel"],
+                m["max_tilt_deg"]);
   }
   std::printf("(m, m/s, m/s^2, deg)  integrator: %ld steps, %ld RHS evaluations; %.2f s wall, %.0fx real time\n",
               r.integrator_stats.steps, r.integrator_stats.rhs_evals, r.wall_s,

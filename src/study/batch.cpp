@@ -137,8 +137,8 @@ std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
           << ", \"recovery_hold_s\": " << num(spec->recovery_hold_s);
       }
       o << ", \"survived\": " << (f.survived ? "true" : "false") << ", \"recovery_s\": " << opt(f.recovery_s)
-        << ", \"max_deviation_after_m\": " << opt(after ? after->max_deviation_m : std::nan(""))
-        << ", \"mae_after_m\": " << opt(after ? after->mae_m : std::nan("")) << "}" << (i + 1 < r.faults.size() ? "," : "")
+        << ", \"max_deviation_after_m\": " << opt(after ? (*after)["max_deviation"] : std::nan(""))
+        << ", \"mae_after_m\": " << opt(after ? (*after)["mae"] : std::nan("")) << "}" << (i + 1 < r.faults.size() ? "," : "")
         << "\n";
     }
     o << "  ],\n";
@@ -594,7 +594,7 @@ std::vector<DrawBin> drawBins(std::vector<double> draws) {
 
 std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool segments) {
   const auto [groups, controllers] = groupsAndControllers(records);
-  const std::vector<std::string>& columns = gatedMetricNames();
+  static const std::vector<std::string> columns = metricNamesWith(kSummary);
   const std::string& binned_metric = columns.front();
   std::ostringstream o;
   for (const auto& g : groups) {
@@ -929,7 +929,7 @@ std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records) {
       for (std::size_t b = a + 1; b < controllers.size(); ++b) {
         const auto mb = bySeed(g, controllers[b]);
         for (const auto& d : metricDefinitions()) {
-          if (!isGatedMetric(d)) continue;
+          if (!(d.uses & kSummary)) continue;
           std::vector<double> diff;
           for (const auto& [seed, m] : ma) {
             const auto it = mb.find(seed);

@@ -12,18 +12,16 @@
 
 namespace y6sim {
 
-// The truth's error metrics. Not gated: the per-axis MAE (parts of `mae`: gating both would count
-// the same error twice in Holm's correction) and the est_* errors (of the estimate the controller
-// saw: they measure the estimator as much as the controller, and would double Holm's m).
+// The registry's kGated metrics (src/study/metric_registry.cpp). Not gated: the per-axis MAE
+// (parts of `mae`: gating both would count the same error twice in Holm's correction) and the
+// est_* errors (of the estimate the controller saw: they measure the estimator as much as the
+// controller, and would double Holm's m).
 const std::vector<std::string>& gatedMetricNames() {
-  static const std::vector<std::string> names = {"euclidean", "rmse", "mae", "std", "contour", "max_deviation"};
+  static const std::vector<std::string> names = metricNamesWith(kGated);
   return names;
 }
 
-bool isGatedMetric(const MetricDefinition& d) {
-  const auto& g = gatedMetricNames();
-  return std::find(g.begin(), g.end(), d.name) != g.end();
-}
+bool isGatedMetric(const MetricDefinition& d) { return (d.uses & kGated) != 0; }
 
 const char* toString(CheckVerdict v) {
   switch (v) {

@@ -77,15 +77,6 @@ void validateSegments(const std::vector<MetricSegment>& segments) {
   }
 }
 
-/// The truth samples interpolated onto the fixed-rate grid, over the whole run.
-struct Grid {
-  double t_first_s = 0.0, t_last_s = 0.0;  ///< span of the used input samples (s)
-  std::vector<double> t_s;                 ///< grid times t_0 + j / rate (s)
-  std::vector<Eigen::Vector3d> e_W;        ///< p - p_ref (m)
-  std::vector<double> contour_m;           ///< distance to the path (m), NaN without a path
-  std::vector<double> speed_m_s, accel_m_s2, tangential_m_s2, tilt_deg;
-};
-
 /// Number of leading samples whose time and values are all finite.
 std::size_t finitePrefix(const FlightSamples& f) {
   const std::size_t n = f.t_s.size();
@@ -122,109 +113,6 @@ void validateTimes(const FlightSamples& f, std::size_t n_used) {
       throw std::invalid_argument(m.str());
     }
   }
-}
-
-Grid resample(const FlightSamples& f, std::size_t n, const std::vector<Eigen::Vector3d>& path_polyline,
-              double rate_hz) {
-  Grid g;
-  if (n == 0) return g;
-  g.t_first_s = f.t_s.front();
-  g.t_last_s = f.t_s[n - 1];
-  const std::size_t n_grid = gridSize(g.t_first_s, g.t_last_s, rate_hz);
-
-  std::vector<Eigen::Vector3d> p_W(n_grid), v_W(n_grid);
-  g.t_s.resize(n_grid);
-  g.e_W.resize(n_grid);
-  g.speed_m_s.resize(n_grid);
-  g.tilt_deg.resize(n_grid);
-  std::size_t i = 0;  // input interval [t_i, t_{i+1}) holding the grid time; times increase with j
-  for (std::size_t j = 0; j < n_grid; ++j) {
-    const double t = g.t_first_s + static_cast<double>(j) / rate_hz;
-    const double t_query = std::min(t, g.t_last_s);
-    while (i + 1 < n && f.t_s[i + 1] <= t_query) ++i;
-    // Repeated times are skipped by the loop above, so the interval has a positive length.
-    const double w = i + 1 < n ? std::clamp((t_query - f.t_s[i]) / (f.t_s[i + 1] - f.t_s[i]), 0.0, 1.0) : 0.0;
-    const std::size_t i1 = i + 1 < n ? i + 1 : i;
-    auto lerp = [w](const auto& a, const auto& b) { return lerpOf<std::decay_t<decltype(a)>>(a, b, w); };
-    g.t_s[j] = t;
-    p_W[j] = lerp(f.p_W[i], f.p_W[i1]);
-    g.e_W[j] = p_W[j] - lerp(f.p_ref_W[i], f.p_ref_W[i1]);
-    v_W[j] = lerp(f.v_W[i], f.v_W[i1]);
-    g.speed_m_s[j] = v_W[j].norm();
-    g.tilt_deg[j] = lerp(f.tilt_deg[i], f.tilt_deg[i1]);
-  }
-
-  // Contour: distance of the interpolated truth position to the whole path.
-  g.contour_m.assign(n_grid, kNaN);
-  if (!path_polyline.empty()) {
-    const PolylineDistance distance(path_polyline);
-    for (std::size_t j = 0; j < n_grid; ++j) g.contour_m[j] = distance(p_W[j]);
-  }
-
-  // Acceleration: central difference of the grid velocity over 2 / rate, the mean of dv/dt over
-  // [t - h, t + h]; one-sided over h at the two ends. NaN with a single grid point.
-  g.accel_m_s2.assign(n_grid, kNaN);
-  g.tangential_m_s2.assign(n_grid, kNaN);
-  if (n_grid >= 2) {
-    for (std::size_t j = 0; j < n_grid; ++j) {
-      const std::size_t lo = j == 0 ? 0 : j - 1;
-      const std::size_t hi = j + 1 < n_grid ? j + 1 : j;
-      g.accel_m_s2[j] = gridAccel(v_W[lo], v_W[hi], hi - lo, rate_hz);
-      g.tangential_m_s2[j] = gridTangential(v_W[lo], v_W[hi], hi - lo, rate_hz);
-    }
-  }
-  return g;
-}
-
-Metrics emptyMetrics(double duration_s) {
-  Metrics m;
-  m.euclidean_m = m.rmse_m = m.mae_m = m.std_m = kNaN;
-  m.mae_axis_m = Eigen::Vector3d::Constant(kNaN);
-  m.contour_m = m.max_deviation_m = kNaN;
-  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tangential_accel_m_s2 = m.max_tilt_deg = kNaN;
-  m.duration_s = duration_s;
-  m.samples = 0;
-  return m;
-}
-
-/// Metrics over the grid points [j0, j1).
-Metrics metricsOver(const Grid& g, std::size_t j0, std::size_t j1, double duration_s) {
-  if (j1 <= j0) return emptyMetrics(duration_s);
-  const double count = static_cast<double>(j1 - j0);
-  double sum_norm = 0.0, sum_sq = 0.0, sum_l1 = 0.0, sum_contour = 0.0;
-  Eigen::Vector3d sum_abs = Eigen::Vector3d::Zero();
-  Metrics m;
-  m.max_deviation_m = -kInf;
-  m.max_speed_m_s = m.max_accel_m_s2 = m.max_tangential_accel_m_s2 = m.max_tilt_deg = -kInf;
-  for (std::size_t j = j0; j < j1; ++j) {
-    const Eigen::Vector3d& e = g.e_W[j];
-    sum_norm += e.norm();
-    sum_sq += e.squaredNorm();
-    sum_l1 += e.lpNorm<1>();
-    sum_abs += e.cwiseAbs();
-    m.max_tangential_accel_m_s2 = std::max(m.max_tangential_accel_m_s2, g.tangential_m_s2[j]);
-    sum_contour += g.contour_m[j];
-    m.max_deviation_m = std::max(m.max_deviation_m, g.contour_m[j]);
-    m.max_speed_m_s = std::max(m.max_speed_m_s, g.speed_m_s[j]);
-    m.max_accel_m_s2 = std::max(m.max_accel_m_s2, g.accel_m_s2[j]);
-    m.max_tilt_deg = std::max(m.max_tilt_deg, g.tilt_deg[j]);
-  }
-  m.euclidean_m = sum_norm / count;
-  m.rmse_m = std::sqrt(sum_sq / count);
-  m.mae_m = sum_l1 / count;
-  m.mae_axis_m = sum_abs / count;
-  // Population standard deviation by Welford's update (one pass, so that OnlineMetrics can do
-  // the same; a constant error gives exactly 0).
-  double mean = 0.0, m2 = 0.0;
-  for (std::size_t j = j0; j < j1; ++j) welford(g.e_W[j].norm(), static_cast<double>(j - j0 + 1), mean, m2);
-  m.std_m = std::sqrt(m2 / count);
-  m.contour_m = sum_contour / count;
-  // std::max keeps its first argument against NaN: restore NaN where there is no path/accel.
-  if (std::isnan(m.contour_m)) m.max_deviation_m = kNaN;
-  if (std::isnan(g.accel_m_s2[j0])) m.max_accel_m_s2 = m.max_tangential_accel_m_s2 = kNaN;
-  m.duration_s = duration_s;
-  m.samples = j1 - j0;
-  return m;
 }
 
 }  // namespace
@@ -307,20 +195,10 @@ std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const st
   validateShape(flight, segments, sample_rate_hz);
   const std::size_t n_used = finitePrefix(flight);
   validateTimes(flight, n_used);
-  const Grid g = resample(flight, n_used, path_polyline, sample_rate_hz);
-
-  std::vector<SegmentMetrics> out;
-  out.reserve(segments.size() + 1);
-  const double whole_duration = n_used > 0 ? g.t_last_s - g.t_first_s : 0.0;
-  out.push_back({"whole", metricsOver(g, 0, g.t_s.size(), whole_duration)});
-  for (const MetricSegment& s : segments) {
-    const auto j0 = std::lower_bound(g.t_s.begin(), g.t_s.end(), s.t_start_s) - g.t_s.begin();
-    const auto j1 = std::lower_bound(g.t_s.begin(), g.t_s.end(), s.t_end_s) - g.t_s.begin();
-    const double duration =
-        n_used > 0 ? std::max(0.0, std::min(s.t_end_s, g.t_last_s) - std::max(s.t_start_s, g.t_first_s)) : 0.0;
-    out.push_back({s.name, metricsOver(g, static_cast<std::size_t>(j0), static_cast<std::size_t>(j1), duration)});
-  }
-  return out;
+  OnlineMetrics online(segments, path_polyline, sample_rate_hz);
+  for (std::size_t i = 0; i < n_used; ++i)
+    online.add(flight.t_s[i], flight.p_W[i], flight.p_ref_W[i], flight.v_W[i], flight.tilt_deg[i]);
+  return online.result();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -369,17 +247,17 @@ void OnlineMetrics::emitGridPoint(const Sample& a, const Sample& b, double t_que
   GridPoint g;
   g.t_s = t_first_s_ + static_cast<double>(next_j_) / rate_hz_;
   const Eigen::Vector3d p_W = lerpOf<Eigen::Vector3d>(a.p_W, b.p_W, w);
-  g.e_W = p_W - lerpOf<Eigen::Vector3d>(a.p_ref_W, b.p_ref_W, w);
+  g.point.e_W = p_W - lerpOf<Eigen::Vector3d>(a.p_ref_W, b.p_ref_W, w);
   const Eigen::Vector3d v_W = lerpOf<Eigen::Vector3d>(a.v_W, b.v_W, w);
-  g.speed_m_s = v_W.norm();
-  g.tilt_deg = lerpOf<double>(a.tilt_deg, b.tilt_deg, w);
-  g.contour_m = distance_ ? (*distance_)(p_W) : kNaN;
+  g.point.speed_m_s = v_W.norm();
+  g.point.tilt_deg = lerpOf<double>(a.tilt_deg, b.tilt_deg, w);
+  g.point.contour_m = distance_ ? (*distance_)(p_W) : kNaN;
   ++next_j_;
   // The pending point's acceleration: central difference, one-sided at the start of the run.
   if (has_pending_) {
     const Eigen::Vector3d& v_lo = has_before_ ? before_v_W_ : pending_v_W_;
     const std::size_t steps = has_before_ ? 2 : 1;
-    fold(pending_, {gridAccel(v_lo, v_W, steps, rate_hz_), gridTangential(v_lo, v_W, steps, rate_hz_)});
+    fold(pending_, gridAccel(v_lo, v_W, steps, rate_hz_), gridTangential(v_lo, v_W, steps, rate_hz_));
     before_v_W_ = pending_v_W_;
     has_before_ = true;
   }
@@ -388,26 +266,32 @@ void OnlineMetrics::emitGridPoint(const Sample& a, const Sample& b, double t_que
   has_pending_ = true;
 }
 
-void OnlineMetrics::fold(const GridPoint& g, const GridAccel& ga) {
-  const double accel_m_s2 = ga.accel_m_s2;
+void OnlineMetrics::fold(const GridPoint& g, double accel_m_s2, double tangential_m_s2) {
+  MetricPoint point = g.point;
+  point.accel_m_s2 = accel_m_s2;
+  point.tangential_m_s2 = tangential_m_s2;
+  const auto& defs = metricDefinitions();
   auto take = [&](Accumulator& a) {
-    if (a.count == 0) {
-      a.max_contour = a.max_speed = a.max_accel = a.max_tilt = a.max_tangential = -kInf;
-      a.first_accel_nan = std::isnan(accel_m_s2);
-    }
+    if (a.slots.empty()) a.slots.resize(defs.size());
     ++a.count;
-    const double norm = g.e_W.norm();
-    a.sum_norm += norm;
-    a.sum_sq += g.e_W.squaredNorm();
-    a.sum_l1 += g.e_W.lpNorm<1>();
-    a.sum_abs += g.e_W.cwiseAbs();
-    a.max_tangential = std::max(a.max_tangential, ga.tangential_m_s2);
-    a.sum_contour += g.contour_m;
-    a.max_contour = std::max(a.max_contour, g.contour_m);
-    a.max_speed = std::max(a.max_speed, g.speed_m_s);
-    a.max_accel = std::max(a.max_accel, accel_m_s2);
-    a.max_tilt = std::max(a.max_tilt, g.tilt_deg);
-    welford(norm, static_cast<double>(a.count), a.mean_norm, a.m2_norm);
+    const double n = static_cast<double>(a.count);
+    for (std::size_t k = 0; k < defs.size(); ++k) {
+      const MetricDefinition& d = defs[k];
+      if (!d.of) continue;
+      Slot& slot = a.slots[k];
+      const double x = d.of(point);
+      switch (d.reduction) {
+        case Reduction::kMean:
+        case Reduction::kRootMean: slot.sum += x; break;
+        case Reduction::kMax:
+          if (std::isnan(x)) slot.nan = true;
+          slot.max = a.count == 1 ? x : std::max(slot.max, x);
+          break;
+        case Reduction::kPopulationStd: welford(x, n, slot.mean, slot.m2); break;
+        case Reduction::kDuration:
+        case Reduction::kCount: break;
+      }
+    }
   };
   take(acc_[0]);
   for (std::size_t k = 0; k < segments_.size(); ++k) {
@@ -417,82 +301,88 @@ void OnlineMetrics::fold(const GridPoint& g, const GridAccel& ga) {
 
 void OnlineMetrics::finish() {
   if (!have_sample_) return;
-  // The remaining grid points up to the last sample take its values (computeMetrics clamps the
-  // query time to the last sample).
+  // The remaining grid points up to the last sample take its values (the query time is clamped
+  // to the last sample).
   const std::size_t n_grid = gridSize(t_first_s_, last_.t_s, rate_hz_);
   while (next_j_ < n_grid) emitGridPoint(last_, last_, last_.t_s);
   if (has_pending_) {
-    fold(pending_, has_before_ ? GridAccel{gridAccel(before_v_W_, pending_v_W_, 1, rate_hz_),
-                                           gridTangential(before_v_W_, pending_v_W_, 1, rate_hz_)}
-                               : GridAccel{kNaN, kNaN});
+    if (has_before_)
+      fold(pending_, gridAccel(before_v_W_, pending_v_W_, 1, rate_hz_),
+           gridTangential(before_v_W_, pending_v_W_, 1, rate_hz_));
+    else
+      fold(pending_, kNaN, kNaN);  // a single grid point has no acceleration
     has_pending_ = false;
   }
 }
 
+namespace {
+
+/// The values of one segment from its accumulator: every point metric NaN for an empty segment.
+Metrics metricsOf(const std::vector<MetricDefinition>& defs, std::size_t count,
+                  const std::vector<double>& sums, const std::vector<double>& m2s, const std::vector<double>& maxima,
+                  const std::vector<char>& nans, double duration_s) {
+  Metrics m;
+  const double n = static_cast<double>(count);
+  for (std::size_t k = 0; k < defs.size(); ++k) {
+    double& v = m.values[k];
+    switch (defs[k].reduction) {
+      case Reduction::kMean: v = count ? sums[k] / n : kNaN; break;
+      case Reduction::kRootMean: v = count ? std::sqrt(sums[k] / n) : kNaN; break;
+      case Reduction::kMax: v = count && !nans[k] ? maxima[k] : kNaN; break;
+      case Reduction::kPopulationStd: v = count ? std::sqrt(m2s[k] / n) : kNaN; break;
+      case Reduction::kDuration: v = duration_s; break;
+      case Reduction::kCount: v = n; break;
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
 std::vector<SegmentMetrics> OnlineMetrics::result() const {
   OnlineMetrics done = *this;  // finishing changes the state: work on a copy
   done.finish();
-  auto metricsOf = [](const Accumulator& a, double duration_s) {
-    if (a.count == 0) return emptyMetrics(duration_s);
-    const double count = static_cast<double>(a.count);
-    Metrics m;
-    m.euclidean_m = a.sum_norm / count;
-    m.rmse_m = std::sqrt(a.sum_sq / count);
-    m.mae_m = a.sum_l1 / count;
-    m.mae_axis_m = a.sum_abs / count;
-    m.std_m = std::sqrt(a.m2_norm / count);
-    m.contour_m = a.sum_contour / count;
-    m.max_deviation_m = std::isnan(m.contour_m) ? kNaN : a.max_contour;
-    m.max_speed_m_s = a.max_speed;
-    m.max_accel_m_s2 = a.first_accel_nan ? kNaN : a.max_accel;
-    m.max_tangential_accel_m_s2 = a.first_accel_nan ? kNaN : a.max_tangential;
-    m.max_tilt_deg = a.max_tilt;
-    m.duration_s = duration_s;
-    m.samples = a.count;
-    return m;
+  const auto& defs = metricDefinitions();
+  auto valuesOf = [&](const Accumulator& a, double duration_s) {
+    std::vector<double> sums(defs.size(), 0.0), m2s(defs.size(), 0.0), maxima(defs.size(), 0.0);
+    std::vector<char> nans(defs.size(), 0);
+    for (std::size_t k = 0; k < a.slots.size(); ++k) {
+      sums[k] = a.slots[k].sum;
+      m2s[k] = a.slots[k].m2;
+      maxima[k] = a.slots[k].max;
+      nans[k] = a.slots[k].nan;
+    }
+    return metricsOf(defs, a.count, sums, m2s, maxima, nans, duration_s);
   };
   std::vector<SegmentMetrics> out;
   out.reserve(segments_.size() + 1);
   const double t_last = last_.t_s;
-  out.push_back({"whole", metricsOf(done.acc_[0], have_sample_ ? t_last - t_first_s_ : 0.0)});
+  out.push_back({"whole", valuesOf(done.acc_[0], have_sample_ ? t_last - t_first_s_ : 0.0)});
   for (std::size_t k = 0; k < segments_.size(); ++k) {
     const MetricSegment& s = segments_[k];
     const double duration =
         have_sample_ ? std::max(0.0, std::min(s.t_end_s, t_last) - std::max(s.t_start_s, t_first_s_)) : 0.0;
-    out.push_back({s.name, metricsOf(done.acc_[k + 1], duration)});
+    out.push_back({s.name, valuesOf(done.acc_[k + 1], duration)});
   }
   return out;
 }
 
-const std::vector<MetricDefinition>& metricDefinitions() {
-  static const std::vector<MetricDefinition> defs = {
-      {"euclidean", "m", "mean over t of |p - p_ref|_2 (time-indexed)"},
-      {"rmse", "m", "sqrt of the mean over t of |p - p_ref|_2^2 (time-indexed)"},
-      {"mae", "m", "mean over t of |e_x| + |e_y| + |e_z|, e = p - p_ref (time-indexed)"},
-      {"std", "m", "population standard deviation over t of |p - p_ref|_2"},
-      {"contour", "m", "mean over t of the distance from p to the nearest point of the whole reference path"},
-      {"max_deviation", "m", "maximum over t of the distance from p to the whole reference path"},
-      {"max_speed", "m/s", "maximum over t of |v|"},
-      {"max_accel", "m/s^2", "maximum over t of |dv/dt|, central difference of v over 2 / sample rate"},
-      {"max_tilt_deg", "deg", "maximum over t of the angle between z_B and z_W"},
-      {"duration", "s", "flown time inside the segment"},
-      {"samples", "", "number of fixed-rate samples in the segment"},
-      {"mae_x", "m", "mean over t of |e_x| (time-indexed)"},
-      {"mae_y", "m", "mean over t of |e_y| (time-indexed)"},
-      {"mae_z", "m", "mean over t of |e_z| (time-indexed)"},
-      {"max_tangential_accel", "m/s^2",
-       "maximum over t of |d|v|/dt|, the same central difference applied to the speed |v| (no turn acceleration)"},
-  };
-  return defs;
-}
+// ---------------------------------------------------------------------------------------------
+// Names
 
 const std::vector<MetricDefinition>& estimateMetricDefinitions() {
   static const std::vector<MetricDefinition> defs = [] {
     std::vector<MetricDefinition> out;
-    for (const char* name : {"euclidean", "rmse", "mae", "std", "contour", "max_deviation", "mae_x", "mae_y", "mae_z"}) {
-      for (const MetricDefinition& d : metricDefinitions()) {
-        if (d.name == name) out.push_back({"est_" + d.name, d.unit, d.definition + ", with the estimate the controller saw as p"});
-      }
+    for (const MetricDefinition& d : metricDefinitions()) {
+      if (!(d.uses & kOnEstimate)) continue;
+      MetricDefinition e;
+      e.name = "est_" + d.name;
+      e.unit = d.unit;
+      e.definition = d.definition + ", with the estimate the controller saw as p";
+      e.reduction = d.reduction;
+      e.lower_is_better = d.lower_is_better;
+      e.estimate_of = d.name;
+      out.push_back(e);
     }
     return out;
   }();
@@ -508,84 +398,83 @@ const std::vector<MetricDefinition>& reportedMetricDefinitions() {
   return defs;
 }
 
-void setEstimateErrors(Metrics& truth, const Metrics& e) {
-  truth.est.euclidean_m = e.euclidean_m;
-  truth.est.rmse_m = e.rmse_m;
-  truth.est.mae_m = e.mae_m;
-  truth.est.std_m = e.std_m;
-  truth.est.contour_m = e.contour_m;
-  truth.est.max_deviation_m = e.max_deviation_m;
-  truth.est.mae_axis_m = e.mae_axis_m;
+std::vector<std::string> metricNamesWith(unsigned uses) {
+  std::vector<std::string> out;
+  for (const MetricDefinition& d : reportedMetricDefinitions())
+    if ((d.uses & uses) == uses) out.push_back(d.name);
+  return out;
 }
 
-
-double metricValue(const Metrics& m, const std::string& name) {
-  if (name == "euclidean") return m.euclidean_m;
-  if (name == "rmse") return m.rmse_m;
-  if (name == "mae") return m.mae_m;
-  if (name == "mae_x") return m.mae_axis_m.x();
-  if (name == "mae_y") return m.mae_axis_m.y();
-  if (name == "mae_z") return m.mae_axis_m.z();
-  if (name == "max_tangential_accel") return m.max_tangential_accel_m_s2;
-  if (name == "est_euclidean") return m.est.euclidean_m;
-  if (name == "est_rmse") return m.est.rmse_m;
-  if (name == "est_mae") return m.est.mae_m;
-  if (name == "est_mae_x") return m.est.mae_axis_m.x();
-  if (name == "est_mae_y") return m.est.mae_axis_m.y();
-  if (name == "est_mae_z") return m.est.mae_axis_m.z();
-  if (name == "est_std") return m.est.std_m;
-  if (name == "est_contour") return m.est.contour_m;
-  if (name == "est_max_deviation") return m.est.max_deviation_m;
-  if (name == "std") return m.std_m;
-  if (name == "contour") return m.contour_m;
-  if (name == "max_deviation") return m.max_deviation_m;
-  if (name == "max_speed") return m.max_speed_m_s;
-  if (name == "max_accel") return m.max_accel_m_s2;
-  if (name == "max_tilt_deg") return m.max_tilt_deg;
-  if (name == "duration") return m.duration_s;
-  if (name == "samples") return static_cast<double>(m.samples);
+std::size_t metricIndex(const std::string& name) {
+  const auto& defs = reportedMetricDefinitions();
+  for (std::size_t k = 0; k < defs.size(); ++k)
+    if (defs[k].name == name) return k;
   std::ostringstream msg;
   msg << "metricValue: unknown metric '" << name << "', expected one of";
-  for (const MetricDefinition& d : reportedMetricDefinitions()) msg << ' ' << d.name;
+  for (const MetricDefinition& d : defs) msg << ' ' << d.name;
   throw std::invalid_argument(msg.str());
 }
 
+Metrics::Metrics() : values(reportedMetricDefinitions().size(), 0.0) {
+  const auto& defs = reportedMetricDefinitions();
+  for (std::size_t k = 0; k < defs.size(); ++k)
+    if (!defs[k].estimate_of.empty()) values[k] = kNaN;  // not measured until setEstimateErrors
+}
+
+double Metrics::operator[](const std::string& name) const { return values[metricIndex(name)]; }
+
+void setEstimateErrors(Metrics& truth, const Metrics& on_estimate) {
+  const auto& defs = reportedMetricDefinitions();
+  for (std::size_t k = 0; k < defs.size(); ++k)
+    if (!defs[k].estimate_of.empty()) truth.values[k] = on_estimate[defs[k].estimate_of];
+}
+
+double metricValue(const Metrics& m, const std::string& name) { return m[name]; }
+
 void setMetricValue(Metrics& m, const std::string& name, double value) {
-  if (name == "samples") {
-    // 0 for what no count can be (negative, NaN, beyond std::size_t: the cast would be undefined).
-    const bool count = value >= 0.0 && value < static_cast<double>(std::numeric_limits<std::size_t>::max());
-    m.samples = count ? static_cast<std::size_t>(value) : 0;
-    return;
+  const std::size_t k = metricIndex(name);
+  if (reportedMetricDefinitions()[k].reduction == Reduction::kCount) {
+    // 0 for what no count can be (negative, NaN, beyond 2^53 where a double stops counting).
+    const bool count = value >= 0.0 && value <= 9007199254740992.0;
+    value = count ? std::floor(value) : 0.0;
   }
-  double* field = name == "euclidean"       ? &m.euclidean_m
-                  : name == "rmse"          ? &m.rmse_m
-                  : name == "mae"           ? &m.mae_m
-                  : name == "std"           ? &m.std_m
-                  : name == "contour"       ? &m.contour_m
-                  : name == "max_deviation" ? &m.max_deviation_m
-                  : name == "max_speed"     ? &m.max_speed_m_s
-                  : name == "max_accel"     ? &m.max_accel_m_s2
-                  : name == "max_tilt_deg"  ? &m.max_tilt_deg
-                  : name == "duration"      ? &m.duration_s
-                  : name == "mae_x"         ? &m.mae_axis_m.x()
-                  : name == "mae_y"         ? &m.mae_axis_m.y()
-                  : name == "mae_z"         ? &m.mae_axis_m.z()
-                  : name == "max_tangential_accel" ? &m.max_tangential_accel_m_s2
-                  : name == "est_euclidean" ? &m.est.euclidean_m
-                  : name == "est_rmse"      ? &m.est.rmse_m
-                  : name == "est_mae"       ? &m.est.mae_m
-                  : name == "est_std"       ? &m.est.std_m
-                  : name == "est_contour"   ? &m.est.contour_m
-                  : name == "est_max_deviation" ? &m.est.max_deviation_m
-                  : name == "est_mae_x"     ? &m.est.mae_axis_m.x()
-                  : name == "est_mae_y"     ? &m.est.mae_axis_m.y()
-                  : name == "est_mae_z"     ? &m.est.mae_axis_m.z()
-                                            : nullptr;
-  if (!field) {
-    metricValue(m, name);  // throws the message naming the valid keys
-    throw std::invalid_argument("setMetricValue: metric '" + name + "' cannot be set");
+  m.values[k] = value;
+}
+
+namespace {
+const char* reductionName(Reduction r) {
+  switch (r) {
+    case Reduction::kMean: return "mean";
+    case Reduction::kRootMean: return "root mean";
+    case Reduction::kMax: return "max";
+    case Reduction::kPopulationStd: return "std";
+    case Reduction::kDuration: return "duration";
+    case Reduction::kCount: return "count";
   }
-  *field = value;
+  return "?";
+}
+
+std::string escapeCell(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+}  // namespace
+
+std::string metricTableMarkdown() {
+  std::ostringstream o;
+  o << "| key | unit | over t | use | definition |\n|---|---|---|---|---|\n";
+  for (const MetricDefinition& d : reportedMetricDefinitions()) {
+    std::string use = d.uses & kGated ? "gated" : "reported";
+    if (d.uses & kSummary) use += ", summary";
+    if (d.uses & kOnEstimate) use += ", est_";
+    o << "| `" << d.name << "` | " << (d.unit.empty() ? "-" : d.unit) << " | " << reductionName(d.reduction) << " | "
+      << use << " | " << escapeCell(d.definition) << " |\n";
+  }
+  return o.str();
 }
 
 }  // namespace y6sim

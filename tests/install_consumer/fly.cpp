@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   try {
     const y6sim::Scenario sc = y6sim::loadScenario(argv[1], {{"duration_s", "12"}});
     const y6sim::RunRecord r = y6sim::runAndMeasure(sc, argv[2], sc.seed);
-    std::printf("y6sim %s %s rmse=%.4f\n", Y6SIM_VERSION, y6sim::toString(r.status), r.metrics.front().m.rmse_m);
+    std::printf("y6sim %s %s rmse=%.4f\n", Y6SIM_VERSION, y6sim::toString(r.status), r.metrics.front().m["rmse"]);
     return r.status == y6sim::RunStatus::kCompleted ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());

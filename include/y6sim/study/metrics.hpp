@@ -47,34 +47,56 @@ struct FlightSamples {
   const std::vector<double>& tilt_deg;           ///< angle between z_B and z_W (deg)
 };
 
-/// Metrics over the grid points of one segment; all NaN (and samples = 0) for an empty segment.
+/// The quantities of one grid point that every metric is computed from (the registry's inputs).
 /// Time-indexed error e(t) = p(t) - p_ref(t).
+struct MetricPoint {
+  Eigen::Vector3d e_W = Eigen::Vector3d::Zero();  ///< p - p_ref (m)
+  double contour_m = 0.0;        ///< distance from p to the whole reference polyline (m); NaN without a path
+  double speed_m_s = 0.0;        ///< |v| (m/s)
+  double accel_m_s2 = 0.0;       ///< |dv/dt|, central difference at the grid rate (m/s^2); NaN with one point
+  double tangential_m_s2 = 0.0;  ///< |d|v|/dt|, the same difference of |v| (m/s^2); NaN with one point
+  double tilt_deg = 0.0;         ///< angle between z_B and z_W (deg)
+};
+
+/// How a metric folds the grid points of a segment into one number (online, point by point).
+enum class Reduction {
+  kMean,           ///< mean over t of the point value
+  kRootMean,       ///< square root of the mean over t of the point value
+  kMax,            ///< maximum over t; NaN when the value is NaN at a point (no path, one point)
+  kPopulationStd,  ///< population standard deviation over t (Welford's one-pass update)
+  kDuration,       ///< flown time inside the segment (s); no point value
+  kCount,          ///< number of grid points in the segment; no point value
+};
+
+/// What a metric is used for (bit flags of MetricDefinition::uses).
+enum MetricUse : unsigned {
+  kOnEstimate = 1u << 0,  ///< also computed with the estimate as p, reported as est_<name>
+  kSummary = 1u << 1,     ///< a column of the per-controller summary tables (tables.md)
+  kGated = 1u << 2,       ///< judged by the regression gate `y6sim check` (lower is better)
+};
+
+/// One metric: the single definition every output, reader and table comes from (the registry,
+/// src/study/metric_registry.cpp; docs/metrics.md's table is generated from it).
+struct MetricDefinition {
+  std::string name;        ///< key, e.g. "contour"
+  std::string unit;        ///< e.g. "m", "m/s^2", "" for counts
+  std::string definition;  ///< one line (docs/metrics.md's table)
+  Reduction reduction = Reduction::kMean;
+  double (*of)(const MetricPoint&) = nullptr;  ///< the point value; null for kDuration and kCount
+  unsigned uses = 0;                           ///< MetricUse flags
+  bool lower_is_better = false;                ///< an error: smaller values are better
+  std::string estimate_of;                     ///< est_ metrics: the truth metric's name; else empty
+};
+
+/// The metric values of one segment, in reportedMetricDefinitions() order. A default Metrics has
+/// every truth metric 0 and every est_ metric NaN (not measured).
 struct Metrics {
-  // Time-indexed errors
-  double euclidean_m = 0.0;        ///< mean_t |e|_2 (m)
-  double rmse_m = 0.0;             ///< sqrt(mean_t |e|_2^2) (m)
-  double mae_m = 0.0;              ///< mean_t (|e_x| + |e_y| + |e_z|) (m)
-  Eigen::Vector3d mae_axis_m = Eigen::Vector3d::Zero();  ///< mean_t |e_x|, |e_y|, |e_z| (m)
-  double std_m = 0.0;              ///< population standard deviation over t of |e|_2 (m)
-  // Path errors
-  double contour_m = 0.0;          ///< mean_t distance from p(t) to the whole reference polyline (m)
-  double max_deviation_m = 0.0;    ///< max_t of that distance (m)
-  // Extremes
-  double max_speed_m_s = 0.0;      ///< max_t |v| (m/s)
-  double max_accel_m_s2 = 0.0;     ///< max_t |dv/dt|, central difference at the grid rate (m/s^2)
-  double max_tangential_accel_m_s2 = 0.0;  ///< max_t |d|v|/dt|, the same central difference of |v| (m/s^2)
-  double max_tilt_deg = 0.0;       ///< max_t tilt (deg)
-  // Extent
-  double duration_s = 0.0;         ///< flown time inside the segment (s): the overlap of
-                                   ///< [t_start, t_end) with the run's sample span; 0 if none
-  std::size_t samples = 0;         ///< grid points in the segment
-  /// The error metrics (euclidean .. max_deviation, mae_x/y/z) on the estimate the controller
-  /// saw instead of the truth (`est_` keys); NaN when not measured (setEstimateErrors).
-  struct EstimateErrors {
-    double euclidean_m = std::nan(""), rmse_m = std::nan(""), mae_m = std::nan(""), std_m = std::nan("");
-    double contour_m = std::nan(""), max_deviation_m = std::nan("");
-    Eigen::Vector3d mae_axis_m = Eigen::Vector3d::Constant(std::nan(""));
-  } est;
+  Metrics();
+  std::vector<double> values;
+  /// The value of the metric `name` (samples as a double); std::invalid_argument as metricValue.
+  double operator[](const std::string& name) const;
+  /// The value at index `i` of reportedMetricDefinitions().
+  double at(std::size_t i) const { return values.at(i); }
 };
 
 /// Copies the error metrics of `on_estimate` (metrics computed with the estimate as p) into
@@ -90,7 +112,8 @@ struct SegmentMetrics {
 /// `path_polyline` is the whole reference path (contour is measured to all of it, not only to
 /// the segment's part); empty: contour and max_deviation are NaN. No samples: every entry is
 /// empty (NaN). Throws std::invalid_argument for vectors of different lengths, decreasing
-/// times, a rate that is not finite and > 0, or a segment with t_end_s < t_start_s.
+/// times, a rate that is not finite and > 0, or a segment with t_end_s < t_start_s. The stored
+/// samples are fed to OnlineMetrics: one implementation of the metrics, stored or online.
 std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const std::vector<MetricSegment>& segments,
                                            const std::vector<Eigen::Vector3d>& path_polyline,
                                            double sample_rate_hz);
@@ -99,9 +122,8 @@ std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const st
 /// that does not grow with the flight: the fixed-rate grid is produced as the samples arrive
 /// (each grid point interpolated between the two samples around it, as computeMetrics does), and
 /// each grid point is folded into running sums and maxima of the segments holding it as soon as
-/// its central-difference acceleration is known (one grid point later). The arithmetic is the
-/// same, operation for operation, as computeMetrics on the stored samples, so the results are
-/// identical to the last bit (tests/test_metrics.cpp checks this on a closed-loop flight).
+/// its central-difference acceleration is known (one grid point later), each metric by its
+/// registry Reduction. computeMetrics is this class fed the stored samples.
 /// Only the leading run of finite samples counts: the first non-finite sample and all later ones
 /// are ignored. Constant memory: the polyline's search tree, one accumulator per segment.
 class OnlineMetrics {
@@ -127,25 +149,23 @@ class OnlineMetrics {
   /// One grid point waiting for its acceleration.
   struct GridPoint {
     double t_s = 0.0;
-    Eigen::Vector3d e_W = Eigen::Vector3d::Zero();
-    double contour_m = 0.0, speed_m_s = 0.0, tilt_deg = 0.0;
+    MetricPoint point;
   };
-  /// Both accelerations of one grid point.
-  struct GridAccel {
-    double accel_m_s2 = 0.0, tangential_m_s2 = 0.0;
+  /// The running state of one truth metric in one segment (what its Reduction needs).
+  struct Slot {
+    double sum = 0.0;           ///< kMean, kRootMean: sum of the point values
+    double mean = 0.0, m2 = 0.0;  ///< kPopulationStd: Welford's running mean and squared deviations
+    double max = 0.0;           ///< kMax: the largest value so far
+    bool nan = false;           ///< kMax: a point value was NaN
   };
   /// Running sums and extremes of one segment (the first is "whole").
   struct Accumulator {
     std::size_t count = 0;
-    double sum_norm = 0.0, sum_sq = 0.0, sum_l1 = 0.0, sum_contour = 0.0;
-    Eigen::Vector3d sum_abs = Eigen::Vector3d::Zero();
-    double mean_norm = 0.0, m2_norm = 0.0;  ///< Welford's running mean and squared deviations of |e|
-    double max_contour = 0.0, max_speed = 0.0, max_accel = 0.0, max_tilt = 0.0, max_tangential = 0.0;
-    bool first_accel_nan = false;           ///< the segment's first point has no acceleration
+    std::vector<Slot> slots;  ///< one per metricDefinitions() entry
   };
 
   void emitGridPoint(const Sample& a, const Sample& b, double t_query);
-  void fold(const GridPoint& g, const GridAccel& a);
+  void fold(const GridPoint& g, double accel_m_s2, double tangential_m_s2);
   void finish();
 
   std::vector<MetricSegment> segments_;
@@ -165,22 +185,22 @@ class OnlineMetrics {
   std::vector<Accumulator> acc_;  ///< whole, then one per segment
 };
 
-/// One metric for tables and JSON: its key, unit and one-line definition.
-struct MetricDefinition {
-  std::string name;        ///< key, e.g. "contour"
-  std::string unit;        ///< e.g. "m", "m/s^2", "" for counts
-  std::string definition;  ///< one line
-};
-
-/// The truth metrics in table order: euclidean, rmse, mae, std, contour, max_deviation,
-/// max_speed, max_accel, max_tilt_deg, duration, samples, mae_x, mae_y, mae_z,
-/// max_tangential_accel (the later ones appended so that older files keep their row order).
+/// The truth metrics in registry order (the order of the run files and tables): euclidean, rmse,
+/// mae, std, contour, max_deviation, max_speed, max_accel, max_tilt_deg, duration, samples,
+/// mae_x, mae_y, mae_z, max_tangential_accel, then any metric added since (appended, so that
+/// older files keep their row order).
 const std::vector<MetricDefinition>& metricDefinitions();
-/// The error metrics on the estimate: est_euclidean, est_rmse, est_mae, est_std, est_contour,
-/// est_max_deviation, est_mae_x, est_mae_y, est_mae_z (Metrics::est).
+/// The error metrics on the estimate, est_<name> for every truth metric with kOnEstimate.
 const std::vector<MetricDefinition>& estimateMetricDefinitions();
 /// What the run JSONs and compare.csv report: metricDefinitions() then estimateMetricDefinitions().
 const std::vector<MetricDefinition>& reportedMetricDefinitions();
+/// The names of the reported metrics with every flag of `uses` set, in registry order.
+std::vector<std::string> metricNamesWith(unsigned uses);
+/// The index of `name` in reportedMetricDefinitions(); std::invalid_argument as metricValue.
+std::size_t metricIndex(const std::string& name);
+/// The registry as a Markdown table (key, unit, reduction, use, definition): docs/metrics.md's
+/// table is this text (tests/test_metrics.cpp compares them) and `y6sim metrics` prints it.
+std::string metricTableMarkdown();
 
 /// The value of the metric with key `name` (samples as a double). Throws std::invalid_argument
 /// naming the key and the valid keys when it is unknown.
