@@ -12,6 +12,9 @@ trap 'rm -rf "$tmp"' EXIT
 # Read from the registry, so regenerating after a controller was added also adds its rows (the
 # golden test, tests/test_determinism.cpp, flies every (scenario, controller, seed) of the file).
 controllers=$("$bin" controllers --names | paste -sd, -)
+# Every truth metric of the metric registry (`y6sim metrics --names`; the est_ ones are left out).
+metrics=$("$bin" metrics --names | paste -sd, -)
+[ -n "$metrics" ] || { echo "error: '$bin metrics --names' printed nothing" >&2; exit 1; }
 [ -n "$controllers" ] || { echo "error: '$bin controllers --names' printed nothing" >&2; exit 1; }
 "$bin" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
   --controllers "$controllers" --seeds 1-2 --out "$tmp/paper" > /dev/null
@@ -20,8 +23,8 @@ controllers=$("$bin" controllers --names | paste -sd, -)
 {
   echo "scenario,controller,seed,segment,metric,value,band"
   for f in "$tmp/paper/compare.csv" "$tmp/c5/compare.csv"; do
-    awk -F, 'NR > 1 && ($6 == "contour" || $6 == "euclidean" || $6 == "mae" || $6 == "std" ||
-                        $6 == "max_speed" || $6 == "max_accel" || $6 == "max_tilt_deg") && $7 != "nan" {
+    awk -F, -v metrics="$metrics" 'BEGIN { n = split(metrics, a, ","); for (i = 1; i <= n; ++i) keep[a[i]] = 1 }
+      NR > 1 && ($6 in keep) && $7 != "nan" {
       v = $7 + 0; a = v < 0 ? -v : v;
       printf "%s,%s,%s,%s,%s,%s,%.6g\n", $1, $2, $3, $5, $6, $7, 0.001 * a + 0.0005 }' "$f"
   done

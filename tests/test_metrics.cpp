@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "test_helpers.hpp"
 #include "y6sim/study/metrics.hpp"
 
 namespace y6sim {
@@ -413,6 +416,36 @@ TEST(MetricsNames, EveryDefinitionReadsItsOwnValue) {
   for (std::size_t k = 0; k < first.size(); ++k) EXPECT_EQ(metricDefinitions().at(k).name, first[k]);
   EXPECT_EQ(defs[4].name, "contour");
   EXPECT_EQ(defs[7].unit, "m/s^2");
+}
+
+TEST(MetricsNames, DocsTableIsTheRegistry) {
+  // docs/metrics.md holds the registry's table between its two markers, as `y6sim metrics` prints it
+  std::ifstream in(test::sourcePath("docs/metrics.md"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string doc = text.str();
+  const std::string begin = "<!-- metric table: the output of `y6sim metrics` -->\n", end = "<!-- end of the metric table -->";
+  const auto a = doc.find(begin), b = doc.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), metricTableMarkdown())
+      << "regenerate docs/metrics.md's table with `y6sim metrics`";
+}
+
+TEST(MetricsNames, FlagsAreConsistent) {
+  for (const MetricDefinition& d : reportedMetricDefinitions()) {
+    // what the gate judges and the summary shows is an error (lower is better) with a point value
+    if (d.uses & (kGated | kSummary)) {
+      EXPECT_TRUE(d.lower_is_better) << d.name;
+    }
+    const bool point = d.reduction != Reduction::kDuration && d.reduction != Reduction::kCount;
+    if (d.estimate_of.empty()) {
+      EXPECT_EQ(point, d.of != nullptr) << d.name;
+    } else {
+      EXPECT_EQ(d.uses, 0u) << d.name;  // est_ metrics are reported only
+    }
+  }
+  EXPECT_EQ(metricNamesWith(kGated).size(), 6u);
 }
 
 TEST(MetricsErrors, MessagesNameTheProblem) {

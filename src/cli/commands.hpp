@@ -11,6 +11,7 @@ namespace y6sim::cli {
 
 void setupVehicleInfo(CLI::App& app, int& exit_code);
 void setupControllers(CLI::App& app, int& exit_code);
+void setupMetrics(CLI::App& app, int& exit_code);
 void setupValidate(CLI::App& app, int& exit_code);
 void setupRun(CLI::App& app, int& exit_code);
 void setupCompare(CLI::App& app, int& exit_code);
@@ -32,6 +33,7 @@ inline void setupCommands(CLI::App& app, int& exit_code) {
   setupVehicleInfo(app, exit_code);
   setupTrajectory(app, exit_code);
   setupControllers(app, exit_code);
+  setupMetrics(app, exit_code);
 }
 
 /// The process's command line, kept by main() for the manifests (`invocation`).

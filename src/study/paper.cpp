@@ -1,4 +1,5 @@
 #include "y6sim/study/paper.hpp"
+#include "y6sim/study/metrics.hpp"
 
 #include <sstream>
 
@@ -200,6 +201,17 @@ std::string manifestJson(const ManifestBatch& b) {
       << ", \"summary\": " << jsonString("external controller (" + d.external + ")")
       << ", \"level\": " << jsonString(toString(d.level)) << ", \"rate\": " << jsonString(toString(d.rate))
       << ", \"flies_reference\": true, \"external\": true}";
+  }
+  // The metric registry, for the scripts that read the outputs (scripts/report.py, plot.py).
+  o << "\n  ],\n  \"metrics\": [";
+  const auto& metrics = reportedMetricDefinitions();
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    const MetricDefinition& d = metrics[i];
+    o << (i ? "," : "") << "\n    {\"name\": " << jsonString(d.name) << ", \"unit\": " << jsonString(d.unit)
+      << ", \"gated\": " << ((d.uses & kGated) ? "true" : "false")
+      << ", \"summary\": " << ((d.uses & kSummary) ? "true" : "false")
+      << ", \"lower_is_better\": " << (d.lower_is_better ? "true" : "false")
+      << ", \"definition\": " << jsonString(d.definition) << "}";
   }
   auto str = [](const std::string& x) { return jsonString(x); };
   o << "\n  ],\n  \"batch\": {\"command\": " << jsonString(b.command) << ", \"scenarios\": " << jsonList(b.scenarios, str)
