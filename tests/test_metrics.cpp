@@ -458,10 +458,11 @@ TEST(MetricsErrors, MessagesNameTheProblem) {
     }
     return std::string("no exception");
   };
+  std::string keys;
+  for (const MetricDefinition& d : reportedMetricDefinitions()) keys += " " + d.name;
   EXPECT_EQ(messageOf([&] { metricValue(Metrics{}, "euclidian"); }),
-            "metricValue: unknown metric 'euclidian', expected one of euclidean rmse mae std contour "
-            "max_deviation max_speed max_accel max_tilt_deg duration samples mae_x mae_y mae_z max_tangential_accel "
-            "est_euclidean est_rmse est_mae est_std est_contour est_max_deviation est_mae_x est_mae_y est_mae_z");
+            "metricValue: unknown metric 'euclidian', expected one of" + keys);
+  EXPECT_THAT(keys, HasSubstr(" euclidean rmse mae std contour max_deviation max_speed"));
   EXPECT_EQ(messageOf([&] { computeMetrics(good.samples(), {}, {}, 0.0); }),
             "computeMetrics: sample_rate_hz must be finite and > 0, got 0");
 

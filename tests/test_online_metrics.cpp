@@ -139,12 +139,18 @@ std::vector<SegmentMetrics> reference(const Samples& s, const std::vector<Metric
   return out;
 }
 
-/// Every truth metric of the reference, to 1e-12 relative (NaN where the reference is NaN).
+/// The metrics the reference computes (a metric added later is pinned by its own test).
+const std::vector<std::string> kReferenceMetrics = {
+    "euclidean", "rmse", "mae", "std", "contour", "max_deviation", "max_speed", "max_accel", "max_tilt_deg",
+    "duration", "samples", "mae_x", "mae_y", "mae_z", "max_tangential_accel"};
+
+/// Every metric of the reference, to 1e-12 relative (NaN where the reference is NaN).
 void expectAsReference(const std::vector<SegmentMetrics>& ref, const std::vector<SegmentMetrics>& got) {
   ASSERT_EQ(ref.size(), got.size());
   for (std::size_t i = 0; i < ref.size(); ++i) {
     EXPECT_EQ(ref[i].segment, got[i].segment);
-    for (const MetricDefinition& d : metricDefinitions()) {
+    for (const std::string& name : kReferenceMetrics) {
+      const MetricDefinition& d = reportedMetricDefinitions().at(metricIndex(name));
       const double x = metricValue(ref[i].m, d.name), y = metricValue(got[i].m, d.name);
       if (std::isnan(x)) {
         EXPECT_TRUE(std::isnan(y)) << ref[i].segment << " " << d.name << ": reference NaN, online " << y;
