@@ -418,6 +418,24 @@ TEST(MetricsNames, EveryDefinitionReadsItsOwnValue) {
   EXPECT_EQ(defs[7].unit, "m/s^2");
 }
 
+TEST(Metrics, MaxErrorIsThePeakOfTheTimeIndexedError) {
+  // Given a flight whose error grows linearly, |e(t)| = 0.1 t m, for 10 s, then back to 0.5 m
+  const Flight f = sampleFlight(
+      [](double t) {
+        Truth x;
+        x.p_W = Eigen::Vector3d(0.0, 0.0, 10.0) + (t <= 8.0 ? 0.1 * t : 0.5) * Eigen::Vector3d(0.6, 0.8, 0.0);
+        x.p_ref_W = Eigen::Vector3d(0.0, 0.0, 10.0);
+        return x;
+      },
+      10.0, 250.0);
+  const auto out = computeMetrics(f.samples(), {{"early", 0.0, 4.0}}, {}, kRateHz);
+  // Then max_error is the peak 0.8 m at t = 8 s over the whole flight, 0.1 * (4 - 1/50) m on [0, 4)
+  EXPECT_NEAR(out.at(0).m["max_error"], 0.8, 1e-12);
+  EXPECT_NEAR(out.at(1).m["max_error"], 0.1 * (4.0 - 1.0 / kRateHz), 1e-12);
+  EXPECT_LE(out.at(0).m["euclidean"], out.at(0).m["max_error"]);
+  EXPECT_TRUE(std::isnan(out.at(0).m["est_max_error"]));  // not measured: no estimate given
+}
+
 TEST(MetricsNames, DocsTableIsTheRegistry) {
   // docs/metrics.md holds the registry's table between its two markers, as `y6sim metrics` prints it
   std::ifstream in(test::sourcePath("docs/metrics.md"));

@@ -48,6 +48,8 @@ const std::vector<MetricDefinition>& metricDefinitions() {
        "max_t |d|v|/dt|, the same central difference applied to the speed |v|, so the turn (centripetal) "
        "acceleration at a corner or on an arc is not in it",
        Reduction::kMax, [](const MetricPoint& x) { return x.tangential_m_s2; }, 0, false, {}},
+      {"max_error", "m", "max_t |e(t)|_2, the largest time-indexed error (the peak that euclidean averages)",
+       Reduction::kMax, [](const MetricPoint& x) { return x.e_W.norm(); }, kOnEstimate, true, {}},
   };
   return defs;
 }
