@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "y6sim/config/config.hpp"
 #include "y6sim/model/version.hpp"
 
 int main(int argc, char** argv) {
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    // A message may quote an input's bytes (a run file's names): no ESC sequence reaches the terminal.
+    std::cerr << "error: " << y6sim::printableText(e.what()) << '\n';
     return 1;
   }
   // What a command printed (a list of runs, the controllers' names) must not be lost silently

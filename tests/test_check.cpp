@@ -57,7 +57,8 @@ TEST(Check, FlagsAShiftBeyondTheToleranceAndPassesNoise) {
   auto [b, c] = batches(10, 1.05, 0.0);
   CheckResult r = checkBatches(b, c, o);
   EXPECT_TRUE(r.worse());
-  EXPECT_EQ(verdictOf(r, "contour"), CheckVerdict::kWorse);
+  EXPECT_EQ(verdictOf(r, "rmse"), CheckVerdict::kWorse);
+  EXPECT_EQ(verdictOf(r, "contour"), CheckVerdict::kReported);
   EXPECT_EQ(verdictOf(r, "max_speed"), CheckVerdict::kReported);
   // 1 % worse (below the 2 % tolerance): same, however significant.
   std::tie(b, c) = batches(10, 1.01, 0.0);
@@ -72,31 +73,125 @@ TEST(Check, FlagsAShiftBeyondTheToleranceAndPassesNoise) {
   EXPECT_FALSE(checkBatches(b, c, o).worse());
   // Identical batches: every difference zero, same.
   std::tie(b, c) = batches(10, 1.0, 0.0);
-  EXPECT_EQ(verdictOf(checkBatches(b, c, o), "euclidean"), CheckVerdict::kSame);
+  EXPECT_EQ(verdictOf(checkBatches(b, c, o), "rmse"), CheckVerdict::kSame);
 }
 
-TEST(Check, HolmCorrectionNeedsMoreSeedsThanOneTest) {
-  // 6 seeds all worse: p = 2 / 64 = 0.03125 per test, but 6 gated metrics make Holm's smallest
-  // 6 x 0.03125 > 0.05: not significant, so same (and the table says why).
-  auto [b, c] = batches(6, 1.05, 0.0);
+TEST(Check, HolmCorrectionOverTheGatedTests) {
+  // 7 seeds all worse: p = 2 / 128 per test; the 2 gated metrics make Holm's smallest 2 x p.
+  auto [b, c] = batches(7, 1.05, 0.0);
   const CheckResult r = checkBatches(b, c, CheckOptions{});
-  EXPECT_FALSE(r.worse());
+  EXPECT_TRUE(r.worse());
+  EXPECT_FALSE(r.blind());
+  EXPECT_EQ(r.gated_tests, 2u);
   for (const auto& row : r.rows) {
     if (!row.gated) continue;
-    EXPECT_NEAR(row.p, 0.03125, 1e-12);
-    EXPECT_NEAR(row.p_holm, 0.1875, 1e-12);
+    EXPECT_TRUE(row.tested);
+    EXPECT_NEAR(row.p, 0.015625, 1e-12);
+    EXPECT_NEAR(row.p_holm, 0.03125, 1e-12);
   }
 }
 
-TEST(Check, FewerThanSixSeedsJudgeByTheToleranceAlone) {
-  auto [b, c] = batches(5, 1.05, 0.0);
+TEST(Check, MinimumSeedsOfTheGate) {
+  EXPECT_EQ(minSeedsForGate(1, 0.05), 6u);   // 2 / 64 < 0.05
+  EXPECT_EQ(minSeedsForGate(2, 0.05), 7u);   // one group of the primary set
+  EXPECT_EQ(minSeedsForGate(8, 0.05), 9u);   // four controllers
+  EXPECT_EQ(minSeedsForGate(25, 0.05), 10u);  // 10 seeds suffice up to 12 groups
+  EXPECT_EQ(minSeedsForGate(26, 0.05), 11u);
+  EXPECT_EQ(minSeedsForGate(2, 0.01), 9u);
+}
+
+/// Two controllers' batches, every gated error `factor` times the baseline's on every seed.
+std::pair<std::vector<RunRecord>, std::vector<RunRecord>> twoControllers(std::size_t seeds, double factor) {
+  std::vector<RunRecord> b, c;
+  for (const char* ctrl : {"x", "y"}) {
+    for (std::uint64_t s = 1; s <= seeds; ++s) {
+      const double base = 1.0 + 0.01 * static_cast<double>(s % 5);
+      b.push_back(run(ctrl, s, base));
+      c.push_back(run(ctrl, s, base * factor));
+    }
+  }
+  return {b, c};
+}
+
+// The gate that could not fail: 6 paired seeds, every seed's error 139 % higher. No gated test
+// can reach alpha after Holm's correction, so the check cannot judge (exit 2), says why and how
+// many seeds it needs; accepting the blind verdicts (--allow-blind) judges by the tolerance: worse.
+TEST(Check, ACheckNoGatedTestOfWhichCanReachAlphaCannotPass) {
+  auto [b, c] = twoControllers(6, 2.39);
   CheckResult r = checkBatches(b, c, CheckOptions{});
-  EXPECT_TRUE(r.worse());
-  for (const auto& row : r.rows) EXPECT_TRUE(!row.gated || row.tolerance_only);
-  EXPECT_THAT(checkMarkdown(r, CheckOptions{}, "b", "c"), HasSubstr("judged by the tolerance alone"));
-  // One seed of the five within the tolerance: not every pair is worse, so same.
-  c[2] = run("x", 3, b[2].metrics.front().m.contour_m * 1.01);
-  EXPECT_FALSE(checkBatches(b, c, CheckOptions{}).worse());
+  EXPECT_TRUE(r.blind());
+  EXPECT_EQ(r.gated_tests, 4u);
+  EXPECT_EQ(r.outcome(CheckOptions{}), CheckOutcome::kCannotJudge);
+  EXPECT_THAT(r.blindReason(CheckOptions{}), HasSubstr("none of the 4 gated tests can reach alpha 0.05"));
+  EXPECT_THAT(r.blindReason(CheckOptions{}), HasSubstr("4 tests need at least 8"));
+  const std::string md = checkMarkdown(r, CheckOptions{}, "b", "c");
+  EXPECT_THAT(md, HasSubstr("# y6sim check: CANNOT JUDGE"));
+  EXPECT_THAT(md, HasSubstr("**Cannot judge** (blind)"));
+  CheckOptions allow;
+  allow.allow_blind = true;
+  EXPECT_EQ(r.outcome(allow), CheckOutcome::kWorse);
+  EXPECT_THAT(checkMarkdown(r, allow, "b", "c"), HasSubstr("# y6sim check: WORSE"));
+  // Unchanged batches at 6 seeds are blind too: no pass without --allow-blind.
+  std::tie(b, c) = twoControllers(6, 1.0);
+  r = checkBatches(b, c, CheckOptions{});
+  EXPECT_EQ(r.outcome(CheckOptions{}), CheckOutcome::kCannotJudge);
+  EXPECT_EQ(r.outcome(allow), CheckOutcome::kPass);
+  // A case of our own: 9 seeds, but 8 groups (4 controllers x 2 scenarios) make m = 16, which
+  // needs 10 seeds: blind, however large the change.
+  b.clear();
+  c.clear();
+  for (const char* sc : {"s", "t"}) {
+    for (const char* ctrl : {"p", "q", "r", "u"}) {
+      for (std::uint64_t s = 1; s <= 9; ++s) {
+        b.push_back(run(ctrl, s, 1.0 + 0.01 * static_cast<double>(s)));
+        b.back().scenario = sc;
+        c.push_back(run(ctrl, s, 3.0 + 0.01 * static_cast<double>(s)));
+        c.back().scenario = sc;
+      }
+    }
+  }
+  r = checkBatches(b, c, CheckOptions{});
+  EXPECT_EQ(r.gated_tests, 16u);
+  EXPECT_EQ(r.outcome(CheckOptions{}), CheckOutcome::kCannotJudge);
+  EXPECT_THAT(r.blindReason(CheckOptions{}), HasSubstr("16 tests need at least 10"));
+  // With a tenth seed the same change is worse, by the test.
+  for (auto* batch : {&b, &c}) {
+    for (const char* sc : {"s", "t"}) {
+      for (const char* ctrl : {"p", "q", "r", "u"}) {
+        batch->push_back(run(ctrl, 10, batch == &b ? 1.1 : 3.1));
+        batch->back().scenario = sc;
+      }
+    }
+  }
+  r = checkBatches(b, c, CheckOptions{});
+  EXPECT_FALSE(r.blind());
+  EXPECT_EQ(r.outcome(CheckOptions{}), CheckOutcome::kWorse);
+}
+
+// Nothing could be gated (every run crashed in both batches): never a pass, even --allow-blind.
+TEST(Check, ACheckWithNothingGatedIsNotAPass) {
+  auto [b, c] = batches(10, 1.0, 0.0);
+  for (auto* batch : {&b, &c}) {
+    for (auto& x : *batch) x.status = RunStatus::kCrashed;
+  }
+  const CheckResult r = checkBatches(b, c, CheckOptions{});
+  EXPECT_FALSE(r.worse());
+  CheckOptions allow;
+  allow.allow_blind = true;
+  EXPECT_EQ(r.outcome(allow), CheckOutcome::kCannotJudge);
+  EXPECT_THAT(r.blindReason(CheckOptions{}), HasSubstr("nothing could be gated"));
+}
+
+// A segment held by one batch only (a renamed trajectory element) is listed, not dropped.
+TEST(Check, ASegmentOfOneBatchOnlyIsReported) {
+  auto [b, c] = batches(10, 1.0, 0.0);
+  for (auto& x : b) x.metrics.push_back({"climb", x.metrics.front().m});
+  for (std::size_t i = 0; i < 3; ++i) c[i].metrics.push_back({"hover", c[i].metrics.front().m});
+  const CheckResult r = checkBatches(b, c, CheckOptions{});
+  ASSERT_EQ(r.one_batch_segments.size(), 2u);
+  EXPECT_THAT(r.one_batch_segments[0], HasSubstr("s / x: segment 'climb' in the baseline only for 10 of 10 seeds"));
+  EXPECT_THAT(r.one_batch_segments[1], HasSubstr("segment 'hover' in the current batch only for 3 of 10 seeds"));
+  EXPECT_THAT(checkMarkdown(r, CheckOptions{}, "b", "c"), HasSubstr("Segments present in one batch only"));
 }
 
 TEST(Check, RefusesSeedSetsThatDoNotMatchNamingTheMissingPairs) {
@@ -117,11 +212,11 @@ TEST(Check, RefusesSeedSetsThatDoNotMatchNamingTheMissingPairs) {
 // the table says why; an ungated metric in the same state is only reported.
 TEST(Check, AMetricDefinedInOneBatchOnlyOrNotFiniteIsWorse) {
   auto [b, c] = batches(10, 1.0, 0.0);
-  setMetricValue(c[3].metrics.front().m, "contour", std::nan(""));
+  setMetricValue(c[3].metrics.front().m, "max_deviation", std::nan(""));
   setMetricValue(c[3].metrics.front().m, "max_speed", std::nan(""));
   CheckResult r = checkBatches(b, c, CheckOptions{});
   EXPECT_TRUE(r.worse());
-  EXPECT_EQ(verdictOf(r, "contour"), CheckVerdict::kWorse);
+  EXPECT_EQ(verdictOf(r, "max_deviation"), CheckVerdict::kWorse);
   EXPECT_EQ(verdictOf(r, "rmse"), CheckVerdict::kSame);
   EXPECT_EQ(verdictOf(r, "max_speed"), CheckVerdict::kReported);
   EXPECT_THAT(checkMarkdown(r, CheckOptions{}, "b", "c"), HasSubstr("| 9 | 1.01778 | 1.01778 | 0 [0, 0] | 0 % | 1 | - | worse (defined in one batch only for 1 seeds: cannot be judged) |"));
@@ -142,8 +237,8 @@ TEST(Check, ARunThatNoLongerCompletesIsWorse) {
   EXPECT_THAT(checkJunitXml(r, CheckOptions{}), HasSubstr("<failure message=\"run no longer completes\"/>"));
 }
 
-int runBinary(const std::string& args) {
-  const std::string cmd = std::string(Y6SIM_BINARY) + " " + args + " > /dev/null 2>&1";
+int runBinary(const std::string& args, const std::string& stderr_file = "/dev/null") {
+  const std::string cmd = std::string(Y6SIM_BINARY) + " " + args + " > /dev/null 2> " + stderr_file;
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -186,18 +281,39 @@ TEST(CheckCli, ExitsTwoWhenTheBatchesCannotBeCompared) {
   EXPECT_EQ(runBinary(check + (work / "empty").string()), 2);
   EXPECT_EQ(runBinary("check --baseline " + (work / "missing").string() + " --current " + (work / "two").string()), 2);
   EXPECT_EQ(runBinary(check + (work / "two").string() + " --alpha 2"), 2);
-  // A batch against a copy of itself: nothing worse, 0; the est_* errors are reported rows.
+  // The same folder as both batches, or one inside the other: refused.
+  EXPECT_EQ(runBinary(check + (work / "two").string()), 2);
+  EXPECT_EQ(runBinary("check --baseline " + (work / "two").string() + " --current " + (work / "two" / "runs").string()), 2);
+  // A batch against a copy of itself at 2 seeds: no gated test can reach alpha, so the check
+  // cannot judge (2, never a pass) and says so; with --allow-blind nothing is worse, 0.
   fs::copy(work / "two", work / "copy", fs::copy_options::recursive);
-  EXPECT_EQ(runBinary(check + (work / "copy").string()), 0);
+  EXPECT_EQ(runBinary(check + (work / "copy").string(), (work / "stderr.txt").string()), 2);
+  EXPECT_THAT(test::readFile((work / "stderr.txt").string()), HasSubstr("check: cannot judge: none of the 2 gated tests"));
+  EXPECT_THAT(test::readFile((work / "copy" / "check.md").string()), HasSubstr("# y6sim check: CANNOT JUDGE"));
+  EXPECT_EQ(runBinary(check + (work / "copy").string() + " --allow-blind"), 0);
   const std::string md = test::readFile((work / "copy" / "check.md").string());
   EXPECT_THAT(md, HasSubstr("| est_mae | 2 |"));
+  // A folder holding runs of two batches (a run file of the three-seed batch copied in): refused.
+  fs::copy(work / "two", work / "mixed", fs::copy_options::recursive);
+  for (const auto& e : fs::directory_iterator(work / "three" / "runs" / "base")) {
+    if (e.path().filename().string().find("seed3") != std::string::npos) {
+      fs::copy_file(e.path(), work / "mixed" / "runs" / "base" / e.path().filename());
+    }
+  }
+  EXPECT_EQ(runBinary("check --baseline " + (work / "mixed").string() + " --current " + (work / "copy").string(),
+                      (work / "stderr.txt").string()),
+            2);
+  EXPECT_THAT(test::readFile((work / "stderr.txt").string()), HasSubstr("mixes two batches"));
   fs::remove_all(work);
 }
 
 /// The one list of gated metrics, as README and docs/metrics.md state it.
 TEST(Check, GatedMetricsAreTheDocumentedList) {
-  const std::vector<std::string> expected = {"euclidean", "rmse", "mae", "std", "contour", "max_deviation"};
+  const std::vector<std::string> expected = {"rmse", "max_deviation"};
   EXPECT_EQ(gatedMetricNames(), expected);
+  const std::vector<std::string> errors = {"euclidean", "rmse", "mae", "std", "contour", "max_deviation"};
+  EXPECT_EQ(errorMetricNames(), errors);
+  for (const auto& g : expected) EXPECT_NE(std::find(errors.begin(), errors.end(), g), errors.end()) << g;
   std::string line = "Gated metrics: ";
   for (std::size_t i = 0; i < expected.size(); ++i) line += (i ? ", `" : "`") + expected[i] + "`";
   for (const char* doc : {"README.md", "docs/metrics.md"}) {
@@ -212,7 +328,7 @@ TEST(Check, GatedMetricsAreTheDocumentedList) {
 }
 
 /// The golden check: the shortest paper scenario, every controller that flies a reference, 12
-/// seeds (Holm over 4 controllers x 6 error metrics needs 2 / 2^n x 24 < 0.05), against the
+/// seeds (Holm over 4 controllers x 2 gated metrics needs 2 / 2^n x 8 < 0.05: 9 seeds), against the
 /// batch stored by scripts/regenerate_golden.sh. The per-value bands of
 /// tests/golden/paper_metrics.csv catch any change; this gate says whether it is a regression.
 TEST(Golden, CheckGatePassesAgainstTheStoredBaseline) {
@@ -242,7 +358,7 @@ TEST(Golden, CheckGatePassesAgainstTheStoredBaseline) {
             0)
       << test::readFile((work / "current" / "check.md").string());
   EXPECT_THAT(test::readFile((work / "current" / "check.md").string()),
-              HasSubstr(std::to_string(12 * controllers) + " paired runs, " + std::to_string(6 * controllers) + " gated tests"));
+              HasSubstr(std::to_string(12 * controllers) + " paired runs, " + std::to_string(2 * controllers) + " gated tests"));
   fs::remove_all(work);
 }
 

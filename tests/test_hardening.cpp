@@ -192,7 +192,7 @@ TEST(CliHardening, CheckUpdateRefusesOneFolderAsBothBatches) {
   const CliResult r = runCli("check --baseline " + (dir / "link").string() + " --current " + base.string() + " --update", dir);
   // Then it is refused before anything is written, and the batch keeps its runs.
   EXPECT_EQ(r.exit_code, 2);  // check: 2 is "cannot be compared", 1 only "worse"
-  EXPECT_EQ(r.err, "error: check: --update needs two different folders, got --baseline " + (dir / "link").string() +
+  EXPECT_EQ(r.err, "error: check: the baseline and the current batch must be two different folders, got --baseline " + (dir / "link").string() +
                        " and --current " + base.string() + " (one is the other or lies inside it)\n");
   EXPECT_TRUE(fs::exists(base / "runs/base/pid_pos_seed1.json"));
   EXPECT_TRUE(fs::exists(base / "runs/base/pid_pos_seed2.json"));

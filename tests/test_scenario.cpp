@@ -247,7 +247,7 @@ TEST(ScenarioHardening, UpperBoundsAdmitAnHourAndRefuseWhatWouldNotFit) {
   EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=a,b")}); }),
             "--set name=a,b: name: must not contain a comma (it is a CSV field), got 'a,b'");
   EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=\"a\xff\"")}); }),
-            "--set name=\"a\xff\": name: must be valid UTF-8, got 'a\xff'");
+            "--set name=\"a\\xff\": name: must be valid UTF-8, got 'a\\xff'");  // a stray byte as an escape
   EXPECT_EQ(errorOf([&] { loadScenario(circle, {parseOverride("name=''")}); }),
             "--set name='': name: must not be empty (it names output files), got ''");
 }

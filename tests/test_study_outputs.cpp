@@ -124,7 +124,7 @@ TEST(Rerun, ReproducesAMonteCarloWithSetAndAnExternalControllerFromItsFolderAlon
   fs::create_directories(dir / "fifo");
   ASSERT_EQ(::mkfifo((dir / "fifo/manifest.json").c_str(), 0644), 0);
   EXPECT_EQ(runIn(dir, "rerun fifo --out c"), 1);
-  EXPECT_THAT(test::readFile((dir / "out.txt").string()), HasSubstr("fifo/manifest.json is not a regular file"));
+  EXPECT_THAT(test::readFile((dir / "out.txt").string()), HasSubstr("fifo/manifest.json: not a complete y6sim manifest: not a regular file"));
   fs::remove_all(dir);
 }
 

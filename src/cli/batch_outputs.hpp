@@ -16,13 +16,15 @@ ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord
                          const std::vector<std::string>& sweep_keys);
 
 /// compare.csv and tables.md (paper tables, then paired comparisons); printed too. Write
-/// failures are added to `errors`.
+/// failures are added to `errors`. `shown`: the folder the "wrote" line names ("" : `out`; merge
+/// writes into a staging folder that becomes `shown`).
 void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, bool segments,
-                            std::vector<std::string>& errors);
+                            std::vector<std::string>& errors, const std::string& shown = "");
 
 /// sweep_<scenario>.csv, _timing.csv (wall-clock: not deterministic) and .md.
 void writeSweepAggregates(const std::string& out, const std::string& scenario, const std::vector<std::string>& keys,
-                          const std::vector<RunRecord>& records, bool segments, std::vector<std::string>& errors);
+                          const std::vector<RunRecord>& records, bool segments, std::vector<std::string>& errors,
+                          const std::string& shown = "");
 
 /// The leading fields of a run's row in the sweep timing CSV ("scenario,controller,seed,values...,").
 std::string sweepTimingRowKey(const RunRecord& r);

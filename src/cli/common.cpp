@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "y6sim/config/config.hpp"
 #include "y6sim/model/version.hpp"
 
 namespace y6sim::cli {
@@ -59,7 +60,7 @@ Progress::Progress(std::size_t total) : total_(total), tty_(::isatty(STDERR_FILE
 void Progress::done(const std::string& what) {
   ++count_;
   if (tty_) {
-    std::fprintf(stderr, "\r[%zu/%zu] %-60s", count_, total_, what.c_str());
+    std::fprintf(stderr, "\r[%zu/%zu] %-60s", count_, total_, printableText(what).c_str());
     std::fflush(stderr);
   }
 }

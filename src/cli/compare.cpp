@@ -27,6 +27,7 @@
 #include "y6sim/study/paper.hpp"
 #include "y6sim/study/run_file.hpp"
 #include "y6sim/scenario/scenario.hpp"
+#include "study/json_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -232,8 +233,13 @@ BatchPlan planBatch(const BatchOptions& o, const std::string& command, std::vect
           const ControllerDefinition* d = j.scenario->controller_set.find(j.controller);
           const bool same_external = !d || d->external.empty() || d->external_hash == f.record.controller_external_hash;
           if (f.version == Y6SIM_VERSION && this_build && !same_external) ++other_external;
+          // The file must be this run's in every field that names it (a tampered file that says
+          // seed 1 at seed 2's place is flown again, not counted as seed 2).
+          const bool names_this_run = f.record.scenario == j.scenario->name && f.record.controller == j.controller &&
+                                      f.record.seed == j.seed && f.record.sweep_value == j.sweep_value &&
+                                      f.record.point_values == j.point_values;
           if (f.record.config_hash == hashes[i] && f.version == Y6SIM_VERSION && this_build && same_external &&
-              f.has_batch && f.batch.hash == id.hash && f.record.run_index == i) {
+              f.has_batch && f.batch.hash == id.hash && f.record.run_index == i && names_this_run) {
             f.record.controller_ms_per_update = std::nan("");  // not measured in this process
             plan.resumed.push_back(std::move(f.record));
             continue;
@@ -418,21 +424,23 @@ ManifestBatch manifestOf(const std::string& command, const std::vector<RunRecord
   return m;
 }
 
-void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>& records, bool segments,
-                            std::vector<std::string>& errors) {
+void writeCompareAggregates(const std::string& out_dir, const std::vector<RunRecord>& records, bool segments,
+                            std::vector<std::string>& errors, const std::string& shown) {
+  const std::string& out = out_dir;
+  const std::string& named = shown.empty() ? out_dir : shown;
   const std::string tables =
       paperTablesMarkdown(records) + summaryTablesMarkdown(records, segments) + pairedComparisonsMarkdown(records);
   tryWrite(outputPath(out, {"compare.csv"}), tidyCsv(records), errors);
   tryWrite(outputPath(out, {"tables.md"}), tables, errors);
   tryWrite(outputPath(out, {"summary.csv"}), summaryCsv(records), errors);
   tryWrite(outputPath(out, {"pairs.csv"}), pairsCsv(records), errors);
-  std::cout << tables;
+  std::cout << printableText(tables, true);  // names read back from run files (merge) reach the terminal
   std::size_t not_completed = 0;
   for (const auto& r : records) not_completed += r.status == RunStatus::kCompleted ? 0 : 1;
   std::cout << records.size() << " runs (" << not_completed << " not completed); ";
   if (errors.empty()) {
-    std::cout << "wrote " << out << "/compare.csv, " << out << "/tables.md, " << out << "/summary.csv, " << out
-              << "/pairs.csv and " << out << "/runs/\n";
+    std::cout << "wrote " << named << "/compare.csv, " << named << "/tables.md, " << named << "/summary.csv, " << named
+              << "/pairs.csv and " << named << "/runs/\n";
   } else {
     std::cout << "not every file could be written (the errors follow)\n";
   }
@@ -445,8 +453,10 @@ std::string sweepTimingRowKey(const RunRecord& r) {
 }
 
 void writeSweepAggregates(const std::string& out, const std::string& scenario, const std::vector<std::string>& keys,
-                          const std::vector<RunRecord>& records, bool segments, std::vector<std::string>& errors) {
+                          const std::vector<RunRecord>& records, bool segments, std::vector<std::string>& errors,
+                          const std::string& shown) {
   const std::string base = outputPath(out, {"sweep_" + scenario});
+  const std::string named = outputPath(shown.empty() ? out : shown, {"sweep_" + scenario});
   tryWrite(base + ".csv", tidyCsv(records, keys), errors);
   // Measured compute time per position-controller update: wall-clock, so not deterministic,
   // kept out of the CSV above (which is byte-identical run to run).
@@ -457,9 +467,9 @@ void writeSweepAggregates(const std::string& out, const std::string& scenario, c
   tryWrite(base + "_timing.csv", timing, errors);
   const std::string table = sweepTableMarkdown(records, keys) + "\n" + summaryTablesMarkdown(records, segments);
   tryWrite(base + ".md", table, errors);
-  std::cout << table;
+  std::cout << printableText(table, true);
   if (errors.empty()) {
-    std::cout << "wrote " << base << ".csv, " << base << "_timing.csv and " << base << ".md\n";
+    std::cout << "wrote " << named << ".csv, " << named << "_timing.csv and " << named << ".md\n";
   } else {
     std::cout << "not every file could be written (the errors follow)\n";
   }
@@ -678,7 +688,16 @@ void addBatchOptions(CLI::App* sub, BatchOptions& o) {
       ->check(CLI::ExistingFile);
   sub->add_option("--shard", o.shard,
                   "fly only shard K of N: run i of the batch's order goes to shard (i mod N) + 1 (default: from "
-                  "SLURM_ARRAY_TASK_ID/MIN/STEP/COUNT when set, else the whole batch)");
+                  "SLURM_ARRAY_TASK_ID/MIN/STEP/COUNT when set, else the whole batch)")
+      // An empty value (`--shard "$K/$N"`'s unset variables give "/", `--shard "$S"` gives "")
+      // is a mistake, never "the whole batch": refused like any other malformed K/N.
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            return v.empty() ? std::string("expected K/N with whole numbers, got an empty value (an unset variable?); "
+                                           "leave --shard out to fly the whole batch")
+                             : std::string();
+          },
+          "K/N"));
   sub->add_flag("--segments", o.segments, "summary tables of each trajectory segment too, not only the whole flight");
   CLI::Option* mcap = sub->add_flag("--mcap", o.mcap, "also write each run's flight as MCAP beside its JSON, for Foxglove (docs/replay.md)");
   sub->add_option("--mcap-seeds", o.mcap_seeds, "with --mcap: only the runs of these seeds (N, A-B or a comma list)")->needs(mcap);
@@ -700,34 +719,24 @@ struct RerunOptions {
 /// `reproduce` object and its scenarios/*.yaml snapshots (the source files may be gone).
 int runRerun(const RerunOptions& r) {
   const std::string path = outputPath(r.dir, {"manifest.json"});
-  std::error_code ec;
-  // A FIFO or a device in its place would block the read or never end: refused before opening.
-  if (!std::filesystem::is_regular_file(path, ec)) throw std::invalid_argument("rerun: " + path + " is not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("rerun: cannot read " + path);
-  constexpr std::uintmax_t kMaxManifestBytes = 64u << 20;  // a manifest of the largest batch is far smaller
-  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxManifestBytes) {
-    throw std::invalid_argument("rerun: " + path + " is " + std::to_string(size) + " bytes, more than a manifest holds (" +
-                                std::to_string(kMaxManifestBytes) + ")");
-  }
-  nlohmann::json j;
+  ManifestFile m;
   try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("rerun: " + path + ": not JSON: " + e.what());
+    m = readManifestFile(path);  // bounded like the run files: a regular file, size, depth, values
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("rerun: ") + e.what());
   }
-  if (!j.is_object() || !j.contains("reproduce") || !j["reproduce"].is_object()) {
+  if (!m.has_reproduce) {
     throw std::invalid_argument("rerun: " + path + " has no 'reproduce' object (a folder of y6sim compare or sweep, "
                                 "written by a version that records it)");
   }
   if (foldersOverlap(r.dir, r.out)) {
     throw std::invalid_argument("rerun: --out " + r.out + " is " + r.dir + " or lies inside it (or holds it)");
   }
-  const nlohmann::json& rep = j["reproduce"];
+  const nlohmann::ordered_json& rep = m.reproduce;
   try {
     BatchOptions o;
     o.reproduce_json = rep.dump();
-    o.original_invocation = j.contains("invocation") ? j["invocation"].dump() : "null";
+    o.original_invocation = m.invocation_json;
     for (const auto& s : rep.at("scenarios")) {
       const std::string name = s.at("name").get<std::string>();
       if (!outputNameProblem(name).empty() || s.at("resolved").get<std::string>() != "scenarios/" + name + ".yaml") {
@@ -753,9 +762,7 @@ int runRerun(const RerunOptions& r) {
     o.ranges = rep.at("ranges").get<std::vector<std::string>>();
     o.design_seed = rep.at("design_seed").get<std::string>();
     o.segments = rep.at("segments").get<bool>();
-    if (j.contains("invocation") && j["invocation"].is_object() && j["invocation"].value("shard", nlohmann::json()).is_string()) {
-      o.shard = j["invocation"]["shard"].get<std::string>();  // a shard's folder flies its shard again
-    }
+    o.shard = m.shard;  // a shard's folder flies its shard again
     o.out = r.out;
     o.jobs = r.jobs;
     const std::string command = rep.at("command").get<std::string>();

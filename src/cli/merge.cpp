@@ -10,10 +10,11 @@
 #include <memory>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "cli/batch_outputs.hpp"
 #include "cli/commands.hpp"
+#include "cli/staged_folder.hpp"
+#include "study/json_file.hpp"
+#include "y6sim/config/config.hpp"
 #include "y6sim/study/batch.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/run_file.hpp"
@@ -70,16 +71,15 @@ StudyFiles studyFiles(const std::vector<std::string>& dirs) {
   for (const auto& d : dirs) {
     const fs::path manifest = fs::path(d) / "manifest.json";
     std::error_code ec;
-    if (!fs::is_regular_file(manifest, ec)) continue;
-    nlohmann::json j;
+    if (!fs::exists(fs::symlink_status(manifest, ec))) continue;
+    ManifestFile m;
     try {
-      std::ifstream in(manifest, std::ios::binary);
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw std::invalid_argument("merge: " + manifest.string() + ": not JSON: " + e.what());
+      m = readManifestFile(manifest.string());  // bounded, like the run files
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(std::string("merge: ") + e.what());
     }
-    if (!j.is_object() || !j.contains("reproduce")) continue;
-    const std::string rep = j["reproduce"].dump();
+    if (!m.has_reproduce) continue;
+    const std::string rep = m.reproduce.dump();
     if (from.empty()) {
       f.reproduce_json = rep;
       from = manifest.string();
@@ -98,8 +98,15 @@ StudyFiles studyFiles(const std::vector<std::string>& dirs) {
   return f;
 }
 
+/// Whether `inner` is `outer` or lies inside it (after symlinks).
+bool within(const std::string& outer, const std::string& inner) {
+  const fs::path rel = fs::weakly_canonical(inner).lexically_relative(fs::weakly_canonical(outer));
+  return !rel.empty() && *rel.begin() != "..";
+}
+
 int runMerge(const MergeOptions& o) {
-  const fs::path out_canonical = fs::weakly_canonical(o.out);
+  // A signal before the swap leaves --out as it was (the staging folder and the lock removed).
+  const SignalFlag signals;
   struct Entry {
     RunFile file;
     std::string path;
@@ -107,11 +114,25 @@ int runMerge(const MergeOptions& o) {
   };
   std::vector<Entry> entries;
   for (const auto& d : o.dirs) {
-    if (fs::weakly_canonical(d) == out_canonical) {
-      throw std::invalid_argument("merge: --out " + o.out + " is also an input folder");
+    // --out must not be an input or lie inside one (the merge would be written into a shard and
+    // read as part of it next time); an input may lie inside --out, outside what a merge replaces.
+    if (within(d, o.out)) {
+      throw std::invalid_argument("merge: --out " + o.out + " is the input folder " + d + " or lies inside it");
+    }
+    for (const char* replaced : {"runs", "scenarios"}) {
+      if (within((fs::path(o.out) / replaced).string(), d)) {
+        throw std::invalid_argument("merge: the input folder " + d + " lies inside " + o.out + "/" + replaced +
+                                    ", which the merge replaces");
+      }
     }
     const std::vector<std::string> files = runFilesUnder(d);
-    if (files.empty()) throw std::invalid_argument("merge: " + d + " holds no run JSON under runs/");
+    if (files.empty()) {
+      // A shard of an array with more shards than runs flies nothing: its folder holds the
+      // manifest and no run file, and is merged as the empty shard it is.
+      std::error_code ec;
+      if (fs::is_regular_file(fs::path(d) / "manifest.json", ec)) continue;
+      throw std::invalid_argument("merge: " + d + " holds no run JSON under runs/ and no manifest.json (not a shard's folder)");
+    }
     for (const auto& f : files) {
       Entry e{readRunFile(f), f, {}};
       if (!e.file.has_batch) throw std::invalid_argument("merge: " + f + " is not part of a compare or sweep batch");
@@ -119,6 +140,7 @@ int runMerge(const MergeOptions& o) {
       entries.push_back(std::move(e));
     }
   }
+  if (entries.empty()) throw std::invalid_argument("merge: none of the input folders holds a run JSON under runs/");
   const Entry& first = entries.front();
   std::map<std::string, const Entry*> external;  // an external controller -> the first file of it
   for (const auto& e : entries) {
@@ -189,39 +211,72 @@ int runMerge(const MergeOptions& o) {
                                 " runs of the batch are missing (run indices " + list +
                                 (missing.size() > 20 ? ", ..." : "") + "; see --list-runs; fly them with --resume)");
   }
+  // A tampered index (seed 1's run under two indices, seed 2's under none) is refused: each
+  // run of the batch once, and the files' config hashes in index order make the batch's hash.
+  std::map<std::string, std::size_t> run_of;
+  std::vector<std::string> hashes;
+  for (std::size_t i = 0; i < batch.runs; ++i) {
+    const RunRecord& r = by_index[i]->file.record;
+    const std::string key = r.scenario + " / " + (r.sweep_value.empty() ? "" : r.sweep_value + " / ") + r.controller +
+                            " / seed " + std::to_string(r.seed);
+    const auto [it, fresh] = run_of.emplace(key, i);
+    if (!fresh) {
+      throw std::invalid_argument("merge: runs " + std::to_string(it->second) + " (" + by_index[it->second]->path +
+                                  ") and " + std::to_string(i) + " (" + by_index[i]->path + ") are both " + key +
+                                  ": a tampered or misplaced run file");
+    }
+    hashes.push_back(r.config_hash);
+  }
+  if (batchHash(batch.command, batch.sweep_keys, hashes) != batch.hash) {
+    throw std::invalid_argument("merge: the run files' config hashes, in run-index order, do not make their batch's hash " +
+                                batch.hash + " (a run file edited, or copied from another batch)");
+  }
   const StudyFiles study = studyFiles(o.dirs);
   OutputLock lock(o.out);
+  // Everything is written into a staging folder inside --out and swapped in at the end, so that
+  // a signal, a full disk or a failed write leaves an earlier merge there whole.
+  StagedFolder stage(o.out);
+  const std::string& to = stage.path();
   for (const auto& [name, content] : study.scenarios) {
     std::vector<std::string> components = {"scenarios"};
     for (const auto& c : fs::path(name)) components.push_back(c.string());
-    writeFileAtomic(outputPath(o.out, components), content);
+    writeFileAtomic(outputPath(to, components), content);
   }
   std::vector<RunRecord> records;
   for (const Entry* e : by_index) {
+    signals.throwIfRaised("merge");
     std::vector<std::string> components = {"runs"};
     components.insert(components.end(), e->components.begin(), e->components.end());
-    writeFileAtomic(outputPath(o.out, components), readWhole(e->path));
+    writeFileAtomic(outputPath(to, components), readWhole(e->path));
     records.push_back(e->file.record);
   }
   std::vector<std::string> errors;
   ManifestBatch manifest = manifestOf(batch.command, records, batch.sweep_keys);
   manifest.invocation_json = invocationJson();
   manifest.reproduce_json = study.reproduce_json;
-  writeFileAtomic(outputPath(o.out, {"manifest.json"}), manifestJson(manifest));
+  writeFileAtomic(outputPath(to, {"manifest.json"}), manifestJson(manifest));
   if (batch.command == "sweep") {
     const std::map<std::string, double> times = sweepTimings(o.dirs, batch.sweep_scenario);
     for (auto& r : records) {
       const auto it = times.find(sweepTimingRowKey(r));
       r.controller_ms_per_update = it != times.end() ? it->second : std::nan("");
     }
-    writeSweepAggregates(o.out, batch.sweep_scenario, batch.sweep_keys, records, o.segments, errors);
+    writeSweepAggregates(to, batch.sweep_scenario, batch.sweep_keys, records, o.segments, errors, o.out);
   } else {
-    writeCompareAggregates(o.out, records, o.segments, errors);
+    writeCompareAggregates(to, records, o.segments, errors, o.out);
   }
-  for (const auto& e : errors) std::cerr << "error: " << e << '\n';
+  if (!errors.empty()) {
+    for (const auto& e : errors) std::cerr << "error: " << printableText(e) << '\n';
+    std::cerr << "merge: nothing replaced in " << o.out << " (the errors above)\n";
+    return 1;
+  }
+  signals.throwIfRaised("merge");
+  stage.commit();
   std::cerr << "merged " << records.size() << " runs from " << o.dirs.size() << " folders into " << o.out << '\n';
-  return errors.empty() ? 0 : 1;
+  return 0;
 }
+
+
 
 }  // namespace
 
@@ -231,7 +286,16 @@ void setupMerge(CLI::App& app, int& exit_code) {
   sub->add_option("dirs", opt->dirs, "the shards' --out folders")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--out", opt->out, "the merged folder")->required();
   sub->add_flag("--segments", opt->segments, "summary tables of each trajectory segment too (as the batch's --segments)");
-  sub->callback([opt, &exit_code]() { exit_code = runMerge(*opt); });
+  sub->callback([opt, &exit_code]() {
+    try {
+      exit_code = runMerge(*opt);
+    } catch (const std::runtime_error& e) {
+      // Interrupted, or a write that failed: the folder is as it was, the lock removed.
+      const std::string what = e.what();
+      std::cerr << "error: " << printableText(what) << '\n';
+      exit_code = what.find("interrupted by a signal") != std::string::npos ? 130 : 1;
+    }
+  });
 }
 
 }  // namespace y6sim::cli

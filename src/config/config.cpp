@@ -31,8 +31,11 @@ std::string formatConfigError(const std::string& file, const YAML::Mark& mark, c
   // A message is one line of text: control characters that a key or a value may hold (a NUL
   // would end the message early; a C1 control, U+0080 to U+009F, is a line break to some
   // terminals) are written as escapes.
+  return printableText(out.str());
+}
+
+std::string printableText(const std::string& raw, bool keep_line_breaks) {
   std::string text;
-  const std::string raw = out.str();
   for (std::size_t i = 0; i < raw.size(); ++i) {
     const auto c = static_cast<unsigned char>(raw[i]);
     const auto next = i + 1 < raw.size() ? static_cast<unsigned char>(raw[i + 1]) : 0;
@@ -41,10 +44,20 @@ std::string formatConfigError(const std::string& file, const YAML::Mark& mark, c
       std::snprintf(buf, sizeof buf, "\\u%04x", next);
       text += buf;
       ++i;
+    } else if (c >= 0x80) {  // a valid UTF-8 sequence as it is; a stray byte (0x9b: an 8-bit CSI) as an escape
+      const std::size_t len = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 1;
+      if (len > 1 && isValidUtf8(raw.substr(i, len))) {
+        text.append(raw, i, len);
+        i += len - 1;
+      } else {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02x", c);
+        text += buf;
+      }
     } else if (c >= 0x20 && c != 0x7F) {
       text += raw[i];
     } else if (c == '\n') {
-      text += "\\n";
+      text += keep_line_breaks ? "\n" : "\\n";
     } else if (c == '\t') {
       text += "\\t";
     } else if (c == '\r') {

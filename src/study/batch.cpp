@@ -82,8 +82,10 @@ const Metrics* faultMetrics(const RunRecord& r, const std::string& fault) {
 }
 
 std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
-  // Round-trip precision: `y6sim merge` rebuilds the CSV and tables from these numbers.
-  auto num = [](double x) { return formatNumber(x, 17); };
+  // Round-trip precision: `y6sim merge` rebuilds the CSV and tables from these numbers. JSON has
+  // no NaN or infinity: a value that is not finite (a run that failed before flying) is null,
+  // which the reader takes back as NaN.
+  auto num = [](double x) { return std::isfinite(x) ? formatNumber(x, 17) : std::string("null"); };
   auto strList = [](const std::vector<std::string>& v) {
     std::string out = "[";
     for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + jsonString(v[i]);
@@ -523,8 +525,7 @@ std::pair<std::vector<std::pair<std::string, std::string>>, std::vector<std::str
 /// "18 completed, 2 diverged": the statuses of `runs`, in the enum's order.
 std::string statusCounts(const std::vector<const RunRecord*>& runs) {
   std::string out;
-  for (const RunStatus s : {RunStatus::kCompleted, RunStatus::kCrashed, RunStatus::kDiverged, RunStatus::kSolverError,
-                            RunStatus::kControllerError, RunStatus::kFailed}) {
+  for (const RunStatus s : allRunStatuses()) {
     const auto n = std::count_if(runs.begin(), runs.end(), [s](const RunRecord* r) { return r->status == s; });
     if (n > 0) out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + toString(s);
   }
@@ -594,7 +595,7 @@ std::vector<DrawBin> drawBins(std::vector<double> draws) {
 
 std::string summaryTablesMarkdown(const std::vector<RunRecord>& records, bool segments) {
   const auto [groups, controllers] = groupsAndControllers(records);
-  const std::vector<std::string>& columns = gatedMetricNames();
+  const std::vector<std::string>& columns = errorMetricNames();
   const std::string& binned_metric = columns.front();
   std::ostringstream o;
   for (const auto& g : groups) {
@@ -929,7 +930,7 @@ std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records) {
       for (std::size_t b = a + 1; b < controllers.size(); ++b) {
         const auto mb = bySeed(g, controllers[b]);
         for (const auto& d : metricDefinitions()) {
-          if (!isGatedMetric(d)) continue;
+          if (!isErrorMetric(d)) continue;
           std::vector<double> diff;
           for (const auto& [seed, m] : ma) {
             const auto it = mb.find(seed);

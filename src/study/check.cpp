@@ -7,15 +7,23 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "y6sim/config/config.hpp"
 #include "y6sim/model/number_format.hpp"
 #include "y6sim/study/stats.hpp"
 
 namespace y6sim {
 
-// The truth's error metrics. Not gated: the per-axis MAE (parts of `mae`: gating both would count
-// the same error twice in Holm's correction) and the est_* errors (of the estimate the controller
-// saw: they measure the estimator as much as the controller, and would double Holm's m).
+// The gate's primary set: the mean error (rmse) and the worst one (max_deviation), two metrics
+// per (scenario, point, controller), so that Holm's m stays small: 10 seeds reach alpha = 0.05
+// for m <= 25, i.e. up to 12 groups. The other error metrics are reported beside them: euclidean,
+// mae, std and contour move with rmse (gating them too would only raise m); the per-axis MAE
+// are parts of `mae`; the est_* errors measure the estimator as much as the controller.
 const std::vector<std::string>& gatedMetricNames() {
+  static const std::vector<std::string> names = {"rmse", "max_deviation"};
+  return names;
+}
+
+const std::vector<std::string>& errorMetricNames() {
   static const std::vector<std::string> names = {"euclidean", "rmse", "mae", "std", "contour", "max_deviation"};
   return names;
 }
@@ -23,6 +31,23 @@ const std::vector<std::string>& gatedMetricNames() {
 bool isGatedMetric(const MetricDefinition& d) {
   const auto& g = gatedMetricNames();
   return std::find(g.begin(), g.end(), d.name) != g.end();
+}
+
+bool isErrorMetric(const MetricDefinition& d) {
+  const auto& g = errorMetricNames();
+  return std::find(g.begin(), g.end(), d.name) != g.end();
+}
+
+namespace {
+/// 2 / 2^n: the smallest two-sided exact p of n pairs (Wilcoxon: every difference one way;
+/// McNemar: every discordant pair one way).
+double smallestP(std::size_t n) { return std::ldexp(2.0, -static_cast<int>(std::min<std::size_t>(n, 4000))); }
+}  // namespace
+
+std::size_t minSeedsForGate(std::size_t m, double alpha) {
+  std::size_t n = 1;
+  while (n < 4000 && !(static_cast<double>(m) * smallestP(n) < alpha)) ++n;
+  return n;
 }
 
 const char* toString(CheckVerdict v) {
@@ -38,6 +63,25 @@ const char* toString(CheckVerdict v) {
 bool CheckResult::worse() const {
   if (!status_changes.empty()) return true;
   return std::any_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.verdict == CheckVerdict::kWorse; });
+}
+
+CheckOutcome CheckResult::outcome(const CheckOptions& o) const {
+  const bool nothing_gated = std::none_of(rows.begin(), rows.end(), [](const CheckRow& r) { return r.gated; });
+  if (nothing_gated && status_changes.empty()) return CheckOutcome::kCannotJudge;  // even with allow_blind
+  if (blind() && !o.allow_blind) return CheckOutcome::kCannotJudge;
+  return worse() ? CheckOutcome::kWorse : CheckOutcome::kPass;
+}
+
+std::string CheckResult::blindReason(const CheckOptions& o) const {
+  if (!blind()) return "";
+  if (gated_tests == 0) {
+    return "nothing could be gated: no gated metric of the whole flight has a judgeable pair of completed runs (" +
+           std::to_string(status_changes.size()) + " runs no longer complete)";
+  }
+  return "none of the " + std::to_string(gated_tests) + " gated tests can reach alpha " + formatNumber(o.alpha, 4) +
+         " after Holm's correction: the most paired seeds of a test is " + std::to_string(max_seeds) + ", and " +
+         std::to_string(gated_tests) + " tests need at least " + std::to_string(minSeedsForGate(gated_tests, o.alpha)) +
+         " (2^n > 2 m / alpha); verdicts by the tolerance alone";
 }
 
 namespace {
@@ -137,17 +181,16 @@ void judgeLikeAnError(CheckRow& row, const PairedValues& v) {
                                           : (row.mean_diff == 0.0 ? 0.0 : std::copysign(INFINITY, row.mean_diff));
   const WilcoxonResult w = wilcoxonSignedRank(diff);
   row.p = row.p_holm = w.p_two_sided;
+  row.every_seed_worse = row.n > 0 && all_worse;
+  row.every_seed_better = row.n > 0 && all_better;
   if (!row.gated) {
     row.verdict = CheckVerdict::kReported;
   } else if (!unjudgeable(row).empty()) {
     row.verdict = CheckVerdict::kWorse;
   } else if (w.n == 0) {
     row.verdict = CheckVerdict::kSame;  // every difference is zero
-  } else if (row.n < kMinSeedsForTest) {
-    row.tolerance_only = true;
-    row.verdict = all_worse ? CheckVerdict::kWorse : all_better ? CheckVerdict::kBetter : CheckVerdict::kSame;
   } else {
-    row.tested = true;
+    row.tested = true;  // unless its seeds cannot reach alpha (checkBatches)
   }
 }
 
@@ -214,10 +257,43 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
     row.p = row.p_holm = mcnemarExactP(counts.first, counts.second);
     row.survival = true;
     row.tested = counts.first + counts.second > 0;
+    row.every_seed_worse = row.n > 0 && counts.first == row.n;  // every seed lost
+    row.every_seed_better = row.n > 0 && counts.second == row.n;
     if (!row.tested) row.verdict = CheckVerdict::kSame;
     res.rows.push_back(row);
   }
   for (const auto& [g, pairs] : groups) {
+    // The segments of the group's runs, in the order of their first appearance, with the seeds
+    // that hold each in the baseline and in the current batch: one held by one batch only for
+    // some seed is reported (it is not compared there), never dropped in silence.
+    std::vector<std::string> seen;
+    std::map<std::string, std::pair<std::size_t, std::size_t>> only;  // segment -> seeds in the baseline only, current only
+    for (const auto& [b, c] : pairs) {
+      for (const RunRecord* r : {b, c}) {
+        for (const auto& s : r->metrics) {
+          if (std::find(seen.begin(), seen.end(), s.segment) == seen.end()) seen.push_back(s.segment);
+        }
+      }
+    }
+    for (const auto& name : seen) {
+      for (const auto& [b, c] : pairs) {
+        const bool in_b = segmentOf(*b, name) != nullptr, in_c = segmentOf(*c, name) != nullptr;
+        only[name].first += in_b && !in_c;
+        only[name].second += in_c && !in_b;
+      }
+      const auto [ob, oc] = only[name];
+      if (ob == 0 && oc == 0) continue;
+      const auto seeds = [&](std::size_t k, const char* batch) {
+        return std::string("in the ") + batch + " only for " + std::to_string(k) + " of " + std::to_string(pairs.size()) +
+               " seeds";
+      };
+      std::string where = std::get<0>(g) + (std::get<1>(g).empty() ? "" : " " + std::get<1>(g)) + " / " + std::get<2>(g);
+      std::string note = where + ": segment '" + name + "' ";
+      if (ob) note += seeds(ob, "baseline");
+      if (ob && oc) note += ", ";
+      if (oc) note += seeds(oc, "current batch");
+      res.one_batch_segments.push_back(note + " (not compared there)");
+    }
     std::vector<std::string> segment_names = {"whole"};
     for (const auto& s : pairs.front().first->metrics) {
       const bool fault = std::any_of(pairs.front().first->faults.begin(), pairs.front().first->faults.end(),
@@ -263,6 +339,26 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
       }
     }
   }
+  // Holm's family: the judgeable gated rows. A row whose seeds cannot reach alpha even as the
+  // smallest p of m (m x 2 / 2^n >= alpha) is judged by the tolerance alone and leaves the
+  // family (decided by n alone, before any p is looked at, so the correction stays valid).
+  for (const auto& r : res.rows) {
+    if (!r.gated || !unjudgeable(r).empty() || r.n == 0) continue;
+    ++res.gated_tests;
+    res.max_seeds = std::max(res.max_seeds, r.n);
+  }
+  for (auto& r : res.rows) {
+    if (!r.gated || !unjudgeable(r).empty() || r.n == 0) continue;
+    if (static_cast<double>(res.gated_tests) * smallestP(r.n) < o.alpha) {
+      ++res.reachable;
+      continue;
+    }
+    r.tested = false;
+    r.tolerance_only = true;
+    r.verdict = r.every_seed_worse    ? CheckVerdict::kWorse
+                : r.every_seed_better ? CheckVerdict::kBetter
+                                      : CheckVerdict::kSame;
+  }
   std::vector<double> p;
   for (const auto& r : res.rows) {
     if (r.tested) p.push_back(r.p);
@@ -288,7 +384,21 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
 
 namespace {
 
-std::string xmlEscape(const std::string& s) {
+/// Text as XML 1.0 character data or an attribute value, well-formed whatever `raw` holds: its
+/// control characters and invalid UTF-8 as visible escapes (printableText: `\x1b`, `\u0085`),
+/// the two non-characters U+FFFE and U+FFFF (not XML characters) as `\ufffe`, `\uffff`.
+std::string xmlEscape(const std::string& raw) {
+  std::string s;
+  const std::string text = printableText(raw);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 2, "\xEF\xBF") == 0 && i + 2 < text.size() &&
+        (text[i + 2] == '\xBE' || text[i + 2] == '\xBF')) {
+      s += text[i + 2] == '\xBE' ? "\\ufffe" : "\\uffff";
+      i += 2;
+    } else {
+      s += text[i];
+    }
+  }
   std::string out;
   for (const char c : s) {
     switch (c) {
@@ -319,7 +429,7 @@ std::string summaryLine(const CheckRow& r) {
   } else if (!unjudgeable(r).empty()) {
     s += "; " + unjudgeable(r);
   } else if (r.tolerance_only) {
-    s += "; fewer than " + std::to_string(kMinSeedsForTest) + " seeds: judged by the tolerance alone";
+    s += "; too few seeds to reach alpha after Holm: judged by the tolerance alone";
   } else {
     s += "; Wilcoxon p " + formatNumber(r.p, 3) + ", Holm " + formatNumber(r.p_holm, 3);
   }
@@ -339,7 +449,10 @@ std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std
     few += row.tolerance_only;
   }
   std::ostringstream s;
-  s << "# y6sim check: " << (r.worse() ? "WORSE" : "pass") << "\n\nBaseline `" << baseline_dir << "`, current `"
+  const CheckOutcome outcome = r.outcome(o);
+  s << "# y6sim check: "
+    << (outcome == CheckOutcome::kCannotJudge ? "CANNOT JUDGE" : outcome == CheckOutcome::kWorse ? "WORSE" : "pass")
+    << "\n\nBaseline `" << baseline_dir << "`, current `"
     << current_dir << "`: " << r.pairs << " paired runs, " << gated << " gated tests (" << worse << " worse, " << better
     << " better). Tolerance " << formatNumber(100.0 * o.tolerance, 4) << " % of the baseline mean, alpha "
     << formatNumber(o.alpha, 4) << " after Holm's correction.\n\n";
@@ -347,13 +460,30 @@ std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std
        "mean paired difference. p: exact two-sided Wilcoxon signed-rank over the paired seeds (zero differences "
        "dropped). Gated: ";
   for (std::size_t i = 0; i < gatedMetricNames().size(); ++i) s << (i ? ", " : "") << "`" << gatedMetricNames()[i] << "`";
-  s << "; every other metric (per-axis MAE, the `est_*` errors of the estimate, speed, acceleration, tilt, duration) "
-       "is reported only. Scenarios with faults (docs/faults.md): `survived` (the survival rate over the paired seeds, "
+  s << "; every other metric is reported only (the other error metrics, per-axis MAE, the `est_*` errors of the estimate, speed, "
+       "acceleration, tilt, duration). Scenarios with faults (docs/faults.md): `survived` (the survival rate over the paired seeds, "
        "McNemar's exact test on the seeds that changed) and each fault's `recovery_s` are gated too.\n\n";
+  if (r.gated_tests > 0) {
+    s << "Seeds: " << r.gated_tests << " gated tests need at least " << minSeedsForGate(r.gated_tests, o.alpha)
+      << " paired seeds each to reach alpha after Holm's correction (2^n > 2 m / alpha); the most a test has is "
+      << r.max_seeds << ".\n\n";
+  }
+  if (r.blind()) {
+    s << "**Cannot judge** (blind): " << r.blindReason(o) << ". "
+      << (outcome == CheckOutcome::kCannotJudge
+              ? "The check does not pass (exit 2); fly more seeds, or accept the tolerance-alone verdicts with "
+                "--allow-blind."
+              : "Accepted with --allow-blind: the verdicts below are the tolerance's alone.")
+      << "\n\n";
+  }
   if (few > 0) {
-    s << "Note: " << few << " gated tests have fewer than " << kMinSeedsForTest
-      << " paired seeds, where no difference can reach p < 0.05; they are judged by the tolerance alone (worse "
-         "when every paired difference is worse by more than the tolerance).\n\n";
+    s << "Note: " << few << " gated tests have too few paired seeds to reach alpha after Holm's correction; they are "
+         "judged by the tolerance alone (worse when every paired difference is worse by more than the tolerance).\n\n";
+  }
+  if (!r.one_batch_segments.empty()) {
+    s << "Segments present in one batch only (reported, not compared):\n\n";
+    for (const auto& c : r.one_batch_segments) s << "- " << c << "\n";
+    s << "\n";
   }
   if (!r.status_changes.empty()) {
     s << "Runs that completed in the baseline and not in the current batch (worse):\n\n";
@@ -371,7 +501,7 @@ std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std
         << "]";
     }
     s << " | " << formatNumber(100.0 * row.relative, 3) << " % | " << formatNumber(row.p, 3) << " | "
-      << (row.tested ? formatNumber(row.p_holm, 3) : row.tolerance_only ? std::string("(< 6 seeds)") : std::string("-"))
+      << (row.tested ? formatNumber(row.p_holm, 3) : row.tolerance_only ? std::string("(too few seeds)") : std::string("-"))
       << " | " << toString(row.verdict) << (unjudgeable(row).empty() ? "" : " (" + unjudgeable(row) + ")") << " |\n";
   }
   return s.str();
@@ -379,6 +509,9 @@ std::string checkMarkdown(const CheckResult& r, const CheckOptions& o, const std
 
 std::string checkJunitXml(const CheckResult& r, const CheckOptions& o) {
   std::size_t tests = r.status_changes.size(), failures = r.status_changes.size();
+  const bool cannot_judge = r.outcome(o) == CheckOutcome::kCannotJudge;
+  tests += cannot_judge;
+  failures += cannot_judge;
   for (const auto& row : r.rows) {
     if (!row.gated) continue;
     ++tests;
@@ -389,6 +522,10 @@ std::string checkJunitXml(const CheckResult& r, const CheckOptions& o) {
     << "\" failures=\"" << failures << "\" errors=\"0\">\n";
   s << "  <properties><property name=\"tolerance\" value=\"" << formatNumber(o.tolerance) << "\"/><property name=\"alpha\" value=\""
     << formatNumber(o.alpha) << "\"/></properties>\n";
+  if (cannot_judge) {  // a blind gate fails the CI job rather than pass it
+    s << "  <testcase classname=\"gate\" name=\"blind\"><failure message=\"cannot judge\">"
+      << xmlEscape(r.blindReason(o)) << "</failure></testcase>\n";
+  }
   for (const auto& c : r.status_changes) {
     s << "  <testcase classname=\"status\" name=\"" << xmlEscape(c) << "\"><failure message=\"run no longer completes\"/></testcase>\n";
   }

@@ -42,9 +42,20 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
       throw std::runtime_error("cannot write " + path + ": it exists and is not a regular file");
     }
   }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + errnoText(errno));
+  // The temporary is created, never opened if it exists (O_EXCL) and never through a symlink
+  // (O_NOFOLLOW): a file or a link planted at its name (to a file outside --out) is left alone
+  // and the next name tried (`.tmp.<pid>`, then `.tmp.<pid>.1` to `.9`, within kMaxNameBytes' room).
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 10 && fd < 0; ++attempt) {
+    tmp = path + ".tmp." + std::to_string(::getpid()) + (attempt ? "." + std::to_string(attempt) : "");
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno != EEXIST) throw std::runtime_error("cannot write " + path + ": " + errnoText(errno));
+  }
+  if (fd < 0) {
+    throw std::runtime_error("cannot write " + path + ": every temporary name (" + path + ".tmp." +
+                             std::to_string(::getpid()) + "[.1-9]) is taken by another file");
+  }
   auto fail = [&](int err) {
     ::close(fd);
     ::unlink(tmp.c_str());
@@ -103,7 +114,7 @@ OutputLock::OutputLock(const std::string& dir) {
   long pid = 0;
   std::string their_host;
   for (int attempt = 0; attempt < 4; ++attempt) {
-    const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd >= 0) {
       const bool ok = ::write(fd, mine.data(), mine.size()) == static_cast<ssize_t>(mine.size());
       ::close(fd);

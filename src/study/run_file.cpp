@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
+#include "study/json_file.hpp"
 #include "y6sim/config/canonical.hpp"
 #include "y6sim/study/metrics.hpp"
 
@@ -33,8 +34,8 @@ namespace {
 
 using Json = nlohmann::ordered_json;  // keeps the file's key order (parameters, sweep_values)
 
-[[noreturn]] void bad(const std::string& path, const std::string& what) {
-  throw std::runtime_error(path + ": not a complete y6sim run file: " + what);
+[[noreturn]] void bad(const std::string& path, const std::string& what, const std::string& kind = "run file") {
+  throw std::runtime_error(path + ": not a complete y6sim " + kind + ": " + what);
 }
 
 /// A key as messages show it: at most 80 characters.
@@ -107,16 +108,16 @@ std::vector<std::string> strings(const std::string& path, const Json& parent, co
 }
 
 RunStatus statusOf(const std::string& path, const std::string& text) {
-  for (const RunStatus s : {RunStatus::kCompleted, RunStatus::kCrashed, RunStatus::kDiverged, RunStatus::kSolverError,
-                            RunStatus::kControllerError, RunStatus::kFailed}) {
-    if (text == toString(s)) return s;
-  }
-  bad(path, "unknown status '" + shown(text) + "'");
+  if (const RunStatus* s = parseRunStatus(text)) return *s;
+  std::string known;
+  for (const RunStatus s : allRunStatuses()) known += (known.empty() ? "" : ", ") + std::string(toString(s));
+  bad(path, "unknown status '" + shown(text) + "' (one of " + known + ")");
 }
 
 /// The file's bytes: a regular file (a FIFO or a device would block or never end) of at most
 /// kRunFileMaxBytes, checked before reading and while reading.
-std::string readBounded(const std::string& path) {
+std::string readBounded(const std::string& path, const std::string& kind) {
+  const auto bad = [&kind](const std::string& p, const std::string& what) { y6sim::bad(p, what, kind); };
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) bad(path, "cannot be read (no such file)");
@@ -212,20 +213,47 @@ struct BoundsCheck {
   }
 };
 
-Json parseBounded(const std::string& path, const std::string& bytes) {
+Json parseBounded(const std::string& path, const std::string& bytes, const std::string& kind) {
   BoundsCheck check;
-  if (!Json::sax_parse(bytes, &check)) bad(path, check.problem.empty() ? "not valid JSON" : check.problem);
+  if (!Json::sax_parse(bytes, &check)) bad(path, check.problem.empty() ? "not valid JSON" : check.problem, kind);
   try {
     return Json::parse(bytes);
   } catch (const Json::exception& e) {
-    bad(path, std::string("not valid JSON (") + e.what() + ")");
+    bad(path, std::string("not valid JSON (") + e.what() + ")", kind);
   }
 }
 
 }  // namespace
 
+nlohmann::ordered_json readJsonFile(const std::string& path, const std::string& what) {
+  return parseBounded(path, readBounded(path, what), what);
+}
+
+ManifestFile readManifestFile(const std::string& path) {
+  const Json root = readJsonFile(path, "manifest");
+  const auto wrong = [&path](const std::string& what) { bad(path, what, "manifest"); };
+  if (!root.is_object()) wrong("not a JSON object");
+  ManifestFile m;
+  if (const Json* rep = find(root, "reproduce")) {
+    if (!rep->is_object()) wrong("'reproduce' is not an object");
+    m.has_reproduce = true;
+    m.reproduce = *rep;
+  }
+  if (const Json* inv = find(root, "invocation")) {
+    if (!inv->is_object() && !inv->is_null()) wrong("'invocation' is not an object");
+    m.invocation_json = inv->dump();
+    if (inv->is_object()) {
+      if (const Json* shard = find(*inv, "shard")) {
+        if (!shard->is_string() && !shard->is_null()) wrong("'invocation' has a 'shard' that is not a string");
+        if (shard->is_string()) m.shard = shard->get<std::string>();
+      }
+    }
+  }
+  return m;
+}
+
 RunFile readRunFile(const std::string& path) {
-  const Json root = parseBounded(path, readBounded(path));
+  const Json root = readJsonFile(path, "run file");
   if (!root.is_object()) bad(path, "not a JSON object");
   RunFile f;
   RunRecord& r = f.record;

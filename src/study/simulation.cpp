@@ -29,6 +29,19 @@ const char* toString(RunStatus s) {
   return "?";
 }
 
+const std::vector<RunStatus>& allRunStatuses() {
+  static const std::vector<RunStatus> all = {RunStatus::kCompleted,   RunStatus::kCrashed,         RunStatus::kDiverged,
+                                             RunStatus::kSolverError, RunStatus::kControllerError, RunStatus::kFailed};
+  return all;
+}
+
+const RunStatus* parseRunStatus(const std::string& text) {
+  for (const RunStatus& s : allRunStatuses()) {
+    if (text == toString(s)) return &s;
+  }
+  return nullptr;
+}
+
 int TimeSeries::column(const std::string& name) const {
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (columns[i] == name) return static_cast<int>(i);

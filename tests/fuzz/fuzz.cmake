@@ -1,14 +1,16 @@
 # The libFuzzer targets (-DY6SIM_FUZZ=ON, clang): `ctest -L fuzz` replays the kept crash inputs
 # of each, then fuzzes it for Y6SIM_FUZZ_SECONDS (default 120 s) from its seed corpus:
 #   y6sim_fuzz_scenario  the scenario loader and `validate` (corpus/, regressions/, scenario.dict)
-#   y6sim_fuzz_run_file  the run-file reader of merge, --resume and check (run_file_corpus/,
-#                        run_file_regressions/, run_file.dict)
+#   y6sim_fuzz_run_file  the run-file reader of merge, --resume and check and the manifest
+#                        reader of merge and rerun (run_file_corpus/, run_file_regressions/,
+#                        run_file.dict)
 set(Y6SIM_FUZZ_SECONDS 120 CACHE STRING "Duration of the fuzz run of each target in ctest -L fuzz (s)")
 # y6sim_fuzz_target(<name> <source> <seed corpus folder> <kept inputs folder> <dictionary>
 #                   <test of the kept inputs> <build folder of new inputs>)
 function(y6sim_fuzz_target name source corpus regressions dict regressions_test new_inputs)
   add_executable(y6sim_fuzz_${name} ${CMAKE_CURRENT_LIST_DIR}/${source})
   target_link_libraries(y6sim_fuzz_${name} PRIVATE y6sim_core yaml-cpp y6sim_warnings)
+  target_include_directories(y6sim_fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)  # study/json_file.hpp
   target_compile_definitions(y6sim_fuzz_${name} PRIVATE Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_options(y6sim_fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(y6sim_fuzz_${name} PRIVATE -fsanitize=fuzzer)

@@ -1,7 +1,9 @@
-// libFuzzer target: the run-file reader (`readRunFile`, study/run_file.hpp) on arbitrary bytes.
+// libFuzzer target: the readers of a batch folder's JSON files on arbitrary bytes: the run-file
+// reader (`readRunFile`, study/run_file.hpp) of `merge`, `--resume` and `check`, and the
+// manifest reader (`readManifestFile`, study/json_file.hpp) of `merge` and `rerun`, both on the
+// one bounded JSON parser.
 //
-// Each input is written as a run JSON and read back as `merge`, `--resume` and `check` read
-// them. A refusal (std::runtime_error naming the file) is the expected outcome of bad input;
+// Each input is written as a file and read back as a manifest, then as a run JSON. A refusal (std::runtime_error naming the file) is the expected outcome of bad input;
 // any other exception (a JSON library error that escaped), a crash, a sanitizer report, a hang
 // or runaway memory is a finding. What is read is written again (metricsJson) and read once
 // more: a file the reader accepts must survive its own round trip.
@@ -14,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "study/json_file.hpp"
 #include "y6sim/study/batch.hpp"
 #include "y6sim/study/run_file.hpp"
 
@@ -41,6 +44,12 @@ void writeFile(const std::string& path, const char* data, std::size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = (workDir() / "fuzz_input.json").string();
   writeFile(path, reinterpret_cast<const char*>(data), size);
+  try {
+    const y6sim::ManifestFile m = y6sim::readManifestFile(path);
+    if (m.has_reproduce) (void)m.reproduce.dump();  // merge compares the shards' objects as text
+  } catch (const std::runtime_error&) {
+    // refused: the expected outcome of bad input
+  }
   y6sim::RunFile f;
   try {
     f = y6sim::readRunFile(path);

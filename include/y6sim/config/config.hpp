@@ -71,6 +71,11 @@ constexpr std::size_t kMaxNameBytes = 200;
 /// name of a file y6sim writes into --out (`.y6sim.lock`, `manifest.json`, ...).
 std::string outputNameProblem(const std::string& name);
 
+/// `text` with every control character written as an escape (`\x1b`, `\n`, `\t`, a C1 control
+/// as `\u0085`), so that no byte of an input (a terminal's ESC sequence, a NUL) reaches the
+/// terminal or a one-line message raw; with `keep_line_breaks` a '\n' stays a line break (tables).
+std::string printableText(const std::string& text, bool keep_line_breaks = false);
+
 /// Whether `text` is valid UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
 bool isValidUtf8(const std::string& text);
 

@@ -1,7 +1,8 @@
 // Writing result files: whole or not at all, byte-identical for identical content.
 //
-// `writeFileAtomic` writes to `path.tmp.<pid>` and renames over `path`, so an interrupted run
-// never leaves a half-written file. Numbers are formatted by `formatNumber` (number_format.hpp:
+// `writeFileAtomic` writes to `path.tmp.<pid>` (created with O_EXCL | O_NOFOLLOW: a file or a
+// symlink planted there is never written through; the next name `.tmp.<pid>.1`... is tried) and
+// renames over `path`, so an interrupted run never leaves a half-written file. Numbers are formatted by `formatNumber` (number_format.hpp:
 // "%.10g" in tables and CSVs, 17 significant digits in run JSONs and drawn values, C locale,
 // "nan" for NaN) so outputs do not depend on the locale or the thread count.
 #pragma once

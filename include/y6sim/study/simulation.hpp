@@ -53,6 +53,11 @@ namespace y6sim {
 /// not a flight outcome); batches record both and go on.
 enum class RunStatus { kCompleted, kCrashed, kDiverged, kSolverError, kControllerError, kFailed };
 const char* toString(RunStatus s);
+/// Every status, in the enum's order: the one list that tables count and run-file readers
+/// (merge, check, --resume) accept, so that each status a run is written with reads back.
+const std::vector<RunStatus>& allRunStatuses();
+/// The status named `text` (toString's inverse), or nullptr.
+const RunStatus* parseRunStatus(const std::string& text);
 
 struct RunResult {
   RunStatus status = RunStatus::kCompleted;
