@@ -463,7 +463,8 @@ TEST(MetricsNames, FlagsAreConsistent) {
       EXPECT_EQ(d.uses, 0u) << d.name;  // est_ metrics are reported only
     }
   }
-  EXPECT_EQ(metricNamesWith(kGated).size(), 6u);
+  EXPECT_EQ(metricNamesWith(kGated), (std::vector<std::string>{"rmse", "max_deviation"}));
+  EXPECT_EQ(metricNamesWith(kSummary).size(), 6u);
 }
 
 TEST(MetricsErrors, MessagesNameTheProblem) {

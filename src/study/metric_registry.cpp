@@ -14,12 +14,18 @@
 namespace y6sim {
 
 const std::vector<MetricDefinition>& metricDefinitions() {
-  constexpr unsigned kError = kOnEstimate | kSummary | kGated;  // a tracking error the gate judges
+  // The tracking errors of the summary tables; the gate judges a primary set of them (kGated): the
+  // mean error (rmse) and the worst one (max_deviation), two tests per (scenario, point,
+  // controller), so that Holm's m stays small and 10 seeds reach alpha = 0.05 for up to 12 groups
+  // (docs/metrics.md, "Paired comparisons and the regression gate"). euclidean, mae, std and
+  // contour move with rmse (gating them too would only raise m) and are reported.
+  constexpr unsigned kError = kOnEstimate | kSummary;
+  constexpr unsigned kPrimary = kError | kGated;
   static const std::vector<MetricDefinition> defs = {
       {"euclidean", "m", "mean_t |e(t)|_2 (time-indexed)", Reduction::kMean,
        [](const MetricPoint& x) { return x.e_W.norm(); }, kError, true, {}},
       {"rmse", "m", "sqrt(mean_t |e(t)|_2^2) (time-indexed)", Reduction::kRootMean,
-       [](const MetricPoint& x) { return x.e_W.squaredNorm(); }, kError, true, {}},
+       [](const MetricPoint& x) { return x.e_W.squaredNorm(); }, kPrimary, true, {}},
       {"mae", "m", "mean_t (|e_x| + |e_y| + |e_z|) (time-indexed)", Reduction::kMean,
        [](const MetricPoint& x) { return x.e_W.lpNorm<1>(); }, kError, true, {}},
       {"std", "m",
@@ -28,7 +34,7 @@ const std::vector<MetricDefinition>& metricDefinitions() {
       {"contour", "m", "mean_t of the distance from p(t) to the nearest point of the whole reference polyline",
        Reduction::kMean, [](const MetricPoint& x) { return x.contour_m; }, kError, true, {}},
       {"max_deviation", "m", "max_t of the distance from p(t) to the whole reference polyline", Reduction::kMax,
-       [](const MetricPoint& x) { return x.contour_m; }, kError, true, {}},
+       [](const MetricPoint& x) { return x.contour_m; }, kPrimary, true, {}},
       {"max_speed", "m/s", "max_t |v(t)|", Reduction::kMax, [](const MetricPoint& x) { return x.speed_m_s; }, 0,
        false, {}},
       {"max_accel", "m/s^2", "max_t |dv/dt|, dv/dt by a central difference of v over 2 / sample rate",
