@@ -20,17 +20,17 @@ void rejectUnless(ConfigMap& m, bool allowed, const std::vector<std::string>& ke
 
 WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
   WindParams p;
-  p.speed_m_s = m.nonNegative("speed_m_s", 0.0);
-  p.direction_from_deg = m.number("direction_from_deg", 0.0);
+  p.speed_m_s = m.nonNegative("speed_m_s", p.speed_m_s);
+  p.direction_from_deg = m.number("direction_from_deg", p.direction_from_deg);
 
   const std::string profile = m.choice("profile", {"uniform", "power", "log"}, "uniform");
   p.profile = profile == "power" ? WindProfile::kPower : profile == "log" ? WindProfile::kLog : WindProfile::kUniform;
   rejectUnless(m, p.profile != WindProfile::kUniform, {"reference_height_m"}, "profile: power or log");
   rejectUnless(m, p.profile == WindProfile::kPower, {"power_exponent"}, "profile: power");
   rejectUnless(m, p.profile == WindProfile::kLog, {"roughness_length_m"}, "profile: log");
-  p.reference_height_m = m.positive("reference_height_m", 10.0);
-  p.power_exponent = m.inRange("power_exponent", 0.0, 1.0, 1.0 / 7.0);
-  p.roughness_length_m = m.positive("roughness_length_m", 0.03);
+  p.reference_height_m = m.positive("reference_height_m", p.reference_height_m);
+  p.power_exponent = m.inRange("power_exponent", 0.0, 1.0, p.power_exponent);
+  p.roughness_length_m = m.positive("roughness_length_m", p.roughness_length_m);
   if (p.profile == WindProfile::kLog && p.roughness_length_m >= p.reference_height_m) {
     m.fail("roughness_length_m", "must be below reference_height_m (" + numberText(p.reference_height_m) + " m)",
            numberText(p.roughness_length_m));
@@ -54,8 +54,8 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
     m.fail("turbulence_altitude_m", "is needed: the default (trajectory altitude " +
                                       numberText(default_turbulence_altitude_m) + " m) is not positive");
   }
-  p.turbulence_altitude_m = m.positive("turbulence_altitude_m", p.turbulence ? default_turbulence_altitude_m : 10.0);
-  p.turbulence_rate_hz = m.positive("turbulence_rate_hz", 100.0);
+  p.turbulence_altitude_m = m.positive("turbulence_altitude_m", p.turbulence ? default_turbulence_altitude_m : p.turbulence_altitude_m);
+  p.turbulence_rate_hz = m.positive("turbulence_rate_hz", p.turbulence_rate_hz);
   const double v = turbulenceAirspeed(p);
 
   if (m.has("gusts")) {
@@ -63,7 +63,7 @@ WindParams loadWind(ConfigMap& m, double default_turbulence_altitude_m) {
       WindGust gust;
       gust.amplitude_m_s = g.nonNegative("amplitude_m_s");
       gust.direction_from_deg = g.number("direction_from_deg", p.direction_from_deg);
-      gust.climb_deg = g.inRange("climb_deg", -90.0, 90.0, 0.0);
+      gust.climb_deg = g.inRange("climb_deg", -90.0, 90.0, gust.climb_deg);
       gust.start_s = g.nonNegative("start_s");
       if (g.has("duration_s") == g.has("length_m")) {
         g.fail(g.has("duration_s") ? "length_m" : "duration_s",

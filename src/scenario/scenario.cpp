@@ -330,8 +330,8 @@ void validateFragment(const std::string& path) {
   loadEnvironmentBlocks(root, 10.0, scratch);
   if (root.has("metrics")) {
     ConfigMap mm = root.map("metrics");
-    mm.inRange("sample_rate_hz", 1.0, scratch.setup.rates.inner_hz, 50.0);
-    mm.nonNegative("start_s", 0.0);
+    mm.inRange("sample_rate_hz", 1.0, scratch.setup.rates.inner_hz, scratch.metrics_rate_hz);
+    mm.nonNegative("start_s", scratch.metrics_start_s);
     mm.finish();
   }
   root.finish();
