@@ -1,5 +1,6 @@
 // The setpoint pipeline and the controller-side model (control/controller_model.hpp), the speed
 // profiles of the trajectory and the ANN time base: each option does what it says.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -24,9 +25,10 @@
 namespace y6sim {
 namespace {
 
-/// Records what it reads and commands a level hover (a_des = 0).
+/// Records what it reads and commands a constant a_des (0 by default: a level hover).
 struct Recorded {
-  std::vector<Eigen::Vector3d> v_ref, a_ref;
+  std::vector<Eigen::Vector3d> v_ref, a_ref, v;
+  Eigen::Vector3d a_cmd = Eigen::Vector3d::Zero();  ///< the constant a_des it commands (m/s^2)
   std::vector<double> thrust_N;
 };
 
@@ -36,8 +38,9 @@ class Recorder final : public Controller {
   ControllerOutput update(const ControllerInput& in, double) override {
     r_->v_ref.push_back(in.v_ref_W);
     r_->a_ref.push_back(in.a_ref_W);
+    r_->v.push_back(in.v_W);
     ControllerOutput out;
-    out.a_des_W = Eigen::Vector3d::Zero();
+    out.a_des_W = r_->a_cmd;
     return out;
   }
   AttitudeMappingLimits mappingLimits() const override { return {0.8}; }
@@ -84,6 +87,42 @@ TEST(Feedforward, NoneGivesTheControllerZeroReferenceVelocityAndAcceleration) {
   for (std::size_t i = 0; i < without->v_ref.size(); ++i) {
     EXPECT_EQ(without->v_ref[i], Eigen::Vector3d::Zero()) << "update " << i;
     EXPECT_EQ(without->a_ref[i], Eigen::Vector3d::Zero()) << "update " << i;
+  }
+}
+
+TEST(AuthorsOdometry, DoubledVelocityGivesTheControllerTwiceTheEstimatedVelocity) {
+  // Given the same flight (the recorder's commands do not depend on what it reads) with the
+  // velocity as measured and doubled
+  auto measured = std::make_shared<Recorded>();
+  auto doubled = std::make_shared<Recorded>();
+  measured->a_cmd = doubled->a_cmd = Eigen::Vector3d(0.5, -0.2, 0.1);
+  SetpointOptions as_measured{Feedforward::kReference, 5.0};
+  SetpointOptions authors = as_measured;
+  authors.doubled_velocity = true;
+  flyRecorder(as_measured, std::nullopt, measured);
+  flyRecorder(authors, std::nullopt, doubled);
+  // Then every update sees exactly twice the velocity, and the reference is untouched
+  ASSERT_EQ(doubled->v.size(), measured->v.size());
+  double v_max = 0.0;
+  for (std::size_t i = 0; i < measured->v.size(); ++i) {
+    EXPECT_EQ(doubled->v[i], 2.0 * measured->v[i]) << "update " << i;
+    EXPECT_EQ(doubled->v_ref[i], measured->v_ref[i]) << "update " << i;
+    v_max = std::max(v_max, measured->v[i].norm());
+  }
+  EXPECT_GT(v_max, 0.5);  // the vehicle moved
+}
+
+TEST(AuthorsOdometry, IsReadFromTheControllerBlockAndBadValuesAreLocated) {
+  const std::string path = test::sourcePath("scenarios/zigzag_line.yaml");
+  const Scenario sc = loadScenario(path, {{"pid_pos.authors_odometry", "doubled_velocity"}});
+  for (const auto& d : sc.controller_set.definitions)
+    EXPECT_EQ(d.setpoint.doubled_velocity, d.name == "pid_pos") << d.name;
+  try {
+    loadScenario(path, {{"ann_pd.authors_odometry", "tripled"}});
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("authors_odometry"));
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("tripled"));
   }
 }
 

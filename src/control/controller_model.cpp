@@ -26,6 +26,8 @@ SetpointOptions loadSetpointOptions(ConfigMap& block, const SetpointOptions& fal
     block.failConflict("feedforward_cutoff_hz", "feedforward", "only used with feedforward: differentiated");
   }
   s.cutoff_hz = block.positive("feedforward_cutoff_hz", s.cutoff_hz);
+  s.doubled_velocity = block.choice("authors_odometry", {"as_measured", "doubled_velocity"},
+                                    fallback.doubled_velocity ? "doubled_velocity" : "as_measured") == "doubled_velocity";
   return s;
 }
 

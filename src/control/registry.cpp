@@ -88,7 +88,7 @@ SharedKeys readSharedKeys(ConfigMap& root, const ControllerSpec& spec, const Con
     const ControllerModel m = loadControllerModel(cm, top);
     if (keep_model) k.model = m;
   }
-  root.readElsewhere(spec.name, {"feedforward", "feedforward_cutoff_hz", "controller_model"});
+  root.readElsewhere(spec.name, {"feedforward", "feedforward_cutoff_hz", "authors_odometry", "controller_model"});
   return k;
 }
 

@@ -337,7 +337,7 @@ bool ClosedLoop::controllerStep() {
   ControllerInput in;
   in.t_s = t_;
   in.p_W = est.p_W;
-  in.v_W = est.v_W;
+  in.v_W = s_.controller.setpoint.doubled_velocity ? Eigen::Vector3d(2.0 * est.v_W) : est.v_W;
   in.q_WB = est.q_WB;
   in.omega_B = est.omega_B;
   in.specific_force_B = est.specific_force_B;

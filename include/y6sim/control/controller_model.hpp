@@ -43,6 +43,10 @@ enum class Feedforward { kReference, kNone, kDifferentiated };
 struct SetpointOptions {
   Feedforward feedforward = Feedforward::kReference;
   double cutoff_hz = 5.0;  ///< differentiated: low-pass cutoff of each derivative (Hz)
+  /// `authors_odometry: doubled_velocity`: the controller sees twice the estimated velocity, as
+  /// the authors' PID and ANN nodes do (their safeY6 node adds the velocity to itself in the
+  /// odometry it publishes; docs/controllers.md, "The authors' pipeline"). Off by default.
+  bool doubled_velocity = false;
 };
 
 /// From acceleration to attitude and thrust (acceleration-level controllers).
