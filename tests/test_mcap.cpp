@@ -3,11 +3,15 @@
 // pointing at chunks and message indexes pointing at messages; and a flight's file.
 #include <zlib.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstring>
+#include <random>
 #include <map>
 #include <string>
 
 #include "test_helpers.hpp"
+#include "y6sim/model/number_format.hpp"
 #include "y6sim/study/flight_mcap.hpp"
 #include "y6sim/study/mcap_writer.hpp"
 
@@ -168,6 +172,38 @@ TEST(McapWriter, SameCallsSameBytes) {
   EXPECT_NE(tinyFile(1 << 20), tinyFile(256));
 }
 
+// The replay files' numbers (writeSignificant) are std::to_chars' to the character: random
+// values over 60 decades, random bit patterns, halves, ties and round-ups to the next decade.
+TEST(WriteSignificant, SameTextAsToChars) {
+  std::mt19937_64 g(24);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> decade(-30, 30);
+  std::vector<double> xs = {0.0, -0.0, 0.5, 1.0, -1.0, 9.9999999995, 999999999.5, 1234567895.0, 1e-5, 1e22, 1e23,
+                            123456789012.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 0.2, 0.3};
+  for (int i = 0; i < 200000; ++i) xs.push_back(u(g) * std::pow(10.0, decade(g)));
+  for (int i = 0; i < 50000; ++i) {
+    const std::uint64_t bits = g();
+    double x = 0.0;
+    std::memcpy(&x, &bits, sizeof x);
+    if (std::isfinite(x)) xs.push_back(x);
+  }
+  for (long k = 1; k < 100000; k += 3) {
+    xs.push_back(static_cast<double>(k) * 0.5);
+    xs.push_back(static_cast<double>(k) * 0.05);
+    xs.push_back(static_cast<double>(k) * 1e5 + 0.5);
+  }
+  int mismatches = 0;
+  for (const int digits : {1, 3, 6, 9, 10, 12, 15}) {
+    for (const double x : xs) {
+      char a[64], b[64];
+      const std::string ours(a, writeSignificant(a, x, digits));
+      const std::string theirs(b, std::to_chars(b, b + sizeof b, x, std::chars_format::general, digits).ptr);
+      if (ours != theirs && ++mismatches <= 5) ADD_FAILURE() << digits << " digits of " << theirs << ": " << ours;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
 TEST(FlightMcap, WritesEveryTopicOncePerRow) {
   const VehicleParams vp = test::defaultVehicle();
   TimeSeries ts;
@@ -182,7 +218,7 @@ TEST(FlightMcap, WritesEveryTopicOncePerRow) {
   in.series = &ts;
   in.vehicle = &vp;
   in.reference_path = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
-  in.end_status = "completed";
+  in.events = {{0.09, 2, "completed"}};
   const std::string f = flightMcap(in);
   EXPECT_EQ(0, std::memcmp(f.data() + f.size() - 8, kMcapMagic, 8));
   EXPECT_NE(f.find("\"child_frame_id\":\"base_link\""), std::string::npos);

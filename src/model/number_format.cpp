@@ -1,7 +1,10 @@
 #include "y6sim/model/number_format.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 namespace y6sim {
@@ -19,6 +22,93 @@ std::string formatNumber(double x, int significant_digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", significant_digits, x);
   return buf;
+}
+
+namespace {
+// 10^0 .. 10^22: every one exact in a double.
+constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+/// a * 10^s with one rounding (s in [-22, 22]), false when s is outside.
+bool scaled(double a, int s, double& y) {
+  if (s >= 0 && s <= 22) { y = a * kPow10[s]; return true; }
+  if (s < 0 && s >= -22) { y = a / kPow10[-s]; return true; }
+  return false;
+}
+char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v
+  for (int i = n - 1; i >= 0; --i) {
+    p[i] = static_cast<char>('0' + v % 10);
+    v /= 10;
+  }
+  return p + n;
+}
+}  // namespace
+
+char* writeSignificant(char* first, double x, int digits) {
+  auto exact = [&] { return std::to_chars(first, first + 32, x, std::chars_format::general, digits).ptr; };
+  if (!std::isfinite(x) || digits < 1 || digits > 12) return exact();
+  if (x == 0.0) {
+    char* p = first;
+    if (std::signbit(x)) *p++ = '-';
+    *p++ = '0';
+    return p;
+  }
+  const double a = std::fabs(x);
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int e2 = static_cast<int>(bits >> 52) - 1023;    // 2^e2 <= a < 2^(e2+1) (normal a)
+  if (e2 < -1000) return exact();                         // subnormal
+  int e = (e2 * 78913) >> 18;                             // floor(e2 log10 2): e or e - 1 of 10^e <= a
+  const double top = kPow10[digits];                      // 10^digits
+  double y = 0.0;
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == 3 || !scaled(a, digits - 1 - e, y)) return exact();
+    if (y >= top) { ++e; continue; }
+    if (y < kPow10[digits - 1]) { --e; continue; }
+    break;
+  }
+  // y carries a relative error of at most 2^-53; a fraction that close to 1/2 is decided exactly.
+  auto m = static_cast<std::uint64_t>(y);
+  const double frac = y - static_cast<double>(m);
+  if (std::fabs(frac - 0.5) <= y * 4.5e-16) return exact();
+  if (frac > 0.5) ++m;
+  if (static_cast<double>(m) >= top) {  // 9.99..95 rounded up to 10^digits: one decade up
+    m /= 10;
+    ++e;
+  }
+  int n = digits;  // significant digits left after the trailing zeros
+  while (n > 1 && m % 10 == 0) {
+    m /= 10;
+    --n;
+  }
+  char* p = first;
+  if (x < 0) *p++ = '-';
+  char d[16];
+  writeDigits(d, m, n);
+  if (e >= -4 && e < digits) {
+    if (e >= 0) {
+      const int whole = e + 1;
+      for (int i = 0; i < whole; ++i) *p++ = i < n ? d[i] : '0';
+      if (n > whole) {
+        *p++ = '.';
+        for (int i = whole; i < n; ++i) *p++ = d[i];
+      }
+    } else {
+      *p++ = '0';
+      *p++ = '.';
+      for (int i = 0; i < -e - 1; ++i) *p++ = '0';
+      for (int i = 0; i < n; ++i) *p++ = d[i];
+    }
+    return p;
+  }
+  *p++ = d[0];
+  if (n > 1) {
+    *p++ = '.';
+    for (int i = 1; i < n; ++i) *p++ = d[i];
+  }
+  *p++ = 'e';
+  *p++ = e < 0 ? '-' : '+';
+  const int ae = e < 0 ? -e : e;
+  return ae >= 100 ? writeDigits(p, static_cast<std::uint64_t>(ae), 3) : writeDigits(p, static_cast<std::uint64_t>(ae), 2);
 }
 
 }  // namespace y6sim

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "y6sim/model/number_format.hpp"
 #include "y6sim/model/version.hpp"
 #include "y6sim/scenario/scenario.hpp"
 #include "y6sim/study/batch.hpp"
@@ -18,28 +19,45 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// A JSON number: 9 significant digits (std::to_chars: no locale), NaN and infinities as null.
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof(buf), x, std::chars_format::general, 9).ptr;
-  return std::string(buf, end);
-}
-std::string vec3(const Eigen::Vector3d& v) {
-  return "{\"x\":" + num(v.x()) + ",\"y\":" + num(v.y()) + ",\"z\":" + num(v.z()) + "}";
-}
-std::string quat(const Eigen::Quaterniond& q) {
-  return "{\"x\":" + num(q.x()) + ",\"y\":" + num(q.y()) + ",\"z\":" + num(q.z()) + ",\"w\":" + num(q.w()) + "}";
-}
-std::string pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
-  return "{\"position\":" + vec3(p) + ",\"orientation\":" + quat(q) + "}";
-}
-std::string stamp(std::uint64_t ns) {
-  return "{\"sec\":" + std::to_string(ns / 1000000000u) + ",\"nsec\":" + std::to_string(ns % 1000000000u) + "}";
-}
-std::string color(double r, double g, double b, double a) {
-  return "{\"r\":" + num(r) + ",\"g\":" + num(g) + ",\"b\":" + num(b) + ",\"a\":" + num(a) + "}";
-}
+/// JSON text appended to a buffer (a message's data straight into the open chunk: no string per
+/// number or message). Numbers: 9 significant digits, as the CSV (writeSignificant: no locale),
+/// NaN and infinities as null.
+struct Json {
+  std::string& b;
+  Json& raw(const char* s) { b += s; return *this; }
+  Json& raw(const std::string& s) { b += s; return *this; }
+  Json& num(double x, int digits = 9) {
+    if (!std::isfinite(x)) return raw("null");
+    char buf[32];
+    b.append(buf, writeSignificant(buf, x, digits));
+    return *this;
+  }
+  Json& uint(std::uint64_t v) {
+    char buf[24];
+    b.append(buf, std::to_chars(buf, buf + sizeof(buf), v).ptr);
+    return *this;
+  }
+  Json& vec3(const Eigen::Vector3d& v, int digits = 9) {
+    raw("{\"x\":").num(v.x(), digits).raw(",\"y\":").num(v.y(), digits).raw(",\"z\":").num(v.z(), digits);
+    return raw("}");
+  }
+  Json& quat(const Eigen::Quaterniond& q, int digits = 9) {
+    raw("{\"x\":").num(q.x(), digits).raw(",\"y\":").num(q.y(), digits).raw(",\"z\":").num(q.z(), digits);
+    return raw(",\"w\":").num(q.w(), digits).raw("}");
+  }
+  Json& pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, int digits = 9) {
+    raw("{\"position\":").vec3(p, digits).raw(",\"orientation\":").quat(q, digits);
+    return raw("}");
+  }
+  Json& stamp(std::uint64_t ns) { return raw("{\"sec\":").uint(ns / 1000000000u).raw(",\"nsec\":").uint(ns % 1000000000u).raw("}"); }
+  Json& color(double r, double g, double bl, double a) {
+    raw("{\"r\":").num(r, 3).raw(",\"g\":").num(g, 3).raw(",\"b\":").num(bl, 3);
+    return raw(",\"a\":").num(a, 3).raw("}");
+  }
+};
+
+/// Geometry that is only drawn (the airframe, the reference line) has 6 significant digits.
+constexpr int kDrawDigits = 6;
 
 // JSON schemas with the field names of Foxglove's published schemas (docs/replay.md, "Schemas").
 const char* const kTime = R"({"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}})";
@@ -96,21 +114,27 @@ std::string stateSchema(const std::vector<std::string>& columns) {
   return s + "}}";
 }
 
-/// A SceneEntity with every field Foxglove's schema requires; `parts` is the tail of
-/// `"arrows":[...],...,"lines":[...]` already formatted.
-std::string entity(std::uint64_t ns, const std::string& frame, const std::string& id, const std::string& arrows,
-                   const std::string& cylinders, const std::string& lines) {
-  return "{\"timestamp\":" + stamp(ns) + ",\"frame_id\":" + jsonString(frame) + ",\"id\":" + jsonString(id) +
-         ",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,\"metadata\":[],\"arrows\":[" + arrows +
-         "],\"cubes\":[],\"spheres\":[],\"cylinders\":[" + cylinders + "],\"lines\":[" + lines +
-         "],\"triangles\":[],\"texts\":[],\"models\":[]}";
+/// A SceneEntity with every field Foxglove's schema requires, lifetime 0 (it stays until a
+/// message replaces it by its id); `arrows`, `cylinders` and `lines` are the lists' contents.
+void entity(Json& j, std::uint64_t ns, const char* frame, const char* id, const std::string& arrows,
+            const std::string& cylinders, const std::string& lines) {
+  j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"").raw(frame).raw("\",\"id\":\"").raw(id);
+  j.raw("\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,\"metadata\":[],\"arrows\":[").raw(arrows);
+  j.raw("],\"cubes\":[],\"spheres\":[],\"cylinders\":[").raw(cylinders).raw("],\"lines\":[").raw(lines);
+  j.raw("],\"triangles\":[],\"texts\":[],\"models\":[]}");
 }
-std::string line(int type, double thickness, const std::vector<Eigen::Vector3d>& points, const std::string& rgba) {
-  std::string s = "{\"type\":" + std::to_string(type) + ",\"pose\":" +
-                  pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()) + ",\"thickness\":" + num(thickness) +
-                  ",\"scale_invariant\":true,\"points\":[";
-  for (std::size_t i = 0; i < points.size(); ++i) s += (i ? "," : "") + vec3(points[i]);
-  return s + "],\"color\":" + rgba + ",\"colors\":[],\"indices\":[]}";
+std::string line(int type, double thickness, const std::vector<Eigen::Vector3d>& points, double r, double g, double b) {
+  std::string s;
+  Json j{s};
+  j.raw("{\"type\":").uint(static_cast<std::uint64_t>(type)).raw(",\"pose\":");
+  j.pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()).raw(",\"thickness\":").num(thickness);
+  j.raw(",\"scale_invariant\":true,\"points\":[");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i) j.raw(",");
+    j.vec3(points[i], kDrawDigits);
+  }
+  j.raw("],\"color\":").color(r, g, b, 1.0).raw(",\"colors\":[],\"indices\":[]}");
+  return s;
 }
 
 }  // namespace
@@ -129,6 +153,9 @@ std::string flightMcap(const FlightMcapInput& in) {
                     yaw = col("yaw_deg"), thrust = col("thrust_sp");
   std::vector<std::size_t> rotor_cols;
   for (int i = 0; i < vp.rotorCount(); ++i) rotor_cols.push_back(col("rotor_" + std::to_string(i + 1)));
+  for (const auto& row : ts.rows) {
+    if (row.size() != ts.columns.size()) throw std::runtime_error("flightMcap: a row of the time series has the wrong width");
+  }
 
   McapWriter w("", std::string("y6sim ") + Y6SIM_VERSION, in.chunk_bytes);
   const auto tf_schema = w.addSchema("foxglove.FrameTransform", "jsonschema", frameTransformSchema());
@@ -140,12 +167,14 @@ std::string flightMcap(const FlightMcapInput& in) {
   const auto vehicle_pose = w.addChannel(pose_schema, "/vehicle/pose", "json");
   const auto reference_pose = w.addChannel(pose_schema, "/reference/pose", "json");
   const auto reference_path = w.addChannel(scene_schema, "/reference/path", "json");
+  const auto airframe = w.addChannel(scene_schema, "/vehicle/airframe", "json");
   const auto model = w.addChannel(scene_schema, "/vehicle/model", "json");
   const auto state = w.addChannel(state_schema, "/state", "json");
   const auto events = w.addChannel(log_schema, "/events", "json");
 
-  // The airframe, drawn in base_link (FLU): an arm from the centre to each rotor hub, each rotor a
-  // flat disc across its thrust axis.
+  // The airframe, drawn in base_link (FLU): an arm from the centre to each rotor hub (once, on
+  // /vehicle/airframe), each rotor a flat disc across its thrust axis (every row on
+  // /vehicle/model, coloured by its speed). What does not change from row to row is formatted once.
   double arm = 0.0;
   for (const auto& r : vp.rotors) arm = std::max(arm, r.position_B_m.norm());
   if (arm <= 0.0) arm = 0.25;
@@ -155,71 +184,148 @@ std::string flightMcap(const FlightMcapInput& in) {
     arm_points.push_back(Eigen::Vector3d::Zero());
     arm_points.push_back(r.position_B_m);
   }
-  const std::string arms = line(2, 3.0, arm_points, color(0.2, 0.2, 0.2, 1.0));
+  const std::string arms = line(2, 3.0, arm_points, 0.2, 0.2, 0.2);
+  std::vector<std::string> disc_head;  // a rotor's cylinder up to its colour's red
+  for (const auto& r : vp.rotors) {
+    std::string s;
+    Json j{s};
+    const Eigen::Quaterniond tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), r.axis_B);
+    j.raw("{\"pose\":").pose(r.position_B_m, tilt, kDrawDigits).raw(",\"size\":");
+    j.vec3(Eigen::Vector3d(disc, disc, 0.01), kDrawDigits).raw(",\"bottom_scale\":1,\"top_scale\":1,\"color\":{\"r\":");
+    disc_head.push_back(s);
+  }
   const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));  // an arrow points along +x
+  std::string arrow_head, arrow_tail;  // the thrust arrow around its shaft length
+  {
+    Json j{arrow_head};
+    j.raw("{\"pose\":").pose(Eigen::Vector3d::Zero(), x_to_z, kDrawDigits).raw(",\"shaft_length\":");
+    Json k{arrow_tail};
+    k.raw(",\"shaft_diameter\":").num(0.04 * arm, kDrawDigits).raw(",\"head_length\":").num(0.2 * arm, kDrawDigits);
+    k.raw(",\"head_diameter\":").num(0.1 * arm, kDrawDigits).raw(",\"color\":").color(1.0, 0.6, 0.0, 1.0).raw("}");
+  }
   const double hover_N = vp.mass_kg * vp.gravity_m_s2;
 
   std::vector<std::string> keys;  // `"column":` of /state, with the comma before all but the first
   for (std::size_t c = 0; c < ts.columns.size(); ++c) keys.push_back((c ? "," : "") + jsonString(ts.columns[c]) + ":");
-  std::string msg;
+
+  std::vector<FlightEvent> ev = in.events;
+  std::stable_sort(ev.begin(), ev.end(), [](const FlightEvent& a, const FlightEvent& b) { return a.t_s < b.t_s; });
+  std::size_t next_event = 0;
+  auto nsOf = [](double time_s) { return static_cast<std::uint64_t>(std::llround(std::max(0.0, time_s) * 1e9)); };
+  const double first_s = std::max(0.0, ts.rows.front()[t]), last_s = std::max(first_s, ts.rows.back()[t]);
+  auto writeEvents = [&](double up_to_s, bool all) {
+    for (; next_event < ev.size() && (all || ev[next_event].t_s <= up_to_s); ++next_event) {
+      const FlightEvent& e = ev[next_event];
+      const std::uint64_t ns = nsOf(std::clamp(e.t_s, first_s, last_s));
+      Json j{w.beginMessage(events, ns, ns)};
+      j.raw("{\"timestamp\":").stamp(ns).raw(",\"level\":").uint(static_cast<std::uint64_t>(std::clamp(e.level, 0, 5)));
+      j.raw(",\"message\":").raw(jsonString(e.message)).raw(",\"name\":\"y6sim\",\"file\":\"\",\"line\":0}");
+      w.endMessage();
+    }
+  };
+
+  const std::string discs_sep = ",";
+  std::size_t before_second_row = 0;
   for (std::size_t k = 0; k < ts.rows.size(); ++k) {
+    if (k == 1) before_second_row = w.bytesSoFar();
     const std::vector<double>& row = ts.rows[k];
-    const double time_s = std::max(0.0, row[t]);
-    const auto ns = static_cast<std::uint64_t>(std::llround(time_s * 1e9));
+    const std::uint64_t ns = nsOf(row[t]);
     const Eigen::Vector3d p(row[px], row[px + 1], row[px + 2]);
     const Eigen::Vector3d p_ref(row[rx], row[rx + 1], row[rx + 2]);
     const double d = kPi / 180.0;
     const Eigen::Quaterniond q = Eigen::AngleAxisd(row[yaw] * d, Eigen::Vector3d::UnitZ()) *
                                  Eigen::AngleAxisd(row[pitch] * d, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(row[roll] * d, Eigen::Vector3d::UnitX());
-    const Eigen::Quaterniond identity = Eigen::Quaterniond::Identity();
-
-    msg = "{\"timestamp\":" + stamp(ns) + ",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":" +
-          vec3(p) + ",\"rotation\":" + quat(q) + "}";
-    w.addMessage(tf, ns, ns, msg);
-    msg = "{\"timestamp\":" + stamp(ns) + ",\"frame_id\":\"world\",\"pose\":" + pose(p, q) + "}";
-    w.addMessage(vehicle_pose, ns, ns, msg);
-    msg = "{\"timestamp\":" + stamp(ns) + ",\"frame_id\":\"world\",\"pose\":" + pose(p_ref, identity) + "}";
-    w.addMessage(reference_pose, ns, ns, msg);
+    writeEvents(std::max(0.0, row[t]), false);
+    {
+      Json j{w.beginMessage(tf, ns, ns)};
+      j.raw("{\"timestamp\":").stamp(ns).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
+      j.vec3(p).raw(",\"rotation\":").quat(q).raw("}");
+      w.endMessage();
+    }
+    {
+      Json j{w.beginMessage(vehicle_pose, ns, ns)};
+      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":").pose(p, q).raw("}");
+      w.endMessage();
+    }
+    {
+      Json j{w.beginMessage(reference_pose, ns, ns)};
+      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").vec3(p_ref);
+      j.raw(",\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}}");
+      w.endMessage();
+    }
     if (k == 0) {
-      msg = "{\"deletions\":[],\"entities\":[" +
-            entity(ns, "world", "reference", "", "", line(0, 2.0, in.reference_path, color(0.1, 0.8, 0.2, 1.0))) + "]}";
-      w.addMessage(reference_path, ns, ns, msg);
+      {
+        Json j{w.beginMessage(reference_path, ns, ns)};
+        j.raw("{\"deletions\":[],\"entities\":[");
+        entity(j, ns, "world", "reference", "", "", line(0, 2.0, in.reference_path, 0.1, 0.8, 0.2));
+        j.raw("]}");
+        w.endMessage();
+      }
+      Json j{w.beginMessage(airframe, ns, ns)};
+      j.raw("{\"deletions\":[],\"entities\":[");
+      entity(j, ns, "base_link", "airframe", "", "", arms);
+      j.raw("]}");
+      w.endMessage();
     }
-    // Rotors coloured by speed: blue at omega_min, red at omega_max.
-    std::string discs;
-    for (std::size_t i = 0; i < vp.rotors.size(); ++i) {
-      const Rotor& r = vp.rotors[i];
-      const double span = r.omega_max_rad_s - r.omega_min_rad_s;
-      const double f = span > 0 ? std::clamp((row[rotor_cols[i]] - r.omega_min_rad_s) / span, 0.0, 1.0) : 0.0;
-      const Eigen::Quaterniond tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), r.axis_B);
-      discs += (i ? "," : "") + std::string("{\"pose\":") + pose(r.position_B_m, tilt) + ",\"size\":" +
-               vec3(Eigen::Vector3d(disc, disc, 0.01)) + ",\"bottom_scale\":1,\"top_scale\":1,\"color\":" +
-               color(f, 0.2, 1.0 - f, 0.8) + "}";
+    {
+      // Rotors coloured by speed: blue at omega_min, red at omega_max; the thrust setpoint as an
+      // arrow along z_B, its length the thrust over the hover thrust times the longest arm.
+      Json j{w.beginMessage(model, ns, ns)};
+      j.raw("{\"deletions\":[],\"entities\":[{\"timestamp\":").stamp(ns);
+      j.raw(",\"frame_id\":\"base_link\",\"id\":\"rotors\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,"
+            "\"metadata\":[],\"arrows\":[");
+      const double shaft = std::isfinite(row[thrust]) && hover_N > 0 ? arm * row[thrust] / hover_N : 0.0;
+      j.raw(arrow_head).num(std::max(0.0, shaft), kDrawDigits).raw(arrow_tail);
+      j.raw("],\"cubes\":[],\"spheres\":[],\"cylinders\":[");
+      for (std::size_t i = 0; i < vp.rotors.size(); ++i) {
+        const Rotor& r = vp.rotors[i];
+        const double span = r.omega_max_rad_s - r.omega_min_rad_s;
+        const double w_i = row[rotor_cols[i]];
+        const double f = span > 0 && std::isfinite(w_i) ? std::clamp((w_i - r.omega_min_rad_s) / span, 0.0, 1.0) : 0.0;
+        if (i) j.raw(discs_sep);
+        j.raw(disc_head[i]).num(f, 3).raw(",\"g\":0.2,\"b\":").num(1.0 - f, 3).raw(",\"a\":0.8}}");
+      }
+      j.raw("],\"lines\":[],\"triangles\":[],\"texts\":[],\"models\":[]}]}");
+      w.endMessage();
     }
-    const double shaft = std::isfinite(row[thrust]) && hover_N > 0 ? arm * row[thrust] / hover_N : 0.0;
-    const std::string thrust_arrow = "{\"pose\":" + pose(Eigen::Vector3d::Zero(), x_to_z) + ",\"shaft_length\":" +
-                                     num(std::max(0.0, shaft)) + ",\"shaft_diameter\":" + num(0.04 * arm) +
-                                     ",\"head_length\":" + num(0.2 * arm) + ",\"head_diameter\":" + num(0.1 * arm) +
-                                     ",\"color\":" + color(1.0, 0.6, 0.0, 1.0) + "}";
-    msg = "{\"deletions\":[],\"entities\":[" + entity(ns, "base_link", "airframe", thrust_arrow, discs, arms) + "]}";
-    w.addMessage(model, ns, ns, msg);
-    msg = "{";
-    for (std::size_t c = 0; c < ts.columns.size(); ++c) {
-      msg += keys[c];
-      msg += num(row[c]);
+    {
+      Json j{w.beginMessage(state, ns, ns)};
+      j.raw("{");
+      for (std::size_t c = 0; c < ts.columns.size(); ++c) j.raw(keys[c]).num(row[c]);
+      j.raw("}");
+      w.endMessage();
     }
-    msg += "}";
-    w.addMessage(state, ns, ns, msg);
-    if (k + 1 == ts.rows.size() && !in.end_status.empty()) {
-      msg = "{\"timestamp\":" + stamp(ns) + ",\"level\":" + (in.end_ok ? "2" : "4") + ",\"message\":" +
-            jsonString(in.end_status) + ",\"name\":\"y6sim\",\"file\":\"\",\"line\":0}";
-      w.addMessage(events, ns, ns, msg);
+    if (k == 1) {  // the whole file's size from the second row's share (one buffer, no regrowth)
+      const double per_row = static_cast<double>(w.bytesSoFar() - before_second_row) + 48.0;  // + its message indexes
+      w.reserve(w.bytesSoFar() + static_cast<std::size_t>(1.05 * per_row * static_cast<double>(ts.rows.size())) + (1u << 16));
     }
   }
+  writeEvents(last_s, true);
   if (!in.metadata.empty()) w.addMetadata("y6sim", in.metadata);
   if (!in.config_text.empty()) w.addAttachment("config.txt", "text/plain", 0, in.config_text);
   return w.finish();
+}
+
+std::vector<FlightEvent> runEvents(const RunRecord& record) {
+  std::vector<FlightEvent> ev;
+  for (std::size_t i = 0; i < record.segments.size(); ++i) {
+    const TrajectorySegment& s = record.segments[i];
+    ev.push_back({s.t_start_s, 2, "segment " + s.name + " starts (" + formatNumber(s.t_start_s) + " s to " +
+                                      formatNumber(s.t_end_s) + " s)"});
+    if (i + 1 == record.segments.size() || record.segments[i + 1].t_start_s != s.t_end_s) {
+      ev.push_back({s.t_end_s, 2, "segment " + s.name + " ends"});
+    }
+  }
+  for (const FaultSpec& f : record.fault_specs) {
+    ev.push_back({f.start_s, 3, f.name + " starts: " + f.target + " " + f.mode + (f.description.empty() ? "" : " (" + f.description + ")")});
+    if (std::isfinite(f.end_s) && f.end_s < record.end_time_s) ev.push_back({f.end_s, 2, f.name + " ends: " + f.target + " " + f.mode});
+  }
+  ev.push_back({record.end_time_s, record.status == RunStatus::kCompleted ? 2 : 4,
+                std::string(toString(record.status)) + " at t = " + formatNumber(record.end_time_s) + " s" +
+                    (record.message.empty() ? "" : ": " + record.message)});
+  std::stable_sort(ev.begin(), ev.end(), [](const FlightEvent& a, const FlightEvent& b) { return a.t_s < b.t_s; });
+  return ev;
 }
 
 std::string runMcap(const Scenario& scenario, const RunRecord& record, const RunResult& run) {
@@ -235,9 +341,7 @@ std::string runMcap(const Scenario& scenario, const RunRecord& record, const Run
                  {"version", Y6SIM_VERSION},
                  {"config_hash", record.config_hash}};
   in.config_text = scenario.canonical_config;
-  in.end_ok = record.status == RunStatus::kCompleted;
-  in.end_status = std::string(toString(record.status)) + " at t = " + formatNumber(record.end_time_s) + " s" +
-                  (record.message.empty() ? "" : ": " + record.message);
+  in.events = runEvents(record);
   return flightMcap(in);
 }
 

@@ -3,6 +3,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace y6sim {
@@ -60,6 +61,7 @@ std::uint32_t crc(const std::string& s, std::size_t from = 0, std::size_t to = s
 }  // namespace
 
 McapWriter::McapWriter(std::string profile, std::string library, std::size_t chunk_bytes) : chunk_bytes_(chunk_bytes) {
+  chunk_.reserve(std::min<std::size_t>(chunk_bytes, std::size_t{1} << 24) + 4096);  // reused by every chunk
   out_.append(kMcapMagic, sizeof(kMcapMagic));
   std::string body;
   putString(body, profile);
@@ -98,24 +100,47 @@ std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string&
 
 void McapWriter::addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
                             const std::string& data) {
+  beginMessage(channel_id, log_time_ns, publish_time_ns) += data;
+  endMessage();
+}
+
+std::string& McapWriter::beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns) {
   if (channel_id == 0 || channel_id > channels_.size()) throw std::runtime_error("MCAP: unknown channel");
-  const std::uint64_t offset = chunk_.size();
+  if (open_message_) throw std::logic_error("McapWriter::beginMessage: the previous message is still open");
+  open_message_ = chunk_.size() + 1;
+  open_channel_ = channel_id;
+  open_time_ns_ = log_time_ns;
   put8(chunk_, kMessage);
-  put64(chunk_, 2 + 4 + 8 + 8 + data.size());
+  put64(chunk_, 0);  // the length, set by endMessage
   put16(chunk_, channel_id);
   put32(chunk_, sequence_[channel_id - 1u]++);
   put64(chunk_, log_time_ns);
   put64(chunk_, publish_time_ns);
-  chunk_ += data;
-  chunk_index_[channel_id].emplace_back(log_time_ns, offset);
+  return chunk_;
+}
+
+void McapWriter::endMessage() {
+  if (!open_message_) throw std::logic_error("McapWriter::endMessage without beginMessage");
+  const std::uint64_t offset = open_message_ - 1;
+  open_message_ = 0;
+  const std::uint64_t length = chunk_.size() - offset - 9;
+  for (std::size_t i = 0; i < 8; ++i) chunk_[offset + 1 + i] = static_cast<char>((length >> (8 * i)) & 0xFF);
+  const std::uint64_t log_time_ns = open_time_ns_;
+  chunk_index_[open_channel_].emplace_back(log_time_ns, offset);
   if (!chunk_has_messages_ || log_time_ns < chunk_start_ns_) chunk_start_ns_ = log_time_ns;
   if (!chunk_has_messages_ || log_time_ns > chunk_end_ns_) chunk_end_ns_ = log_time_ns;
   if (message_count_ == 0 || log_time_ns < start_ns_) start_ns_ = log_time_ns;
   if (message_count_ == 0 || log_time_ns > end_ns_) end_ns_ = log_time_ns;
   chunk_has_messages_ = true;
   ++message_count_;
-  ++channel_counts_[channel_id];
+  ++channel_counts_[open_channel_];
   if (chunk_.size() >= chunk_bytes_) flushChunk();
+}
+
+void McapWriter::crcDataTo(std::size_t end) {
+  data_crc_ = static_cast<std::uint32_t>(
+      crc32_z(data_crc_, reinterpret_cast<const Bytef*>(out_.data()) + data_crc_at_, end - data_crc_at_));
+  data_crc_at_ = end;
 }
 
 void McapWriter::flushChunk() {
@@ -131,10 +156,16 @@ void McapWriter::flushChunk() {
   put64(out_, ci.start_ns);
   put64(out_, ci.end_ns);
   put64(out_, chunk_.size());  // uncompressed size
-  put32(out_, crc(chunk_));    // uncompressed CRC
+  const std::uint32_t records_crc = crc(chunk_);
+  put32(out_, records_crc);    // uncompressed CRC
   putString(out_, "");         // compression: none
   put64(out_, chunk_.size());
+  // The data section's CRC over the records without a second pass: the CRC of the bytes so
+  // far combined with the records' own.
+  crcDataTo(out_.size());
   out_ += chunk_;
+  data_crc_ = static_cast<std::uint32_t>(crc32_combine(data_crc_, records_crc, static_cast<z_off_t>(chunk_.size())));
+  data_crc_at_ = out_.size();
   ci.length = out_.size() - ci.offset;
   const std::uint64_t index_start = out_.size();
   for (const auto& [channel, entries] : chunk_index_) {  // channel order
@@ -179,6 +210,7 @@ void McapWriter::addAttachment(const std::string& name, const std::string& media
 
 std::string McapWriter::finish() {
   if (finished_) throw std::logic_error("McapWriter::finish called twice");
+  if (open_message_) throw std::logic_error("McapWriter::finish: a message is still open");
   finished_ = true;
   flushChunk();
   std::vector<std::pair<std::uint64_t, std::uint64_t>> attachment_at, metadata_at;  // offset, length
@@ -194,7 +226,8 @@ std::string McapWriter::finish() {
   }
   {
     std::string body;
-    put32(body, crc(out_));  // the data section's CRC: every byte before Data End
+    crcDataTo(out_.size());
+    put32(body, data_crc_);  // the data section's CRC: every byte before Data End
     putRecord(out_, kDataEnd, body);
   }
 

@@ -102,7 +102,8 @@ async function main() {
     check(count[t] === rows, `${t}: ${count[t]} messages, the CSV has ${rows} rows`);
   }
   check(count["/reference/path"] === 1, "/reference/path: once");
-  check(count["/events"] === 1, "/events: the end status");
+  check(count["/vehicle/airframe"] === 1, "/vehicle/airframe: once");
+  check(count["/events"] >= 1, "/events: at least the end status");
 
   // A time window over the middle third: as many /tf messages as the full read has there.
   const t0 = times[Math.floor(times.length / 3)], t1 = times[Math.floor((2 * times.length) / 3)];

@@ -36,6 +36,14 @@ class McapWriter {
   /// One message; log times must not decrease per channel (the Message Indexes list them in order).
   void addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
                   const std::string& data);
+  /// The same without a copy of the data: append the message's data to the returned buffer,
+  /// then call endMessage() before any other call of the writer.
+  std::string& beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns);
+  void endMessage();
+  /// Room for a file of about `bytes` (saves the copies of a growing buffer; optional).
+  void reserve(std::size_t bytes) { out_.reserve(bytes); }
+  /// Bytes written so far (the file and the open chunk).
+  std::size_t bytesSoFar() const { return out_.size() + chunk_.size(); }
   /// A Metadata record (written after the last chunk), keys in the given order.
   void addMetadata(const std::string& name, const std::vector<std::pair<std::string, std::string>>& entries);
   /// An Attachment record (written after the last chunk).
@@ -51,6 +59,7 @@ class McapWriter {
     std::map<std::uint16_t, std::uint64_t> index_offsets;
   };
   void flushChunk();
+  void crcDataTo(std::size_t end);  ///< extends data_crc_ over out_[data_crc_at_, end)
 
   std::string out_;                 ///< the file so far
   std::string chunk_;               ///< records of the open chunk
@@ -68,6 +77,11 @@ class McapWriter {
   std::vector<AttachmentInfo> attachment_infos_;
   std::uint64_t message_count_ = 0, start_ns_ = 0, end_ns_ = 0;
   bool finished_ = false;
+  std::size_t open_message_ = 0;  ///< offset in chunk_ of the message beginMessage opened (+1; 0: none)
+  std::uint16_t open_channel_ = 0;
+  std::uint64_t open_time_ns_ = 0;
+  std::uint32_t data_crc_ = 0;    ///< CRC-32 of out_[0, data_crc_at_)
+  std::size_t data_crc_at_ = 0;
 };
 
 }  // namespace y6sim
