@@ -22,6 +22,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # Boost.Math (header-only): the Student t, beta and binomial quantiles of study/stats.cpp.
 find_package(Boost 1.74 REQUIRED)
 find_package(ZLIB REQUIRED)  # crc32 of the MCAP files (study/mcap_writer.hpp)
+find_package(zstd REQUIRED)  # the MCAP files' optional zstd chunks (libzstd-dev)
 
 # Warnings and sanitizers apply to our own targets only.
 add_library(y6sim_warnings INTERFACE)
@@ -144,7 +145,7 @@ target_include_directories(y6sim_core PUBLIC
 target_include_directories(y6sim_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(y6sim_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Boost::headers> ZLIB::ZLIB ${CMAKE_DL_LIBS}
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Boost::headers> ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS}
           SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           $<BUILD_INTERFACE:y6sim_warnings>)
 # The plugin ABI alone (control/controller_plugin.h): what a plugin needs, nothing to link.
@@ -178,7 +179,7 @@ if(Y6SIM_BUILD_TESTS)
     set_target_properties(y6sim_test_${plugin} PROPERTIES C_VISIBILITY_PRESET hidden)
     add_dependencies(y6sim_tests y6sim_test_${plugin})
   endforeach()
-  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ZLIB::ZLIB ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
+  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
   target_compile_definitions(y6sim_tests PRIVATE
     Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     Y6SIM_BINARY="$<TARGET_FILE:y6sim>"
@@ -194,7 +195,7 @@ if(Y6SIM_BUILD_TESTS)
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/plots.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap_reader.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm.cmake)

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Installs the Debian packages y6sim needs (nodejs and npm: the MCAP reader test, tests/mcap_reader/;
+# Installs the Debian packages y6sim needs (nodejs and npm: the MCAP reader test, tests/mcap/;
 # clang-14 and libfuzzer-14-dev: the fuzz build;
 # slurm-wlm and munge: the Slurm self-test, scripts/slurm/selftest.sh), if any are missing
 # (apt-get; sudo when not root). Package post-install scripts are kept from starting services
 # (munged, slurmctld, slurmd) by a temporary /usr/sbin/policy-rc.d that answers 101 ("action
 # forbidden"), removed afterwards unless one was there before.
 set -euo pipefail
-packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev nlohmann-json3-dev zlib1g-dev
+packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev nlohmann-json3-dev zlib1g-dev libzstd-dev
           libgtest-dev libbenchmark-dev python3-matplotlib nodejs npm clang-14 libfuzzer-14-dev slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do

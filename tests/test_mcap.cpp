@@ -2,6 +2,7 @@
 // both ends, the footer pointing at the summary, the CRCs verified with zlib, chunk indexes
 // pointing at chunks and message indexes pointing at messages; and a flight's file.
 #include <zlib.h>
+#include <zstd.h>
 
 #include <charconv>
 #include <cmath>
@@ -44,8 +45,8 @@ std::vector<Record> records(const std::string& b, std::size_t from, std::size_t 
   return out;
 }
 
-std::string tinyFile(std::size_t chunk_bytes) {
-  McapWriter w("", "test", chunk_bytes);
+std::string tinyFile(std::size_t chunk_bytes, bool zstd = false) {
+  McapWriter w("", "test", chunk_bytes, zstd);
   const auto s = w.addSchema("t.S", "jsonschema", "{}");
   const auto a = w.addChannel(s, "/a", "json");
   const auto c = w.addChannel(s, "/b", "json");
@@ -170,6 +171,49 @@ TEST(McapWriter, KnownBytesOfAnEmptyFile) {
 TEST(McapWriter, SameCallsSameBytes) {
   EXPECT_EQ(tinyFile(1 << 20), tinyFile(1 << 20));
   EXPECT_NE(tinyFile(1 << 20), tinyFile(256));
+}
+
+// zstd chunks: each Chunk says "zstd", its records decompress (libzstd) to its uncompressed size
+// and CRC, and hold the same records as the uncompressed file's chunk; the data section's CRC
+// (Data End) covers the compressed bytes.
+TEST(McapWriter, ZstdChunksDecompressToTheSameRecords) {
+  const std::string plain = tinyFile(400), packed = tinyFile(400, true);
+  EXPECT_EQ(packed, tinyFile(400, true));
+  auto chunks = [](const std::string& f) {
+    std::vector<std::pair<std::string, std::string>> out;  // compression, uncompressed records
+    for (const Record& r : records(f, 8, f.size() - 8)) {
+      if (r.op == 0x0F) break;  // Data End
+      if (r.op != 0x06) continue;
+      const std::uint64_t size = le(f, r.body + 16, 8);
+      const auto crc = static_cast<std::uint32_t>(le(f, r.body + 24, 4));
+      const std::size_t clen = le(f, r.body + 28, 4);
+      const std::string compression = f.substr(r.body + 32, clen);
+      const std::size_t rlen = le(f, r.body + 32 + clen, 8);
+      std::string recs = f.substr(r.body + 40 + clen, rlen);
+      if (compression == "zstd") {
+        std::string raw(size, '\0');
+        const std::size_t n = ZSTD_decompress(raw.data(), raw.size(), recs.data(), recs.size());
+        EXPECT_FALSE(ZSTD_isError(n));
+        EXPECT_EQ(n, size);
+        recs = raw;
+      }
+      EXPECT_EQ(recs.size(), size);
+      EXPECT_EQ(zcrc(recs, 0, recs.size()), crc);
+      out.emplace_back(compression, recs);
+    }
+    return out;
+  };
+  const auto a = chunks(plain), b = chunks(packed);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 1u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].first, "");
+    EXPECT_EQ(b[i].first, "zstd");
+    EXPECT_EQ(a[i].second, b[i].second);
+  }
+  const std::size_t data_end = le(packed, packed.size() - 8 - 20 - 9 + 9, 8) - 13;  // the footer's summary start
+  EXPECT_EQ(static_cast<std::uint8_t>(packed[data_end]), 0x0F);
+  EXPECT_EQ(le(packed, data_end + 9, 4), zcrc(packed, 0, data_end));
 }
 
 // The replay files' numbers (writeSignificant) are std::to_chars' to the character: random

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "y6sim/scenario/scenario.hpp"
 #include "y6sim/study/batch.hpp"
 #include "y6sim/study/paper.hpp"
 
@@ -23,6 +24,11 @@ void writeCompareAggregates(const std::string& out, const std::vector<RunRecord>
 /// sweep_<scenario>.csv, _timing.csv (wall-clock: not deterministic) and .md.
 void writeSweepAggregates(const std::string& out, const std::string& scenario, const std::vector<std::string>& keys,
                           const std::vector<RunRecord>& records, bool segments, std::vector<std::string>& errors);
+
+/// Writes each scenario's snapshot as `out/scenarios/<name>.yaml` (and its nominal fragment as
+/// `out/scenarios/nominal/<name>.yaml`), before flying: `rerun` and `export` read them.
+void writeSnapshots(const std::string& out, const std::vector<std::string>& names,
+                    const std::vector<ScenarioSnapshot>& snapshots);
 
 /// The leading fields of a run's row in the sweep timing CSV ("scenario,controller,seed,values...,").
 std::string sweepTimingRowKey(const RunRecord& r);

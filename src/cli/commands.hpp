@@ -19,6 +19,7 @@ void setupMerge(CLI::App& app, int& exit_code);
 void setupCheck(CLI::App& app, int& exit_code);
 void setupRerun(CLI::App& app, int& exit_code);
 void setupTrajectory(CLI::App& app, int& exit_code);
+void setupExport(CLI::App& app, int& exit_code);
 
 /// Registers every subcommand.
 inline void setupCommands(CLI::App& app, int& exit_code) {
@@ -28,6 +29,7 @@ inline void setupCommands(CLI::App& app, int& exit_code) {
   setupMerge(app, exit_code);
   setupCheck(app, exit_code);
   setupRerun(app, exit_code);
+  setupExport(app, exit_code);
   setupValidate(app, exit_code);
   setupVehicleInfo(app, exit_code);
   setupTrajectory(app, exit_code);

@@ -84,6 +84,7 @@ struct BatchOptions {
   bool segments = false;            ///< summary tables per trajectory segment too
   bool mcap = false;                ///< --mcap: each run's flight as MCAP beside its JSON (docs/replay.md)
   std::string mcap_seeds;           ///< --mcap-seeds: only these seeds' runs ("": every run)
+  bool mcap_zstd = false;           ///< --mcap-zstd: their chunks zstd-compressed
   // `y6sim rerun` (rerun.cpp): the scenarios are the folder's snapshots, loaded with these
   // (one per scenario file), and the manifest keeps the original batch's description.
   std::vector<ScenarioSnapshot> snapshots;
@@ -331,6 +332,7 @@ int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
     if (o.mcap && seed_wanted) {
       std::string path = runJsonPath(o.out, j.scenario->name, j.controller, j.sweep_value, j.seed);
       j.mcap_path = path.substr(0, path.size() - 5) + ".mcap";  // beside the run's JSON
+      j.mcap_zstd = o.mcap_zstd;
     }
   }
   for (const auto& j : jobs) makeFolder(outputPath(o.out, {"runs", j.scenario->name}));
@@ -499,7 +501,8 @@ std::string reproduceJson(const std::string& command, const BatchOptions& o, con
   return j.dump();
 }
 
-/// Writes each scenario's snapshot as `out/scenarios/<name>.yaml` (before flying).
+}  // namespace
+
 void writeSnapshots(const std::string& out, const std::vector<std::string>& names,
                     const std::vector<ScenarioSnapshot>& snapshots) {
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -514,6 +517,8 @@ void writeSnapshots(const std::string& out, const std::vector<std::string>& name
     }
   }
 }
+
+namespace {
 
 /// The manifest of a compare or sweep, with its invocation and reproduce objects.
 ManifestBatch studyManifest(const std::string& command, const BatchOptions& o, const BatchPlan& plan,
@@ -682,6 +687,7 @@ void addBatchOptions(CLI::App* sub, BatchOptions& o) {
   sub->add_flag("--segments", o.segments, "summary tables of each trajectory segment too, not only the whole flight");
   CLI::Option* mcap = sub->add_flag("--mcap", o.mcap, "also write each run's flight as MCAP beside its JSON, for Foxglove (docs/replay.md)");
   sub->add_option("--mcap-seeds", o.mcap_seeds, "with --mcap: only the runs of these seeds (N, A-B or a comma list)")->needs(mcap);
+  sub->add_flag("--mcap-zstd", o.mcap_zstd, "with --mcap: compress the files' chunks with zstd (about tenfold smaller)")->needs(mcap);
   sub->add_flag("--resume", o.resume, "skip runs whose JSON in --out is complete and of the same config hash");
   sub->add_flag("--list-runs", o.list_runs, "print the batch's runs, one line each (index, scenario, point, "
                                             "controller, seed, JSON path), and fly none");

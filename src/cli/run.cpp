@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/batch.hpp"
+#include "cli/batch_outputs.hpp"
 #include "y6sim/study/flight_mcap.hpp"
 #include "y6sim/study/paper.hpp"
 
@@ -24,6 +25,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   std::vector<std::string> includes;    ///< --include FILE: fragments merged into the scenario
   std::string mcap;                     ///< --mcap FILE: the flight as MCAP (docs/replay.md); "" for none
+  bool mcap_zstd = false;               ///< --mcap-zstd: its chunks zstd-compressed
 };
 
 /// The folder's manifest.json, grown by this run: `run` is called once per flight into one
@@ -95,7 +97,8 @@ int runRun(const RunOptions& o) {
   writeFileAtomic(stem + ".csv", timeSeriesCsv(run.series));
   writeFileAtomic(stem + ".json", metricsJson(r));
   writeManifest(o.out, sc.name, sc.controller_set, controller, seed);
-  if (!o.mcap.empty()) writeFileAtomic(o.mcap, runMcap(sc, r, run));
+  writeSnapshots(o.out, {sc.name}, {snapshotOf(sc)});  // what `y6sim export` reads the scenario from
+  if (!o.mcap.empty()) writeFileAtomic(o.mcap, runMcap(sc, r, run, o.mcap_zstd));
 
   std::printf("%s / %s / seed %llu: %s at t = %.2f s%s%s\n", sc.name.c_str(), controller.c_str(),
               static_cast<unsigned long long>(seed), toString(r.status), r.end_time_s, r.message.empty() ? "" : ": ",
@@ -131,7 +134,8 @@ void setupRun(CLI::App& app, int& exit_code) {
   sub->add_option("--include", opt->includes,
                   "a YAML fragment merged into the scenario (e.g. an external controller's block; repeatable)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--mcap", opt->mcap, "also write the flight as an MCAP file for Foxglove (docs/replay.md)");
+  CLI::Option* mcap = sub->add_option("--mcap", opt->mcap, "also write the flight as an MCAP file for Foxglove (docs/replay.md)");
+  sub->add_flag("--mcap-zstd", opt->mcap_zstd, "with --mcap: compress the file's chunks with zstd (about tenfold smaller)")->needs(mcap);
   sub->callback([opt, &exit_code]() { exit_code = runRun(*opt); });
 }
 

@@ -20,6 +20,9 @@ std::string formatNumber(double x, int significant_digits) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   if (x == 0.0) return "0";  // also folds -0
   char buf[64];
+  if (significant_digits >= 1 && significant_digits <= 17) {  // "%.*g" (to_chars' general format is printf's %g)
+    return std::string(buf, writeSignificant(buf, x, significant_digits));
+  }
   std::snprintf(buf, sizeof buf, "%.*g", significant_digits, x);
   return buf;
 }

@@ -198,7 +198,7 @@ void batchWorker(const std::shared_ptr<BatchState>& st) {
       } else {
         RunResult run;
         r = runAndMeasure(*job.scenario, job.controller, job.seed, &run, true);
-        writeFileAtomic(job.mcap_path, runMcap(*job.scenario, r, run));
+        writeFileAtomic(job.mcap_path, runMcap(*job.scenario, r, run, job.mcap_zstd));
       }
     } catch (const std::exception& e) {
       r = RunRecord{};

@@ -19,15 +19,20 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+/// The CSV's significant digits (formatNumber's default).
+constexpr int kDataDigits = 10;
+
 /// JSON text appended to a buffer (a message's data straight into the open chunk: no string per
-/// number or message). Numbers: 9 significant digits, as the CSV (writeSignificant: no locale),
-/// NaN and infinities as null.
+/// number or message). Numbers: 10 significant digits and -0 as 0, as the CSV's (formatNumber's
+/// default; writeSignificant, no locale), so that /state has the CSV's text; NaN and infinities
+/// as null.
 struct Json {
   std::string& b;
   Json& raw(const char* s) { b += s; return *this; }
   Json& raw(const std::string& s) { b += s; return *this; }
-  Json& num(double x, int digits = 9) {
+  Json& num(double x, int digits = kDataDigits) {
     if (!std::isfinite(x)) return raw("null");
+    if (x == 0.0) return raw("0");
     char buf[32];
     b.append(buf, writeSignificant(buf, x, digits));
     return *this;
@@ -37,15 +42,15 @@ struct Json {
     b.append(buf, std::to_chars(buf, buf + sizeof(buf), v).ptr);
     return *this;
   }
-  Json& vec3(const Eigen::Vector3d& v, int digits = 9) {
+  Json& vec3(const Eigen::Vector3d& v, int digits = kDataDigits) {
     raw("{\"x\":").num(v.x(), digits).raw(",\"y\":").num(v.y(), digits).raw(",\"z\":").num(v.z(), digits);
     return raw("}");
   }
-  Json& quat(const Eigen::Quaterniond& q, int digits = 9) {
+  Json& quat(const Eigen::Quaterniond& q, int digits = kDataDigits) {
     raw("{\"x\":").num(q.x(), digits).raw(",\"y\":").num(q.y(), digits).raw(",\"z\":").num(q.z(), digits);
     return raw(",\"w\":").num(q.w(), digits).raw("}");
   }
-  Json& pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, int digits = 9) {
+  Json& pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q, int digits = kDataDigits) {
     raw("{\"position\":").vec3(p, digits).raw(",\"orientation\":").quat(q, digits);
     return raw("}");
   }
@@ -157,7 +162,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     if (row.size() != ts.columns.size()) throw std::runtime_error("flightMcap: a row of the time series has the wrong width");
   }
 
-  McapWriter w("", std::string("y6sim ") + Y6SIM_VERSION, in.chunk_bytes);
+  McapWriter w("", std::string("y6sim ") + Y6SIM_VERSION, in.chunk_bytes, in.zstd);
   const auto tf_schema = w.addSchema("foxglove.FrameTransform", "jsonschema", frameTransformSchema());
   const auto pose_schema = w.addSchema("foxglove.PoseInFrame", "jsonschema", poseInFrameSchema());
   const auto scene_schema = w.addSchema("foxglove.SceneUpdate", "jsonschema", sceneUpdateSchema());
@@ -308,27 +313,29 @@ std::string flightMcap(const FlightMcapInput& in) {
 }
 
 std::vector<FlightEvent> runEvents(const RunRecord& record) {
-  std::vector<FlightEvent> ev;
+  std::vector<FlightEvent> ev;  // what happened before the end; the status last
+  const double end = record.end_time_s;
   for (std::size_t i = 0; i < record.segments.size(); ++i) {
     const TrajectorySegment& s = record.segments[i];
+    if (s.t_start_s > end) break;
     ev.push_back({s.t_start_s, 2, "segment " + s.name + " starts (" + formatNumber(s.t_start_s) + " s to " +
                                       formatNumber(s.t_end_s) + " s)"});
-    if (i + 1 == record.segments.size() || record.segments[i + 1].t_start_s != s.t_end_s) {
-      ev.push_back({s.t_end_s, 2, "segment " + s.name + " ends"});
-    }
+    const bool next_starts_here = i + 1 < record.segments.size() && record.segments[i + 1].t_start_s == s.t_end_s;
+    if (!next_starts_here && s.t_end_s <= end) ev.push_back({s.t_end_s, 2, "segment " + s.name + " ends"});
   }
   for (const FaultSpec& f : record.fault_specs) {
-    ev.push_back({f.start_s, 3, f.name + " starts: " + f.target + " " + f.mode + (f.description.empty() ? "" : " (" + f.description + ")")});
-    if (std::isfinite(f.end_s) && f.end_s < record.end_time_s) ev.push_back({f.end_s, 2, f.name + " ends: " + f.target + " " + f.mode});
+    if (f.start_s > end) continue;
+    ev.push_back({f.start_s, 3, f.name + " starts: " + (f.description.empty() ? f.target + " " + f.mode : f.description)});
+    if (std::isfinite(f.end_s) && f.end_s <= end) ev.push_back({f.end_s, 2, f.name + " ends: " + f.target + " " + f.mode});
   }
-  ev.push_back({record.end_time_s, record.status == RunStatus::kCompleted ? 2 : 4,
-                std::string(toString(record.status)) + " at t = " + formatNumber(record.end_time_s) + " s" +
-                    (record.message.empty() ? "" : ": " + record.message)});
   std::stable_sort(ev.begin(), ev.end(), [](const FlightEvent& a, const FlightEvent& b) { return a.t_s < b.t_s; });
+  ev.push_back({end, record.status == RunStatus::kCompleted ? 2 : 4,
+                std::string(toString(record.status)) + " at t = " + formatNumber(end) + " s" +
+                    (record.message.empty() ? "" : ": " + record.message)});
   return ev;
 }
 
-std::string runMcap(const Scenario& scenario, const RunRecord& record, const RunResult& run) {
+std::string runMcap(const Scenario& scenario, const RunRecord& record, const RunResult& run, bool zstd) {
   const Scenario drawn = scenarioForSeed(scenario, record.seed);
   const SimulationSetup setup = setupFor(drawn, record.controller, record.seed);
   FlightMcapInput in;
@@ -342,6 +349,7 @@ std::string runMcap(const Scenario& scenario, const RunRecord& record, const Run
                  {"config_hash", record.config_hash}};
   in.config_text = scenario.canonical_config;
   in.events = runEvents(record);
+  in.zstd = zstd;
   return flightMcap(in);
 }
 

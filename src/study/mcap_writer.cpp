@@ -2,6 +2,7 @@
 #include "y6sim/study/mcap_writer.hpp"
 
 #include <zlib.h>
+#include <zstd.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -60,7 +61,8 @@ std::uint32_t crc(const std::string& s, std::size_t from = 0, std::size_t to = s
 
 }  // namespace
 
-McapWriter::McapWriter(std::string profile, std::string library, std::size_t chunk_bytes) : chunk_bytes_(chunk_bytes) {
+McapWriter::McapWriter(std::string profile, std::string library, std::size_t chunk_bytes, bool zstd)
+    : chunk_bytes_(chunk_bytes), zstd_(zstd) {
   chunk_.reserve(std::min<std::size_t>(chunk_bytes, std::size_t{1} << 24) + 4096);  // reused by every chunk
   out_.append(kMcapMagic, sizeof(kMcapMagic));
   std::string body;
@@ -150,22 +152,35 @@ void McapWriter::flushChunk() {
   ci.end_ns = chunk_has_messages_ ? chunk_end_ns_ : 0;
   ci.offset = out_.size();
   ci.records_size = chunk_.size();
+  const std::uint32_t records_crc = crc(chunk_);
+  const std::string* records = &chunk_;
+  if (zstd_) {
+    compressed_.resize(ZSTD_compressBound(chunk_.size()));
+    const std::size_t n = ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), kMcapZstdLevel);
+    if (ZSTD_isError(n)) throw std::runtime_error(std::string("MCAP: zstd: ") + ZSTD_getErrorName(n));
+    compressed_.resize(n);
+    records = &compressed_;
+  }
+  ci.compressed_size = records->size();
   // The chunk's fields, then its records appended straight into the file (no copy of a body).
   put8(out_, kChunk);
-  put64(out_, 8 + 8 + 8 + 4 + 4 + 8 + chunk_.size());
+  put64(out_, 8 + 8 + 8 + 4 + 4 + (zstd_ ? 4 : 0) + 8 + records->size());
   put64(out_, ci.start_ns);
   put64(out_, ci.end_ns);
   put64(out_, chunk_.size());  // uncompressed size
-  const std::uint32_t records_crc = crc(chunk_);
   put32(out_, records_crc);    // uncompressed CRC
-  putString(out_, "");         // compression: none
-  put64(out_, chunk_.size());
-  // The data section's CRC over the records without a second pass: the CRC of the bytes so
-  // far combined with the records' own.
-  crcDataTo(out_.size());
-  out_ += chunk_;
-  data_crc_ = static_cast<std::uint32_t>(crc32_combine(data_crc_, records_crc, static_cast<z_off_t>(chunk_.size())));
-  data_crc_at_ = out_.size();
+  putString(out_, zstd_ ? "zstd" : "");  // compression
+  put64(out_, records->size());
+  if (zstd_) {
+    out_ += compressed_;  // the data section's CRC goes over the compressed bytes: at the next crcDataTo
+  } else {
+    // The data section's CRC over the records without a second pass: the CRC of the bytes so
+    // far combined with the records' own.
+    crcDataTo(out_.size());
+    out_ += chunk_;
+    data_crc_ = static_cast<std::uint32_t>(crc32_combine(data_crc_, records_crc, static_cast<z_off_t>(chunk_.size())));
+    data_crc_at_ = out_.size();
+  }
   ci.length = out_.size() - ci.offset;
   const std::uint64_t index_start = out_.size();
   for (const auto& [channel, entries] : chunk_index_) {  // channel order
@@ -274,8 +289,8 @@ std::string McapWriter::finish() {
     }
     putString(b, offsets);
     put64(b, ci.index_length);
-    putString(b, "");       // compression
-    put64(b, ci.records_size);  // compressed size
+    putString(b, zstd_ ? "zstd" : "");  // compression
+    put64(b, ci.compressed_size);
     put64(b, ci.records_size);  // uncompressed size
     chunk_indexes.push_back(b);
   }

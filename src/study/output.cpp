@@ -7,6 +7,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
+#include <limits>
+#include <set>
+#include <string_view>
 #include <cstring>
 
 #include <cmath>
@@ -173,6 +177,68 @@ std::string timeSeriesCsv(const TimeSeries& series) {
     out += '\n';
   }
   return out;
+}
+
+TimeSeries readTimeSeriesCsv(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(path + ": no time-series CSV there (a regular file)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > kTimeSeriesCsvMaxBytes) {
+    throw std::runtime_error(path + ": larger than the " + std::to_string(kTimeSeriesCsvMaxBytes >> 20) + " MiB a time series may have");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw std::runtime_error(path + ": cannot be read");
+  TimeSeries ts;
+  std::size_t pos = 0;
+  int line = 0;
+  auto fail = [&](std::size_t col, const std::string& what, const std::string& got) {
+    throw std::runtime_error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what +
+                             (got.empty() ? "" : ", got " + got));
+  };
+  std::set<std::string> names;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++line;
+    std::string_view row(text.data() + pos, end - pos);
+    pos = end + 1;
+    if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
+    if (row.empty()) continue;
+    const bool header = ts.columns.empty();
+    std::vector<double> values;
+    std::size_t at = 0;
+    while (true) {
+      const std::size_t comma = row.find(',', at);
+      const std::string_view cell = row.substr(at, comma == std::string_view::npos ? std::string_view::npos : comma - at);
+      if (header) {
+        const std::string name(cell);
+        if (name.empty()) fail(at + 1, "an empty column name", "");
+        if (!names.insert(name).second) fail(at + 1, "a column named twice", name);
+        ts.columns.push_back(name);
+      } else {
+        double v = 0.0;
+        if (cell == "nan") {
+          v = std::numeric_limits<double>::quiet_NaN();
+        } else if (cell == "inf" || cell == "-inf") {
+          v = cell == "inf" ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+        } else {
+          const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+          if (r.ec != std::errc() || r.ptr != cell.data() + cell.size()) fail(at + 1, "not a number", "'" + std::string(cell) + "'");
+        }
+        values.push_back(v);
+      }
+      if (comma == std::string_view::npos) break;
+      at = comma + 1;
+    }
+    if (header) continue;
+    if (values.size() != ts.columns.size()) {
+      fail(1, std::to_string(ts.columns.size()) + " values (one per column of the header)", std::to_string(values.size()));
+    }
+    ts.rows.push_back(std::move(values));
+  }
+  if (ts.columns.empty()) throw std::runtime_error(path + ":1:1: no header line");
+  return ts;
 }
 
 std::string jsonString(const std::string& text) {

@@ -75,6 +75,7 @@ struct BatchJob {
   /// Also write the flight as MCAP here (flight_mcap.hpp, docs/replay.md); "" for none. A file
   /// that cannot be written fails the run.
   std::string mcap_path = {};
+  bool mcap_zstd = false;  ///< its chunks zstd-compressed
 };
 
 /// How a batch went besides its records.

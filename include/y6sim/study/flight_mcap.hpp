@@ -27,6 +27,7 @@ struct FlightMcapInput {
   std::string config_text;                      ///< attached as config.txt ("" for none)
   std::vector<FlightEvent> events;              ///< /events, written at their times (clamped to the rows')
   std::size_t chunk_bytes = std::size_t{1} << 20;
+  bool zstd = false;                            ///< zstd-compressed chunks (McapWriter)
 };
 
 /// The MCAP file's bytes (deterministic: the same input gives the same bytes). Topics:
@@ -44,6 +45,7 @@ std::vector<FlightEvent> runEvents(const RunRecord& record);
 /// The MCAP file of one run of `scenario` (RunRecord and RunResult of runAndMeasure with the
 /// series kept): the seed's drawn vehicle, the reference path, the run's identity as metadata
 /// (scenario, controller, seed, version, config hash) and the canonical config as attachment.
-std::string runMcap(const Scenario& scenario, const RunRecord& record, const RunResult& run);
+/// `zstd`: compressed chunks.
+std::string runMcap(const Scenario& scenario, const RunRecord& record, const RunResult& run, bool zstd = false);
 
 }  // namespace y6sim

@@ -1,8 +1,8 @@
 // An MCAP file writer (docs/replay.md, "The file"): the whole file is built in memory and
 // returned by `finish()`, so that the caller writes it whole or not at all (writeFileAtomic).
 //
-// Layout: magic, Header, the data section (Schema, Channel and Message records in uncompressed
-// chunks of about `chunk_bytes`, each chunk followed by one Message Index record per channel in
+// Layout: magic, Header, the data section (Schema, Channel and Message records in chunks of
+// about `chunk_bytes` of records, uncompressed or zstd-compressed, each chunk followed by one Message Index record per channel in
 // it; then Metadata and Attachment records), Data End (with the CRC-32 of everything before it),
 // the summary section (Schemas, Channels, Statistics, Chunk Indexes, Attachment Indexes, Metadata
 // Indexes), one Summary Offset record per group, Footer (summary start, summary offset start, CRC
@@ -20,13 +20,18 @@
 
 namespace y6sim {
 
+/// The zstd level of compressed chunks (1: the fastest; JSON compresses about tenfold at it).
+constexpr int kMcapZstdLevel = 1;
+
 /// The eight bytes that open and close every MCAP file.
 extern const char kMcapMagic[8];
 
 class McapWriter {
  public:
   /// `profile`: the Header's profile ("" for none); `library`: the writer's name and version.
-  explicit McapWriter(std::string profile, std::string library, std::size_t chunk_bytes = std::size_t{1} << 20);
+  /// `zstd`: each chunk's records compressed with zstd (level kMcapZstdLevel); else uncompressed.
+  explicit McapWriter(std::string profile, std::string library, std::size_t chunk_bytes = std::size_t{1} << 20,
+                      bool zstd = false);
 
   /// A schema (encoding "jsonschema", data its JSON text); returns its id (1, 2, ...).
   std::uint16_t addSchema(const std::string& name, const std::string& encoding, const std::string& data);
@@ -55,7 +60,7 @@ class McapWriter {
 
  private:
   struct ChunkIndex {
-    std::uint64_t start_ns, end_ns, offset, length, index_length, records_size;
+    std::uint64_t start_ns, end_ns, offset, length, index_length, records_size, compressed_size;
     std::map<std::uint16_t, std::uint64_t> index_offsets;
   };
   void flushChunk();
@@ -64,6 +69,8 @@ class McapWriter {
   std::string out_;                 ///< the file so far
   std::string chunk_;               ///< records of the open chunk
   std::size_t chunk_bytes_;
+  bool zstd_ = false;
+  std::string compressed_;          ///< a zstd chunk's records (reused)
   bool chunk_has_messages_ = false;
   std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< channel: (time, offset)

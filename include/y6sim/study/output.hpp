@@ -6,6 +6,7 @@
 // "nan" for NaN) so outputs do not depend on the locale or the thread count.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,13 @@ class OutputLock {
 
 /// The time series as CSV (header line of column names).
 std::string timeSeriesCsv(const TimeSeries& series);
+
+/// What readTimeSeriesCsv reads at most (a 60 s flight at 100 Hz is about 4 MB).
+constexpr std::uintmax_t kTimeSeriesCsvMaxBytes = std::uintmax_t{1} << 30;
+/// A time-series CSV as timeSeriesCsv writes it, read back (`y6sim export`): a header of
+/// non-empty, unique column names, then rows of as many numbers ("nan", "inf" and "-inf"
+/// included). std::runtime_error `path:line:column: what, got X` for anything else.
+TimeSeries readTimeSeriesCsv(const std::string& path);
 
 /// JSON string literal of `s` (quotes and escapes).
 std::string jsonString(const std::string& s);

@@ -2,16 +2,25 @@
 // "Tests"): the summary CRC (checked by the reader on opening), the chunk CRCs (validateCrcs),
 // the data section CRC, the statistics, message counts per topic against the run's CSV, a
 // time-window query, every foxglove.* message against @foxglove/schemas' JSON schema, the
-// metadata and the attachment.
+// metadata and the attachment, /events against the run JSON (each segment's start, each fault's
+// onset, the status last), and, with a third file, that this one (exported after the fact with
+// `y6sim export mcap`) has its topics, counts and /state messages. zstd chunks are read through
+// fzstd's decompressor.
 //
-// Usage: node read_mcap.js FILE.mcap RUN.csv
+// Usage: node read_mcap.js FILE.mcap RUN.csv RUN.json [FLOWN.mcap]
 "use strict";
 const fs = require("fs");
 const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
 const { crc32 } = require("@foxglove/crc");
 const foxglove = require("@foxglove/schemas/jsonschema");
+const fzstd = require("fzstd");
 
-const [file, csv] = process.argv.slice(2);
+const decompressHandlers = { zstd: (data, size) => {
+  const out = fzstd.decompress(data);
+  if (BigInt(out.length) !== size) throw new Error(`zstd chunk: ${out.length} bytes, the chunk says ${size}`);
+  return out;
+} };
+const [file, csv, runJson, flown] = process.argv.slice(2);
 let failures = 0;
 function check(ok, what) {
   if (!ok) {
@@ -47,13 +56,26 @@ function validate(schema, value, path, errors) {
   if (t === "array" && schema.items) value.forEach((v, i) => validate(schema.items, v, `${path}[${i}]`, errors));
 }
 
-async function main() {
-  const bytes = fs.readFileSync(file);
+async function open(path) {
+  const bytes = fs.readFileSync(path);
   const readable = {
     size: async () => BigInt(bytes.length),
     read: async (offset, length) => new Uint8Array(bytes.buffer, bytes.byteOffset + Number(offset), Number(length)),
   };
-  const reader = await McapIndexedReader.Initialize({ readable });
+  return { bytes, reader: await McapIndexedReader.Initialize({ readable, decompressHandlers }) };
+}
+
+/// Every message of a file: [topic, log time, text].
+async function messagesOf(reader) {
+  const topics = new Map([...reader.channelsById.values()].map((c) => [c.id, c.topic]));
+  const out = [];
+  for await (const m of reader.readMessages({ validateCrcs: true })) out.push([topics.get(m.channelId), m.logTime, new TextDecoder().decode(m.data)]);
+  return out;
+}
+
+async function main() {
+  const { bytes, reader } = await open(file);
+  const compressed = reader.chunkIndexes.filter((c) => c.compression === "zstd").length;
   const stats = reader.statistics;
   check(stats !== undefined, "the summary has statistics");
   check(reader.chunkIndexes.length >= 1, "the summary has chunk indexes");
@@ -72,6 +94,7 @@ async function main() {
   const topics = new Map([...reader.channelsById.values()].map((c) => [c.id, c.topic]));
   const count = {};
   const times = [];
+  const events = [];
   const errors = [];
   let total = 0;
   for await (const m of reader.readMessages({ validateCrcs: true })) {
@@ -94,6 +117,7 @@ async function main() {
       check(ns === m.logTime, "/tf: timestamp = log time");
     }
     if (topic === "/state") check("t" in value && "p_x" in value && "rotor_1" in value, "/state: columns");
+    if (topic === "/events") events.push(value);
   }
   for (const e of errors) check(false, e);
   check(BigInt(total) === stats.messageCount, `statistics: ${stats.messageCount} messages, read ${total}`);
@@ -103,7 +127,22 @@ async function main() {
   }
   check(count["/reference/path"] === 1, "/reference/path: once");
   check(count["/vehicle/airframe"] === 1, "/vehicle/airframe: once");
-  check(count["/events"] >= 1, "/events: at least the end status");
+  // /events against the run JSON: each segment's start reached, each fault's onset reached, the
+  // status last (INFO when completed, ERROR otherwise), in time order.
+  const run = JSON.parse(fs.readFileSync(runJson, "utf8"));
+  const texts = events.map((e) => e.message);
+  for (const s of run.trajectory_segments || []) {
+    if (s.t_start_s <= run.end_time_s) check(texts.some((t) => t.startsWith(`segment ${s.name} starts`)), `/events: segment ${s.name} starts`);
+  }
+  for (const f of run.faults || []) {
+    if (f.t_s <= run.end_time_s) check(texts.some((t) => t.startsWith(`${f.name} starts: `)), `/events: ${f.name} starts`);
+    if (f.end_s !== null && f.end_s <= run.end_time_s) check(texts.some((t) => t.startsWith(`${f.name} ends`)), `/events: ${f.name} ends`);
+  }
+  const last = events[events.length - 1];
+  check(last !== undefined && last.message.startsWith(`${run.status} at t = `) && last.level === (run.status === "completed" ? 2 : 4),
+        `/events: the status last (${last && last.message})`);
+  const stamps = events.map((e) => BigInt(e.timestamp.sec) * 1000000000n + BigInt(e.timestamp.nsec));
+  check(stamps.every((t, i) => i === 0 || t >= stamps[i - 1]), "/events: in time order");
 
   // A time window over the middle third: as many /tf messages as the full read has there.
   const t0 = times[Math.floor(times.length / 3)], t1 = times[Math.floor((2 * times.length) / 3)];
@@ -116,7 +155,7 @@ async function main() {
   check(windowed > 0 && windowed === expected, `window [${t0}, ${t1}]: ${windowed} /tf messages, expected ${expected}`);
 
   // The whole file again, record by record, with the stream reader (chunk CRCs on).
-  const stream = new McapStreamReader({ validateCrcs: true });
+  const stream = new McapStreamReader({ validateCrcs: true, decompressHandlers });
   stream.append(bytes);
   const seen = {};
   for (let r; (r = stream.nextRecord()) !== undefined; ) seen[r.type] = (seen[r.type] || 0) + 1;
@@ -136,8 +175,24 @@ async function main() {
   for await (const a of reader.readAttachments({ validateCrcs: true })) attachments.push(a);
   check(attachments.length === 1 && attachments[0].name === "config.txt" && attachments[0].data.length > 0, "attachment config.txt");
 
-  console.log(`${file}: ${bytes.length} bytes, ${total} messages in ${reader.chunkIndexes.length} chunks, ` +
-              `${rows} rows; window ${windowed}; ${failures} failures`);
+  // An exported file (y6sim export mcap) against the flown one: the same topics and counts, and the
+  // same /state text (both are the CSV's digits); the poses are rebuilt from the CSV's attitude.
+  if (flown) {
+    const a = await messagesOf(reader), b = await messagesOf((await open(flown)).reader);
+    check(a.length === b.length, `exported: ${a.length} messages, the flown file ${b.length}`);
+    const topicsOf = (r) => [...r.channelsById.values()].map((c) => c.topic).join(" ");
+    check(topicsOf(reader) === topicsOf((await open(flown)).reader), "exported: the flown file's topics");
+    let same = 0, states = 0;
+    for (let i = 0; i < Math.min(a.length, b.length); i++) {
+      check(a[i][0] === b[i][0] && a[i][1] === b[i][1], `exported: message ${i} on ${a[i][0]} at ${a[i][1]}, flown ${b[i][0]} at ${b[i][1]}`);
+      if (a[i][0] === "/state") { states++; if (a[i][2] === b[i][2]) same++; }
+      if (failures > 10) break;
+    }
+    check(states === rows && same === states, `exported: ${same} of ${states} /state messages as flown`);
+  }
+
+  console.log(`${file}: ${bytes.length} bytes, ${total} messages in ${reader.chunkIndexes.length} chunks ` +
+              `(${compressed} zstd), ${rows} rows, ${events.length} events; window ${windowed}; ${failures} failures`);
   process.exit(failures ? 1 : 0);
 }
 main().catch((e) => {
