@@ -110,13 +110,28 @@ std::string logSchema() {
          R"(,"level":{"type":"integer"},"message":{"type":"string"},"name":{"type":"string"},)"
          R"("file":{"type":"string"},"line":{"type":"integer"}}})";
 }
+/// The fields /state adds to the CSV's columns: the position error p - p_ref and its norm (m).
+const char* const kErrorFields[4] = {"err_x", "err_y", "err_z", "err_norm"};
+
 std::string stateSchema(const std::vector<std::string>& columns) {
   std::string s = R"({"title":"y6sim.State","type":"object","properties":{)";
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i) s += ',';
     s += jsonString(columns[i]) + R"(:{"type":["number","null"]})";
   }
+  for (const char* e : kErrorFields) s += std::string(",\"") + e + R"(":{"type":["number","null"]})";
   return s + "}}";
+}
+
+/// x as the CSV writes it, read back (10 significant digits): what the error is computed from,
+/// so that a file exported from the CSV (y6sim export mcap) has the same /state.
+double asWritten(double x) {
+  if (!std::isfinite(x)) return x;
+  char buf[32];
+  const char* end = writeSignificant(buf, x, kDataDigits);
+  double v = x;
+  std::from_chars(buf, end, v);
+  return v;
 }
 
 /// A SceneEntity with every field Foxglove's schema requires, lifetime 0 (it stays until a
@@ -298,6 +313,9 @@ std::string flightMcap(const FlightMcapInput& in) {
       Json j{w.beginMessage(state, ns, ns)};
       j.raw("{");
       for (std::size_t c = 0; c < ts.columns.size(); ++c) j.raw(keys[c]).num(row[c]);
+      Eigen::Vector3d e;
+      for (int i = 0; i < 3; ++i) e[i] = asWritten(row[px + static_cast<std::size_t>(i)]) - asWritten(row[rx + static_cast<std::size_t>(i)]);
+      j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());
       j.raw("}");
       w.endMessage();
     }

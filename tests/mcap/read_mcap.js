@@ -175,6 +175,26 @@ async function main() {
   for await (const a of reader.readAttachments({ validateCrcs: true })) attachments.push(a);
   check(attachments.length === 1 && attachments[0].name === "config.txt" && attachments[0].data.length > 0, "attachment config.txt");
 
+  // docs/foxglove_layout.json (with Y6SIM_LAYOUT): every plotted /state field is one of this
+  // file's /state schema, every topic of the 3D panel and the Log panel one of its topics.
+  if (process.env.Y6SIM_LAYOUT) {
+    const layout = JSON.parse(fs.readFileSync(process.env.Y6SIM_LAYOUT, "utf8"));
+    const stateSchema = [...reader.schemasById.values()].find((x) => x.name === "y6sim.State");
+    const fields = Object.keys(JSON.parse(new TextDecoder().decode(stateSchema.data)).properties);
+    const fileTopics = new Set(topics.values());
+    let plotted = 0;
+    for (const [id, config] of Object.entries(layout.configById)) {
+      for (const p of config.paths || []) {
+        const m = /^\/state\.(\w+)$/.exec(p.value);
+        check(m !== null && fields.includes(m[1]), `layout ${id}: ${p.value} is a /state field`);
+        plotted++;
+      }
+      for (const t of Object.keys(config.topics || {})) check(fileTopics.has(t), `layout ${id}: topic ${t} is in the file`);
+      if (config.topicToRender) check(fileTopics.has(config.topicToRender), `layout ${id}: ${config.topicToRender} is in the file`);
+    }
+    check(plotted > 0 && layout.configById["3D!y6sim"].followTf === "base_link", "layout: plots, and a 3D panel following base_link");
+  }
+
   // An exported file (y6sim export mcap) against the flown one: the same topics and counts, and the
   // same /state text (both are the CSV's digits); the poses are rebuilt from the CSV's attitude.
   if (flown) {

@@ -48,7 +48,7 @@ if ! timeout 60 npm ping > /dev/null 2>&1; then
   exit 77
 fi
 (cd "$work/reader" && timeout 300 npm install --no-package-lock --no-audit --no-fund --loglevel=error)
-node "$work/reader/read_mcap.js" "$work/circle.mcap" "$csv" "$json"
+Y6SIM_LAYOUT="$src/docs/foxglove_layout.json" node "$work/reader/read_mcap.js" "$work/circle.mcap" "$csv" "$json"
 node "$work/reader/read_mcap.js" "$work/circle_zstd.mcap" "$csv" "$json" "$work/circle.mcap"
 node "$work/reader/read_mcap.js" "$work/circle_exported.mcap" "$csv" "$json" "$work/circle.mcap"
 node "$work/reader/read_mcap.js" "$work/rotor_loss.mcap" "$fcsv" "${fcsv%.csv}.json"
