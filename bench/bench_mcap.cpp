@@ -1,10 +1,10 @@
 // The cost of the MCAP replay file (docs/replay.md, "Size and cost"): 60 s of the circle
 // scenario with se3, logged at 100 Hz (rates.inner_hz 500, rates.log_hz 100):
 //   BM_Fly60s100Hz    flying it with the time series kept (runAndMeasure, as `y6sim run` does);
-//   BM_Mcap60s100Hz   building its MCAP file's bytes from that flight (runMcap); the counters
+//   BM_Mcap60s100Hz/0 building its MCAP file's bytes from that flight (runMcap); the counters
 //                     `bytes` (the file's size) and `over_flight` (this benchmark's time over
 //                     the flight's, measured in the same process, same load: the target is
-//                     under 0.10);
+//                     under 0.10); /1 the same with zstd chunks (--mcap-zstd);
 //   BM_McapWrite60s100Hz  writing those bytes with writeFileAtomic (temporary, fsync, rename)
 //                     into the system's temporary folder.
 // Times are the thread's CPU time (real time per core: the machine is shared) except the write,
@@ -78,7 +78,7 @@ void BM_Mcap60s100Hz(benchmark::State& state) {
   double mcap_s = 0.0;
   for (auto _ : state) {
     const double t0 = cpuSeconds();
-    const std::string file = runMcap(scenario60s100Hz(), f.record, f.run);
+    const std::string file = runMcap(scenario60s100Hz(), f.record, f.run, state.range(0) != 0);
     mcap_s += cpuSeconds() - t0;
     bytes = file.size();
     benchmark::DoNotOptimize(file.data());
@@ -98,7 +98,7 @@ void BM_McapWrite60s100Hz(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Fly60s100Hz)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Mcap60s100Hz)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Mcap60s100Hz)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_McapWrite60s100Hz)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

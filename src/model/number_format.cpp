@@ -37,11 +37,18 @@ bool scaled(double a, int s, double& y) {
   if (s < 0 && s >= -22) { y = a / kPow10[-s]; return true; }
   return false;
 }
-char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v
-  for (int i = n - 1; i >= 0; --i) {
-    p[i] = static_cast<char>('0' + v % 10);
-    v /= 10;
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v, two at a time
+  int i = n;
+  while (i >= 2) {
+    i -= 2;
+    std::memcpy(p + i, kDigitPairs + 2 * (v % 100), 2);
+    v /= 100;
   }
+  if (i == 1) p[0] = static_cast<char>('0' + v % 10);
   return p + n;
 }
 }  // namespace
@@ -90,23 +97,28 @@ char* writeSignificant(char* first, double x, int digits) {
   if (e >= -4 && e < digits) {
     if (e >= 0) {
       const int whole = e + 1;
-      for (int i = 0; i < whole; ++i) *p++ = i < n ? d[i] : '0';
-      if (n > whole) {
-        *p++ = '.';
-        for (int i = whole; i < n; ++i) *p++ = d[i];
+      if (n <= whole) {
+        std::memcpy(p, d, static_cast<std::size_t>(n));
+        std::memset(p + n, '0', static_cast<std::size_t>(whole - n));
+        return p + whole;
       }
-    } else {
-      *p++ = '0';
-      *p++ = '.';
-      for (int i = 0; i < -e - 1; ++i) *p++ = '0';
-      for (int i = 0; i < n; ++i) *p++ = d[i];
+      std::memcpy(p, d, static_cast<std::size_t>(whole));
+      p[whole] = '.';
+      std::memcpy(p + whole + 1, d + whole, static_cast<std::size_t>(n - whole));
+      return p + n + 1;
     }
-    return p;
+    const int zeros = -e - 1;
+    p[0] = '0';
+    p[1] = '.';
+    std::memset(p + 2, '0', static_cast<std::size_t>(zeros));
+    std::memcpy(p + 2 + zeros, d, static_cast<std::size_t>(n));
+    return p + 2 + zeros + n;
   }
   *p++ = d[0];
   if (n > 1) {
     *p++ = '.';
-    for (int i = 1; i < n; ++i) *p++ = d[i];
+    std::memcpy(p, d + 1, static_cast<std::size_t>(n - 1));
+    p += n - 1;
   }
   *p++ = 'e';
   *p++ = e < 0 ? '-' : '+';

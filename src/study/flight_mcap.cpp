@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "y6sim/model/number_format.hpp"
@@ -28,8 +29,10 @@ constexpr int kDataDigits = 10;
 /// as null.
 struct Json {
   std::string& b;
-  Json& raw(const char* s) { b += s; return *this; }
+  template <std::size_t N>
+  Json& raw(const char (&s)[N]) { b.append(s, N - 1); return *this; }  // a literal: its length known
   Json& raw(const std::string& s) { b += s; return *this; }
+  Json& raw(const char* s, std::size_t n) { b.append(s, n); return *this; }
   Json& num(double x, int digits = kDataDigits) {
     if (!std::isfinite(x)) return raw("null");
     if (x == 0.0) return raw("0");
@@ -123,22 +126,11 @@ std::string stateSchema(const std::vector<std::string>& columns) {
   return s + "}}";
 }
 
-/// x as the CSV writes it, read back (10 significant digits): what the error is computed from,
-/// so that a file exported from the CSV (y6sim export mcap) has the same /state.
-double asWritten(double x) {
-  if (!std::isfinite(x)) return x;
-  char buf[32];
-  const char* end = writeSignificant(buf, x, kDataDigits);
-  double v = x;
-  std::from_chars(buf, end, v);
-  return v;
-}
-
 /// A SceneEntity with every field Foxglove's schema requires, lifetime 0 (it stays until a
 /// message replaces it by its id); `arrows`, `cylinders` and `lines` are the lists' contents.
 void entity(Json& j, std::uint64_t ns, const char* frame, const char* id, const std::string& arrows,
             const std::string& cylinders, const std::string& lines) {
-  j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"").raw(frame).raw("\",\"id\":\"").raw(id);
+  j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"").raw(std::string(frame)).raw("\",\"id\":\"").raw(std::string(id));
   j.raw("\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,\"metadata\":[],\"arrows\":[").raw(arrows);
   j.raw("],\"cubes\":[],\"spheres\":[],\"cylinders\":[").raw(cylinders).raw("],\"lines\":[").raw(lines);
   j.raw("],\"triangles\":[],\"texts\":[],\"models\":[]}");
@@ -246,6 +238,7 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   const std::string discs_sep = ",";
   std::size_t before_second_row = 0;
+  std::string pos_text, rot_text;
   for (std::size_t k = 0; k < ts.rows.size(); ++k) {
     if (k == 1) before_second_row = w.bytesSoFar();
     const std::vector<double>& row = ts.rows[k];
@@ -257,15 +250,21 @@ std::string flightMcap(const FlightMcapInput& in) {
                                  Eigen::AngleAxisd(row[pitch] * d, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(row[roll] * d, Eigen::Vector3d::UnitX());
     writeEvents(std::max(0.0, row[t]), false);
+    // The pose's text, once for /tf and /vehicle/pose.
+    pos_text.clear();
+    Json{pos_text}.vec3(p);
+    rot_text.clear();
+    Json{rot_text}.quat(q);
     {
       Json j{w.beginMessage(tf, ns, ns)};
       j.raw("{\"timestamp\":").stamp(ns).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
-      j.vec3(p).raw(",\"rotation\":").quat(q).raw("}");
+      j.raw(pos_text).raw(",\"rotation\":").raw(rot_text).raw("}");
       w.endMessage();
     }
     {
       Json j{w.beginMessage(vehicle_pose, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":").pose(p, q).raw("}");
+      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").raw(pos_text);
+      j.raw(",\"orientation\":").raw(rot_text).raw("}}");
       w.endMessage();
     }
     {
@@ -312,9 +311,25 @@ std::string flightMcap(const FlightMcapInput& in) {
     {
       Json j{w.beginMessage(state, ns, ns)};
       j.raw("{");
-      for (std::size_t c = 0; c < ts.columns.size(); ++c) j.raw(keys[c]).num(row[c]);
-      Eigen::Vector3d e;
-      for (int i = 0; i < 3; ++i) e[i] = asWritten(row[px + static_cast<std::size_t>(i)]) - asWritten(row[rx + static_cast<std::size_t>(i)]);
+      // The error from p and p_ref as written here (the CSV's text, read back), so that a file
+      // exported from the CSV has the same.
+      std::size_t at[6][2] = {};
+      for (std::size_t c = 0; c < ts.columns.size(); ++c) {
+        j.raw(keys[c]);
+        const std::size_t from = j.b.size();
+        j.num(row[c]);
+        const int slot = c >= px && c < px + 3 ? static_cast<int>(c - px) : c >= rx && c < rx + 3 ? static_cast<int>(3 + c - rx) : -1;
+        if (slot >= 0) {
+          at[slot][0] = from;
+          at[slot][1] = j.b.size();
+        }
+      }
+      double v[6];
+      for (int i = 0; i < 6; ++i) {
+        v[i] = std::numeric_limits<double>::quiet_NaN();  // null: NaN
+        std::from_chars(j.b.data() + at[i][0], j.b.data() + at[i][1], v[i]);
+      }
+      const Eigen::Vector3d e(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
       j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());
       j.raw("}");
       w.endMessage();

@@ -63,7 +63,6 @@ std::uint32_t crc(const std::string& s, std::size_t from = 0, std::size_t to = s
 
 McapWriter::McapWriter(std::string profile, std::string library, std::size_t chunk_bytes, bool zstd)
     : chunk_bytes_(chunk_bytes), zstd_(zstd) {
-  chunk_.reserve(std::min<std::size_t>(chunk_bytes, std::size_t{1} << 24) + 4096);  // reused by every chunk
   out_.append(kMcapMagic, sizeof(kMcapMagic));
   std::string body;
   putString(body, profile);
@@ -79,7 +78,8 @@ std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& 
   putString(body, name);
   putString(body, encoding);
   putString(body, data);
-  putRecord(chunk_, kSchema, body);
+  openChunk();
+  putRecord(out_, kSchema, body);
   schemas_.push_back(body);
   return id;
 }
@@ -94,7 +94,8 @@ std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string&
   putString(body, topic);
   putString(body, message_encoding);
   putStringMap(body, metadata);
-  putRecord(chunk_, kChannel, body);
+  openChunk();
+  putRecord(out_, kChannel, body);
   channels_.push_back(body);
   sequence_.push_back(0);
   return id;
@@ -109,24 +110,25 @@ void McapWriter::addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns,
 std::string& McapWriter::beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns) {
   if (channel_id == 0 || channel_id > channels_.size()) throw std::runtime_error("MCAP: unknown channel");
   if (open_message_) throw std::logic_error("McapWriter::beginMessage: the previous message is still open");
-  open_message_ = chunk_.size() + 1;
+  openChunk();
+  open_message_ = out_.size() - records_at_ + 1;
   open_channel_ = channel_id;
   open_time_ns_ = log_time_ns;
-  put8(chunk_, kMessage);
-  put64(chunk_, 0);  // the length, set by endMessage
-  put16(chunk_, channel_id);
-  put32(chunk_, sequence_[channel_id - 1u]++);
-  put64(chunk_, log_time_ns);
-  put64(chunk_, publish_time_ns);
-  return chunk_;
+  put8(out_, kMessage);
+  put64(out_, 0);  // the length, set by endMessage
+  put16(out_, channel_id);
+  put32(out_, sequence_[channel_id - 1u]++);
+  put64(out_, log_time_ns);
+  put64(out_, publish_time_ns);
+  return out_;
 }
 
 void McapWriter::endMessage() {
   if (!open_message_) throw std::logic_error("McapWriter::endMessage without beginMessage");
   const std::uint64_t offset = open_message_ - 1;
   open_message_ = 0;
-  const std::uint64_t length = chunk_.size() - offset - 9;
-  for (std::size_t i = 0; i < 8; ++i) chunk_[offset + 1 + i] = static_cast<char>((length >> (8 * i)) & 0xFF);
+  const std::uint64_t length = out_.size() - records_at_ - offset - 9;
+  for (std::size_t i = 0; i < 8; ++i) out_[records_at_ + offset + 1 + i] = static_cast<char>((length >> (8 * i)) & 0xFF);
   const std::uint64_t log_time_ns = open_time_ns_;
   chunk_index_[open_channel_].emplace_back(log_time_ns, offset);
   if (!chunk_has_messages_ || log_time_ns < chunk_start_ns_) chunk_start_ns_ = log_time_ns;
@@ -136,7 +138,17 @@ void McapWriter::endMessage() {
   chunk_has_messages_ = true;
   ++message_count_;
   ++channel_counts_[open_channel_];
-  if (chunk_.size() >= chunk_bytes_) flushChunk();
+  if (out_.size() - records_at_ >= chunk_bytes_) flushChunk();
+}
+
+std::size_t McapWriter::chunkHeaderSize() const { return 9 + 8 + 8 + 8 + 4 + 4 + (zstd_ ? 4 : 0) + 8; }
+
+void McapWriter::openChunk() {
+  if (chunk_open_) return;
+  chunk_open_ = true;
+  chunk_at_ = out_.size();
+  out_.append(chunkHeaderSize(), '\0');  // set by flushChunk
+  records_at_ = out_.size();
 }
 
 void McapWriter::crcDataTo(std::size_t end) {
@@ -146,39 +158,39 @@ void McapWriter::crcDataTo(std::size_t end) {
 }
 
 void McapWriter::flushChunk() {
-  if (chunk_.empty()) return;
+  if (!chunk_open_) return;
+  // The records were written in place after room for the chunk's fields: the fields now, the
+  // records compressed in place with zstd.
   ChunkIndex ci{};
   ci.start_ns = chunk_has_messages_ ? chunk_start_ns_ : 0;
   ci.end_ns = chunk_has_messages_ ? chunk_end_ns_ : 0;
-  ci.offset = out_.size();
-  ci.records_size = chunk_.size();
-  const std::uint32_t records_crc = crc(chunk_);
-  const std::string* records = &chunk_;
+  ci.offset = chunk_at_;
+  ci.records_size = out_.size() - records_at_;
+  const std::uint32_t records_crc = crc(out_, records_at_, out_.size());
   if (zstd_) {
-    compressed_.resize(ZSTD_compressBound(chunk_.size()));
-    const std::size_t n = ZSTD_compress(compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), kMcapZstdLevel);
+    compressed_.resize(ZSTD_compressBound(ci.records_size));
+    const std::size_t n =
+        ZSTD_compress(compressed_.data(), compressed_.size(), out_.data() + records_at_, ci.records_size, kMcapZstdLevel);
     if (ZSTD_isError(n)) throw std::runtime_error(std::string("MCAP: zstd: ") + ZSTD_getErrorName(n));
-    compressed_.resize(n);
-    records = &compressed_;
+    out_.resize(records_at_);
+    out_.append(compressed_.data(), n);
   }
-  ci.compressed_size = records->size();
-  // The chunk's fields, then its records appended straight into the file (no copy of a body).
-  put8(out_, kChunk);
-  put64(out_, 8 + 8 + 8 + 4 + 4 + (zstd_ ? 4 : 0) + 8 + records->size());
-  put64(out_, ci.start_ns);
-  put64(out_, ci.end_ns);
-  put64(out_, chunk_.size());  // uncompressed size
-  put32(out_, records_crc);    // uncompressed CRC
-  putString(out_, zstd_ ? "zstd" : "");  // compression
-  put64(out_, records->size());
-  if (zstd_) {
-    out_ += compressed_;  // the data section's CRC goes over the compressed bytes: at the next crcDataTo
-  } else {
-    // The data section's CRC over the records without a second pass: the CRC of the bytes so
-    // far combined with the records' own.
-    crcDataTo(out_.size());
-    out_ += chunk_;
-    data_crc_ = static_cast<std::uint32_t>(crc32_combine(data_crc_, records_crc, static_cast<z_off_t>(chunk_.size())));
+  ci.compressed_size = out_.size() - records_at_;
+  std::string head;
+  put8(head, kChunk);
+  put64(head, chunkHeaderSize() - 9 + ci.compressed_size);
+  put64(head, ci.start_ns);
+  put64(head, ci.end_ns);
+  put64(head, ci.records_size);  // uncompressed size
+  put32(head, records_crc);      // uncompressed CRC
+  putString(head, zstd_ ? "zstd" : "");  // compression
+  put64(head, ci.compressed_size);
+  out_.replace(chunk_at_, head.size(), head);
+  // The data section's CRC: through the fields, then (uncompressed) combined with the records'
+  // own instead of a second pass; compressed records are covered by the next crcDataTo.
+  crcDataTo(records_at_);
+  if (!zstd_) {
+    data_crc_ = static_cast<std::uint32_t>(crc32_combine(data_crc_, records_crc, static_cast<z_off_t>(ci.records_size)));
     data_crc_at_ = out_.size();
   }
   ci.length = out_.size() - ci.offset;
@@ -196,7 +208,7 @@ void McapWriter::flushChunk() {
   }
   ci.index_length = out_.size() - index_start;
   chunks_.push_back(std::move(ci));
-  chunk_.clear();
+  chunk_open_ = false;
   chunk_index_.clear();
   chunk_has_messages_ = false;
 }

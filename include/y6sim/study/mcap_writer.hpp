@@ -48,7 +48,7 @@ class McapWriter {
   /// Room for a file of about `bytes` (saves the copies of a growing buffer; optional).
   void reserve(std::size_t bytes) { out_.reserve(bytes); }
   /// Bytes written so far (the file and the open chunk).
-  std::size_t bytesSoFar() const { return out_.size() + chunk_.size(); }
+  std::size_t bytesSoFar() const { return out_.size(); }
   /// A Metadata record (written after the last chunk), keys in the given order.
   void addMetadata(const std::string& name, const std::vector<std::pair<std::string, std::string>>& entries);
   /// An Attachment record (written after the last chunk).
@@ -64,10 +64,14 @@ class McapWriter {
     std::map<std::uint16_t, std::uint64_t> index_offsets;
   };
   void flushChunk();
+  void openChunk();
+  std::size_t chunkHeaderSize() const;
   void crcDataTo(std::size_t end);  ///< extends data_crc_ over out_[data_crc_at_, end)
 
   std::string out_;                 ///< the file so far
-  std::string chunk_;               ///< records of the open chunk
+  bool chunk_open_ = false;         ///< a chunk's records are being written into out_
+  std::size_t chunk_at_ = 0;        ///< the open chunk's offset in out_ (its fields, set at flushChunk)
+  std::size_t records_at_ = 0;      ///< where its records start in out_
   std::size_t chunk_bytes_;
   bool zstd_ = false;
   std::string compressed_;          ///< a zstd chunk's records (reused)
@@ -84,7 +88,7 @@ class McapWriter {
   std::vector<AttachmentInfo> attachment_infos_;
   std::uint64_t message_count_ = 0, start_ns_ = 0, end_ns_ = 0;
   bool finished_ = false;
-  std::size_t open_message_ = 0;  ///< offset in chunk_ of the message beginMessage opened (+1; 0: none)
+  std::size_t open_message_ = 0;  ///< offset in the open chunk's records of the message beginMessage opened (+1; 0: none)
   std::uint16_t open_channel_ = 0;
   std::uint64_t open_time_ns_ = 0;
   std::uint32_t data_crc_ = 0;    ///< CRC-32 of out_[0, data_crc_at_)
