@@ -7,6 +7,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <unistd.h>
+#include <limits>
 #include <random>
 #include <map>
 #include <string>
@@ -15,6 +18,7 @@
 #include "y6sim/model/number_format.hpp"
 #include "y6sim/study/flight_mcap.hpp"
 #include "y6sim/study/mcap_writer.hpp"
+#include "y6sim/study/output.hpp"
 
 namespace y6sim {
 namespace {
@@ -214,6 +218,34 @@ TEST(McapWriter, ZstdChunksDecompressToTheSameRecords) {
   const std::size_t data_end = le(packed, packed.size() - 8 - 20 - 9 + 9, 8) - 13;  // the footer's summary start
   EXPECT_EQ(static_cast<std::uint8_t>(packed[data_end]), 0x0F);
   EXPECT_EQ(le(packed, data_end + 9, 4), zcrc(packed, 0, data_end));
+}
+
+// `y6sim export mcap` reads the time series back from its CSV: the same numbers at the CSV's
+// digits (NaN included), and a bad cell is refused at its line and column.
+TEST(TimeSeriesCsv, ReadsBackWhatItWrites) {
+  TimeSeries ts;
+  ts.columns = {"t", "p_x", "rotor_1"};
+  ts.rows = {{0.0, 1.25, std::numeric_limits<double>::quiet_NaN()}, {0.02, -3.5e-7, 812.123456789}};
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("y6sim_ts_csv_" + std::to_string(::getpid()))).string();
+  writeFileAtomic(dir + "/a.csv", timeSeriesCsv(ts));
+  const TimeSeries back = readTimeSeriesCsv(dir + "/a.csv");
+  EXPECT_EQ(back.columns, ts.columns);
+  ASSERT_EQ(back.rows.size(), 2u);
+  EXPECT_TRUE(std::isnan(back.rows[0][2]));
+  EXPECT_EQ(back.rows[1][1], -3.5e-7);
+  EXPECT_EQ(timeSeriesCsv(back), timeSeriesCsv(ts));
+  writeFileAtomic(dir + "/b.csv", "t,p_x\n0,1\n0.02,x1\n");
+  try {
+    readTimeSeriesCsv(dir + "/b.csv");
+    ADD_FAILURE() << "a bad cell was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("b.csv:3:6: not a number, got 'x1'"), std::string::npos) << e.what();
+  }
+  writeFileAtomic(dir + "/c.csv", "t,p_x\n0\n");
+  EXPECT_THROW(readTimeSeriesCsv(dir + "/c.csv"), std::runtime_error);
+  EXPECT_THROW(readTimeSeriesCsv(dir + "/none.csv"), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 // The replay files' numbers (writeSignificant) are std::to_chars' to the character: random

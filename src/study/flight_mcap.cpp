@@ -342,6 +342,7 @@ std::string flightMcap(const FlightMcapInput& in) {
   writeEvents(last_s, true);
   if (!in.metadata.empty()) w.addMetadata("y6sim", in.metadata);
   if (!in.config_text.empty()) w.addAttachment("config.txt", "text/plain", 0, in.config_text);
+  if (!in.scenario_yaml.empty()) w.addAttachment("scenario.yaml", "application/yaml", 0, in.scenario_yaml);
   return w.finish();
 }
 
@@ -381,6 +382,7 @@ std::string runMcap(const Scenario& scenario, const RunRecord& record, const Run
                  {"version", Y6SIM_VERSION},
                  {"config_hash", record.config_hash}};
   in.config_text = scenario.canonical_config;
+  in.scenario_yaml = snapshotOf(scenario).yaml;
   in.events = runEvents(record);
   in.zstd = zstd;
   return flightMcap(in);

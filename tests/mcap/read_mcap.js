@@ -173,7 +173,14 @@ async function main() {
   }
   const attachments = [];
   for await (const a of reader.readAttachments({ validateCrcs: true })) attachments.push(a);
-  check(attachments.length === 1 && attachments[0].name === "config.txt" && attachments[0].data.length > 0, "attachment config.txt");
+  check(attachments.length === 2 && attachments.every((a) => a.data.length > 0) &&
+        attachments.map((a) => a.name).join(" ") === "config.txt scenario.yaml", "attachments config.txt and scenario.yaml");
+  const scenarioYaml = attachments.find((a) => a.name === "scenario.yaml");
+  if (scenarioYaml) {
+    const text = new TextDecoder().decode(scenarioYaml.data);
+    check(scenarioYaml.mediaType === "application/yaml" && new RegExp(`^name: ${run.scenario}$`, "m").test(text),
+          `scenario.yaml is the run's scenario (${run.scenario})`);
+  }
 
   // docs/foxglove_layout.json (with Y6SIM_LAYOUT): every plotted /state field is one of this
   // file's /state schema, every topic of the 3D panel and the Log panel one of its topics.

@@ -18,7 +18,7 @@ command -v npm > /dev/null || { echo "FAIL: npm not found (scripts/install_deps.
 major=$(node -p 'process.versions.node.split(".")[0]')
 [ "$major" -ge 18 ] || { echo "FAIL: node $(node --version) is older than 18, which @mcap/core 2 needs"; exit 1; }
 
-rm -rf "$work/out" "$work/out2" "$work/faults" "$work"/*.mcap
+rm -rf "$work/out" "$work/out2" "$work/faults" "$work"/*.mcap "$work/wrong.err"
 mkdir -p "$work/reader"
 "$y6sim" run "$src/scenarios/circle.yaml" --controller se3 --seed 1 --out "$work/out" --mcap "$work/circle.mcap"
 "$y6sim" run "$src/scenarios/circle.yaml" --controller se3 --seed 1 --out "$work/out2" --mcap "$work/circle_again.mcap"
@@ -29,6 +29,12 @@ cmp "$work/circle.mcap" "$work/circle_again.mcap" || { echo "FAIL: the same run 
 csv=$(ls "$work"/out/*/se3_seed1.csv)
 json=${csv%.csv}.json
 "$y6sim" export mcap "$json" --out "$work/circle_exported.mcap" > /dev/null
+# Another scenario than the run's is refused (config hash), and nothing is written.
+if "$y6sim" export mcap "$json" --scenario "$src/scenarios/zigzag_line.yaml" --out "$work/wrong.mcap" 2> "$work/wrong.err"; then
+  echo "FAIL: export mcap accepted another scenario than the run's"; exit 1
+fi
+grep -q "not the scenario the run flew" "$work/wrong.err" || { echo "FAIL: export mcap: $(cat "$work/wrong.err")"; exit 1; }
+[ ! -e "$work/wrong.mcap" ] || { echo "FAIL: export mcap wrote a file for another scenario"; exit 1; }
 fcsv=$(ls "$work"/faults/*/se3_seed1.csv)
 # compare --mcap: one file per run of --mcap-seeds, beside its JSON, the same whatever --jobs, and
 # the same bytes as `run` gives for that flight.

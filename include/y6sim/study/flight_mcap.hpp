@@ -25,6 +25,7 @@ struct FlightMcapInput {
   std::vector<Eigen::Vector3d> reference_path;  ///< the whole reference (m, world ENU)
   std::vector<std::pair<std::string, std::string>> metadata;  ///< the "y6sim" Metadata record
   std::string config_text;                      ///< attached as config.txt ("" for none)
+  std::string scenario_yaml;                    ///< attached as scenario.yaml ("" for none)
   std::vector<FlightEvent> events;              ///< /events, written at their times (clamped to the rows')
   std::size_t chunk_bytes = std::size_t{1} << 20;
   bool zstd = false;                            ///< zstd-compressed chunks (McapWriter)
@@ -44,7 +45,8 @@ struct RunResult;
 std::vector<FlightEvent> runEvents(const RunRecord& record);
 /// The MCAP file of one run of `scenario` (RunRecord and RunResult of runAndMeasure with the
 /// series kept): the seed's drawn vehicle, the reference path, the run's identity as metadata
-/// (scenario, controller, seed, version, config hash) and the canonical config as attachment.
+/// (scenario, controller, seed, version, config hash) and as attachments the canonical config
+/// (config.txt) and the resolved scenario YAML (scenario.yaml, what `validate` and `run` read).
 /// `zstd`: compressed chunks.
 std::string runMcap(const Scenario& scenario, const RunRecord& record, const RunResult& run, bool zstd = false);
 
