@@ -687,7 +687,7 @@ void addBatchOptions(CLI::App* sub, BatchOptions& o) {
   sub->add_flag("--segments", o.segments, "summary tables of each trajectory segment too, not only the whole flight");
   CLI::Option* mcap = sub->add_flag("--mcap", o.mcap, "also write each run's flight as MCAP beside its JSON, for Foxglove (docs/replay.md)");
   sub->add_option("--mcap-seeds", o.mcap_seeds, "with --mcap: only the runs of these seeds (N, A-B or a comma list)")->needs(mcap);
-  sub->add_flag("--mcap-zstd", o.mcap_zstd, "with --mcap: compress the files' chunks with zstd (about tenfold smaller)")->needs(mcap);
+  sub->add_flag("--mcap-zstd", o.mcap_zstd, "with --mcap: compress the files' chunks with zstd (about eight times smaller)")->needs(mcap);
   sub->add_flag("--resume", o.resume, "skip runs whose JSON in --out is complete and of the same config hash");
   sub->add_flag("--list-runs", o.list_runs, "print the batch's runs, one line each (index, scenario, point, "
                                             "controller, seed, JSON path), and fly none");

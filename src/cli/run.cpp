@@ -135,7 +135,7 @@ void setupRun(CLI::App& app, int& exit_code) {
                   "a YAML fragment merged into the scenario (e.g. an external controller's block; repeatable)")
       ->check(CLI::ExistingFile);
   CLI::Option* mcap = sub->add_option("--mcap", opt->mcap, "also write the flight as an MCAP file for Foxglove (docs/replay.md)");
-  sub->add_flag("--mcap-zstd", opt->mcap_zstd, "with --mcap: compress the file's chunks with zstd (about tenfold smaller)")->needs(mcap);
+  sub->add_flag("--mcap-zstd", opt->mcap_zstd, "with --mcap: compress the file's chunks with zstd (about eight times smaller)")->needs(mcap);
   sub->callback([opt, &exit_code]() { exit_code = runRun(*opt); });
 }
 

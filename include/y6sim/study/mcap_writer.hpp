@@ -20,7 +20,7 @@
 
 namespace y6sim {
 
-/// The zstd level of compressed chunks (1: the fastest; JSON compresses about tenfold at it).
+/// The zstd level of compressed chunks (1: the fastest; the replay files' JSON shrinks about eightfold at it).
 constexpr int kMcapZstdLevel = 1;
 
 /// The eight bytes that open and close every MCAP file.
