@@ -2,14 +2,23 @@
 // both ends, the footer pointing at the summary, the CRCs verified with zlib, chunk indexes
 // pointing at chunks and message indexes pointing at messages; and a flight's file.
 #include <zlib.h>
+#include <zstd.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <unistd.h>
+#include <limits>
+#include <random>
 #include <map>
 #include <string>
 
 #include "test_helpers.hpp"
+#include "y6sim/model/number_format.hpp"
 #include "y6sim/study/flight_mcap.hpp"
 #include "y6sim/study/mcap_writer.hpp"
+#include "y6sim/study/output.hpp"
 
 namespace y6sim {
 namespace {
@@ -40,8 +49,8 @@ std::vector<Record> records(const std::string& b, std::size_t from, std::size_t 
   return out;
 }
 
-std::string tinyFile(std::size_t chunk_bytes) {
-  McapWriter w("", "test", chunk_bytes);
+std::string tinyFile(std::size_t chunk_bytes, bool zstd = false) {
+  McapWriter w("", "test", chunk_bytes, zstd);
   const auto s = w.addSchema("t.S", "jsonschema", "{}");
   const auto a = w.addChannel(s, "/a", "json");
   const auto c = w.addChannel(s, "/b", "json");
@@ -168,6 +177,109 @@ TEST(McapWriter, SameCallsSameBytes) {
   EXPECT_NE(tinyFile(1 << 20), tinyFile(256));
 }
 
+// zstd chunks: each Chunk says "zstd", its records decompress (libzstd) to its uncompressed size
+// and CRC, and hold the same records as the uncompressed file's chunk; the data section's CRC
+// (Data End) covers the compressed bytes.
+TEST(McapWriter, ZstdChunksDecompressToTheSameRecords) {
+  const std::string plain = tinyFile(400), packed = tinyFile(400, true);
+  EXPECT_EQ(packed, tinyFile(400, true));
+  auto chunks = [](const std::string& f) {
+    std::vector<std::pair<std::string, std::string>> out;  // compression, uncompressed records
+    for (const Record& r : records(f, 8, f.size() - 8)) {
+      if (r.op == 0x0F) break;  // Data End
+      if (r.op != 0x06) continue;
+      const std::uint64_t size = le(f, r.body + 16, 8);
+      const auto crc = static_cast<std::uint32_t>(le(f, r.body + 24, 4));
+      const std::size_t clen = le(f, r.body + 28, 4);
+      const std::string compression = f.substr(r.body + 32, clen);
+      const std::size_t rlen = le(f, r.body + 32 + clen, 8);
+      std::string recs = f.substr(r.body + 40 + clen, rlen);
+      if (compression == "zstd") {
+        std::string raw(size, '\0');
+        const std::size_t n = ZSTD_decompress(raw.data(), raw.size(), recs.data(), recs.size());
+        EXPECT_FALSE(ZSTD_isError(n));
+        EXPECT_EQ(n, size);
+        recs = raw;
+      }
+      EXPECT_EQ(recs.size(), size);
+      EXPECT_EQ(zcrc(recs, 0, recs.size()), crc);
+      out.emplace_back(compression, recs);
+    }
+    return out;
+  };
+  const auto a = chunks(plain), b = chunks(packed);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 1u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].first, "");
+    EXPECT_EQ(b[i].first, "zstd");
+    EXPECT_EQ(a[i].second, b[i].second);
+  }
+  const std::size_t data_end = le(packed, packed.size() - 8 - 20 - 9 + 9, 8) - 13;  // the footer's summary start
+  EXPECT_EQ(static_cast<std::uint8_t>(packed[data_end]), 0x0F);
+  EXPECT_EQ(le(packed, data_end + 9, 4), zcrc(packed, 0, data_end));
+}
+
+// `y6sim export mcap` reads the time series back from its CSV: the same numbers at the CSV's
+// digits (NaN included), and a bad cell is refused at its line and column.
+TEST(TimeSeriesCsv, ReadsBackWhatItWrites) {
+  TimeSeries ts;
+  ts.columns = {"t", "p_x", "rotor_1"};
+  ts.rows = {{0.0, 1.25, std::numeric_limits<double>::quiet_NaN()}, {0.02, -3.5e-7, 812.123456789}};
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("y6sim_ts_csv_" + std::to_string(::getpid()))).string();
+  writeFileAtomic(dir + "/a.csv", timeSeriesCsv(ts));
+  const TimeSeries back = readTimeSeriesCsv(dir + "/a.csv");
+  EXPECT_EQ(back.columns, ts.columns);
+  ASSERT_EQ(back.rows.size(), 2u);
+  EXPECT_TRUE(std::isnan(back.rows[0][2]));
+  EXPECT_EQ(back.rows[1][1], -3.5e-7);
+  EXPECT_EQ(timeSeriesCsv(back), timeSeriesCsv(ts));
+  writeFileAtomic(dir + "/b.csv", "t,p_x\n0,1\n0.02,x1\n");
+  try {
+    readTimeSeriesCsv(dir + "/b.csv");
+    ADD_FAILURE() << "a bad cell was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("b.csv:3:6: not a number, got 'x1'"), std::string::npos) << e.what();
+  }
+  writeFileAtomic(dir + "/c.csv", "t,p_x\n0\n");
+  EXPECT_THROW(readTimeSeriesCsv(dir + "/c.csv"), std::runtime_error);
+  EXPECT_THROW(readTimeSeriesCsv(dir + "/none.csv"), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+// The replay files' numbers (writeSignificant) are std::to_chars' to the character: random
+// values over 60 decades, random bit patterns, halves, ties and round-ups to the next decade.
+TEST(WriteSignificant, SameTextAsToChars) {
+  std::mt19937_64 g(24);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> decade(-30, 30);
+  std::vector<double> xs = {0.0, -0.0, 0.5, 1.0, -1.0, 9.9999999995, 999999999.5, 1234567895.0, 1e-5, 1e22, 1e23,
+                            123456789012.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 0.2, 0.3};
+  for (int i = 0; i < 200000; ++i) xs.push_back(u(g) * std::pow(10.0, decade(g)));
+  for (int i = 0; i < 50000; ++i) {
+    const std::uint64_t bits = g();
+    double x = 0.0;
+    std::memcpy(&x, &bits, sizeof x);
+    if (std::isfinite(x)) xs.push_back(x);
+  }
+  for (long k = 1; k < 100000; k += 3) {
+    xs.push_back(static_cast<double>(k) * 0.5);
+    xs.push_back(static_cast<double>(k) * 0.05);
+    xs.push_back(static_cast<double>(k) * 1e5 + 0.5);
+  }
+  int mismatches = 0;
+  for (const int digits : {1, 3, 6, 9, 10, 12, 15}) {
+    for (const double x : xs) {
+      char a[64], b[64];
+      const std::string ours(a, writeSignificant(a, x, digits));
+      const std::string theirs(b, std::to_chars(b, b + sizeof b, x, std::chars_format::general, digits).ptr);
+      if (ours != theirs && ++mismatches <= 5) ADD_FAILURE() << digits << " digits of " << theirs << ": " << ours;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
 TEST(FlightMcap, WritesEveryTopicOncePerRow) {
   const VehicleParams vp = test::defaultVehicle();
   TimeSeries ts;
@@ -182,7 +294,7 @@ TEST(FlightMcap, WritesEveryTopicOncePerRow) {
   in.series = &ts;
   in.vehicle = &vp;
   in.reference_path = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
-  in.end_status = "completed";
+  in.events = {{0.09, 2, "completed"}};
   const std::string f = flightMcap(in);
   EXPECT_EQ(0, std::memcmp(f.data() + f.size() - 8, kMcapMagic, 8));
   EXPECT_NE(f.find("\"child_frame_id\":\"base_link\""), std::string::npos);

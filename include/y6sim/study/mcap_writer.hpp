@@ -1,8 +1,8 @@
 // An MCAP file writer (docs/replay.md, "The file"): the whole file is built in memory and
 // returned by `finish()`, so that the caller writes it whole or not at all (writeFileAtomic).
 //
-// Layout: magic, Header, the data section (Schema, Channel and Message records in uncompressed
-// chunks of about `chunk_bytes`, each chunk followed by one Message Index record per channel in
+// Layout: magic, Header, the data section (Schema, Channel and Message records in chunks of
+// about `chunk_bytes` of records, uncompressed or zstd-compressed, each chunk followed by one Message Index record per channel in
 // it; then Metadata and Attachment records), Data End (with the CRC-32 of everything before it),
 // the summary section (Schemas, Channels, Statistics, Chunk Indexes, Attachment Indexes, Metadata
 // Indexes), one Summary Offset record per group, Footer (summary start, summary offset start, CRC
@@ -20,13 +20,18 @@
 
 namespace y6sim {
 
+/// The zstd level of compressed chunks (1: the fastest; the replay files' JSON shrinks about eightfold at it).
+constexpr int kMcapZstdLevel = 1;
+
 /// The eight bytes that open and close every MCAP file.
 extern const char kMcapMagic[8];
 
 class McapWriter {
  public:
   /// `profile`: the Header's profile ("" for none); `library`: the writer's name and version.
-  explicit McapWriter(std::string profile, std::string library, std::size_t chunk_bytes = std::size_t{1} << 20);
+  /// `zstd`: each chunk's records compressed with zstd (level kMcapZstdLevel); else uncompressed.
+  explicit McapWriter(std::string profile, std::string library, std::size_t chunk_bytes = std::size_t{1} << 20,
+                      bool zstd = false);
 
   /// A schema (encoding "jsonschema", data its JSON text); returns its id (1, 2, ...).
   std::uint16_t addSchema(const std::string& name, const std::string& encoding, const std::string& data);
@@ -36,6 +41,14 @@ class McapWriter {
   /// One message; log times must not decrease per channel (the Message Indexes list them in order).
   void addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
                   const std::string& data);
+  /// The same without a copy of the data: append the message's data to the returned buffer,
+  /// then call endMessage() before any other call of the writer.
+  std::string& beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns);
+  void endMessage();
+  /// Room for a file of about `bytes` (saves the copies of a growing buffer; optional).
+  void reserve(std::size_t bytes) { out_.reserve(bytes); }
+  /// Bytes written so far (the file and the open chunk).
+  std::size_t bytesSoFar() const { return out_.size(); }
   /// A Metadata record (written after the last chunk), keys in the given order.
   void addMetadata(const std::string& name, const std::vector<std::pair<std::string, std::string>>& entries);
   /// An Attachment record (written after the last chunk).
@@ -47,14 +60,21 @@ class McapWriter {
 
  private:
   struct ChunkIndex {
-    std::uint64_t start_ns, end_ns, offset, length, index_length, records_size;
+    std::uint64_t start_ns, end_ns, offset, length, index_length, records_size, compressed_size;
     std::map<std::uint16_t, std::uint64_t> index_offsets;
   };
   void flushChunk();
+  void openChunk();
+  std::size_t chunkHeaderSize() const;
+  void crcDataTo(std::size_t end);  ///< extends data_crc_ over out_[data_crc_at_, end)
 
   std::string out_;                 ///< the file so far
-  std::string chunk_;               ///< records of the open chunk
+  bool chunk_open_ = false;         ///< a chunk's records are being written into out_
+  std::size_t chunk_at_ = 0;        ///< the open chunk's offset in out_ (its fields, set at flushChunk)
+  std::size_t records_at_ = 0;      ///< where its records start in out_
   std::size_t chunk_bytes_;
+  bool zstd_ = false;
+  std::string compressed_;          ///< a zstd chunk's records (reused)
   bool chunk_has_messages_ = false;
   std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< channel: (time, offset)
@@ -68,6 +88,11 @@ class McapWriter {
   std::vector<AttachmentInfo> attachment_infos_;
   std::uint64_t message_count_ = 0, start_ns_ = 0, end_ns_ = 0;
   bool finished_ = false;
+  std::size_t open_message_ = 0;  ///< offset in the open chunk's records of the message beginMessage opened (+1; 0: none)
+  std::uint16_t open_channel_ = 0;
+  std::uint64_t open_time_ns_ = 0;
+  std::uint32_t data_crc_ = 0;    ///< CRC-32 of out_[0, data_crc_at_)
+  std::size_t data_crc_at_ = 0;
 };
 
 }  // namespace y6sim
