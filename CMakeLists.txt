@@ -130,23 +130,31 @@ list(APPEND Y6SIM_CORE_SOURCES ${Y6SIM_BUILD_ID_SOURCE})
 
 # The library (installed as liby6sim.a with the package y6sim::core; docs/architecture.md,
 # "Installing"). yaml-cpp and nlohmann_json are private: no installed header includes them.
-add_library(y6sim_core STATIC ${Y6SIM_CORE_SOURCES})
+# A static library of the core sources with their include paths and links (also built
+# position-independent for the Python module, python/CMakeLists.txt).
+function(y6sim_core_library target)
+  add_library(${target} STATIC ${Y6SIM_CORE_SOURCES})
+  add_dependencies(${target} y6sim_build_id)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # The library's private headers (src/scenario/trajectories/kind.hpp).
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(${target}
+    PUBLIC Eigen3::Eigen
+    PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Boost::headers> ZLIB::ZLIB ${CMAKE_DL_LIBS}
+            SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
+            $<BUILD_INTERFACE:y6sim_warnings>)
+endfunction()
+# The library (installed as liby6sim.a with the package y6sim::core; docs/architecture.md,
+# "Installing"). yaml-cpp and nlohmann_json are private: no installed header includes them.
+y6sim_core_library(y6sim_core)
 add_library(y6sim::core ALIAS y6sim_core)
-add_dependencies(y6sim_core y6sim_build_id)
-# Not position-independent: nothing links it into a shared object, and PIC cost the closed loop
-# 7-9 % with RK4 (1-2 % with CVODE) in BM_ClosedLoopZigzag (docs/models.md).
+# Not position-independent: nothing but the Python module (its own copy) links it into a shared
+# object, and PIC cost the closed loop 7-9 % with RK4 (1-2 % with CVODE) in BM_ClosedLoopZigzag
+# (docs/models.md).
 set_target_properties(y6sim_core PROPERTIES OUTPUT_NAME y6sim EXPORT_NAME core)
-target_include_directories(y6sim_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# The library's private headers (src/scenario/trajectories/kind.hpp).
-target_include_directories(y6sim_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(y6sim_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Boost::headers> ZLIB::ZLIB ${CMAKE_DL_LIBS}
-          SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
-          $<BUILD_INTERFACE:y6sim_warnings>)
 # The plugin ABI alone (control/controller_plugin.h): what a plugin needs, nothing to link.
 add_library(y6sim_plugin INTERFACE)
 add_library(y6sim::plugin ALIAS y6sim_plugin)
@@ -198,6 +206,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/tests/mcap_reader.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/sources.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/install.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/python/module.cmake)
 
 if(Y6SIM_FUZZ)
   enable_testing()

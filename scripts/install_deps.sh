@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages y6sim needs (nodejs and npm: the MCAP reader test, tests/mcap_reader/;
+# Installs the Debian packages y6sim needs (pybind11-dev, python3-dev, python3-numpy: the Python module,
+# python/; nodejs and npm: the MCAP reader test, tests/mcap_reader/;
 # clang-14 and libfuzzer-14-dev: the fuzz build;
 # slurm-wlm and munge: the Slurm self-test, scripts/slurm/selftest.sh), if any are missing
 # (apt-get; sudo when not root). Package post-install scripts are kept from starting services
@@ -7,7 +8,7 @@
 # forbidden"), removed afterwards unless one was there before.
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev nlohmann-json3-dev zlib1g-dev
-          libgtest-dev libbenchmark-dev python3-matplotlib nodejs npm clang-14 libfuzzer-14-dev slurm-wlm munge)
+          libgtest-dev libbenchmark-dev python3-matplotlib pybind11-dev python3-dev python3-numpy nodejs npm clang-14 libfuzzer-14-dev slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do
   # npm: a nodejs build that ships its own npm (and provides it) counts as having it.

@@ -704,9 +704,10 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
   }
 }
 
-SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed) {
+SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
+                         const ControllerDefinition* definition) {
   SimulationSetup s = scenario.setup;
-  s.controller = scenario.controller_set.get(controller);
+  s.controller = definition ? *definition : scenario.controller_set.get(controller);
   s.seed = seed;
   s.scenario_name = scenario.name;
   return s;

@@ -31,11 +31,9 @@ void describeController(RunRecord& r, const ControllerDefinition& d) {
   r.controller_external_hash = d.external_hash;
 }
 
-RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
-                        RunResult* result, bool keep_series) {
-  // A random scenario is drawn for the seed first (a draw out of its key's range throws).
-  const Scenario drawn = scenarioForSeed(scenario, seed);
-  SimulationSetup setup = setupFor(drawn, controller, seed);
+SimulationSetup measuredSetup(const Scenario& drawn, const std::string& controller, std::uint64_t seed,
+                              bool keep_series, const ControllerDefinition* definition) {
+  SimulationSetup setup = setupFor(drawn, controller, seed, definition);
   if (!keep_series) setup.rates.log_hz = 0.0;
   const Trajectory& traj = *setup.trajectory;
   // Metrics online from metrics_start_s on (the settling into the wind at the start is excluded).
@@ -49,14 +47,16 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   ms.sample_rate_hz = drawn.metrics_rate_hz;
   ms.start_s = drawn.metrics_start_s;
   setup.metrics = std::move(ms);
-  const auto t0 = std::chrono::steady_clock::now();
-  RunResult run = runSimulation(setup);
+  return setup;
+}
+
+RunRecord recordOf(const Scenario& scenario, const Scenario& drawn, const SimulationSetup& setup,
+                   const std::string& controller, const RunResult& run) {
   RunRecord r;
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.scenario = scenario.name;
   r.controller = controller;
   describeController(r, setup.controller);
-  r.seed = seed;
+  r.seed = setup.seed;
   r.status = run.status;
   r.message = run.message;
   r.end_time_s = run.end_time_s;
@@ -65,11 +65,24 @@ RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller,
   r.metrics = run.metrics;
   r.fault_specs = setup.faults;
   r.faults = run.faults;
-  r.segments = traj.segments();
+  r.segments = setup.trajectory->segments();
   r.metrics_start_s = drawn.metrics_start_s;
   r.parameters = drawn.parameters;
   r.controllers_know = scenario.knowledgeText();
-  r.config_hash = configHash(scenario.canonical_config, controller, seed);
+  r.config_hash = configHash(scenario.canonical_config, controller, setup.seed);
+  return r;
+}
+
+RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
+                        RunResult* result, bool keep_series, const ControllerDefinition* definition) {
+  // A random scenario is drawn for the seed first (a draw out of its key's range throws).
+  const Scenario drawn = scenarioForSeed(scenario, seed);
+  const SimulationSetup setup = measuredSetup(drawn, controller, seed, keep_series, definition);
+  const auto t0 = std::chrono::steady_clock::now();
+  RunResult run = runSimulation(setup);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RunRecord r = recordOf(scenario, drawn, setup, controller, run);
+  r.wall_s = wall_s;
   if (result) *result = std::move(run);
   return r;
 }
@@ -194,17 +207,18 @@ void batchWorker(const std::shared_ptr<BatchState>& st) {
     RunRecord r;
     try {
       if (job.mcap_path.empty()) {
-        r = runAndMeasure(*job.scenario, job.controller, job.seed);
+        r = runAndMeasure(*job.scenario, job.controller, job.seed, nullptr, false, job.definition);
       } else {
         RunResult run;
-        r = runAndMeasure(*job.scenario, job.controller, job.seed, &run, true);
+        r = runAndMeasure(*job.scenario, job.controller, job.seed, &run, true, job.definition);
         writeFileAtomic(job.mcap_path, runMcap(*job.scenario, r, run));
       }
     } catch (const std::exception& e) {
       r = RunRecord{};
       r.scenario = job.scenario->name;
       r.controller = job.controller;
-      if (const ControllerDefinition* d = job.scenario->controller_set.find(job.controller)) describeController(r, *d);
+      const ControllerDefinition* d = job.definition ? job.definition : job.scenario->controller_set.find(job.controller);
+      if (d) describeController(r, *d);
       r.seed = job.seed;
       r.controllers_know = job.scenario->knowledgeText();
       r.status = RunStatus::kFailed;

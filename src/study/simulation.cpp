@@ -83,11 +83,28 @@ ControllerContext contextFor(const SimulationSetup& s, const VehicleParams& vp, 
   return ctx;
 }
 
-/// The closed loop of one run, cut into the steps of the file comment of simulation.hpp.
+}  // namespace
+
+/// The closed loop of one run, cut into the steps of the file comment of simulation.hpp; driven
+/// by SteppedSimulation (one controller update at a time).
 class ClosedLoop {
  public:
   explicit ClosedLoop(const SimulationSetup& s);
-  RunResult run();
+  bool next();
+  void update();
+  void apply(const ControllerOutput& out);
+  RunResult finish();
+
+  const ControllerInput& input() const { return in_; }
+  double dt() const { return dt_update_; }
+  bool pending() const { return pending_; }
+  bool ended() const { return ended_; }
+  const RunResult& partial() const { return r_; }
+  double time() const { return t_; }
+  const StateVector& truth() const { return x_; }
+  const EstimatedState& estimate() const { return estimator_.state(); }
+  const ReferenceSample& reference() const { return ref_; }
+  const ControllerContext& context() const { return ctx_; }
 
  private:
   /// One column of the time series: its name and the value it reads from the loop's state.
@@ -102,7 +119,9 @@ class ClosedLoop {
   void applyKnownFaults();  ///< detected rotor faults: the allocation and the controller's rotor health
   void applyRotorFaults();  ///< the truth of the rotor faults over the coming tick
   void trackRecovery();
-  bool controllerStep();  ///< false: the controller failed (the run ends)
+  bool controllerDue();  ///< whether the controller updates at this tick (then in_ and dt_update_ are set)
+  void acceptOutput(std::chrono::steady_clock::time_point t0);  ///< out_ is the update's output
+  bool finishTick();  ///< the rest of the tick after the controller; false: the run ends
   void innerStep();
   void logRow();
   bool integrate();
@@ -158,6 +177,10 @@ class ClosedLoop {
   std::vector<double> internals_;
   std::optional<OnlineMetrics> metrics_;
   std::optional<OnlineMetrics> est_metrics_;  ///< the same metrics with the estimate as p (est_ keys)
+  ControllerInput in_;             ///< the pending update's input
+  double dt_update_ = 0.0;         ///< its interval since the previous update (s)
+  bool pending_ = false;           ///< next() stopped at an update not yet answered
+  bool ended_ = false;             ///< the run has ended (r_.status says how)
   RunResult r_;
 };
 
@@ -222,19 +245,55 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
   }
 }
 
-RunResult ClosedLoop::run() {
-  for (k_ = 0; k_ <= n_ticks_; ++k_) {
+bool ClosedLoop::next() {
+  if (pending_) throw std::logic_error("SteppedSimulation::next: the pending update was not answered");
+  while (!ended_ && k_ <= n_ticks_) {
     t_ = static_cast<double>(k_) * dt_in_;
     ref_ = traj_.sample(t_);
     sense();
     if (endReached()) break;
     if (!rotor_faults_.empty()) applyKnownFaults();
-    if (!controllerStep()) break;
-    innerStep();
-    if (!rotor_faults_.empty()) applyRotorFaults();
-    if (log_every_ > 0 && k_ % log_every_ == 0) logRow();
-    if (k_ == n_ticks_ || !integrate()) break;
+    if (controllerDue()) {
+      pending_ = true;
+      return true;
+    }
+    if (!finishTick()) break;
   }
+  ended_ = true;
+  return false;
+}
+
+void ClosedLoop::update() {
+  if (!pending_) throw std::logic_error("SteppedSimulation::update: no pending update");
+  const auto t0 = std::chrono::steady_clock::now();
+  out_ = controller_->update(in_, dt_update_);
+  if (const std::string* why = controller_->failure()) {
+    pending_ = false;
+    ended_ = true;
+    r_.status = RunStatus::kControllerError;
+    r_.message = *why;
+    return;
+  }
+  acceptOutput(t0);
+}
+
+void ClosedLoop::apply(const ControllerOutput& out) {
+  if (!pending_) throw std::logic_error("SteppedSimulation::apply: no pending update");
+  const auto t0 = std::chrono::steady_clock::now();
+  out_ = out;
+  acceptOutput(t0);
+}
+
+bool ClosedLoop::finishTick() {
+  innerStep();
+  if (!rotor_faults_.empty()) applyRotorFaults();
+  if (log_every_ > 0 && k_ % log_every_ == 0) logRow();
+  if (k_ == n_ticks_ || !integrate()) return false;
+  ++k_;
+  return true;
+}
+
+RunResult ClosedLoop::finish() {
   r_.integrator_stats = truth_->stats();
   for (FaultOutcome& f : r_.faults) f.survived = r_.status == RunStatus::kCompleted;
   if (metrics_) {
@@ -311,17 +370,18 @@ bool ClosedLoop::endReached() {
   return true;
 }
 
-bool ClosedLoop::controllerStep() {
+bool ClosedLoop::controllerDue() {
   double dt = dt_in_;
   if (s_.controller.rate == ControlRate::kPosition) {
-    if (k_ * position_hz_ < next_update_ * inner_hz_) return true;
+    if (k_ * position_hz_ < next_update_ * inner_hz_) return false;
     // The real interval since the last update: 30 Hz on 250 Hz ticks alternates 36/32/32 ms.
     dt = next_update_ == 0 ? 1.0 / s_.rates.position_hz : t_ - last_update_t_;
     ++next_update_;
   }
   last_update_t_ = t_;
+  dt_update_ = dt;
   const EstimatedState& est = estimator_.state();
-  ControllerInput in;
+  ControllerInput& in = in_;
   in.t_s = t_;
   in.p_W = est.p_W;
   in.v_W = est.v_W;
@@ -337,37 +397,41 @@ bool ClosedLoop::controllerStep() {
       in.a_ref_W = ref_.a_W;
       in.j_ref_W = ref_.j_W;
       break;
-    case Feedforward::kNone: break;  // v_ref = a_ref = 0
+    case Feedforward::kNone:  // v_ref = a_ref = 0
+      in.v_ref_W.setZero();
+      in.a_ref_W.setZero();
+      in.j_ref_W.setZero();
+      break;
     case Feedforward::kDifferentiated:
       in.v_ref_W = ff_v_.update(ref_.p_W, dt);
       in.a_ref_W = ff_a_.update(in.v_ref_W, dt);
+      in.j_ref_W.setZero();
       break;
   }
   in.yaw_ref_rad = ref_.yaw_rad;
-  const auto t0 = std::chrono::steady_clock::now();
-  out_ = controller_->update(in, dt);
-  if (const std::string* why = controller_->failure()) {
-    r_.status = RunStatus::kControllerError;
-    r_.message = *why;
-    return false;
-  }
+  return true;
+}
+
+void ClosedLoop::acceptOutput(std::chrono::steady_clock::time_point t0) {
+  pending_ = false;
   if (s_.controller.level == ControlLevel::kRotorSpeeds && out_.omega_cmd_rad_s.size() != vp_.rotorCount()) {
     std::ostringstream m;
     m << "controller gave " << out_.omega_cmd_rad_s.size() << " rotor speeds for a vehicle of " << vp_.rotorCount()
       << " rotors at t = " << t_ << " s";
     r_.status = RunStatus::kControllerError;
     r_.message = m.str();
-    return false;
+    ended_ = true;
+    return;
   }
   if (s_.controller.level == ControlLevel::kAcceleration) {
     mapped_ = model_.mapping == AttitudeMapping::kAuthors
-                  ? authorsAccelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, model_)
-                  : accelerationToAttitude(out_.a_des_W, in.yaw_ref_rad, ctx_, controller_->mappingLimits());
+                  ? authorsAccelerationToAttitude(out_.a_des_W, in_.yaw_ref_rad, ctx_, model_)
+                  : accelerationToAttitude(out_.a_des_W, in_.yaw_ref_rad, ctx_, controller_->mappingLimits());
     controller_->mapped(mapped_);
   }
   r_.controller_wall_ns += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
   ++r_.controller_updates;
-  return true;
+  if (!finishTick()) ended_ = true;
 }
 
 void ClosedLoop::innerStep() {
@@ -504,12 +568,32 @@ bool ClosedLoop::integrate() {
   return true;
 }
 
-}  // namespace
+SteppedSimulation::SteppedSimulation(const SimulationSetup& setup) {
+  if (!setup.controller.make) throw std::invalid_argument("runSimulation: no controller in the setup");
+  loop_ = std::make_unique<ClosedLoop>(setup);
+}
+SteppedSimulation::~SteppedSimulation() = default;
+SteppedSimulation::SteppedSimulation(SteppedSimulation&&) noexcept = default;
+SteppedSimulation& SteppedSimulation::operator=(SteppedSimulation&&) noexcept = default;
+bool SteppedSimulation::next() { return loop_->next(); }
+void SteppedSimulation::update() { loop_->update(); }
+void SteppedSimulation::apply(const ControllerOutput& out) { loop_->apply(out); }
+RunResult SteppedSimulation::finish() { return loop_->finish(); }
+const ControllerInput& SteppedSimulation::input() const { return loop_->input(); }
+double SteppedSimulation::dt() const { return loop_->dt(); }
+bool SteppedSimulation::ended() const { return loop_->ended(); }
+RunStatus SteppedSimulation::status() const { return loop_->partial().status; }
+const std::string& SteppedSimulation::message() const { return loop_->partial().message; }
+double SteppedSimulation::time() const { return loop_->time(); }
+const StateVector& SteppedSimulation::truth() const { return loop_->truth(); }
+const EstimatedState& SteppedSimulation::estimate() const { return loop_->estimate(); }
+const ReferenceSample& SteppedSimulation::reference() const { return loop_->reference(); }
+const ControllerContext& SteppedSimulation::context() const { return loop_->context(); }
 
 RunResult runSimulation(const SimulationSetup& setup) {
-  if (!setup.controller.make) throw std::invalid_argument("runSimulation: no controller in the setup");
-  ClosedLoop loop(setup);
-  return loop.run();
+  SteppedSimulation sim(setup);
+  while (sim.next()) sim.update();
+  return sim.finish();
 }
 
 }  // namespace y6sim

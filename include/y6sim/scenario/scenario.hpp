@@ -133,6 +133,8 @@ std::string validateFile(const std::string& path, const std::vector<ConfigOverri
 /// The simulation setup of one controller and seed of a scenario as read (a random scenario is
 /// first drawn by scenarioForSeed). `controller` is one of the scenario's controller set
 /// (open_loop needs the scenario's `open_loop:` block); std::invalid_argument otherwise.
-SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
+/// `definition` (optional) flies instead of the named controller (a controller made in code).
+SimulationSetup setupFor(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
+                         const ControllerDefinition* definition = nullptr);
 
 }  // namespace y6sim

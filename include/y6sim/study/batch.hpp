@@ -55,8 +55,22 @@ const Metrics* faultMetrics(const RunRecord& r, const std::string& fault);
 void describeController(RunRecord& r, const ControllerDefinition& d);
 
 /// Runs one flight and computes its metrics; `result` (optional) receives the full run.
+/// `definition` (optional) flies instead of the scenario's controller of that name (a controller
+/// made in code: the Python module's in-process controllers); the record keeps `controller`.
 RunRecord runAndMeasure(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
-                        RunResult* result = nullptr, bool keep_series = false);
+                        RunResult* result = nullptr, bool keep_series = false,
+                        const ControllerDefinition* definition = nullptr);
+
+/// What runAndMeasure flies for a scenario already drawn for `seed` (scenarioForSeed): setupFor's
+/// setup (or `definition` in place of the named controller), the time series only with
+/// `keep_series`, and the online metrics of the trajectory's segments and of each fault.
+SimulationSetup measuredSetup(const Scenario& drawn, const std::string& controller, std::uint64_t seed,
+                              bool keep_series, const ControllerDefinition* definition = nullptr);
+
+/// The record of a run of `setup` (measuredSetup of `drawn`, the draw of `scenario` for the
+/// setup's seed) under the name `controller`; wall_s is left 0.
+RunRecord recordOf(const Scenario& scenario, const Scenario& drawn, const SimulationSetup& setup,
+                   const std::string& controller, const RunResult& run);
 
 struct BatchIdentity;
 
@@ -75,6 +89,9 @@ struct BatchJob {
   /// Also write the flight as MCAP here (flight_mcap.hpp, docs/replay.md); "" for none. A file
   /// that cannot be written fails the run.
   std::string mcap_path = {};
+  /// Flies instead of the scenario's controller named `controller` (runAndMeasure's
+  /// `definition`; the Python module's in-process controllers); null: the scenario's.
+  const ControllerDefinition* definition = nullptr;
 };
 
 /// How a batch went besides its records.

@@ -71,6 +71,43 @@ struct RunResult {
   double controller_wall_ns = 0.0;  ///< summed wall time of the controller updates (not deterministic)
 };
 
+/// Flies the setup to its end: `while (next()) update(); return finish();` of SteppedSimulation.
 RunResult runSimulation(const SimulationSetup& setup);
+
+class ClosedLoop;  // src/study/simulation.cpp
+
+/// The closed loop of runSimulation, flown one controller update at a time (the Python step
+/// API, docs/python.md): `next()` runs the ticks up to the next controller update and stops
+/// there with its input; the caller answers with `update()` (the setup's controller computes
+/// the output, as runSimulation does) or `apply(out)` (an output from elsewhere: its level is the
+/// setup's controller.level, and the setup's controller still gives the mapping limits and
+/// receives `mapped`), then calls `next()` again. `next()` returns false once the run has ended
+/// (`status()` says how); `finish()` then gives the result. `setup` must outlive the object.
+class SteppedSimulation {
+ public:
+  explicit SteppedSimulation(const SimulationSetup& setup);
+  ~SteppedSimulation();
+  SteppedSimulation(SteppedSimulation&&) noexcept;
+  SteppedSimulation& operator=(SteppedSimulation&&) noexcept;
+
+  bool next();
+  void update();
+  void apply(const ControllerOutput& out);
+  RunResult finish();  ///< once, after the run has ended (the result is moved out)
+
+  const ControllerInput& input() const;  ///< the pending update's input
+  double dt() const;                     ///< its interval since the previous update (s)
+  bool ended() const;
+  RunStatus status() const;              ///< kCompleted until the run ends otherwise
+  const std::string& message() const;
+  double time() const;                   ///< the current tick's time (s)
+  const StateVector& truth() const;      ///< the truth state at that tick
+  const EstimatedState& estimate() const;
+  const ReferenceSample& reference() const;
+  const ControllerContext& context() const;  ///< what the controller was built with
+
+ private:
+  std::unique_ptr<ClosedLoop> loop_;
+};
 
 }  // namespace y6sim

@@ -1,0 +1,57 @@
+# The Python module `y6sim` (pybind11; docs/python.md): built by default when pybind11 and the
+# headers of /usr/bin/python3 are found (pybind11-dev, python3-dev, python3-numpy from
+# scripts/install_deps.sh), into <build>/python (`PYTHONPATH=build/python /usr/bin/python3`), and
+# installed by `cmake --install` into <prefix>/${Y6SIM_PYTHON_INSTALL_DIR} (default
+# lib/y6sim/python: `PYTHONPATH=<prefix>/lib/y6sim/python`). Its tests run with that interpreter
+# (python/tests/); without pybind11 they are registered as skipped, with the reason. Included
+# from the top-level CMakeLists.txt.
+option(Y6SIM_PYTHON "Build the Python module when pybind11 is found" ON)
+set(Y6SIM_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/y6sim/python CACHE STRING
+    "Where cmake --install puts the Python package y6sim (relative to the prefix)")
+set(Y6SIM_PYTHON_REASON "")
+if(Y6SIM_PYTHON AND NOT Y6SIM_FUZZ)
+  # Debian's interpreter (it has numpy); the default python3 on PATH may be another one.
+  if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter of the Python module")
+  endif()
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    set(Y6SIM_PYTHON_REASON "pybind11 not found (apt-get install pybind11-dev python3-dev python3-numpy)")
+  endif()
+else()
+  set(Y6SIM_PYTHON_REASON "Y6SIM_PYTHON is OFF")
+endif()
+
+if(Y6SIM_PYTHON_REASON STREQUAL "")
+  # The core again, position-independent, for the shared object (y6sim_core is not: CMakeLists.txt).
+  y6sim_core_library(y6sim_core_pic)
+  set_target_properties(y6sim_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  pybind11_add_module(y6sim_python MODULE ${CMAKE_CURRENT_LIST_DIR}/src/module.cpp)
+  target_link_libraries(y6sim_python PRIVATE y6sim_core_pic y6sim_warnings)
+  set_target_properties(y6sim_python PROPERTIES OUTPUT_NAME _core
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/y6sim)
+  file(GLOB Y6SIM_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/y6sim/*.py)
+  foreach(f IN LISTS Y6SIM_PYTHON_FILES)
+    get_filename_component(name ${f} NAME)
+    configure_file(${f} ${CMAKE_BINARY_DIR}/python/y6sim/${name} COPYONLY)
+  endforeach()
+  install(TARGETS y6sim_python LIBRARY DESTINATION ${Y6SIM_PYTHON_INSTALL_DIR}/y6sim)
+  install(FILES ${Y6SIM_PYTHON_FILES} DESTINATION ${Y6SIM_PYTHON_INSTALL_DIR}/y6sim)
+else()
+  message(STATUS "y6sim Python module not built: ${Y6SIM_PYTHON_REASON}")
+endif()
+
+if(Y6SIM_BUILD_TESTS)
+  if(Y6SIM_PYTHON_REASON STREQUAL "")
+    add_test(NAME PythonModule
+             COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/tests/test_module.py
+                     --y6sim $<TARGET_FILE:y6sim> --work ${CMAKE_BINARY_DIR}/python_tests
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(PythonModule PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+                         TIMEOUT 300 LABELS python)
+  else()
+    # Registered, so that ctest shows it skipped and why.
+    add_test(NAME PythonModule COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${Y6SIM_PYTHON_REASON}")
+    set_tests_properties(PythonModule PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:" LABELS python)
+  endif()
+endif()

@@ -1,0 +1,201 @@
+#!/usr/bin/env python3
+"""Tests of the Python module y6sim (python/; docs/python.md), run by ctest (PythonModule) with
+/usr/bin/python3 and PYTHONPATH=<build>/python:
+
+- a bad scenario raises y6sim.ConfigError with the CLI's file:line:col message;
+- y6sim.run gives the metrics JSON of `y6sim run`, byte for byte;
+- a Python PD in Sim.step reproduces the built-in pid_pos at k_i = 0 within 1e-9 (and so does
+  the same PD as an in-process controller of y6sim.run, and in compare);
+- VecSim is byte-identical on 1 and 2 threads, through auto-resets, and follows Gymnasium's
+  vector semantics (final observation in info);
+- Sim's terminated / truncated; y6sim.gym.Y6Env (gymnasium's check_env when importable).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import unittest
+
+import numpy as np
+
+import y6sim
+import y6sim.gym
+
+ARGS = None
+SMOKE = "tests/data/plot_smoke.yaml"
+# pid_pos at k_i = 0 with its gains written out, so the Python PD uses the same numbers.
+GAINS = {"kp_xy": 2.0, "kp_z": 4.0, "kd_xy": 2.2, "kd_z": 3.0}
+PID_SETS = dict({"pid_pos." + k: v for k, v in GAINS.items()}, **{"pid_pos.ki_xy": 0.0, "pid_pos.ki_z": 0.0,
+                                                                  "integrator.method": "rk4"})
+KP = np.array([GAINS["kp_xy"], GAINS["kp_xy"], GAINS["kp_z"]])
+KD = np.array([GAINS["kd_xy"], GAINS["kd_xy"], GAINS["kd_z"]])
+
+
+def pd(e, ev):
+    # pid_pos's arithmetic: k_p e + integral (0) + k_d de/dt, per axis.
+    return KP * e + 0.0 + KD * ev
+
+
+class PythonPd:
+    """An in-process controller: pid_pos at k_i = 0."""
+    level = "acceleration"
+    rate = "position"
+    name = "python_pd"
+
+    def update(self, inp):
+        return pd(inp.p_ref - inp.p, inp.v_ref - inp.v)
+
+
+class Module(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.sc = y6sim.load(SMOKE, set=PID_SETS)
+
+    def assertMetricsEqual(self, got, want, tol):
+        """Every metric of every segment within tol (relative, NaN equal to NaN)."""
+        self.assertEqual(sorted(got), sorted(want))
+        for seg, m in want.items():
+            self.assertEqual(sorted(got[seg]), sorted(m))
+            for k, v in m.items():
+                g = got[seg][k]
+                if isinstance(v, float) and math.isnan(v):
+                    self.assertTrue(math.isnan(g), (seg, k))
+                else:
+                    self.assertLessEqual(abs(g - v), tol * max(1.0, abs(v)), (seg, k, g, v))
+
+    def test_config_error(self):
+        bad = os.path.join(ARGS.work, "bad.yaml")
+        with open(bad, "w") as f:
+            f.write("include:\n  - %s\nname: bad\nbogus_key: 3\n" % os.path.abspath(SMOKE))
+        with self.assertRaises(y6sim.ConfigError) as ctx:
+            y6sim.load(bad)
+        msg = str(ctx.exception)
+        self.assertRegex(msg, r"bad\.yaml:4:\d+: bogus_key")
+        # The CLI's message is the same.
+        cli = subprocess.run([ARGS.y6sim, "validate", bad], capture_output=True, text=True)
+        self.assertNotEqual(cli.returncode, 0)
+        self.assertIn(msg, cli.stderr + cli.stdout)
+        self.assertTrue(issubclass(y6sim.ConfigError, ValueError))
+
+    def test_run_equals_cli(self):
+        out = os.path.join(ARGS.work, "cli")
+        for controller, seed in (("ann_pd", 1), ("pid_pos", 3)):
+            subprocess.run([ARGS.y6sim, "run", SMOKE, "--controller", controller, "--seed", str(seed), "--out", out]
+                           + sum((["--set", "%s=%r" % (k, v)] for k, v in PID_SETS.items()), []),
+                           check=True, capture_output=True)
+            with open(os.path.join(out, "plot_smoke", "%s_seed%d.json" % (controller, seed))) as f:
+                cli_json = f.read()
+            r = y6sim.run(self.sc, controller=controller, seed=seed)
+            self.assertEqual(r.json, cli_json)
+            self.assertEqual(r.status, "completed")
+            self.assertEqual(r.metrics["whole"]["rmse"], json.loads(cli_json)["segments"][0]["rmse"])
+            # The time series: the CSV's columns, as arrays.
+            self.assertEqual(r.array.shape, (len(r.series["t"]), len(r.columns)))
+            self.assertAlmostEqual(r.series["t"][-1], r.end_time_s, places=9)
+
+    def test_sim_pd_reproduces_pid_pos(self):
+        ref = y6sim.run(self.sc, controller="pid_pos", seed=2, series=False)
+        sim = y6sim.Sim(self.sc, seed=2, action="acceleration")
+        self.assertEqual(sim.control_hz, self.sc.position_hz)
+        names = list(sim.observation_names)
+        ie, iev = names.index("e_x"), names.index("ev_x")
+        obs, info = sim.reset()
+        steps = 0
+        while True:
+            obs, reward, terminated, truncated, info = sim.step(pd(obs[ie:ie + 3], obs[iev:iev + 3]))
+            steps += 1
+            self.assertLessEqual(reward, 0.0)
+            if terminated or truncated:
+                break
+        self.assertTrue(truncated and not terminated)
+        self.assertEqual(info["status"], "completed")
+        self.assertGreater(steps, 200)
+        self.assertMetricsEqual(info["metrics"], ref.metrics, 1e-9)
+        with self.assertRaises(RuntimeError):
+            sim.step(np.zeros(3))
+
+    def test_python_controller_in_run_and_compare(self):
+        ref = y6sim.run(self.sc, controller="pid_pos", seed=1, series=False)
+        r = y6sim.run(self.sc, controller=PythonPd(), seed=1, series=False)
+        self.assertEqual(r.status, "completed")
+        self.assertMetricsEqual(r.metrics, ref.metrics, 0.0)
+        self.assertEqual(r.record["controller"], "python_pd")
+        rows = y6sim.compare(self.sc, controllers=["pid_pos", PythonPd()], seeds=[1, 2], jobs=2, frame=False)
+        whole = {(x["controller"], x["seed"]): x["rmse"] for x in rows if x["segment"] == "whole"}
+        self.assertEqual(len(whole), 4)
+        self.assertEqual(whole[("pid_pos", 1)], whole[("python_pd", 1)])
+        self.assertEqual(whole[("pid_pos", 2)], whole[("python_pd", 2)])
+        self.assertEqual(whole[("pid_pos", 1)], ref.metrics["whole"]["rmse"])
+
+        class Raises(PythonPd):
+            def update(self, inp):
+                raise RuntimeError("boom")
+        r = y6sim.run(self.sc, controller=Raises(), seed=1, series=False)
+        self.assertEqual(r.status, "controller_error")
+        self.assertIn("boom", r.message)
+
+    def test_sim_terminates_on_crash(self):
+        sim = y6sim.Sim(self.sc, seed=1, action="acceleration", control_hz=250)
+        sim.reset()
+        for _ in range(5000):
+            obs, reward, terminated, truncated, info = sim.step(np.array([0.0, 0.0, -15.0]))
+            if terminated or truncated:
+                break
+        self.assertTrue(terminated and not truncated)
+        self.assertEqual(info["status"], "crashed")
+
+    def test_vecsim_deterministic_across_threads(self):
+        def rollout(threads):
+            vec = y6sim.VecSim(self.sc, 5, seed=10, action="acceleration", control_hz=50, threads=threads)
+            self.assertEqual(vec.threads, threads)
+            rng = np.random.default_rng(7)
+            obs, info = vec.reset()
+            chunks = [obs.tobytes(), info["seed"].tobytes()]
+            finals = 0
+            ie, iev = 0, 3
+            for step in range(700):  # 14 s at 50 Hz: every env ends (10 s flight) and restarts
+                a = pd(obs[:, ie:ie + 3], obs[:, iev:iev + 3]) + rng.normal(0.0, 0.5, (5, 3))
+                obs, rew, term, trunc, info = vec.step(a)
+                chunks += [obs.tobytes(), rew.tobytes(), term.tobytes(), trunc.tobytes()]
+                if "final_observation" in info:
+                    mask = info["_final_observation"]
+                    for i in np.flatnonzero(mask):
+                        self.assertTrue(term[i] or trunc[i])
+                        chunks.append(info["final_observation"][i].tobytes())
+                        chunks.append(json.dumps(info["final_info"][i], sort_keys=True).encode())
+                        finals += 1
+            return b"".join(chunks), finals
+
+        one, finals_one = rollout(1)
+        two, finals_two = rollout(2)
+        self.assertGreaterEqual(finals_one, 5)
+        self.assertEqual(finals_one, finals_two)
+        self.assertEqual(one, two)
+
+    def test_gym_env(self):
+        env = y6sim.gym.Y6Env(self.sc, seed=1, action="rates_thrust")
+        obs, info = env.reset(seed=4)
+        self.assertEqual(obs.shape, (len(y6sim.observation_names),))
+        hover = [0.0, 0.0, 0.0, 0.5 * (env.action_low[3] + env.action_high[3])]
+        obs, reward, terminated, truncated, info = env.step(hover)
+        self.assertFalse(terminated or truncated)
+        try:
+            import gymnasium
+            from gymnasium.utils.env_checker import check_env
+        except ImportError:
+            print("gymnasium not importable: check_env skipped; Y6Env is a plain class", file=sys.stderr)
+            self.assertEqual(y6sim.gym.Y6Env.__mro__[1], object)
+            return
+        self.assertTrue(issubclass(y6sim.gym.Y6Env, gymnasium.Env))
+        check_env(y6sim.gym.Y6Env(self.sc, seed=1))
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser()
+    p.add_argument("--y6sim", required=True)
+    p.add_argument("--work", required=True)
+    ARGS, rest = p.parse_known_args()
+    os.makedirs(ARGS.work, exist_ok=True)
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
