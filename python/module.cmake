@@ -25,7 +25,9 @@ endif()
 if(Y6SIM_PYTHON_REASON STREQUAL "")
   # The core again, position-independent, for the shared object (y6sim_core is not: CMakeLists.txt).
   y6sim_core_library(y6sim_core_pic)
-  set_target_properties(y6sim_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Hidden symbols: calls inside the library stay direct (no interposition through the PLT).
+  set_target_properties(y6sim_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON)
   pybind11_add_module(y6sim_python MODULE ${CMAKE_CURRENT_LIST_DIR}/src/module.cpp)
   target_link_libraries(y6sim_python PRIVATE y6sim_core_pic y6sim_warnings)
   set_target_properties(y6sim_python PROPERTIES OUTPUT_NAME _core

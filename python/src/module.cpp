@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -446,11 +447,14 @@ ControllerDefinition pythonDefinition(const py::object& obj, const std::string& 
 
 // ---------------------------------------------------------------- a pool of threads for VecSim
 
-/// `threads` threads (the caller's among them) running f(worker, threads) together.
+/// `threads` threads (the caller's among them) sharing f(0) .. f(n - 1): each takes the next
+/// index not yet taken. The caller never waits for a thread the system has not woken yet: it
+/// works through the indices itself, waits only for those taken by others to finish, and a
+/// thread that wakes after the work is all taken goes back to sleep.
 class Pool {
  public:
   explicit Pool(unsigned threads) : n_(std::max(1u, threads)) {
-    for (unsigned w = 1; w < n_; ++w) workers_.emplace_back([this, w] { loop(w); });
+    for (unsigned w = 1; w < n_; ++w) workers_.emplace_back([this] { loop(); });
   }
   ~Pool() {
     {
@@ -461,44 +465,71 @@ class Pool {
     for (auto& t : workers_) t.join();
   }
   unsigned size() const { return n_; }
-  void run(const std::function<void(unsigned)>& f) {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      f_ = &f;
-      remaining_ = n_ - 1;
-      ++generation_;
+
+  void run(std::size_t n, const std::function<void(std::size_t)>& f) {
+    Job job{&f, n};
+    if (n_ > 1) {
+      {
+        std::lock_guard<std::mutex> l(m_);
+        job_ = &job;
+        ++generation_;
+      }
+      go_.notify_all();
     }
-    go_.notify_all();
-    f(0);
-    std::unique_lock<std::mutex> l(m_);
-    done_.wait(l, [this] { return remaining_ == 0; });
-    f_ = nullptr;
+    work(job);
+    while (job.done.load(std::memory_order_acquire) < n) std::this_thread::yield();
+    if (n_ > 1) {
+      std::unique_lock<std::mutex> l(m_);
+      job_ = nullptr;
+      idle_.wait(l, [this] { return active_ == 0; });
+    }
   }
 
  private:
-  void loop(unsigned w) {
+  struct Job {
+    const std::function<void(std::size_t)>* f;
+    std::size_t n;
+    std::atomic<std::size_t> next{0};
+    std::atomic<std::size_t> done{0};
+  };
+  static void work(Job& j) {
+    for (std::size_t i = j.next++; i < j.n; i = j.next++) {
+      (*j.f)(i);
+      j.done.fetch_add(1, std::memory_order_release);
+    }
+  }
+  void loop() {
     std::uint64_t seen = 0;
     for (;;) {
-      const std::function<void(unsigned)>* f = nullptr;
+      // The next step usually comes within microseconds (the caller's Python between two
+      // step() calls): spin a little before sleeping, so that it finds this thread awake.
+      const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+      for (int k = 0; generation_.load(std::memory_order_acquire) == seen; ++k) {
+        if ((k & 63) == 0 && std::chrono::steady_clock::now() > spin_until) break;
+        std::this_thread::yield();
+      }
+      Job* j = nullptr;
       {
         std::unique_lock<std::mutex> l(m_);
-        go_.wait(l, [&] { return quit_ || generation_ != seen; });
+        go_.wait(l, [&] { return quit_ || generation_.load() != seen; });
         if (quit_) return;
         seen = generation_;
-        f = f_;
+        j = job_;
+        if (!j) continue;
+        ++active_;
       }
-      (*f)(w);
+      work(*j);
       std::lock_guard<std::mutex> l(m_);
-      if (--remaining_ == 0) done_.notify_one();
+      if (--active_ == 0) idle_.notify_all();
     }
   }
   unsigned n_;
   std::vector<std::thread> workers_;
   std::mutex m_;
-  std::condition_variable go_, done_;
-  const std::function<void(unsigned)>* f_ = nullptr;
-  unsigned remaining_ = 0;
-  std::uint64_t generation_ = 0;
+  std::condition_variable go_, idle_;
+  Job* job_ = nullptr;       ///< the work under way (null: none); guarded by m_
+  unsigned active_ = 0;      ///< workers inside work(*job_); guarded by m_
+  std::atomic<std::uint64_t> generation_{0};  ///< written under m_, read by the spinning workers
   bool quit_ = false;
 };
 
@@ -666,20 +697,15 @@ class VecSim {
   Env& env(std::size_t i) { return *envs_.at(i); }
 
  private:
-  /// f(i) for every env on the pool (contiguous blocks per thread); the first exception, by env
-  /// index, is rethrown.
+  /// f(i) for every env on the pool (each env's numbers do not depend on the thread that steps
+  /// it); the first exception, by env index, is rethrown.
   void parallel(const std::function<void(std::size_t)>& f) {
-    const std::size_t n = envs_.size();
-    const unsigned t = pool_.size();
     std::fill(errors_.begin(), errors_.end(), nullptr);
-    pool_.run([&](unsigned w) {
-      const std::size_t begin = n * w / t, end = n * (w + 1) / t;
-      for (std::size_t i = begin; i < end; ++i) {
-        try {
-          f(i);
-        } catch (...) {
-          errors_[i] = std::current_exception();
-        }
+    pool_.run(envs_.size(), [&](std::size_t i) {
+      try {
+        f(i);
+      } catch (...) {
+        errors_[i] = std::current_exception();
       }
     });
     for (const auto& e : errors_) {
