@@ -51,6 +51,16 @@ if(Y6SIM_BUILD_TESTS)
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(PythonModule PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
                          TIMEOUT 300 LABELS python)
+    # The installed package imports from its documented path and flies (tests/install.cmake's prefix).
+    if(NOT Y6SIM_SANITIZE)
+      add_test(NAME PythonModuleInstalled
+               COMMAND ${PYTHON_EXECUTABLE} -c "import y6sim, sys; r = y6sim.run(sys.argv[1], 'pid_pos', series=False); print(y6sim.__file__, r.status)"
+                       ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/plot_smoke.yaml)
+      set_tests_properties(PythonModuleInstalled PROPERTIES
+                           ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/test-install/${Y6SIM_PYTHON_INSTALL_DIR}"
+                           FIXTURES_REQUIRED y6sim_installed LABELS "python;install" TIMEOUT 120
+                           PASS_REGULAR_EXPRESSION "test-install/.*/y6sim/__init__.py completed")
+    endif()
   else()
     # Registered, so that ctest shows it skipped and why.
     add_test(NAME PythonModule COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${Y6SIM_PYTHON_REASON}")
