@@ -116,6 +116,28 @@ class Module(unittest.TestCase):
         with self.assertRaises(RuntimeError):
             sim.step(np.zeros(3))
 
+    def test_sim_draws_the_scenario_for_each_seed(self):
+        # A random scenario: each reset draws its distributions for the seed, as `run --seed` does.
+        sets = dict(PID_SETS, **{"vehicle.mass_kg": "{scale_normal: 0.1, truncate: [1.7, 2.7]}",
+                                 "wind.speed_m_s": "{uniform: [0, 8]}"})
+        sc = y6sim.load(SMOKE, set=sets)
+        self.assertTrue(sc.random)
+        sim = y6sim.Sim(sc, action="acceleration")
+        ends = {}
+        for seed in (5, 6, 5):
+            obs, info = sim.reset(seed=seed)
+            while True:
+                obs, reward, terminated, truncated, info = sim.step(pd(obs[0:3], obs[3:6]))
+                if terminated or truncated:
+                    break
+            if seed in ends:
+                self.assertMetricsEqual(info["metrics"], ends[seed], 0.0)  # the same draw again
+            ends[seed] = info["metrics"]
+            ref = y6sim.run(sc, controller="pid_pos", seed=seed, series=False)
+            self.assertMetricsEqual(info["metrics"], ref.metrics, 1e-9)
+            self.assertEqual(sim.json().split('"segments"')[1], ref.json.split('"segments"')[1])
+        self.assertNotEqual(ends[5]["whole"]["rmse"], ends[6]["whole"]["rmse"])
+
     def test_python_controller_in_run_and_compare(self):
         ref = y6sim.run(self.sc, controller="pid_pos", seed=1, series=False)
         r = y6sim.run(self.sc, controller=PythonPd(), seed=1, series=False)
