@@ -204,6 +204,10 @@ class Env {
     const double hz = o.control_hz > 0.0 ? o.control_hz
                       : o.level == ControlLevel::kAcceleration ? scenario_->setup.rates.position_hz
                                                                : inner_hz;
+    if (std::abs(hz - std::round(hz)) > 1e-9 * hz) {
+      throw std::invalid_argument("control_hz: a whole number of Hz (the loop counts whole inner ticks), got " +
+                                  std::to_string(hz));
+    }
     control_hz_ = hz;
     def_.rate = hz == inner_hz ? ControlRate::kInner : ControlRate::kPosition;
     const double tilt = o.tilt_max_deg * M_PI / 180.0;
