@@ -10,7 +10,20 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "y6sim/control/external.hpp"
 #include "y6sim/model/version.hpp"
+
+namespace {
+/// SIGINT, SIGTERM or SIGHUP outside a batch (a batch installs its own handler, which finishes
+/// the running flights first): the controller processes' groups are ended, then the signal
+/// takes its default course. Each controller runs in its own process group, which the
+/// terminal's Ctrl-C does not reach: without this they would outlive y6sim.
+extern "C" void onFatalSignal(int sig) {
+  y6sim::endControllerProcesses();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"y6sim: closed-loop flight simulator for a coaxial hexacopter (Y6)"};
@@ -23,6 +36,7 @@ int main(int argc, char** argv) {
   // SIGPIPE that would end a batch before its files are written. External processes get the
   // default dispositions back (control/external_process.cpp).
   std::signal(SIGPIPE, SIG_IGN);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, onFatalSignal);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

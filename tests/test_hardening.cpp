@@ -137,10 +137,10 @@ TEST(CliHardening, SweepsRefuseTwoSpellingsOfOneValueAndParseDesignNumbersAsSeed
   EXPECT_EQ(r.err, "error: --fix wind.speed_m_s: the key is swept (wind.speed_m_s), so the sweep's values would replace it\n");
   r = runCli("sweep " + kBase + " --lhs -1 --range wind.speed_m_s=0:1" + out, dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 100000 in decimal, got '-1'\n");
+  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 10000 in decimal, got '-1'\n");
   r = runCli("sweep " + kBase + " --lhs 0 --range wind.speed_m_s=0:1" + out, dir);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 100000 in decimal, got '0'\n");
+  EXPECT_EQ(r.err, "error: --lhs: expected a number of points from 1 to 10000 in decimal, got '0'\n");
   r = runCli("sweep " + kBase + " --lhs 3 --range wind.speed_m_s=0:1 --design-seed -1" + out, dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "error: --design-seed: expected a non-negative decimal integer, got '-1'\n");

@@ -171,7 +171,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_two_documents.yaml", "22:1: only one YAML document per file (a second one starts here)"},
         // Hardening: values checked at validate.
         BadScenario{"bad_name_slash.yaml", "5:7: name: must not contain '/' (it names output files), got '../escape'"},
-        BadScenario{"bad_reference_below_ground.yaml", "14:3: trajectory: every reference point must be above the ground (z > 0 m), got z = -1 m at t = 5.6373 s in 'line_1'"},
+        BadScenario{"bad_reference_below_ground.yaml", "19:7: trajectory.elements[1]: every reference point must be above the ground (z > 0 m), got z = -1 m at t = 5.6373 s in 'line_1'"},
         BadScenario{"bad_zero_flight.yaml", "14:3: trajectory: the flight must last longer than 0 s, got 0 s"},
         // Hardening, second pass.
         BadScenario{"bad_tagged_number.yaml", "9:14: wind.speed_m_s: YAML tags are not accepted (write the value plainly), got '!!str'"},

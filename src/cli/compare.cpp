@@ -19,6 +19,8 @@
 
 #include "y6sim/model/version.hpp"
 #include "y6sim/config/config.hpp"
+#include "y6sim/control/external.hpp"
+#include "y6sim/model/number_format.hpp"
 #include "cli/batch_outputs.hpp"
 #include "cli/commands.hpp"
 #include "y6sim/study/output.hpp"
@@ -39,7 +41,10 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 std::atomic<bool> g_abandon{false};
 extern "C" void onInterrupt(int) {
-  if (g_interrupted.exchange(true)) g_abandon.store(true);
+  if (g_interrupted.exchange(true)) {
+    g_abandon.store(true);
+    endControllerProcesses();  // a flight waiting on a hung controller ends at once
+  }
 }
 
 /// Installs the handler for the lifetime of a batch and restores the previous one after.
@@ -368,6 +373,7 @@ int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
       std::cout.flush();
       std::cerr.flush();
       lock.release();
+      endControllerProcesses();  // the abandoned flights' processes, and whatever they forked
       std::_Exit(130);
     }
     return 130;
@@ -589,8 +595,8 @@ Design sweepDesign(const BatchOptions& o) {
     if (!o.sweeps.empty()) throw std::invalid_argument("sweep: --lhs takes --range KEY=LO:HI, not --set KEY=V1,V2,...");
     const std::string& n = o.lhs;
     if (n.find_first_not_of("0123456789") != std::string::npos || n[0] == '0' || n.size() > 6 ||
-        std::stoul(n) > kMaxBatchRuns) {
-      throw std::invalid_argument("--lhs: expected a number of points from 1 to " + std::to_string(kMaxBatchRuns) +
+        std::stoul(n) > kMaxSweepPoints) {
+      throw std::invalid_argument("--lhs: expected a number of points from 1 to " + std::to_string(kMaxSweepPoints) +
                                   " in decimal, got '" + n + "'");
     }
     std::uint64_t design_seed = 0;
@@ -616,13 +622,44 @@ Design sweepDesign(const BatchOptions& o) {
     }
     axes.push_back({sweep.key_path, values});
   }
-  return gridDesign(axes, kMaxBatchRuns);
+  return gridDesign(axes, kMaxSweepPoints);
+}
+
+/// The batch's size refused before any point is loaded (a point is a whole scenario read): the
+/// runs and run segments of the base scenario times the points. A swept key that changes the
+/// controllers, the seed or the trajectory may change a point's count: such a count is then
+/// taken as one controller, seed or segment (a lower bound); checkJobs checks the exact count.
+void refuseOversizedDesign(const BatchOptions& o, const Design& design, const Scenario& base) {
+  const auto swept = [&design](const std::string& top) {
+    for (const auto& k : design.keys) {
+      if (k == top || k.rfind(top + ".", 0) == 0 || k.rfind(top + "[", 0) == 0) return true;
+    }
+    return false;
+  };
+  const std::size_t points = design.points.size();
+  const std::size_t controllers = swept("controllers") && o.controllers.empty() ? 1 : controllersFor(o, base).size();
+  const std::size_t seeds = swept("seed") && o.seeds.empty() ? 1 : seedsFor(o, base).size();
+  const std::size_t segments = swept("trajectory") ? 1 : base.setup.trajectory->segments().size() + 1;
+  const double runs = static_cast<double>(points) * static_cast<double>(controllers) * static_cast<double>(seeds);
+  if (runs > static_cast<double>(kMaxBatchRuns)) {
+    throw std::invalid_argument("a batch holds at most " + std::to_string(kMaxBatchRuns) + " runs, got " +
+                                std::to_string(points) + " points x " + std::to_string(controllers) + " controllers x " +
+                                std::to_string(seeds) + " seeds");
+  }
+  if (runs * static_cast<double>(segments) > static_cast<double>(kMaxBatchSegmentRuns)) {
+    throw std::invalid_argument("a batch holds at most " + std::to_string(kMaxBatchSegmentRuns) +
+                                " run segments (runs x trajectory segments, the whole flight included), got " +
+                                formatNumber(runs * static_cast<double>(segments)) + " (" + std::to_string(points) +
+                                " points x " + std::to_string(controllers) + " controllers x " + std::to_string(seeds) +
+                                " seeds x " + std::to_string(segments) + " segments)");
+  }
 }
 
 int runSweep(const BatchOptions& o) {
   const Design design = sweepDesign(o);
   std::vector<ConfigOverride> fixed;
-  for (const auto& s : o.sets) fixed.push_back(parseOverride(s));
+  for (const auto& s : o.sets) fixed.push_back(parseOverride(s, "--fix"));
+  const std::string point_option = o.lhs.empty() ? "--set" : "--range";  // what gives each point's values
   // A swept key is applied after the fixed ones: a --fix of it, or of a key inside it, would be
   // silently lost at every point.
   for (const auto& f : fixed) {
@@ -640,9 +677,12 @@ int runSweep(const BatchOptions& o) {
   const Scenario base = o.snapshots.empty() ? loadScenario(o.scenarios.front(), fixed, o.includes)
                                             : loadSnapshot(o.scenarios.front(), o.snapshots.front());
   const std::vector<ScenarioSnapshot> snapshots = {snapshotOf(base)};
+  refuseOversizedDesign(o, design, base);
   for (std::size_t p = 0; p < design.points.size(); ++p) {
     std::vector<ConfigOverride> ov = o.snapshots.empty() ? fixed : std::vector<ConfigOverride>{};
-    for (std::size_t k = 0; k < design.keys.size(); ++k) ov.push_back({design.keys[k], design.points[p].values[k]});
+    for (std::size_t k = 0; k < design.keys.size(); ++k) {
+      ov.push_back({design.keys[k], design.points[p].values[k], point_option});
+    }
     scenarios.push_back(std::make_unique<Scenario>(o.snapshots.empty() ? loadScenario(o.scenarios.front(), ov, o.includes)
                                                                         : loadSnapshot(o.scenarios.front(), o.snapshots.front(), ov)));
     const Scenario& sc = *scenarios.back();

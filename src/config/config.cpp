@@ -18,12 +18,30 @@
 
 namespace y6sim {
 
+bool isDistributionMap(const YAML::Node& n) {
+  if (!n.IsMap()) return false;
+  for (const auto& kv : n) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    if (k == "normal" || k == "uniform" || k == "lognormal" || k == "scale_normal" || k == "choice" || k == "truncate") {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool isCommandLineOrigin(const std::string& origin) {
+  for (const char* option : {"--set ", "--fix ", "--range "}) {
+    if (origin.rfind(option, 0) == 0) return true;
+  }
+  return false;
+}
+
 std::string formatConfigError(const std::string& file, const YAML::Mark& mark, const std::string& key,
                               const std::string& what, const std::string& got) {
   std::ostringstream out;
   out << file;
   // A `--set KEY=VALUE` origin has no lines of its own (its value was parsed on its own).
-  if (!mark.is_null() && file.rfind("--set ", 0) != 0) out << ':' << mark.line + 1 << ':' << mark.column + 1;
+  if (!mark.is_null() && !isCommandLineOrigin(file)) out << ':' << mark.line + 1 << ':' << mark.column + 1;
   out << ": ";
   if (!key.empty()) out << key << ": ";
   out << what;
@@ -366,7 +384,7 @@ std::string ConfigMap::location(const std::string& key) const {
 
 void ConfigMap::failConflict(const std::string& key, const std::string& setting, const std::string& what) const {
   const std::string& origin = fileOf(keyPath(setting));
-  if (has(setting) && origin.rfind("--set ", 0) == 0) {
+  if (has(setting) && isCommandLineOrigin(origin)) {
     throw ConfigError(formatConfigError(origin, YAML::Mark::null_mark(), keyPath(setting),
                                         "conflicts with " + keyPath(key) + " (" + location(key) + "), which " + what));
   }

@@ -3,12 +3,16 @@
 #include "y6sim/control/external.hpp"
 
 #include <dlfcn.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -60,11 +64,52 @@ bool allFinite(const double* v, int n) {
   return true;
 }
 
+/// While any thread is inside a plugin's code, file descriptor 1 is y6sim's stderr: what a
+/// plugin prints (printf, std::cout, write(1, ...)) is a diagnostic on the terminal and never
+/// mixes with the program's own machine-read stdout (--list-runs, validate, controllers). The
+/// shared C stdout buffer is flushed at each switch, so each byte goes where it was meant to.
+class PluginStdout {
+ public:
+  PluginStdout() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (state().inside++ > 0) return;
+    if (state().saved < 0) state().saved = fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 3);
+    std::fflush(stdout);
+    if (state().saved >= 0) dup2(STDERR_FILENO, STDOUT_FILENO);
+  }
+  ~PluginStdout() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (--state().inside > 0) return;
+    std::fflush(stdout);
+    if (state().saved >= 0) dup2(state().saved, STDOUT_FILENO);
+  }
+  PluginStdout(const PluginStdout&) = delete;
+  PluginStdout& operator=(const PluginStdout&) = delete;
+
+ private:
+  struct State {
+    int inside = 0;  ///< threads inside plugin code
+    int saved = -1;  ///< the program's own stdout
+  };
+  static State& state() {
+    static State s;
+    return s;
+  }
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+};
+
 /// The shared library of one plugin block, loaded once and shared by the runs that fly it.
 class PluginLibrary {
  public:
   explicit PluginLibrary(const std::string& path) : path_(path) {
-    handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    const PluginStdout guard;  // a library's constructors may print
+    // Always an absolute path: a name without '/' would be looked up in the system's library
+    // folders instead of next to the file that names it.
+    const std::string absolute = fs::absolute(path).lexically_normal().string();
+    handle_ = dlopen(absolute.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle_) throw std::runtime_error(std::string("cannot load the library: ") + dlerror());
     auto entry = reinterpret_cast<y6sim_plugin_entry_fn>(dlsym(handle_, Y6SIM_PLUGIN_ENTRY));
     if (!entry) fail(std::string("the library has no function ") + Y6SIM_PLUGIN_ENTRY);
@@ -86,6 +131,7 @@ class PluginLibrary {
     }
   }
   ~PluginLibrary() {
+    const PluginStdout guard;  // destructors may print
     if (handle_) dlclose(handle_);
   }
   PluginLibrary(const PluginLibrary&) = delete;
@@ -150,6 +196,7 @@ class PluginController final : public Controller {
     limits_.tilt_max_rad = spec.tilt_max_deg * kDegToRad;
     const y6sim_plugin_context c = pluginContext(ctx, spec.level);
     char error[512] = {0};
+    const PluginStdout guard;
     const y6sim_status st = api_.create(spec.config_json.c_str(), &c, &instance_, error, sizeof(error));
     if (st != Y6SIM_OK || !instance_) {
       error[sizeof(error) - 1] = '\0';
@@ -176,6 +223,7 @@ class PluginController final : public Controller {
     out_c_.q_sp_WB[0] = 1.0;
   }
   ~PluginController() override {
+    const PluginStdout guard;
     if (instance_) api_.destroy(instance_);
   }
 
@@ -196,7 +244,14 @@ class PluginController final : public Controller {
   AttitudeMappingLimits mappingLimits() const override { return limits_; }
   std::vector<std::string> internalNames() const override { return names_; }
   void internals(std::vector<double>& out) const override {
-    if (instance_ && failure_.empty() && !values_.empty()) api_.internals(instance_, values_.data(), values_.size());
+    if (instance_ && failure_.empty() && !values_.empty()) {
+      const PluginStdout guard;
+      const y6sim_status st = api_.internals(instance_, values_.data(), values_.size());
+      if (st != Y6SIM_OK) {
+        const char* why = api_.last_error ? api_.last_error(instance_) : nullptr;
+        fail("internals returned status " + std::to_string(st) + (why ? std::string(": ") + why : ""), last_t_s_);
+      }
+    }
     out = values_;
   }
   const std::string* failure() const override { return failure_.empty() ? nullptr : &failure_; }
@@ -226,6 +281,8 @@ class PluginController final : public Controller {
     for (int r = 0; r < rotors_ && r < in.rotor_speeds_rad_s.size(); ++r) c.rotor_speeds_rad_s[r] = in.rotor_speeds_rad_s[r];
     for (int r = 0; r < rotors_; ++r) c.rotor_health[r] = r < in.rotor_health.size() ? in.rotor_health[r] : 1.0;
     out_c_.struct_version = Y6SIM_PLUGIN_OUTPUT_VERSION;
+    last_t_s_ = in.t_s;
+    const PluginStdout guard;
     const y6sim_status st = api_.update(instance_, &c, &out_c_);
     if (st != Y6SIM_OK) {
       const char* why = api_.last_error ? api_.last_error(instance_) : nullptr;
@@ -254,7 +311,7 @@ class PluginController final : public Controller {
     return nullptr;
   }
 
-  void fail(const std::string& what, double t_s = 0.0) {
+  void fail(const std::string& what, double t_s = 0.0) const {
     failure_ = "plugin controller '" + name_ + "': " + what + " at t = " + numberText(t_s) + " s";
   }
 
@@ -268,7 +325,8 @@ class PluginController final : public Controller {
   y6sim_plugin_output out_c_{};
   std::vector<std::string> names_;
   mutable std::vector<double> values_;
-  std::string failure_;
+  mutable std::string failure_;  ///< set by internals() too
+  double last_t_s_ = 0.0;        ///< the time of the last update (what a failure of internals names)
 };
 
 /// `path` relative to the folder of `defining_file` (absolute paths as they are).
@@ -280,6 +338,39 @@ std::string relativeTo(const std::string& defining_file, const std::string& path
 
 ExternalControllerSpec readSpec(ConfigMap& root, const std::string& name) {
   ConfigMap m = root.map(name);
+  // The block is read once per loaded scenario (its plugin or pool of processes serves every
+  // seed), so a value drawn per seed would be recorded in the run but never flown: refused, at
+  // any depth (`config` included, which is handed over as written).
+  const std::function<void(const YAML::Node&, const std::string&)> refuseDistributions = [&](const YAML::Node& n,
+                                                                                             const std::string& key) {
+    if (isDistributionMap(n)) {
+      m.failAt(n, key, "an external controller's block is read once, not per seed: a distribution here would be "
+                       "recorded but not flown; give a number", describeNode(n));
+    }
+    if (n.IsMap()) {
+      for (const auto& kv : n) refuseDistributions(kv.second, key + "." + (kv.first.IsScalar() ? kv.first.Scalar() : "?"));
+    } else if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i) refuseDistributions(n[i], key + "[" + std::to_string(i) + "]");
+    }
+  };
+  for (const auto& kv : root.peek(name)) refuseDistributions(kv.second, kv.first.Scalar());
+  // The config is handed over as JSON, whose strings are UTF-8: a key or a value that is not
+  // is this file's error, at its line (JSON would refuse it when the message is written).
+  const std::function<void(const YAML::Node&, const std::string&)> refuseNonUtf8 = [&](const YAML::Node& n,
+                                                                                       const std::string& key) {
+    if (n.IsScalar() && !isValidUtf8(n.Scalar())) m.failAt(n, key, "expected UTF-8 text (it is handed over as JSON)");
+    if (n.IsMap()) {
+      for (const auto& kv : n) {
+        const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+        if (!isValidUtf8(k)) m.failAt(kv.first, key, "expected UTF-8 text in a key (it is handed over as JSON)");
+        refuseNonUtf8(kv.second, key + "." + k);
+      }
+    } else if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i) refuseNonUtf8(n[i], key + "[" + std::to_string(i) + "]");
+    }
+  };
+  const YAML::Node block = root.peek(name);
+  if (const YAML::Node c = static_cast<const YAML::Node&>(block)["config"]) refuseNonUtf8(c, "config");
   ExternalControllerSpec spec;
   spec.name = name;
   const std::string file = m.fileOf(m.keyPath(m.has("plugin") ? "plugin" : "process"));

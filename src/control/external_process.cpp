@@ -18,10 +18,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <list>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -78,6 +81,24 @@ int packTick(const ControllerInput& in, double dt, double* x) {
   return k;
 }
 
+/// The process groups of the controller processes alive, for endControllerProcesses (a signal
+/// handler may read them: lock-free atomics only). A slot holds a group id or 0.
+constexpr std::size_t kGroupSlots = 4096;
+std::atomic<pid_t> g_groups[kGroupSlots];
+
+void registerGroup(pid_t pgid) {
+  for (auto& slot : g_groups) {
+    pid_t empty = 0;
+    if (slot.compare_exchange_strong(empty, pgid)) return;
+  }
+}
+void unregisterGroup(pid_t pgid) {
+  for (auto& slot : g_groups) {
+    pid_t mine = pgid;
+    if (slot.compare_exchange_strong(mine, 0)) return;
+  }
+}
+
 /// Thrown inside this file only, caught by ProcessController (never leaves a Controller call).
 struct ChannelError {
   std::string what;
@@ -131,6 +152,7 @@ class ControllerProcess {
       fd_ = -1;
       throw ChannelError{"cannot start '" + spec.argv[0] + "' in " + spec.working_dir + ": " + std::strerror(rc)};
     }
+    registerGroup(pid_);  // its group id is its pid (POSIX_SPAWN_SETPGROUP with 0)
   }
   ~ControllerProcess() { stop(); }
   ControllerProcess(const ControllerProcess&) = delete;
@@ -187,33 +209,48 @@ class ControllerProcess {
   }
 
   /// Closes the channel (the process sees end of file and should exit), waits briefly, then
-  /// kills and reaps it: no zombie is left.
+  /// kills its whole process group (what it forked too, even when it exited cleanly) and reaps
+  /// it: no process and no zombie is left. The group is killed before the leader is reaped, so
+  /// that its id cannot have been reused by then.
   void stop() {
     if (fd_ >= 0) close(fd_);
     fd_ = -1;
     if (pid_ <= 0) return;
     for (int i = 0; i < 50; ++i) {  // up to 0.5 s for a clean exit
-      if (waitpid(pid_, nullptr, WNOHANG) == pid_) {
-        pid_ = -1;
-        return;
-      }
+      siginfo_t info{};
+      if (waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid_) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    kill(-pid_, SIGKILL);
-    kill(pid_, SIGKILL);
-    while (waitpid(pid_, nullptr, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
+    reap();
   }
 
   /// Kills at once (a process that failed: nothing it says is trusted any more).
   void killNow() {
-    if (pid_ > 0) {
-      kill(-pid_, SIGKILL);
-      kill(pid_, SIGKILL);
-    }
-    stop();
+    if (fd_ >= 0) close(fd_);
+    fd_ = -1;
+    if (pid_ > 0) reap();
   }
+
+  /// A reply received beyond the one expected (a process that answers twice), or bytes of it
+  /// already waiting in the channel: every later reply would answer the tick before.
+  bool leftover() {
+    if (!pending_.empty()) return true;
+    pollfd p{fd_, POLLIN, 0};
+    return fd_ >= 0 && poll(&p, 1, 0) > 0 && (p.revents & POLLIN);
+  }
+
+ private:
+  /// SIGKILL to the group (the leader is not reaped yet: the id is still ours), then the reap.
+  void reap() {
+    kill(-pid_, SIGKILL);
+    kill(pid_, SIGKILL);
+    while (waitpid(pid_, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    unregisterGroup(pid_);
+    pid_ = -1;
+  }
+
+ public:
 
  private:
   void fill(std::chrono::steady_clock::time_point deadline, double timeout_s) {
@@ -234,17 +271,23 @@ class ControllerProcess {
     }
   }
 
-  /// ": it exited with status N" / ": killed by signal S" when the process has ended.
+  /// ": it exited with status N" / ": killed by signal S" when the process has ended (then its
+  /// group is killed, what it forked included, and it is reaped).
   std::string exitNote() {
     if (pid_ <= 0) return "";
-    int status = 0;
-    pid_t r = 0;
-    for (int i = 0; i < 20 && r == 0; ++i) {  // it may take a moment to be reapable
-      r = waitpid(pid_, &status, WNOHANG);
-      if (r == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    bool ended = false;
+    for (int i = 0; i < 20 && !ended; ++i) {  // it may take a moment to be reapable
+      siginfo_t info{};
+      ended = waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid_;
+      if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    if (r != pid_) return "";
+    if (!ended) return "";
+    kill(-pid_, SIGKILL);  // the group may outlive its leader
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, 0);
+    unregisterGroup(pid_);
     pid_ = -1;
+    if (r <= 0) return "";
     if (WIFEXITED(status)) return ": it exited with status " + std::to_string(WEXITSTATUS(status));
     if (WIFSIGNALED(status)) return std::string(": it was killed by signal ") + strsignal(WTERMSIG(status));
     return "";
@@ -256,32 +299,101 @@ class ControllerProcess {
   std::string pending_;  ///< received bytes not consumed yet
 };
 
-/// The idle processes of one controller block: a run takes one (or starts one) and gives it
-/// back after a clean run, so there are never more processes than concurrent runs.
+/// Every controller process alive, over every controller block and sweep point: the idle ones
+/// in the order they were given back (least recently used first) and a count of those alive (idle
+/// or flying a run), kept at most the limit by ending idle ones before a new one starts. A run
+/// holds one process, so with the limit at the batch's worker count no more processes live
+/// than runs fly at once.
+class ProcessRegistry {
+ public:
+  static ProcessRegistry& get() {
+    static ProcessRegistry r;
+    return r;
+  }
+  /// An idle process of `pool`, or a new one (after ending idle ones of any pool over the limit).
+  std::unique_ptr<ControllerProcess> acquire(const void* pool, const ExternalControllerSpec& spec) {
+    std::vector<std::unique_ptr<ControllerProcess>> ended;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      for (auto it = idle_.end(); it != idle_.begin();) {
+        --it;
+        if (it->first != pool) continue;
+        auto p = std::move(it->second);
+        idle_.erase(it);
+        return p;
+      }
+      while (alive_ >= limit_ && !idle_.empty()) {
+        ended.push_back(std::move(idle_.front().second));
+        idle_.pop_front();
+        --alive_;
+      }
+      ++alive_;
+    }
+    ended.clear();  // stopped outside the lock (each may take up to 0.5 s)
+    try {
+      return std::make_unique<ControllerProcess>(spec);
+    } catch (...) {
+      discarded();
+      throw;
+    }
+  }
+  void release(const void* pool, std::unique_ptr<ControllerProcess> p) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    idle_.emplace_back(pool, std::move(p));
+  }
+  /// A process of a run ended (killed after a failure).
+  void discarded() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    --alive_;
+  }
+  /// Ends the idle processes of `pool` (its scenario is released).
+  void drop(const void* pool) {
+    std::vector<std::unique_ptr<ControllerProcess>> ended;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      for (auto it = idle_.begin(); it != idle_.end();) {
+        if (it->first != pool) {
+          ++it;
+          continue;
+        }
+        ended.push_back(std::move(it->second));
+        it = idle_.erase(it);
+        --alive_;
+      }
+    }
+  }
+  void setLimit(std::size_t n) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    limit_ = n > 0 ? n : defaultLimit();
+  }
+
+ private:
+  static std::size_t defaultLimit() { return std::max(1u, std::thread::hardware_concurrency()); }
+  std::mutex mutex_;
+  std::list<std::pair<const void*, std::unique_ptr<ControllerProcess>>> idle_;
+  std::size_t alive_ = 0;
+  std::size_t limit_ = defaultLimit();
+};
+
+/// The processes of one controller block (one loaded scenario): a run takes an idle one or
+/// starts one, and gives it back after a clean run.
 class ProcessPool {
  public:
   explicit ProcessPool(ExternalControllerSpec spec) : spec_(std::move(spec)) {}
-  std::unique_ptr<ControllerProcess> acquire() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!idle_.empty()) {
-        auto p = std::move(idle_.back());
-        idle_.pop_back();
-        return p;
-      }
-    }
-    return std::make_unique<ControllerProcess>(spec_);
-  }
-  void release(std::unique_ptr<ControllerProcess> p) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    idle_.push_back(std::move(p));
+  ~ProcessPool() { ProcessRegistry::get().drop(this); }
+  ProcessPool(const ProcessPool&) = delete;
+  ProcessPool& operator=(const ProcessPool&) = delete;
+  std::unique_ptr<ControllerProcess> acquire() { return ProcessRegistry::get().acquire(this, spec_); }
+  void release(std::unique_ptr<ControllerProcess> p) { ProcessRegistry::get().release(this, std::move(p)); }
+  void discard(std::unique_ptr<ControllerProcess> p) {
+    p->killNow();
+    p.reset();
+    ProcessRegistry::get().discarded();
   }
   const ExternalControllerSpec& spec() const { return spec_; }
 
  private:
   ExternalControllerSpec spec_;
-  std::mutex mutex_;
-  std::vector<std::unique_ptr<ControllerProcess>> idle_;
 };
 
 nlohmann::json contextJson(const ControllerContext& ctx) {
@@ -328,6 +440,7 @@ class ProcessController final : public Controller {
                              {"config", nlohmann::json::parse(spec_.config_json)},
                              {"vehicle", contextJson(ctx)}};
       const std::string text = init.dump();
+      if (proc_->leftover()) throw ChannelError{"bytes were waiting in the channel before the init (a reply of an earlier run?)"};
       proc_->send('J', text.data(), text.size());
       const auto [kind, body] = proc_->receive(spec_.init_timeout_s);
       if (kind == 'E') throw ChannelError{"refused: " + body};
@@ -363,10 +476,13 @@ class ProcessController final : public Controller {
     }
   }
   ~ProcessController() override {
-    if (proc_ && failure_.empty()) {
+    if (!proc_) return;
+    // A process that failed, or that left a reply unread (it answered the last tick twice), is
+    // not trusted with another run.
+    if (failure_.empty() && !proc_->leftover()) {
       pool_->release(std::move(proc_));
-    } else if (proc_) {
-      proc_->killNow();
+    } else {
+      pool_->discard(std::move(proc_));
     }
   }
 
@@ -393,6 +509,13 @@ class ProcessController final : public Controller {
     const int n_x = packTick(in, dt, x);
     const std::size_t n_reply = static_cast<std::size_t>(n_out_) + names_.size();
     reply_.assign(n_reply, 0.0);
+    // Lockstep: one reply per message. A reply already waiting answers nothing that was asked
+    // (the process answered the last tick or the init twice): read as this tick's reply it
+    // would shift every later answer by one tick.
+    if (proc_->leftover()) {
+      throw ChannelError{"protocol error: a reply was waiting before the tick was sent (the process answered an "
+                         "earlier message twice)"};
+    }
     if (proc_->json()) {
       std::string line = "{\"type\":\"tick\",\"x\":[";
       for (int i = 0; i < n_x; ++i) {
@@ -416,6 +539,10 @@ class ProcessController final : public Controller {
       proc_->send('T', x, static_cast<std::size_t>(n_x) * sizeof(double));
       const auto [kind, body] = proc_->receive(spec_.timeout_s);
       if (kind == 'E') throw ChannelError{"the process reported: " + body};
+      if (kind == 'J') {
+        throw ChannelError{"protocol error: a JSON message where the tick's reply was expected (the process answered "
+                           "its init twice?)"};
+      }
       if (kind != 'U' || body.size() != n_reply * sizeof(double)) {
         throw ChannelError{"garbled reply: expected kind 'U' with " + std::to_string(n_reply) + " float64, got kind " +
                            std::to_string(static_cast<int>(static_cast<unsigned char>(kind))) + " with " +
@@ -466,6 +593,15 @@ class ProcessController final : public Controller {
 };
 
 }  // namespace
+
+void endControllerProcesses() {
+  for (auto& slot : g_groups) {
+    const pid_t pgid = slot.load();
+    if (pgid > 0) kill(-pgid, SIGKILL);
+  }
+}
+
+void setControllerProcessLimit(std::size_t n) { ProcessRegistry::get().setLimit(n); }
 
 ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec) {
   auto pool = std::make_shared<ProcessPool>(spec);

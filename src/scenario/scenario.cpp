@@ -3,6 +3,7 @@
 #include "y6sim/config/canonical.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
@@ -29,19 +30,6 @@ void recordOrigins(const YAML::Node& node, const std::string& path, const std::s
       recordOrigins(kv.second, path.empty() ? k : path + "." + k, file, o);
     }
   }
-}
-
-/// Whether a map is a distribution written in place of a number (config.hpp, ParameterDraws):
-/// it replaces what lies beneath it instead of merging with it.
-bool isDistributionMap(const YAML::Node& n) {
-  if (!n.IsMap()) return false;
-  for (const auto& kv : n) {
-    const std::string k = kv.first.Scalar();
-    if (k == "normal" || k == "uniform" || k == "lognormal" || k == "scale_normal" || k == "choice" || k == "truncate") {
-      return true;
-    }
-  }
-  return false;
 }
 
 /// `value` at `path` replaces `old`: when `value` is a distribution, what a scale_normal in it
@@ -201,7 +189,7 @@ std::vector<PathStep> parseKeyPath(const std::string& key_path, const std::strin
 }
 
 void applyOverride(MergedYaml& m, const ConfigOverride& o) {
-  const std::string origin = "--set " + o.key_path + "=" + o.value;
+  const std::string origin = o.option + " " + o.key_path + "=" + o.value;
   const YAML::Node value = loadYamlText(o.value, origin, o.key_path);
   // Walk the key path, creating maps as needed (unknown keys are caught by the strict reader);
   // a list index must name an existing element.
@@ -264,10 +252,27 @@ void applyOverride(MergedYaml& m, const ConfigOverride& o) {
 void checkFlight(ConfigMap& root, const ConfigOrigins& origins, const Trajectory& traj, double flown_s, double tick_s) {
   std::string set_origin;
   for (auto it = origins.lower_bound("trajectory"); it != origins.end() && it->first.rfind("trajectory", 0) == 0; ++it) {
-    if (it->second.rfind("--set ", 0) == 0) set_origin = it->second;
+    if (isCommandLineOrigin(it->second)) set_origin = it->second;
   }
-  const auto failTrajectory = [&](const std::string& what, const std::string& got) {
-    if (set_origin.empty()) root.fail("trajectory", what, got);
+  const std::vector<TrajectorySegment> segments = traj.segments();
+  // The element `index` of a sequence written in the scenario (its map, for its line), else null.
+  const auto elementNode = [&](std::size_t index) {
+    const YAML::Node t = root.peek("trajectory");
+    if (!t.IsMap()) return YAML::Node();
+    const YAML::Node kind = t["kind"], elements = t["elements"];
+    if (!kind.IsScalar() || kind.Scalar() != "sequence" || !elements.IsSequence() || elements.size() != segments.size() ||
+        index >= elements.size()) {
+      return YAML::Node();
+    }
+    return elements[index];
+  };
+  // Reported at the element concerned (`element`, when there is one), else at the trajectory.
+  const auto failTrajectory = [&](const std::string& what, const std::string& got, std::size_t element = SIZE_MAX) {
+    if (set_origin.empty()) {
+      const YAML::Node e = element == SIZE_MAX ? YAML::Node() : elementNode(element);
+      if (e.IsDefined() && e.IsMap()) root.failAt(e, "trajectory.elements[" + std::to_string(element) + "]", what, got);
+      root.fail("trajectory", what, got);
+    }
     throw ConfigError(formatConfigError(set_origin, YAML::Mark::null_mark(), "trajectory", what, got));
   };
   if (!(flown_s > 0.0)) failTrajectory("the flight must last longer than 0 s", numberText(flown_s) + " s");
@@ -280,13 +285,16 @@ void checkFlight(ConfigMap& root, const ConfigOrigins& origins, const Trajectory
     if (root.has("duration_s")) {
       root.fail("duration_s", "the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s");
     }
-    failTrajectory("the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s");
+    std::size_t element = SIZE_MAX;  // the first element that ends past the bound
+    for (std::size_t i = 0; i < segments.size() && element == SIZE_MAX; ++i) {
+      if (segments[i].t_end_s > kMaxFlight_s) element = i;
+    }
+    failTrajectory("the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s", element);
   }
   if (traj.pathLength_m() > kMaxPathLength_m) {
     failTrajectory("the reference path must be at most " + numberText(kMaxPathLength_m) + " m long",
                    numberText(traj.pathLength_m()) + " m");
   }
-  const std::vector<TrajectorySegment> segments = traj.segments();
   std::vector<double> times;
   for (const auto& seg : segments) times.insert(times.end(), {seg.t_start_s, seg.t_end_s});
   const double step_s = 0.01;
@@ -297,11 +305,16 @@ void checkFlight(ConfigMap& root, const ConfigOrigins& origins, const Trajectory
     const double z = traj.sample(t).p_W.z();
     if (z > 0.0) continue;
     std::string element;
-    for (const auto& seg : segments) {
-      if (t >= seg.t_start_s && t <= seg.t_end_s) element = seg.name;
+    std::size_t index = SIZE_MAX;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      if (t >= segments[i].t_start_s && t <= segments[i].t_end_s) {
+        element = segments[i].name;
+        index = i;
+      }
     }
     failTrajectory("every reference point must be above the ground (z > 0 m)",
-                   "z = " + numberText(z) + " m at t = " + numberText(t) + " s" + (element.empty() ? "" : " in '" + element + "'"));
+                   "z = " + numberText(z) + " m at t = " + numberText(t) + " s" + (element.empty() ? "" : " in '" + element + "'"),
+                   index);
   }
 }
 
@@ -370,12 +383,12 @@ std::string validateFile(const std::string& path, const std::vector<ConfigOverri
   return path + ": ok (include fragment)";
 }
 
-ConfigOverride parseOverride(const std::string& text) {
+ConfigOverride parseOverride(const std::string& text, const std::string& option) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw std::invalid_argument("expected KEY=VALUE (a dotted key path), got '" + text + "'");
+    throw std::invalid_argument(option + ": expected KEY=VALUE (a dotted key path), got '" + text + "'");
   }
-  return {text.substr(0, eq), text.substr(eq + 1)};
+  return {text.substr(0, eq), text.substr(eq + 1), option};
 }
 
 MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverride>& overrides,
@@ -641,10 +654,8 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
   {
     ConfigMap g = root.mapOrEmpty("gps");
     sc.setup.gps = loadGps(g);
-  }
-  {
     ConfigMap e = root.mapOrEmpty("estimator");
-    sc.setup.estimator = loadEstimator(e, sc.setup.gps);
+    sc.setup.estimator = loadEstimator(e, sc.setup.gps, &g);
   }
   {
     ConfigMap r = root.mapOrEmpty("rates");
@@ -674,7 +685,7 @@ void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc) {
       if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
         // Blame the rate that was changed: inner_hz when log_hz is its default or when only
         // inner_hz came from a --set.
-        const auto fromSet = [&r](const char* key) { return r.fileOf(r.keyPath(key)).rfind("--set ", 0) == 0; };
+        const auto fromSet = [&r](const char* key) { return isCommandLineOrigin(r.fileOf(r.keyPath(key))); };
         if (!r.has("log_hz") || (fromSet("inner_hz") && !fromSet("log_hz"))) {
           r.fail("inner_hz", "must be a whole multiple of rates.log_hz (" + formatNumber(rates.log_hz) + " Hz)",
                  formatNumber(rates.inner_hz));

@@ -39,7 +39,7 @@ GpsParams loadGps(ConfigMap& m) {
   return p;
 }
 
-EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps) {
+EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps, const ConfigMap* gps_map) {
   EstimatorParams p = estimatorDefaults(gps);
   const std::string mode = m.choice("mode", {"kalman", "truth"}, "kalman");
   p.mode = mode == "truth" ? EstimatorMode::kTruth : EstimatorMode::kKalman;
@@ -55,6 +55,16 @@ EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps) {
   p.history_s = m.positive("history_s", p.history_s);
   const double needed = gps.latency_s + 1.0 / gps.rate_hz;
   if (p.history_s < needed) {
+    // Not written here: what made it too short is the GPS's latency or rate (when written).
+    if (!m.has("history_s") && gps_map) {
+      for (const char* key : {"latency_s", "rate_hz"}) {
+        if (!gps_map->has(key)) continue;
+        gps_map->fail(key, "with estimator.history_s at its default (" + numberText(p.history_s) +
+                               " s), the GPS latency plus one fix interval (" + numberText(needed) +
+                               " s) must fit in it: shorten the latency or give estimator.history_s",
+                      std::string(key) == "latency_s" ? numberText(gps.latency_s) : numberText(gps.rate_hz));
+      }
+    }
     m.fail("history_s", "must cover the GPS latency plus one fix interval (" + numberText(needed) + " s)", numberText(p.history_s));
   }
   if (m.has("seed")) p.seed = m.seed("seed", 0);

@@ -726,7 +726,29 @@ std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m) {
     item.finish();
     maps.push_back(&item);
   }
-  return build(elements, accel, profile, maps);
+  std::unique_ptr<Trajectory> traj = build(elements, accel, profile, maps);
+  // Each element is a segment of every run's metrics, by its name: two of one name (written, or
+  // written and made up, `line_1`) would be one segment twice in every output. Reported at the
+  // second one's name (or at the written name that took the made-up one).
+  const std::vector<TrajectorySegment> segments = traj->segments();
+  for (std::size_t j = 0; j < segments.size() && j < maps.size(); ++j) {
+    const std::string& n = segments[j].name;
+    const bool fault_name = n.rfind("fault_", 0) == 0 && n.size() > 6 && n.find_first_not_of("0123456789", 6) == std::string::npos;
+    if ((n == "whole" || fault_name) && maps[j]->has("name")) {
+      maps[j]->fail("name", "is the name of a segment of every run (the whole flight, or a fault's from its onset): give the element another", "'" + n + "'");
+    }
+    for (std::size_t i = 0; i < j; ++i) {
+      if (segments[i].name != segments[j].name) continue;
+      const std::size_t blamed = maps[j]->has("name") || !maps[i]->has("name") ? j : i;
+      const std::size_t other = blamed == j ? i : j;
+      const std::string what = "is also the name of element " + std::to_string(other) + " (" +
+                               maps[other]->location(maps[other]->has("name") ? "name" : "kind") +
+                               "): each element is a segment of the metrics and needs a name of its own";
+      if (maps[blamed]->has("name")) maps[blamed]->fail("name", what, "'" + segments[j].name + "'");
+      maps[blamed]->fail("kind", "its segment's made-up name '" + segments[j].name + "' " + what);
+    }
+  }
+  return traj;
 }
 
 std::unique_ptr<Trajectory> makeHover(const Eigen::Vector3d& p_W, double duration_s, double yaw_rad) {

@@ -24,7 +24,7 @@ namespace {
   for (const bool set_only : {true, false}) {
     for (const auto& [key, read] : keys) {
       const std::string& origin = m.fileOf(m.keyPath(key));
-      const bool from_set = origin.rfind("--set ", 0) == 0;
+      const bool from_set = isCommandLineOrigin(origin);
       if (set_only ? !from_set : (from_set || origin != m.file() || origin == motor_file)) continue;
       // The value node of `key` (one level of nesting at most: motor.x, airframe.x).
       const std::size_t dot = key.find('.');

@@ -1,5 +1,7 @@
 #include "y6sim/model/version.hpp"
 #include "y6sim/study/batch.hpp"
+
+#include "y6sim/control/external.hpp"
 #include "y6sim/study/flight_mcap.hpp"
 
 #include <algorithm>
@@ -240,6 +242,9 @@ std::vector<RunRecord> runBatch(const std::vector<BatchJob>& jobs, unsigned work
                                 BatchReport* report) {
   if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
   workers = static_cast<unsigned>(std::min<std::size_t>(workers, std::max<std::size_t>(1, jobs.size())));
+  // As many controller processes as flights at once: a sweep's points each have a pool of their
+  // own, and idle processes of other points are ended before a new one starts.
+  setControllerProcessLimit(workers);
   auto st = std::make_shared<BatchState>();
   st->jobs = jobs;
   st->on_done = on_done;
@@ -304,9 +309,17 @@ std::string tidyCsv(const std::vector<RunRecord>& records, const std::vector<std
   for (const auto& r : records) {
     for (const auto& p : r.parameters) parameter_keys.insert(p.key_path);
   }
+  // A header names each column once: a swept key named as a fixed column (`seed`) is written
+  // `swept:KEY`, and a drawn key named as a column before it (a swept value that is a
+  // distribution) `drawn:KEY` (docs/outputs.md).
+  std::set<std::string> taken = {"scenario", "controller", "seed", "status", "segment", "metric", "value"};
   std::string out = "scenario,controller,seed,";
-  for (const auto& k : sweep_keys) out += csvField(k) + ",";
-  for (const auto& k : parameter_keys) out += csvField(k) + ",";
+  for (const auto& k : sweep_keys) {
+    const std::string name = taken.count(k) ? "swept:" + k : k;
+    taken.insert(name);
+    out += csvField(name) + ",";
+  }
+  for (const auto& k : parameter_keys) out += csvField(taken.count(k) ? "drawn:" + k : k) + ",";
   out += "status,segment,metric,value\n";
   for (const auto& r : records) {
     std::string parameters;

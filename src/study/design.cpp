@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <regex>
 #include <set>
 #include <stdexcept>
 
@@ -72,6 +73,23 @@ std::vector<std::string> splitTopLevel(const std::string& text) {
   return parts;
 }
 
+namespace {
+/// A key swept inside another swept key (`wind.speed_m_s` and `wind`): the outer value, applied
+/// after, would replace the inner at every point. `keys` pairs each key with its option.
+void refuseNestedKeys(const std::vector<std::pair<std::string, std::string>>& keys) {
+  for (const auto& [outer, outer_option] : keys) {
+    for (const auto& [inner, inner_option] : keys) {
+      const bool inside = inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
+                          (inner[outer.size()] == '.' || inner[outer.size()] == '[');
+      if (inside) {
+        throw std::invalid_argument(inner_option + " " + inner + ": the key lies inside " + outer_option + " " + outer +
+                                    ", whose value would replace it at every point (the axis would be lost)");
+      }
+    }
+  }
+}
+}  // namespace
+
 Design gridDesign(const std::vector<std::pair<std::string, std::vector<std::string>>>& axes, std::size_t max_points) {
   Design d;
   std::size_t count = 1;
@@ -94,6 +112,9 @@ Design gridDesign(const std::vector<std::pair<std::string, std::vector<std::stri
     }
     count *= values.size();
   }
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const auto& k : d.keys) keys.push_back({k, "--set"});
+  refuseNestedKeys(keys);
   for (std::size_t i = 0; i < count; ++i) {
     DesignPoint p;
     p.values.resize(axes.size());
@@ -114,16 +135,21 @@ DesignRange parseRange(const std::string& text) {
   r.key = text.substr(0, eq);
   const std::string bounds = text.substr(eq + 1);
   const std::size_t colon = bounds.find(':');
+  // A plain decimal number: no blanks around it, no hex (0x1p3), inf or nan, which std::stod
+  // would take.
   auto number = [&](const std::string& s) {
-    std::size_t used = 0;
+    static const std::regex decimal("[+-]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][+-]?[0-9]+)?");
     double v = 0.0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
+    bool ok = std::regex_match(s, decimal);
+    if (ok) {
+      try {
+        v = std::stod(s);
+      } catch (const std::exception&) {
+        ok = false;  // out of the range of a double
+      }
     }
-    if (used == 0 || used != s.size() || !std::isfinite(v)) {
-      throw std::invalid_argument("--range " + r.key + ": expected LO:HI with finite numbers, got '" + bounds + "'");
+    if (!ok || !std::isfinite(v)) {
+      throw std::invalid_argument("--range " + r.key + ": expected LO:HI with finite decimal numbers, got '" + bounds + "'");
     }
     return v;
   };
@@ -131,6 +157,9 @@ DesignRange parseRange(const std::string& text) {
   r.lo = number(bounds.substr(0, colon));
   r.hi = number(bounds.substr(colon + 1));
   if (!(r.lo < r.hi)) throw std::invalid_argument("--range " + r.key + ": LO must be below HI, got '" + bounds + "'");
+  if (!std::isfinite(r.hi - r.lo)) {
+    throw std::invalid_argument("--range " + r.key + ": the width HI - LO must be a finite number, got '" + bounds + "'");
+  }
   return r;
 }
 
@@ -144,6 +173,9 @@ Design latinHypercube(const std::vector<DesignRange>& ranges, std::size_t n, std
     }
     d.keys.push_back(r.key);
   }
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const auto& k : d.keys) keys.push_back({k, "--range"});
+  refuseNestedKeys(keys);
   d.points.assign(n, DesignPoint{std::vector<std::string>(ranges.size())});
   for (std::size_t k = 0; k < ranges.size(); ++k) {
     Rng rng(deriveSeed(design_seed, "lhs/" + ranges[k].key));
@@ -155,6 +187,14 @@ Design latinHypercube(const std::vector<DesignRange>& ranges, std::size_t n, std
       const double u = (static_cast<double>(perm[i]) + rng.uniform()) / static_cast<double>(n);
       const double v = ranges[k].lo + u * (ranges[k].hi - ranges[k].lo);
       d.points[i].values[k] = formatNumber(std::min(v, ranges[k].hi), 17);
+    }
+    // A range of a few representable numbers gives several points one value: not N points.
+    std::set<std::string> distinct;
+    for (std::size_t i = 0; i < n; ++i) distinct.insert(d.points[i].values[k]);
+    if (distinct.size() < n) {
+      throw std::invalid_argument("--range " + ranges[k].key + ": the range " + formatNumber(ranges[k].lo, 17) + ":" +
+                                  formatNumber(ranges[k].hi, 17) + " is too narrow for " + std::to_string(n) +
+                                  " distinct values");
     }
   }
   return d;

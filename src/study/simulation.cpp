@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -155,6 +156,7 @@ class ClosedLoop {
   // Feed-forward `differentiated`: filtered derivatives of the position setpoint and of that
   DerivativeFilter<3> ff_v_, ff_a_;
   std::vector<Column> columns_;
+  std::string column_problem_;  ///< two columns of one name (a controller's internals): the run fails
   std::vector<double> internals_;
   std::optional<OnlineMetrics> metrics_;
   std::optional<OnlineMetrics> est_metrics_;  ///< the same metrics with the estimate as p (est_ keys)
@@ -205,9 +207,21 @@ ClosedLoop::ClosedLoop(const SimulationSetup& s)
   if (io.max_step_s <= 0.0) io.max_step_s = dt_in_ / 2.0;  // IntegratorOptions::max_step_s
   truth_ = std::make_unique<TruthPropagator>(vp_, io, 0.0, x_);
   estimator_.initialize(truthInput());
-  if (log_every_ > 0) {
-    columns_ = seriesColumns(*controller_, vp_.rotorCount());
-    for (const auto& c : columns_) r_.series.columns.push_back(c.name);
+  {
+    // A controller's internal signal named as another column of the time series (`t`, `p_x`)
+    // would make two columns of one name: the run is a controller error, whether logged or not.
+    std::vector<Column> cols = seriesColumns(*controller_, vp_.rotorCount());
+    std::set<std::string> names;
+    for (const auto& c : cols) {
+      if (!names.insert(c.name).second && column_problem_.empty()) {
+        column_problem_ = "the controller's internal signal '" + c.name +
+                          "' is named as a column of the time series (t, p_x, ...): rename it";
+      }
+    }
+    if (log_every_ > 0) {
+      columns_ = std::move(cols);
+      for (const auto& c : columns_) r_.series.columns.push_back(c.name);
+    }
   }
   if (s.metrics) {
     std::vector<MetricSegment> segments;
@@ -229,10 +243,22 @@ RunResult ClosedLoop::run() {
     sense();
     if (endReached()) break;
     if (!rotor_faults_.empty()) applyKnownFaults();
+    if (!column_problem_.empty()) {
+      r_.status = RunStatus::kControllerError;
+      r_.message = column_problem_;
+      break;
+    }
     if (!controllerStep()) break;
     innerStep();
     if (!rotor_faults_.empty()) applyRotorFaults();
-    if (log_every_ > 0 && k_ % log_every_ == 0) logRow();
+    if (log_every_ > 0 && k_ % log_every_ == 0) {
+      logRow();
+      if (const std::string* why = controller_->failure()) {  // a failure reading the internals
+        r_.status = RunStatus::kControllerError;
+        r_.message = *why;
+        break;
+      }
+    }
     if (k_ == n_ticks_ || !integrate()) break;
   }
   r_.integrator_stats = truth_->stats();

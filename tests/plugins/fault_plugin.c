@@ -1,7 +1,9 @@
 /* A controller plugin that fails on purpose, for tests/test_external.cpp: a PD on position
  * (k_p 2, k_d 2.2 per axis, acceleration level) that, after `after` updates, does what
  * `fault` says: "none", "error" (update returns Y6SIM_ERROR_RUNTIME with a message), "nan"
- * (a NaN in a_des_W) or "create" (create fails at once). Config: {"fault": "...", "after": N}. */
+ * (a NaN in a_des_W), "create" (create fails at once), "internals" (internals returns
+ * Y6SIM_ERROR_RUNTIME) or "print" (prints to stdout in create and every update, which must not
+ * reach y6sim's own stdout). Config: {"fault": "...", "after": N}. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,7 +11,7 @@
 
 #include "y6sim/control/controller_plugin.h"
 
-enum fault { kNone, kError, kNan };
+enum fault { kNone, kError, kNan, kInternals, kPrint };
 typedef struct {
   enum fault fault;
   long after, updates;
@@ -24,7 +26,12 @@ static y6sim_status create(const char* config, const y6sim_plugin_context* ctx, 
   }
   fault_pd* c = calloc(1, sizeof *c);
   if (!c) return Y6SIM_ERROR_RUNTIME;
-  c->fault = strstr(config, "\"error\"") ? kError : strstr(config, "\"nan\"") ? kNan : kNone;
+  c->fault = strstr(config, "\"error\"")       ? kError
+             : strstr(config, "\"nan\"")       ? kNan
+             : strstr(config, "\"internals\"") ? kInternals
+             : strstr(config, "\"print\"")     ? kPrint
+                                               : kNone;
+  if (c->fault == kPrint) printf("fault_plugin: created\n");
   const char* after = strstr(config, "\"after\":");
   c->after = after ? strtol(after + 8, NULL, 10) : 0;
   *instance = c;
@@ -37,17 +44,23 @@ static y6sim_status update(void* instance, const y6sim_plugin_input* in, y6sim_p
   if (faulty && c->fault == kError) return Y6SIM_ERROR_RUNTIME;
   for (int i = 0; i < 3; ++i) out->a_des_W[i] = 2.0 * (in->p_ref_W[i] - in->p_W[i]) + 2.2 * (in->v_ref_W[i] - in->v_W[i]);
   if (faulty && c->fault == kNan) out->a_des_W[1] = NAN;
+  if (c->fault == kPrint) {
+    printf("fault_plugin: update %ld\n", c->updates);
+    fflush(stdout);
+  }
   return Y6SIM_OK;
 }
 
 static size_t internal_count(void* instance) { return instance ? 1 : 0; }
 static const char* internal_name(void* instance, size_t i) { return instance && i == 0 ? "updates" : NULL; }
 static y6sim_status internals(void* instance, double* values, size_t count) {
-  if (count > 0) values[0] = (double)((fault_pd*)instance)->updates;
-  return Y6SIM_OK;
+  const fault_pd* c = instance;
+  if (count > 0) values[0] = (double)c->updates;
+  return c->fault == kInternals && c->updates > c->after ? Y6SIM_ERROR_RUNTIME : Y6SIM_OK;
 }
 static const char* last_error(void* instance) {
-  return ((fault_pd*)instance)->fault == kError ? "failed on purpose" : NULL;
+  const enum fault f = ((fault_pd*)instance)->fault;
+  return f == kError || f == kInternals ? "failed on purpose" : NULL;
 }
 static void destroy(void* instance) { free(instance); }
 

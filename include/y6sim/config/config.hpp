@@ -32,6 +32,14 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Whether a map is a distribution written in place of a number (ParameterDraws): a map with a
+/// key of a distribution kind (normal, uniform, lognormal, scale_normal, choice) or truncate.
+bool isDistributionMap(const YAML::Node& n);
+
+/// Whether an origin (ConfigOrigins) is a command-line override rather than a file:
+/// `--set KEY=VALUE`, or sweep's `--fix KEY=VALUE` or `--range KEY=VALUE` (one point's value).
+bool isCommandLineOrigin(const std::string& origin);
+
 /// Formats `file:line:col: key: what, got X` (the `, got X` part only when `got` is non-empty).
 std::string formatConfigError(const std::string& file, const YAML::Mark& mark, const std::string& key,
                               const std::string& what, const std::string& got = {});

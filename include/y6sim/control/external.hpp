@@ -75,6 +75,15 @@ ControllerFactory makePluginFactory(const ExternalControllerSpec& spec);
 /// A factory flying an external process, with its own pool of processes (one per concurrent run).
 ControllerFactory makeProcessFactory(const ExternalControllerSpec& spec);
 
+/// SIGKILL to the process group of every controller process alive (each runs in its own group,
+/// with whatever it forked): for a signal handler or an abandoned batch. Async-signal-safe.
+void endControllerProcesses();
+
+/// At most `n` controller processes alive at once, over every controller block and sweep point
+/// (at least 1): a process for a new run first ends the least recently used idle one. A batch
+/// sets it to its worker count; 0 restores the default (the number of cores).
+void setControllerProcessLimit(std::size_t n);
+
 /// The external controller blocks of `root`: every key not read yet whose value is a map with
 /// `process:` or `plugin:`. ConfigError (located) on a bad block, a name that is a registered
 /// controller's, a missing plugin library or a plugin of another ABI version.

@@ -36,7 +36,9 @@ GpsParams loadGps(ConfigMap& m);
 
 /// Reads the `estimator:` block, starting from estimatorDefaults(gps); checks that history_s
 /// covers the GPS latency plus one fix interval.
-EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps);
+/// `gps_map` (optional): the scenario's gps block, blamed when the history the estimator keeps
+/// by default is too short for the GPS latency written there.
+EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps, const ConfigMap* gps_map = nullptr);
 
 /// Reads the scenario's `faults:` list (scenario/faults.hpp, docs/faults.md) into sc.setup: the
 /// rotor faults, the GPS and IMU faults of the sensors, the gusts of the wind and one FaultSpec per

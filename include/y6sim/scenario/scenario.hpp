@@ -35,10 +35,14 @@ constexpr double kMinLogRate_hz = 1.0;          ///< a time series is logged at 
 struct ConfigOverride {
   std::string key_path;
   std::string value;
+  /// The command-line option that gave it (`--set`, sweep's `--fix` or `--range`): what its
+  /// errors name (config.hpp, isCommandLineOrigin).
+  std::string option = "--set";
 };
 
-/// Parses "key.path=value" (std::invalid_argument when there is no '=' or the key is empty).
-ConfigOverride parseOverride(const std::string& text);
+/// Parses "key.path=value" (std::invalid_argument when there is no '=' or the key is empty),
+/// as given by `option`.
+ConfigOverride parseOverride(const std::string& text, const std::string& option = "--set");
 
 struct ScenarioSource;  // the merged tree of a scenario (scenario.cpp)
 

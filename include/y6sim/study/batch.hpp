@@ -128,6 +128,10 @@ std::string pairedComparisonsMarkdown(const std::vector<RunRecord>& records);
 /// "1-20", "1,3,5" or "7" -> seeds: decimal, no leading zeros, no seed twice, at most
 /// kMaxBatchRuns seeds (std::invalid_argument naming the fault).
 constexpr std::size_t kMaxBatchRuns = 100000;
+/// The points of a sweep's design (grid or Latin hypercube): each point is a whole scenario read
+/// and kept before the first flight (about 5 ms and 150 kB each, measured on the build machine
+/// with tests/data/scenarios/ok_base.yaml), so a design is refused at once beyond this.
+constexpr std::size_t kMaxSweepPoints = 10000;
 /// Runs times their segments (whole flight included) in one batch: its metrics and tables in
 /// memory (about 2 KB each), e.g. 100000 runs of a trajectory of 4 elements.
 constexpr std::size_t kMaxBatchSegmentRuns = 500000;
