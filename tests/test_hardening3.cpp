@@ -478,6 +478,14 @@ TEST(Hardening3Leftovers, FlightLevelChecksBlameTheElement) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("long.yaml:7:7: trajectory.elements[1]: the flight must last at most 7200 s"), std::string::npos)
       << r.err;
+  writeText(dir / "far.yaml", withElements("    - {kind: hover, point_m: [0, 0, 5], duration_s: 1}\n"
+                                           "    - {kind: line, to_m: [60000, 0, 5], speed_m_s: 25}\n"
+                                           "    - {kind: line, to_m: [0, 0, 5], speed_m_s: 25}\n"));
+  r = y6sim("validate far.yaml", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("far.yaml:8:7: trajectory.elements[2]: the reference path must be at most 100000 m long"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Hardening3Leftovers, AnEstimatorHistoryTooShortForTheGpsLatencyHasALine) {

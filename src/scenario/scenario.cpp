@@ -292,8 +292,22 @@ void checkFlight(ConfigMap& root, const ConfigOrigins& origins, const Trajectory
     failTrajectory("the flight must last at most " + numberText(kMaxFlight_s) + " s", numberText(flown_s) + " s", element);
   }
   if (traj.pathLength_m() > kMaxPathLength_m) {
+    // The first element whose end lies beyond the bound along the path (sampled every 10 ms).
+    std::size_t element = SIZE_MAX;
+    double walked_m = 0.0;
+    for (std::size_t i = 0; i < segments.size() && element == SIZE_MAX; ++i) {
+      const double t0 = segments[i].t_start_s, t1 = std::min(segments[i].t_end_s, kMaxFlight_s);
+      const auto steps = static_cast<long>(std::ceil((t1 - t0) / 0.01));
+      Eigen::Vector3d last = traj.sample(t0).p_W;
+      for (long k = 1; k <= steps; ++k) {
+        const Eigen::Vector3d p = traj.sample(std::min(t1, t0 + static_cast<double>(k) * 0.01)).p_W;
+        walked_m += (p - last).norm();
+        last = p;
+      }
+      if (walked_m > kMaxPathLength_m) element = i;
+    }
     failTrajectory("the reference path must be at most " + numberText(kMaxPathLength_m) + " m long",
-                   numberText(traj.pathLength_m()) + " m");
+                   numberText(traj.pathLength_m()) + " m", element);
   }
   std::vector<double> times;
   for (const auto& seg : segments) times.insert(times.end(), {seg.t_start_s, seg.t_end_s});
