@@ -369,9 +369,14 @@ TEST(Hardening3Process, AConfigTextThatIsNotUtf8IsRefusedAtItsLine) {
   const fs::path dir = workDir("utf8");
   writeController(dir / "pd.py", "", "    ch.send_values(a)\n");
   writeProcessFragment(dir / "frag.yaml", dir / "pd.py", "  config:\n    label: \"caf\xe9\"\n");
-  const Cli r = y6sim("validate " + kBase + " --include frag.yaml", dir);
+  Cli r = y6sim("validate " + kBase + " --include frag.yaml", dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("frag.yaml:5:12: mine.config.label: expected UTF-8 text"), std::string::npos) << r.err;
+  // The same text given on the command line (recorded in a batch's manifest, which is JSON).
+  r = y6sim("compare " + kBase + " --controllers pid_pos --seeds 1 --set \"description=caf\xe9\" --out o", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--set description: expected UTF-8 text"), std::string::npos) << r.err;
 }
 
 // ---- Plugins ---------------------------------------------------------------------------------

@@ -554,7 +554,29 @@ std::vector<RunRecord> plannedRecords(const BatchPlan& plan, const std::vector<B
   return out;
 }
 
+/// A batch's manifest records its command line and options as JSON, whose strings are UTF-8: an
+/// argument that is not is refused before anything is read, naming its option.
+void refuseNonUtf8(const BatchOptions& o, const std::string& fixed_option) {
+  const auto check = [](const std::string& option, const std::string& text) {
+    if (isValidUtf8(text)) return;
+    const std::size_t eq = text.find('=');
+    throw std::invalid_argument(option + (eq == std::string::npos ? "" : " " + text.substr(0, eq)) +
+                                ": expected UTF-8 text (the batch's manifest.json records it)");
+  };
+  for (const auto& s : o.scenarios) check("scenario", s);
+  for (const auto& s : o.sets) check(fixed_option, s);
+  for (const auto& s : o.sweeps) check("--set", s);
+  for (const auto& s : o.ranges) check("--range", s);
+  for (const auto& s : o.includes) check("--include", s);
+  for (const auto& [option, text] : {std::pair<const char*, const std::string&>{"--controllers", o.controllers},
+                                     {"--seeds", o.seeds}, {"--out", o.out}, {"--shard", o.shard},
+                                     {"--mcap-seeds", o.mcap_seeds}, {"--lhs", o.lhs}, {"--design-seed", o.design_seed}}) {
+    check(option, text);
+  }
+}
+
 int runCompare(const BatchOptions& o) {
+  refuseNonUtf8(o, "--set");
   std::vector<ConfigOverride> overrides;
   for (const auto& s : o.sets) overrides.push_back(parseOverride(s));
   std::vector<std::unique_ptr<Scenario>> scenarios;
@@ -656,6 +678,7 @@ void refuseOversizedDesign(const BatchOptions& o, const Design& design, const Sc
 }
 
 int runSweep(const BatchOptions& o) {
+  refuseNonUtf8(o, "--fix");
   const Design design = sweepDesign(o);
   std::vector<ConfigOverride> fixed;
   for (const auto& s : o.sets) fixed.push_back(parseOverride(s, "--fix"));
