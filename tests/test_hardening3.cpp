@@ -135,6 +135,9 @@ TEST(Hardening3Sweeps, ErrorsNameTheOptionThatWasTyped) {
   r = y6sim("sweep " + kBase + " --set wind.speed_m_s=1,2 --fix gps --out o --list-runs", dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "error: --fix: expected KEY=VALUE (a dotted key path), got 'gps'\n");
+  r = y6sim("compare " + kBase + " --controllers pid_pos --seeds 1-2 --mcap --mcap-seeds 2,2 --out o", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("error: --mcap-seeds: seed 2 is listed twice"), std::string::npos) << r.err;
 }
 
 TEST(Hardening3Sweeps, AnOversizedDesignIsRefusedBeforeAnyPointIsLoaded) {

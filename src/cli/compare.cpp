@@ -330,7 +330,12 @@ int listRuns(const BatchOptions& o, const std::vector<BatchJob>& all) {
 int runJobs(const BatchOptions& o, const BatchPlan& plan, OutputLock& lock,
             const std::function<void(const std::vector<RunRecord>&, std::vector<std::string>&)>& write_aggregates) {
   std::vector<BatchJob> jobs = plan.to_run;
-  const std::vector<std::uint64_t> mcap_seeds = o.mcap_seeds.empty() ? std::vector<std::uint64_t>{} : parseSeeds(o.mcap_seeds);
+  std::vector<std::uint64_t> mcap_seeds;
+  try {
+    if (!o.mcap_seeds.empty()) mcap_seeds = parseSeeds(o.mcap_seeds);
+  } catch (const std::invalid_argument& e) {  // named as typed, not as --seeds
+    throw std::invalid_argument("--mcap-seeds" + std::string(e.what()).substr(std::string("seeds").size()));
+  }
   for (auto& j : jobs) {
     const bool seed_wanted = mcap_seeds.empty() || std::find(mcap_seeds.begin(), mcap_seeds.end(), j.seed) != mcap_seeds.end();
     if (o.mcap && seed_wanted) {
