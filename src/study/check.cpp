@@ -274,8 +274,9 @@ CheckResult checkBatches(const std::vector<RunRecord>& baseline, const std::vect
       }
       const auto [ob, oc] = only[name];
       if (ob == 0 && oc == 0) continue;
-      const auto seeds = [&](std::size_t k, const char* batch) {
-        return std::string("in the ") + batch + " only for " + std::to_string(k) + " of " + std::to_string(pairs.size()) +
+      const std::size_t n_pairs = pairs.size();  // a structured binding cannot be captured before C++20
+      const auto seeds = [n_pairs](std::size_t k, const char* batch) {
+        return std::string("in the ") + batch + " only for " + std::to_string(k) + " of " + std::to_string(n_pairs) +
                " seeds";
       };
       std::string where = std::get<0>(g) + (std::get<1>(g).empty() ? "" : " " + std::get<1>(g)) + " / " + std::get<2>(g);
