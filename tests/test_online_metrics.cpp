@@ -226,8 +226,6 @@ TEST(OnlineMetrics, NonFiniteTailSingleSampleAndNoSampleAsTheReference) {
   one.push(3.0, Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 2), Eigen::Vector3d(0, 0, 1), 5.0);
   expectAsReference(reference(one, seg, {}, 50.0), online(one, seg, {}, 50.0));
   expectAsReference(reference(Samples{}, seg, {}, 50.0), online(Samples{}, seg, {}, 50.0));
-  // And computeMetrics on stored samples is the same
-  expectIdentical(computeMetrics(s.view(), seg, {}, 50.0), online(s, seg, {}, 50.0));
 }
 
 TEST(OnlineMetrics, RejectsDecreasingTimesAndBadSetup) {

@@ -315,44 +315,27 @@ void OnlineMetrics::finish() {
   }
 }
 
-namespace {
-
-/// The values of one segment from its accumulator: every point metric NaN for an empty segment.
-Metrics metricsOf(const std::vector<MetricDefinition>& defs, std::size_t count,
-                  const std::vector<double>& sums, const std::vector<double>& m2s, const std::vector<double>& maxima,
-                  const std::vector<char>& nans, double duration_s) {
-  Metrics m;
-  const double n = static_cast<double>(count);
-  for (std::size_t k = 0; k < defs.size(); ++k) {
-    double& v = m.values[k];
-    switch (defs[k].reduction) {
-      case Reduction::kMean: v = count ? sums[k] / n : kNaN; break;
-      case Reduction::kRootMean: v = count ? std::sqrt(sums[k] / n) : kNaN; break;
-      case Reduction::kMax: v = count && !nans[k] ? maxima[k] : kNaN; break;
-      case Reduction::kPopulationStd: v = count ? std::sqrt(m2s[k] / n) : kNaN; break;
-      case Reduction::kDuration: v = duration_s; break;
-      case Reduction::kCount: v = n; break;
-    }
-  }
-  return m;
-}
-
-}  // namespace
-
 std::vector<SegmentMetrics> OnlineMetrics::result() const {
   OnlineMetrics done = *this;  // finishing changes the state: work on a copy
   done.finish();
   const auto& defs = metricDefinitions();
+  // The values of one segment from its accumulator: every point metric NaN for an empty segment.
   auto valuesOf = [&](const Accumulator& a, double duration_s) {
-    std::vector<double> sums(defs.size(), 0.0), m2s(defs.size(), 0.0), maxima(defs.size(), 0.0);
-    std::vector<char> nans(defs.size(), 0);
-    for (std::size_t k = 0; k < a.slots.size(); ++k) {
-      sums[k] = a.slots[k].sum;
-      m2s[k] = a.slots[k].m2;
-      maxima[k] = a.slots[k].max;
-      nans[k] = a.slots[k].nan;
+    Metrics m;
+    const double n = static_cast<double>(a.count);
+    for (std::size_t k = 0; k < defs.size(); ++k) {
+      const Slot slot = a.count ? a.slots[k] : Slot{};
+      double& v = m.values[k];
+      switch (defs[k].reduction) {
+        case Reduction::kMean: v = a.count ? slot.sum / n : kNaN; break;
+        case Reduction::kRootMean: v = a.count ? std::sqrt(slot.sum / n) : kNaN; break;
+        case Reduction::kMax: v = a.count && !slot.nan ? slot.max : kNaN; break;
+        case Reduction::kPopulationStd: v = a.count ? std::sqrt(slot.m2 / n) : kNaN; break;
+        case Reduction::kDuration: v = duration_s; break;
+        case Reduction::kCount: v = n; break;
+      }
     }
-    return metricsOf(defs, a.count, sums, m2s, maxima, nans, duration_s);
+    return m;
   };
   std::vector<SegmentMetrics> out;
   out.reserve(segments_.size() + 1);
