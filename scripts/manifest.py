@@ -106,6 +106,18 @@ class Manifest:
     def max_deviation(self):
         return self.paper.get("max_deviation") or {}
 
+    @property
+    def claims(self):
+        """The paper's central claims (paper.claims[]: id, kind, text and the kind's keys)."""
+        return self.paper.get("claims") or []
+
+    def table(self, table_id):
+        """The paper table of that id, or None."""
+        for t in self.tables:
+            if t.get("id") == table_id:
+                return t
+        return None
+
     def paper_sweep(self, key):
         """The paper's sweep of the swept key (e.g. ann_pd.ann.hidden_neurons), or None."""
         for s in self.sweeps:

@@ -33,6 +33,7 @@ a message.
 import argparse
 import csv
 import glob
+import json
 import math
 import os
 import statistics
@@ -55,7 +56,7 @@ FIGURES = [
     ("fig6_tracking_error.png", "Fig. 6 (right): tracking error p - p_ref(t) in x, y, z and its "
      "norm; vertical lines: segment boundaries; grey: before metrics start."),
     ("fig7_speed_accel.png", "Fig. 7: ground speed |v| and acceleration |dv/dt| (central "
-     "difference of the 50 Hz truth velocity)."),
+     "difference of the logged truth velocity)."),
     ("table1_neurons.png", "Table I: tracking error and time per update against the number of "
      "hidden neurons, ours beside the paper's."),
     ("ann_internals.png", "ANN internals per axis, of the flight that logs them: u_PD, u_ANN, "
@@ -98,6 +99,15 @@ class Values(defaultdict):
         super().__init__(list)
         self.summary = {}
         self.pairs = {}
+        self.diffs = {}
+
+    def pair_diff(self, scenario, a, b, metric):
+        """(n, mean, lo, hi) of the per-seed difference a - b (pairs.csv, either order), or None."""
+        d = self.diffs.get((scenario, a, b, metric))
+        if d is not None:
+            return d
+        d = self.diffs.get((scenario, b, a, metric))
+        return None if d is None else (d[0], -d[1], -d[3], -d[2])
 
     def stat(self, key):
         return self.summary.get(key, Stat())
@@ -107,17 +117,21 @@ class Values(defaultdict):
         return self.pairs.get((scenario, a, b, metric), self.pairs.get((scenario, b, a, metric)))
 
 
-def read_pairs(path, into):
-    """Adds pairs.csv's whole-flight Wilcoxon p-values to `into`: {(scenario, A, B, metric): p}."""
+def read_pairs(path, into, diffs=None):
+    """Adds pairs.csv's whole-flight Wilcoxon p-values to `into`: {(scenario, A, B, metric): p},
+    and to `diffs` the paired difference A - B: {(scenario, A, B, metric): (n, mean, lo, hi)} (the
+    C++ statistics module's mean and 95 % t-interval of the per-seed differences)."""
     if not os.path.exists(path):
         return
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             if row["point"]:
                 continue
-            p = row["wilcoxon_p"]
-            into[(row["scenario"], row["controller_a"], row["controller_b"], row["metric"])] = (
-                float(p) if p not in ("", "nan") else math.nan)
+            num = lambda k: float(row[k]) if row[k] not in ("", "nan") else math.nan
+            key = (row["scenario"], row["controller_a"], row["controller_b"], row["metric"])
+            into[key] = num("wilcoxon_p")
+            if diffs is not None:
+                diffs[key] = (int(row["n"]), num("mean_diff"), num("ci95_lo"), num("ci95_hi"))
 
 
 def read_summary(path, into):
@@ -154,7 +168,7 @@ def read_compare(path):
         paths.append(extra)
     for p in paths:
         read_summary(os.path.join(os.path.dirname(p), "summary.csv"), values.summary)
-        read_pairs(os.path.join(os.path.dirname(p), "pairs.csv"), values.pairs)
+        read_pairs(os.path.join(os.path.dirname(p), "pairs.csv"), values.pairs, values.diffs)
         with open(p, newline="") as f:
             for row in csv.DictReader(f):
                 runs[(row["scenario"], row["controller"])][row["seed"]] = row["status"]
@@ -180,9 +194,11 @@ def ordering(values, higher_better):
     return sorted(values, key=lambda c: values[c], reverse=higher_better)
 
 
-def order_text(mf, order, values=None):
+def order_text(mf, order, values=None, higher=False):
+    """`order` (best first) as "A < B < C" (lower is better) or "A > B > C" (higher is better),
+    or with values "A 1.2, B 3.4"."""
     if values is None:
-        return " < ".join(mf.display(c) for c in order)
+        return (" > " if higher else " < ").join(mf.display(c) for c in order)
     return ", ".join(f"{mf.display(c)} {fmt(values[c])}" for c in order)
 
 
@@ -288,7 +304,8 @@ def reading_tables(mf, values, counts, tables=None):
                 tally.setdefault(verdict, []).append(f"{title} {label}")
             else:
                 verdict = "not in the paper" if not in_paper else "one controller in the paper"
-            tie_text = "; ".join(f"{mf.display(a)} {'<' if q < ALPHA else '≈'} {mf.display(b)} (Holm p {fmt(q)})"
+            sep = ">" if higher else "<"  # best first: the sign the numbers have
+            tie_text = "; ".join(f"{mf.display(a)} {sep if q < ALPHA else '≈'} {mf.display(b)} (Holm p {fmt(q)})"
                                  for a, b, q in tests) or "-"
             rel = ", ".join(f"{mf.display(c)} "
                             f"{fmt(ours[c] / paper[c]) if c in paper else NOT_IN_PAPER}"
@@ -399,7 +416,7 @@ def reading_other_definition(mf, values, counts, tables=None):
                     f"`{metric}`: {order_text(mf, ordering(means, higher), means)} {unit}")
             if verdict:
                 same = "the paper's order" if verdict == "agrees" else "not the paper's order"
-                text += f", {same} ({order_text(mf, o_p)})"
+                text += f", {same} ({order_text(mf, o_p, higher=higher)})"
             alt.append(text + ".")
     return alt
 
@@ -453,10 +470,13 @@ def reading_sweep(mf, sweep_paths):
 
 
 def reading_series(mf, series_dir):
-    """Checks of the paper's statements on Figures 5-7 against the plotted zigzag_line flights
-    (every controller with a run; the series' own manifest when it has one)."""
-    scenario = "zigzag_line"
-    if not series_dir or not os.path.isdir(series_dir):
+    """Checks of the paper's statements on its figures (the manifest's
+    paper.figure_statements: scenario, and per statement the check, segment and text) against
+    the plotted flights of that scenario (every controller with a run; the series' own manifest
+    when it has one)."""
+    spec = mf.paper.get("figure_statements") or {}
+    scenario, statements = spec.get("scenario"), spec.get("statements") or []
+    if not scenario or not statements or not series_dir or not os.path.isdir(series_dir):
         return []
     try:
         series_mf = plot.series_manifest(series_dir, scenario)
@@ -468,55 +488,52 @@ def reading_series(mf, series_dir):
         return [f"- Time series not read: {e}."]
     if not runs:
         return []
+    seg = {name: (t0, t1) for name, t0, t1 in plot.segments_of(runs)}
+    seed, names = runs[0].seed, series_mf
     out = []
-    segs = plot.segments_of(runs)
-    seg = {name: (t0, t1) for name, t0, t1 in segs}
-    speeds, overshoot, arrival, ez = {}, {}, {}, {}
-    for r in runs:
-        v = np.linalg.norm(r.vec("v"), axis=1)
-        p, ref = r.vec("p"), r.vec("p_ref")
-        if "zigzag" in seg:
-            t0, t1 = seg["zigzag"]
-            mask = (r.t >= t0) & (r.t <= t1)
-            if mask.any():
-                speeds[r.controller] = float(v[mask].mean())
-        end = ref[-1]
-        direction = ref[-1] - ref[int(np.searchsorted(r.t, seg["line"][0]))] if "line" in seg \
-            else None
-        if direction is not None and np.linalg.norm(direction) > 0:
-            u = direction / np.linalg.norm(direction)
-            overshoot[r.controller] = float(np.max((p - end) @ u))
-        near = np.nonzero(np.linalg.norm(p - end, axis=1) < 1.0)[0]
-        if "line" in seg:
-            near = near[r.t[near] >= seg["line"][0]]
-        if len(near):
-            arrival[r.controller] = float(r.t[near[0]])
-        if "line" in seg:
-            t0 = seg["line"][0]
-            mask = r.t >= t0
-            ez[r.controller] = float(np.max(np.abs(p[mask, 2] - ref[mask, 2])))
-    seed = runs[0].seed
-    names = series_mf
-    if speeds:
-        o = ordering(speeds, True)
-        out.append(f"- Paper: \"highest average speeds are observed for the ANN during the zig-zag "
-                   f"path\". Ours (seed {seed}, mean |v| over the zig-zag segment): "
-                   f"{order_text(names, o, speeds)} m/s, so {names.display(o[0])} is fastest.")
-    if arrival:
-        o = ordering(arrival, False)
-        line_end = fmt(seg["line"][1]) if "line" in seg else "n/a"
-        out.append(f"- Paper: \"the ANN is the fastest to ... complete the trajectory\". Ours: "
-                   f"first time within 1 m of the end point, {order_text(names, o, arrival)} s "
-                   f"(the reference reaches it at t = {line_end} s).")
-    if overshoot:
-        o = ordering(overshoot, False)
-        out.append(f"- Paper: an overshoot at the end of the 15 m/s line, then hover. Ours: "
-                   f"overshoot past the end point along the line, "
-                   f"{order_text(names, o, overshoot)} m.")
-    if ez:
-        o = ordering(ez, False)
-        out.append(f"- Paper: \"slight deviation in z towards the end of the trajectory\". Ours: "
-                   f"largest |e_z| from the start of the line on, {order_text(names, o, ez)} m.")
+    for st in statements:
+        check, sname = st.get("check"), st.get("segment")
+        if sname not in seg:
+            out.append(f"- Paper: \"{st.get('text')}\". Not checked: the flights have no segment `{sname}`.")
+            continue
+        t0, t1 = seg[sname]
+        got = {}
+        for r in runs:
+            p, ref = r.vec("p"), r.vec("p_ref")
+            end = ref[-1]
+            after = r.t >= t0
+            if check == "fastest_on_segment":
+                mask = after & (r.t <= t1)
+                if mask.any():
+                    got[r.controller] = float(np.linalg.norm(r.vec("v"), axis=1)[mask].mean())
+            elif check == "first_near_end":
+                near = np.nonzero((np.linalg.norm(p - end, axis=1) < float(st["radius_m"])) & after)[0]
+                if len(near):
+                    got[r.controller] = float(r.t[near[0]])
+            elif check == "overshoot_past_end":
+                direction = end - ref[int(np.searchsorted(r.t, t0))]
+                if np.linalg.norm(direction) > 0:
+                    got[r.controller] = float(np.max((p - end) @ (direction / np.linalg.norm(direction))))
+            elif check == "max_abs_e_z_from":
+                if after.any():
+                    got[r.controller] = float(np.max(np.abs(p[after, 2] - ref[after, 2])))
+        if not got:
+            continue
+        higher = check == "fastest_on_segment"
+        o = ordering(got, higher)
+        text = f"- Paper: \"{st.get('text')}\". Ours (seed {seed}, "
+        if check == "fastest_on_segment":
+            text += (f"mean |v| over segment `{sname}`): {order_text(names, o, got)} m/s, so "
+                     f"{names.display(o[0])} is fastest.")
+        elif check == "first_near_end":
+            text += (f"first time within {fmt(float(st['radius_m']))} m of the end point from the start of "
+                     f"`{sname}` on): {order_text(names, o, got)} s (the reference reaches it at "
+                     f"t = {fmt(t1)} s).")
+        elif check == "overshoot_past_end":
+            text += f"overshoot past the end point along segment `{sname}`): {order_text(names, o, got)} m."
+        else:
+            text += f"largest |e_z| from the start of segment `{sname}` on): {order_text(names, o, got)} m."
+        out.append(text)
     return out
 
 
@@ -533,48 +550,25 @@ def controllers_text(mf, names):
     return "; ".join(out)
 
 
-def assumptions_list(mf, names):
-    return [
-        "Error definitions: the paper does not define its columns. Our `mae` and `euclidean` are "
-        "time-indexed (p(t) - p_ref(t)): a controller that lags behind the reference is charged "
-        "for the lag even on the path. `contour` is a path error (distance to the nearest point "
-        "of the path), which the tables use for the paper's \"Euc. error\" (docs/metrics.md, "
-        "\"The paper's columns and ours\"). Orderings can flip between the two kinds, as the "
-        "reading above shows where they do.",
-        "Controllers compared: " + controllers_text(mf, names) + ". A controller run at the "
-        "inner-loop rate updates more often on the same estimate than one at the position rate, "
-        "which is part of the comparison (docs/controllers.md).",
-        "Reference information: a controller fed position setpoints only (no velocity "
-        "feed-forward) trails a moving reference by about v / k_p (its position gain) while it "
-        "can stay close to the path, so the lag enters its time-indexed errors (`mae`, "
-        "`euclidean`, `std`), not its `contour`; controllers that see the reference velocity "
-        "do not lag this way (docs/controllers.md, \"The information difference\").",
-        "Gains: the paper's gains and learning rates are not published; ours are tuned on a "
-        "separate tuning set (scenarios/controllers/paper_gains.yaml; protocol in "
-        "docs/controllers.md, \"Tuning protocol\"). There is no ground truth of the paper's "
-        "tuning.",
-        "Wind: a 5 m/s mean crosswind from +y with Dryden turbulence (W20 = 5 m/s) is our "
-        "reading of \"average wind gusts of 5 m/s\"; the paper gives no direction, profile or "
-        "gust shape (docs/environment.md, \"Wind\"). Every controller meets the same wind for a "
-        "seed (common random numbers).",
-        "Sensing: RTK GPS (10 Hz, 0.1 s latency, 2-4 cm noise, 5-10 cm bias) through a Kalman "
-        "estimator read at each controller's rate; the paper's Pixhawk estimator is not "
-        "modelled (docs/environment.md, \"GPS\" and \"Estimator\").",
-        "Vehicle: drag and the lower-rotor efficiency are modelled choices (docs/models.md, "
-        "\"Equations\"); the maximum speed and acceleration depend on them and on the tilt "
-        "limits (50 deg).",
-        "Trajectories: the zig-zag's number of legs and the speeds of Table II's trajectories are "
-        "not given in the paper (assumed: 6 legs, 5 m/s zig-zag, 1 m/s circle); corners are "
-        "flown without blending, so the velocity reference jumps there (docs/trajectories.md, "
-        "\"Legs and the speed profile\" and \"The paper scenarios: path lengths and times\").",
-        "Table I: our sweep flies the circle with no wind and ideal GPS, and times a whole "
-        "position-controller update on this machine, not one ANN loop on an Odroid XU4; with the "
-        "hidden weights fixed at v_i = (1, 1) the ANN output does not depend on N2 "
-        "(docs/ann.md, \"N2-independence with the default hidden weights\"), so a flat error "
-        "column is expected by construction.",
-        "Seeds: the paper repeats each experiment twice (Table II); our means are over the seeds "
-        "of compare.csv, and the 95 % intervals show which differences those seeds separate.",
-    ]
+def assumptions_list(mf, names, docs_dir):
+    """The controllers compared (from the manifest), then the bullets of the "Modelling
+    assumptions" section of docs/reproduction.md (where the scenario facts are written)."""
+    out = ["Controllers compared: " + controllers_text(mf, names) + ". A controller run at the "
+           "inner-loop rate updates more often on the same estimate than one at the position rate, "
+           "which is part of the comparison (docs/controllers.md)."]
+    path = os.path.join(docs_dir, "reproduction.md")
+    if not os.path.exists(path):
+        return out + [f"(the other assumptions are in docs/reproduction.md, not found under {docs_dir})"]
+    section, bullets = False, []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("## "):
+                section = line.strip() == "## Modelling assumptions"
+            elif section and line.startswith("- "):
+                bullets.append(line[2:].strip())
+            elif section and line.startswith("  ") and bullets:
+                bullets[-1] += " " + line.strip()
+    return out + bullets
 
 
 def scenario_headers(scen_dir):
@@ -609,7 +603,6 @@ def read_text(path):
 
 
 AUTHORS_PREFIX = "authors_"
-KI0_SUFFIX = "_pid_ki0"
 
 
 def authors_tables(mf, counts):
@@ -624,13 +617,28 @@ def authors_tables(mf, counts):
     return out
 
 
+def variants_of(counts, scen):
+    """The sensitivity variants of a scenario flown beside it: [(variant scenario, label)] for
+    every `<scen>_<suffix>` with runs, label the suffix in words, sorted by name. A scenario
+    whose name extends another flown scenario's that itself extends scen (authors_zigzag_line
+    for authors_zigzag) belongs to that longer one."""
+    flown = {s for s, _ in counts}
+    longer = [b for b in flown if b.startswith(scen + "_") and b in BASE_NAMES]
+    names = sorted(v for v in flown if v.startswith(scen + "_") and v not in longer
+                   and not any(v == b or v.startswith(b + "_") for b in longer))
+    return [(v, v[len(scen) + 1:].replace("_", " ")) for v in names]
+
+
+BASE_NAMES = set()  # the scenarios of the paper tables, with and without AUTHORS_PREFIX (build_report)
+
+
 def authors_table_md(mf, values, counts, table):
-    """A table laid out as tables.md for an authors_ scenario, with the pid_pos k_i = 0
-    sensitivity row (`authors_<scenario>_pid_ki0`) when it was flown."""
+    """A table laid out as tables.md for an authors_ scenario, with the rows of its sensitivity
+    variants (`authors_<scenario>_<suffix>`, e.g. the velocity as measured) when they were flown."""
     scen = table["scenario"]
     rows = [(c, scen, mf.display(c)) for c in scenario_controllers(mf, counts, scen)]
-    ki0 = scen + KI0_SUFFIX
-    rows += [(c, ki0, f"{mf.display(c)} (k_i = 0)") for c in scenario_controllers(mf, counts, ki0)]
+    for v, label in variants_of(counts, scen):
+        rows += [(c, v, f"{mf.display(c)} ({label})") for c in scenario_controllers(mf, counts, v)]
     head = "| Controller | runs | " + " | ".join(f"{c['title']} | paper" for c in table["columns"]) + " |"
     md = [f"### {table['title']} — scenario `{scen}`", "", head,
           "|---|---|" + "---|---|" * len(table["columns"])]
@@ -647,33 +655,209 @@ def authors_table_md(mf, values, counts, table):
     return md + [""]
 
 
-def authors_why(mf, values, counts, tables):
-    """Measured reasons for the authors' pipeline's disagreements: ANN-PD against PID_pos with
-    and without its integral, per column (relative difference of the means)."""
+def headline_pairs(mf):
+    """The (a, b) controller pairs of the paper's relative_difference claims, in claim order."""
     out = []
-    for table in tables:
-        scen, ki0 = table["scenario"], table["scenario"] + KI0_SUFFIX
-        if (scen, "ann_pd") not in counts or (ki0, "pid_pos") not in counts or (scen, "pid_pos") not in counts:
-            continue
-        parts = []
-        for col in table["columns"]:
-            m = col["metric"]
-            ann = values.stat((scen, "ann_pd", "whole", m)).mean
-            pd0 = values.stat((ki0, "pid_pos", "whole", m)).mean
-            pid = values.stat((scen, "pid_pos", "whole", m)).mean
-            if any(math.isnan(x) for x in (ann, pd0, pid)) or not pd0 or not pid:
-                continue
-            parts.append(f"{col['title']}: ANN-PD vs PID_pos (k_i = 0) {pct((ann - pd0) / pd0)}, "
-                         f"vs PID_pos {pct((ann - pid) / pid)}")
-        if parts:
-            out.append(f"- {table['title']} (`{scen}`): " + "; ".join(parts) + ".")
-    if out:
-        out = ["Under the authors' time base (1 ms per update at 30 updates per second) the "
-               "effective learning rates are 0.03 times the nominal ones (docs/ann.md, \"Time "
-               "base\"), so ANN-PD is measured here against the PD it assists, i.e. PID_pos "
-               "without its integral (same k_p, k_d), and against PID_pos with it. Relative "
-               "differences of the means (negative: ANN-PD lower):", ""] + out
+    for c in mf.claims:
+        if c.get("kind") == "relative_difference" and (c["a"], c["b"]) not in out:
+            out.append((c["a"], c["b"]))
     return out
+
+
+def authors_why(mf, values, counts, tables):
+    """Measured reasons for the authors' pipeline's disagreements: for each pair of the paper's
+    headline claims (a against b), the relative difference of the means per column in the
+    authors' pipeline, in each of its sensitivity variants, and in y6sim's pipeline."""
+    out = []
+    for a, b in headline_pairs(mf):
+        for table in tables:
+            scen = table["scenario"]
+            base = scen[len(AUTHORS_PREFIX):]
+            flights = [(scen, "authors' pipeline")] + [(v, label) for v, label in variants_of(counts, scen)]
+            flights.append((base, "y6sim's pipeline"))
+            parts = []
+            for col in table["columns"]:
+                m = col["metric"]
+                cells = []
+                for sc, label in flights:
+                    va = values.stat((sc, a, "whole", m)).mean
+                    vb = values.stat((sc, b, "whole", m)).mean
+                    if (sc, a) in counts and (sc, b) in counts and not math.isnan(va) and vb and not math.isnan(vb):
+                        cells.append(f"{label} {pct((va - vb) / vb)}")
+                if cells:
+                    parts.append(f"{col['title']}: " + ", ".join(cells))
+            if parts:
+                out.append(f"- {table['title']} (`{scen}`), {mf.display(a)} against {mf.display(b)}: "
+                           + "; ".join(parts) + ".")
+    if out:
+        out = ["Relative differences of the means (a - b) / b, negative: the first controller lower, "
+               "in the authors' pipeline, in each of its sensitivity variants (docs/controllers.md, "
+               "section 8: `as_measured` keeps the authors' gains with the velocity not doubled; "
+               "`y6sim_gains` flies y6sim's gains file over the pipeline, velocity as measured) and "
+               "in y6sim's pipeline. The step from one to the next is what that change does; the "
+               "ANN's time base is the same in all but the last (docs/ann.md, \"Time base\").", ""] + out
+    return out
+
+
+# --- issue 26: the paper's central claims (manifest paper.claims), each judged from the data ---
+
+def pipelines_of(counts, scen):
+    """[(scenario, pipeline label)] of a paper scenario flown in y6sim's pipeline and the
+    authors' (`authors_<scenario>`), those with runs."""
+    flown = {s for s, _ in counts}
+    return [(sc, label) for sc, label in ((scen, "y6sim's pipeline"),
+                                          (AUTHORS_PREFIX + scen, "authors' pipeline")) if sc in flown]
+
+
+def claim_relative(mf, values, counts, claim):
+    """A relative_difference claim: the paper's (a - b) / b from its table, ours from the paired
+    per-seed difference a - b (pairs.csv: mean and 95 % t-interval, divided by b's mean) in each
+    pipeline. Verdict: reproduced when the paired test separates a from b in the paper's
+    direction and the paper's value lies in our interval; direction only when it is separated
+    in the paper's direction but the paper's value is outside the interval; else not."""
+    table = mf.table(claim["table"])
+    col = next((c for c in table["columns"] if c["metric"] == claim["metric"]), None) if table else None
+    if col is None:
+        return [f"- {claim['text']}: table {claim.get('table')} or its column is not in the manifest."]
+    a, b, m = claim["a"], claim["b"], claim["metric"]
+    paper = paper_values(col)
+    p_rel = (paper[a] - paper[b]) / paper[b]
+    out = [f"- **{claim['text']}.** Paper: {mf.display(a)} {fmt(paper[a])} against {mf.display(b)} "
+           f"{fmt(paper[b])} ({col['title']}, {table['title']}), (a - b) / b = {pct(p_rel)}."]
+    for scen, label in pipelines_of(counts, table["scenario"]):
+        mean_b = values.stat((scen, b, "whole", m)).mean
+        d = values.pair_diff(scen, a, b, m)
+        p = values.pair_p(scen, a, b, m)
+        if d is None or not mean_b or math.isnan(mean_b):
+            out.append(f"  - {label} (`{scen}`): no paired comparison of {m}.")
+            continue
+        n, diff, lo, hi = d
+        rel, rlo, rhi = diff / mean_b, lo / mean_b, hi / mean_b
+        separated = p is not None and not math.isnan(p) and p < ALPHA
+        same_dir = (rel < 0) == (p_rel < 0)
+        inside = rlo <= p_rel <= rhi
+        if separated and same_dir and inside:
+            verdict = "**reproduced** (direction and size)"
+        elif separated and same_dir:
+            verdict = (f"**direction reproduced, size not** (the paper's {pct(p_rel)} is outside "
+                       "our interval)")
+        elif separated:
+            verdict = "**not reproduced**: separated in the opposite direction"
+        else:
+            verdict = "**not reproduced**: our seeds do not separate the two"
+        out.append(f"  - {label} (`{scen}`, {n} paired seeds): (a - b) / b = {pct(rel)} "
+                   f"[{pct(rlo)}, {pct(rhi)}] (paired difference {fmt(diff)} [{fmt(lo)}, {fmt(hi)}] "
+                   f"over {mf.display(b)}'s mean {fmt(mean_b)}; Wilcoxon p {fmt(p)}): {verdict}.")
+        variants = variants_of(counts, scen)
+        cells = []
+        for v, vlabel in variants:
+            va, vb = values.stat((v, a, "whole", m)).mean, values.stat((v, b, "whole", m)).mean
+            if vb and not math.isnan(va) and not math.isnan(vb):
+                cells.append(f"{vlabel} {pct((va - vb) / vb)}")
+        if cells:
+            out.append(f"    Measured reasons (the same difference of the means in the sensitivity "
+                       f"variants, one change each): {'; '.join(cells)}.")
+    return out
+
+
+def claim_final_hover(mf, values, counts, claim):
+    """A final_hover claim: the controller's mean speed (`mean_speed`) and peak-to-peak motion
+    in the segment after the reference stops, against the other controllers the paper flew, with
+    the 95 % intervals of summary.csv. Verdict: reproduced when its interval reaches down to the
+    others' (it is not above every one of them)."""
+    scen, seg, c = claim["scenario"], claim["segment"], claim["controller"]
+    paper_flew = set()
+    for t in mf.tables:
+        for col in t["columns"]:
+            paper_flew |= set(paper_values(col))
+    out = [f"- **{claim['text']}.** Measured: mean |v| (`mean_speed`) in segment `{seg}` of "
+           f"`{scen}`, mean [95 % interval] over seeds."]
+    for sc, label in pipelines_of(counts, scen):
+        stats = {k: values.stat((sc, k, seg, "mean_speed")) for k in scenario_controllers(mf, counts, sc)}
+        stats = {k: st for k, st in stats.items() if st.n > 0}
+        if c not in stats:
+            out.append(f"  - {label} (`{sc}`): no `mean_speed` of {mf.display(c)} in `{seg}` "
+                       "(compare.csv has no such metric or segment).")
+            continue
+        others = {k: st for k, st in stats.items() if k != c and k in paper_flew}
+        cells = ", ".join(f"{mf.display(k)} {st.text()}" for k, st in stats.items())
+        if not others:
+            out.append(f"  - {label} (`{sc}`): {cells} m/s; no other controller the paper flew to "
+                       "compare with.")
+            continue
+        top = max(st.hi for st in others.values())
+        slowest = min(st.mean for st in others.values())
+        if stats[c].lo <= top:
+            verdict = "**reproduced**: it settles as the others do"
+        else:
+            verdict = (f"**not reproduced**: it keeps moving, {fmt(stats[c].mean / slowest)} times "
+                       "the mean speed of the stillest other controller the paper flew")
+        out.append(f"  - {label} (`{sc}`): {cells} m/s: {verdict}.")
+    return out
+
+
+def claim_flat_sweep(mf, results, claim):
+    """A flat_sweep claim: the spread (max - min over the swept values, of the means over seeds)
+    of our error against the paper's, and the growth of the time per update, per sweep folder of
+    the claim's sweep (y6sim's and the authors' pipeline)."""
+    sweep = next((w for w in mf.sweeps if w.get("id") == claim["sweep"]), None)
+    if sweep is None:
+        return [f"- {claim['text']}: sweep {claim['sweep']} is not in the manifest."]
+    p_err = [float(r["error_m"]) for r in sweep["rows"]]
+    p_spread = (max(p_err) - min(p_err)) / (sum(p_err) / len(p_err))
+    p_ms = [float(r["time_ms"]) for r in sweep["rows"]]
+    out = [f"- **{claim['text']}.** Paper ({sweep['title']}): error {fmt(min(p_err))}-{fmt(max(p_err))} m "
+           f"(max - min = {fmt(100 * p_spread)} % of the mean), time per loop {fmt(p_ms[-1] / p_ms[0])}-fold "
+           f"from the first to the last value."]
+    names = {"sweep_" + sc + ".csv": label for sc, label in ((sweep["scenario"], "y6sim's pipeline"),
+                                                             (AUTHORS_PREFIX + sweep["scenario"], "authors' pipeline"))}
+    for path in sweep_files(results, ".csv"):
+        label = names.get(os.path.basename(path))
+        if not label:
+            continue
+        try:
+            key, data = plot.read_sweep(path)
+        except (ValueError, OSError) as e:
+            out.append(f"  - {label}: `{os.path.basename(path)}` not read ({e}).")
+            continue
+        metric = next((c["metric"] for t in mf.tables for c in t["columns"]
+                       if t["scenario"] == sweep["scenario"]), "contour")
+        means = {n: sum(d[metric]) / len(d[metric]) for n, d in data.items() if d.get(metric)}
+        if len(means) < 2:
+            continue
+        spread = (max(means.values()) - min(means.values())) / (sum(means.values()) / len(means))
+        ms = {n: statistics.median(d["ms"]) for n, d in data.items() if d["ms"]}
+        growth = ms[max(ms)] / ms[min(ms)] if len(ms) >= 2 else math.nan
+        flat = spread <= p_spread
+        out.append(f"  - {label} (`{os.path.basename(path)}`): `{metric}` max - min = "
+                   f"{fmt(100 * spread)} % of the mean, time per update {fmt(growth)}-fold: "
+                   + ("**reproduced** (flat, within the paper's own variation)" if flat else
+                      "**not reproduced** (our error varies more than the paper's)")
+                   + "; with the hidden weights fixed the ANN's output does not depend on N2 "
+                   "(docs/ann.md), so flatness is expected by construction.")
+    return out
+
+
+def claims_md(mf, values, counts, results):
+    """The paper's central claims, each stated as reproduced or not in each pipeline."""
+    out = []
+    for claim in mf.claims:
+        kind = claim.get("kind")
+        if kind == "relative_difference":
+            out += claim_relative(mf, values, counts, claim)
+        elif kind == "final_hover":
+            out += claim_final_hover(mf, values, counts, claim)
+        elif kind == "flat_sweep":
+            out += claim_flat_sweep(mf, results, claim)
+    if not out:
+        return []
+    return (["### The paper's central claims", "",
+             "Each claim as `scenarios/paper/paper_tables.yaml` states it (through the manifest), "
+             f"judged in both pipelines from compare.csv, pairs.csv and summary.csv (α = {ALPHA}). "
+             "Reasons not measured here: the paper's real flights met disturbances (gusts, "
+             "ground effect, battery sag, the real estimator) that the simulation does not have "
+             "(\"Modelling assumptions\" below).", ""] + out + [""])
+# --- end issue 26
 
 
 def tally_md(tally, heading):
@@ -729,11 +913,14 @@ def trajectories_md(results, mf):
                     values.setdefault(key + (row["metric"],), []).append(float(row["value"]))
                 except ValueError:
                     pass
-    out = ["## 3. Trajectories from data (scenarios/trajectories/)", "",
+    stats = Values()
+    read_summary(os.path.join(os.path.dirname(path), "summary.csv"), stats.summary)
+    out = ["## 5. Trajectories from data (scenarios/trajectories/)", "",
            "Controller-study references, not the paper's (docs/trajectories.md, \"The scenarios of "
            "scenarios/trajectories/\"): every registered controller, the same wind and noise per seed. "
-           "Cells: mean ± standard deviation over the completed seeds, whole flight after the start "
-           f"hover; from `{os.path.relpath(path, results)}`. A controller that did not complete a run "
+           "Cells: mean [95 % t-interval of the mean] over the completed seeds (`summary.csv`, the "
+           "C++ statistics), whole flight after the start "
+           f"hover; runs from `{os.path.relpath(path, results)}`. A controller that did not complete a run "
            "is a result: its runs column says so.", ""]
     scenarios = []
     for s, _ in runs:
@@ -747,15 +934,8 @@ def trajectories_md(results, mf):
             st = runs[(s, c)]
             done = sum(1 for v in st.values() if v == "completed")
             others = sorted({v for v in st.values() if v != "completed"})
-            cells = []
-            for m, _ in TRAJECTORY_METRICS:
-                xs = values.get((s, c, m), [])
-                if not xs:
-                    cells.append("-")
-                    continue
-                mean = sum(xs) / len(xs)
-                sd = (sum((x - mean) ** 2 for x in xs) / (len(xs) - 1)) ** 0.5 if len(xs) > 1 else 0.0
-                cells.append(f"{fmt(mean)} ± {fmt(sd)}")
+            cells = [stats.stat((s, c, "whole", m)).text() if values.get((s, c, m)) else "-"
+                     for m, _ in TRAJECTORY_METRICS]
             status = f"{done}/{len(st)}" + (f" ({', '.join(others)})" if others else "")
             out += [f"| {c} | {status} | " + " | ".join(cells) + " |"]
         out += [""]
@@ -765,7 +945,6 @@ def trajectories_md(results, mf):
 
 # --- issue 21: the paper's scenarios on other airframes (results/airframes/) --------------------
 AIRFRAME_METRICS = ["euclidean", "rmse", "contour", "max_deviation"]
-AIRFRAME_ORDER = ["quad_x", "hex_x", "x8"]  # by rotor count; others after, by name
 
 
 def summary_tables(path):
@@ -810,25 +989,36 @@ def airframes_md(results, mf):
         return []
     main = summary_tables(os.path.join(results, "tables.md"))
     bases = sorted(main, key=len, reverse=True)
+    # The airframes in the order the batch flew them (its manifest's scenarios), others after.
+    try:
+        with open(os.path.join(results, "airframes", manifest_mod.FILENAME)) as f:
+            flown = json.load(f).get("batch", {}).get("scenarios", [])
+    except (OSError, ValueError):
+        flown = []
+    batch_order = []
+    for scen in flown:
+        base = next((b for b in bases if scen.endswith("_" + b)), None)
+        if base is not None and scen[:-len(base) - 1] not in batch_order:
+            batch_order.append(scen[:-len(base) - 1])
     groups = {}  # base scenario -> [(airframe, controller rows)]
     for scen, (_, rows) in other.items():
         base = next((b for b in bases if scen.endswith("_" + b)), None)
         if base is None:
             continue
         groups.setdefault(base, []).append((scen[:-len(base) - 1], rows))
-    out = ["## 5. The paper's scenarios on other airframes (scenarios/airframes/)", "",
-           "The paper's circle and zig-zag + line flown by a quad X, a hex X and a coaxial X8 of the "
-           "Y6's mass class (scenarios/vehicles/, sources and conversions in each file and in "
+    out = ["## 6. The paper's scenarios on other airframes (scenarios/airframes/)", "",
+           "The paper's scenarios flown by the airframes of scenarios/airframes/ (each file's header "
+           "in section 1 names its vehicle; sources and conversions in scenarios/vehicles/ and "
            "docs/models.md, \"Airframe vehicles of scenarios/airframes/\"), every registered "
            "controller with the paper gains (no tuning to an airframe), the same wind and noise per "
            "seed. Cells: mean [95 % t-interval of the mean] over the completed runs, whole flight "
-           "after the start hover, as `y6sim compare` computed them: the y6 rows from "
+           "after the start hover, as `y6sim compare` computed them: the paper vehicle's rows from "
            f"`tables.md` (the main comparison, its seeds), the others from `{os.path.relpath(path, results)}`. "
            "A run that crashed or diverged is a result: the statuses column counts them and the "
            "means leave them out.", ""]
     for base in [b for b in main if b in groups]:
-        order = lambda item: (AIRFRAME_ORDER.index(item[0]) if item[0] in AIRFRAME_ORDER else len(AIRFRAME_ORDER), item[0])
-        airframes = [("y6", main[base][1])] + sorted(groups[base], key=order)
+        order = lambda item: (batch_order.index(item[0]) if item[0] in batch_order else len(batch_order), item[0])
+        airframes = [("paper vehicle", main[base][1])] + sorted(groups[base], key=order)
         ctrls = mf.ordered({c for _, rows in airframes for c in rows})
         cols = AIRFRAME_METRICS
         out += [f"### `{base}` by airframe", "",
@@ -863,9 +1053,10 @@ def faults_md(results):
     folders = [f for f in ("faults", "faults_mc") if os.path.isfile(os.path.join(results, f, "tables.md"))]
     if not folders:
         return []
-    out = ["## 6. Faults on a schedule (scenarios/faults/)", "",
-           "Rotor losses (detected after 0.1 s, and undetected), a GPS outage and a Monte Carlo over the "
-           "lost rotor and the onset (docs/faults.md), every registered controller with the paper gains "
+    out = ["## 7. Faults on a schedule (scenarios/faults/)", "",
+           "The fault scenarios of scenarios/faults/ (each file's header in section 1 says what fails, "
+           "when, and whether it is detected) and their Monte Carlo (docs/faults.md), every registered "
+           "controller with the paper gains "
            "(nothing tuned to survive). The tables are copied from each folder's `tables.md`, as "
            "`y6sim compare` computed them: survival with its exact 95 % interval, recovery time over "
            "the runs that recovered, and the errors from the onset to the end.", ""]
@@ -875,8 +1066,58 @@ def faults_md(results):
 # --- end issue 22
 
 
-def build_report(mf, results, scen_dir, series_dir, out_path):
+# --- issue 26: variants of the paper scenarios (results/variants/: one model change each) ------
+
+def variants_md(results, mf):
+    """Each scenario of results/variants/ beside the paper scenario it varies (the longest paper
+    scenario name it extends), on that scenario's paper columns: mean [95 % interval] over the
+    completed seeds, whole flight, from the two folders' summary.csv (C++ statistics)."""
+    folder = os.path.join(results, "variants")
+    path = os.path.join(folder, "compare.csv")
+    if not os.path.exists(path):
+        return []
+    v_values = Values()
+    read_summary(os.path.join(folder, "summary.csv"), v_values.summary)
+    # compare.csv has one row per metric and segment of a run: count runs by seed, not rows.
+    seeds = defaultdict(dict)
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            seeds[(row["scenario"], row["controller"])][row["seed"]] = row["status"]
+    v_counts = {k: (sum(st == "completed" for st in v.values()), len(v)) for k, v in seeds.items()}
+    base_values, base_counts = read_compare(os.path.join(results, "compare.csv"))
+    tables = {t["scenario"]: t for t in mf.tables}
+    out = []
+    for scen in sorted({s for s, _ in v_counts}):
+        base = max((b for b in tables if scen.startswith(b + "_")), key=len, default=None)
+        if base is None:
+            continue
+        cols = tables[base]["columns"]
+        head = "| Controller | scenario | runs | " + " | ".join(c["title"] for c in cols) + " |"
+        out += [f"### `{scen}` beside `{base}`", "", head, "|---|---|---|" + "---|" * len(cols)]
+        for c in mf.ordered({k for s, k in v_counts if s == scen}):
+            for sc, vals, counts in ((base, base_values, base_counts), (scen, v_values, v_counts)):
+                if (sc, c) not in counts:
+                    continue
+                done, total = counts[(sc, c)][:2]
+                out.append(f"| {mf.display(c)} | `{sc}` | {done}/{total} | "
+                           + " | ".join(vals.stat((sc, c, "whole", col["metric"])).text() for col in cols) + " |")
+        out += [""]
+    if not out:
+        return []
+    return (["## 8. Variants of the paper scenarios (scenarios/variants/)", "",
+             "One model change each, commented in its file (e.g. the authors' rotor drag: "
+             "docs/controllers.md, section 8, \"Settings that are inferred\"), every registered "
+             "controller, the same wind and noise per seed as the scenario it varies. Cells: mean "
+             "[95 % interval] over the completed runs, whole flight, from `variants/summary.csv` and "
+             "the main `summary.csv`; the variant's seeds are its own folder's.", ""] + out)
+# --- end issue 26
+
+
+def build_report(mf, results, scen_dir, series_dir, out_path, docs_dir="docs"):
     out_dir = os.path.dirname(os.path.abspath(out_path))
+    BASE_NAMES.clear()
+    for t in list(mf.tables) + list(mf.sweeps):
+        BASE_NAMES.update({t["scenario"], AUTHORS_PREFIX + t["scenario"]})
     md = ["# y6sim: reproduction of Patel et al., *An ANN-Assisted Controller for Fast and "
           "Agile UAV Flight*", "",
           "Generated by `scripts/report.py` from the results folder; every number below is read "
@@ -884,8 +1125,10 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
 
     md += ["## 1. Scenarios and their assumptions", ""]
     headers = scenario_headers(scen_dir) if os.path.isdir(scen_dir) else []
-    # scenarios/authors/ holds scenarios too (the authors' pipeline), not include fragments.
-    is_top = lambda p: os.sep not in p or p.startswith("authors" + os.sep) or p.startswith("trajectories" + os.sep) or p.startswith("airframes" + os.sep) or p.startswith("faults" + os.sep)  # issues 23, 21, 22
+    # A scenario names itself (a top-level `name:` key); an include fragment does not.
+    def is_top(rel):
+        with open(os.path.join(scen_dir, rel)) as f:
+            return any(line.startswith("name:") for line in f)
     top = [(p, h) for p, h in headers if is_top(p)]
     shared = [(p, h) for p, h in headers if not is_top(p)]
     for p, h in top:
@@ -916,9 +1159,10 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
                    "Each `authors_<scenario>` flies its paper scenario with what the authors' "
                    "public code shows (docs/controllers.md, \"The authors' pipeline\"): step speed "
                    "changes, no reference velocity on the zig-zags, their Y6 attitude and throttle "
-                   "mapping for PID_pos and ANN-PD, their ANN time base, rate factor and "
-                   "learning rates. Gains are ours. The k_i = 0 rows are PID_pos at the authors' "
-                   "GUI default (`authors_<scenario>_pid_ki0`). Cells as above: mean ± standard "
+                   "mapping, their ANN time base and rate factor, their GUI gains and their "
+                   "doubled-velocity odometry (scenarios/controllers/authors_gains.yaml). Rows marked "
+                   "in brackets are the sensitivity variants `authors_<scenario>_<suffix>` (e.g. "
+                   "the velocity as measured, or y6sim's gains). Cells as above: mean ± standard "
                    "deviation [95 % interval of the mean] over seeds, whole flight, completed runs. "
                    "Table I through the authors' pipeline is the `sweep_authors_circle_5m` table "
                    "above.", ""]
@@ -946,6 +1190,8 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
             counts = {k: v for k, v in counts.items() if k[1] not in unknown}
         table_lines, notes, tally, pairs = reading_tables(mf, values, counts)
         bad = {k: v for k, v in counts.items() if v[0] < v[1]}
+        md += claims_md(mf, values, counts, results)  # issue 26: the reading opens with them
+        md += ["### Every paper column", ""]
         md += [f"From `{os.path.relpath(compare_csv, out_dir)}`: whole-flight metrics, means over "
                "the completed seeds of each controller; the paper's numbers and the controllers' "
                f"names from `{os.path.relpath(mf.path, out_dir)}`. \"ordering\" compares the "
@@ -953,8 +1199,9 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
                f"paper flew; a controller it did not fly is ranked in ours and shown as "
                f"\"{NOT_IN_PAPER}\" in the paper's column. \"neighbours, paired test\" gives "
                "each adjacent pair in our order with the Holm-corrected exact Wilcoxon p of its "
-               "per-seed differences (pairs.csv): `<` separated, `≈` a tie our seeds do not "
-               "separate; the ordering verdict counts only separated steps.", ""]
+               "per-seed differences (pairs.csv): `<` (lower is better) or `>` (higher is better) "
+               "separated, `≈` a tie our seeds do not separate; the ordering verdict counts only "
+               "separated steps.", ""]
         if unknown:
             md += [f"compare.csv also has runs of {', '.join(f'`{c}`' for c in unknown)}, which "
                    f"the manifest does not list: left out.", ""]
@@ -986,8 +1233,8 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
         a_tables = authors_tables(mf, counts)
         if a_tables:
             md += ["### The authors' pipeline: agreement", "",
-                   "The same reading for the `authors_` scenarios (the k_i = 0 rows are not part "
-                   "of it: they are a sensitivity row of one controller).", ""]
+                   "The same reading for the `authors_` scenarios (their sensitivity variants are "
+                   "not part of it: they fly two controllers each).", ""]
             md += agreement_md(mf, values, counts, a_tables, out_dir, compare_csv, "Authors' pipeline")
             why = authors_why(mf, values, counts, a_tables)
             if why:
@@ -1018,10 +1265,11 @@ def build_report(mf, results, scen_dir, series_dir, out_path):
     md += ["### Modelling assumptions that plausibly explain differences", ""]
     compared = (mf.ordered(c for _, c in read_compare(compare_csv)[1])
                 if os.path.exists(compare_csv) else [])
-    md += [f"- {a}" for a in assumptions_list(mf, compared or mf.controllers)] + [""]
+    md += [f"- {a}" for a in assumptions_list(mf, compared or mf.controllers, docs_dir)] + [""]
     md += trajectories_md(results, mf)  # issue 23
     md += airframes_md(results, mf)  # issue 21
     md += faults_md(results)  # issue 22
+    md += variants_md(results, mf)  # issue 26
     return "\n".join(md)
 
 
@@ -1043,6 +1291,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--results", default="results", help="results folder (default: results)")
     ap.add_argument("--scenarios", default="scenarios", help="scenario folder (default: scenarios)")
+    ap.add_argument("--docs", default=None,
+                    help="docs folder, for docs/reproduction.md (default: beside the scenario folder)")
     ap.add_argument("--series", default=None,
                     help="time series of the figures' flights (default: RESULTS/series)")
     ap.add_argument("--out", default=None, help="report path (default: RESULTS/REPORT.md)")
@@ -1057,7 +1307,8 @@ def main(argv=None):
     except manifest_mod.ManifestError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1
-    write_atomic(out, build_report(mf, args.results, args.scenarios, series, out))
+    docs = args.docs or os.path.join(os.path.dirname(os.path.abspath(args.scenarios)), "docs")
+    write_atomic(out, build_report(mf, args.results, args.scenarios, series, out, docs))
     print(f"wrote {out}")
     return 0
 

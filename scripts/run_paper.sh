@@ -8,6 +8,8 @@
 #   results/vehicle.txt, results/bench.json  the vehicle's derived figures, the benchmarks
 #   results/faults/, results/faults_mc/      the fault scenarios of scenarios/faults/ (5 seeds) and
 #                                            their Monte Carlo (20 seeds)
+#   results/authors/, results/variants/      the authors' pipeline (scenarios/authors/) and the
+#                                            variants of scenarios/variants/ (10 seeds each)
 #   results/trajectories/, results/airframes/ the trajectories of scenarios/trajectories/ and the
 #                                            paper's scenarios on the airframes of
 #                                            scenarios/airframes/ (5 seeds each; compare folders)
@@ -23,13 +25,20 @@ mkdir -p results
 "$y6sim" vehicle-info scenarios/vehicles/y6_default.yaml > results/vehicle.txt
 "$y6sim" compare scenarios/zigzag_line.yaml scenarios/zigzag.yaml scenarios/circle.yaml \
   --seeds "$seeds" --out results
-# Their authors' pipeline variants (scenarios/authors/: authors_<name>, and the pid_pos k_i = 0
-# sensitivity rows authors_<name>_pid_ki0), into results/authors/, whose compare.csv the report
-# reads beside the main one.
-"$y6sim" compare scenarios/authors/authors_zigzag_line.yaml scenarios/authors/authors_zigzag.yaml \
-  scenarios/authors/authors_circle.yaml scenarios/authors/authors_zigzag_line_pid_ki0.yaml \
-  scenarios/authors/authors_zigzag_pid_ki0.yaml scenarios/authors/authors_circle_pid_ki0.yaml \
-  --seeds "$authors_seeds" --out results/authors
+# The authors' pipeline (scenarios/authors/: authors_<name>, their gains and odometry; and the
+# sensitivity rows authors_<name>_as_measured and authors_<name>_y6sim_gains, pid_pos and ann_pd
+# only), into results/authors/, whose compare.csv the report reads beside the main one.
+authors=()
+for s in zigzag_line zigzag circle; do
+  authors+=("scenarios/authors/authors_$s.yaml" "scenarios/authors/authors_${s}_as_measured.yaml"
+            "scenarios/authors/authors_${s}_y6sim_gains.yaml")
+done
+"$y6sim" compare "${authors[@]}" --seeds "$authors_seeds" --out results/authors
+# --- issue 26: one model change each (scenarios/variants/: the authors' rotor drag), every
+# controller, into results/variants/ (the report sets it beside the scenario it varies).
+"$y6sim" compare scenarios/variants/zigzag_line_authors_drag.yaml \
+  --seeds "${Y6SIM_VARIANT_SEEDS:-1-10}" --out results/variants
+# --- end issue 26
 # --- issue 23: trajectories from data (scenarios/trajectories/: a Lissajous figure-8, a
 # minimum-snap race through 8 gates, a Crazyflie-format polynomial figure-8), every registered
 # controller, into results/trajectories/ (its own manifest); report.py reads its compare.csv.

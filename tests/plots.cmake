@@ -17,6 +17,11 @@ if(Y6SIM_BUILD_TESTS)
              COMMAND ${Y6SIM_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_counts.py
                      --source ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(ReportCounts PROPERTIES TIMEOUT 60 LABELS plots)
+    # The paper's central claims judged from constructed data (issue 26).
+    add_test(NAME ReportClaims
+             COMMAND ${Y6SIM_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_claims.py
+                     --source ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(ReportClaims PROPERTIES TIMEOUT 60 LABELS plots)
   else()
     message(WARNING "/usr/bin/python3 not found: the PlotsSmoke test is not registered")
   endif()

@@ -137,5 +137,55 @@ TEST(Dynamics, MotorLagUsesSeparateUpAndDownTimeConstants) {
   EXPECT_NEAR(xdot[sx::kRotor + 4], 0.0, 1e-12);
 }
 
+// vehicle-info's speed cap: with body drag only the balance has a closed form,
+// T cos(tilt) = m g and T sin(tilt) = rho C_d A v^2 / 2, so v = sqrt(2 m g tan(tilt) / (rho C_d A)).
+TEST(Dynamics, LevelFlightSpeedMatchesTheClosedFormWithBodyDragOnly) {
+  VehicleParams p = test::defaultVehicle();
+  p.rotor_drag = 0.0;
+  const double tilt = 45.0 * 3.14159265358979323846 / 180.0;
+  const double expected =
+      std::sqrt(2.0 * p.mass_kg * p.gravity_m_s2 * std::tan(tilt) / (p.air_density_kg_m3 * p.body_cd_area_m2));
+  EXPECT_NEAR(levelFlightSpeed(p, tilt), expected, 1e-6 * expected);
+}
+
+// Rotor drag lowers the cap, more drag lowers it more, a larger tilt raises it; no drag: no cap.
+TEST(Dynamics, LevelFlightSpeedFallsWithRotorDragAndRisesWithTilt) {
+  const VehicleParams p = test::defaultVehicle();
+  const double deg = 3.14159265358979323846 / 180.0;
+  VehicleParams ten = p;
+  ten.rotor_drag *= 10.0;
+  VehicleParams body_only = p;
+  body_only.rotor_drag = 0.0;
+  EXPECT_LT(levelFlightSpeed(p, 45 * deg), levelFlightSpeed(body_only, 45 * deg));
+  EXPECT_LT(levelFlightSpeed(ten, 45 * deg), levelFlightSpeed(p, 45 * deg));
+  EXPECT_LT(levelFlightSpeed(p, 45 * deg), levelFlightSpeed(p, 50 * deg));
+  VehicleParams none = p;
+  none.rotor_drag = 0.0;
+  none.body_cd_area_m2 = 0.0;
+  EXPECT_TRUE(std::isinf(levelFlightSpeed(none, 45 * deg)));
+  EXPECT_EQ(levelFlightSpeed(p, 0.0), 0.0);
+}
+
+// The level flight found is an equilibrium of the model itself: thrust along z_B plus
+// dragForce at that speed and rotor speed cancel the weight, for both drags and rotor drag alone.
+TEST(Dynamics, LevelFlightIsAnEquilibriumOfTheDragModel) {
+  const double deg = 3.14159265358979323846 / 180.0;
+  VehicleParams ten = test::defaultVehicle();
+  ten.rotor_drag *= 10.0;
+  VehicleParams rotor_only = ten;
+  rotor_only.body_cd_area_m2 = 0.0;
+  for (const VehicleParams& p : {test::defaultVehicle(), ten, rotor_only}) {
+    for (double tilt : {30 * deg, 45 * deg, 50 * deg}) {
+      const LevelFlight f = levelFlight(p, tilt);
+      ASSERT_TRUE(std::isfinite(f.speed_m_s));
+      const Eigen::Vector3d z_B(std::sin(tilt), 0.0, std::cos(tilt));
+      const Eigen::Vector3d net = f.thrust_N * z_B +
+                                  dragForce(p, Eigen::Vector3d(f.speed_m_s, 0.0, 0.0), z_B, f.rotor_speed_sum_rad_s) -
+                                  Eigen::Vector3d(0.0, 0.0, p.mass_kg * p.gravity_m_s2);
+      EXPECT_LT(net.norm(), 1e-6) << "tilt " << tilt / deg << " deg, speed " << f.speed_m_s;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace y6sim

@@ -1,32 +1,41 @@
-# The authors' pipeline on the zig-zag of Table II, built from their public
-# controller code (GitHub andriyukr/controllers, first upload 2020; docs/controllers.md, "The
-# authors' pipeline"). Everything else, gains included, is zigzag's (the tuning protocol's).
-# Overrides and the fact behind each:
-#   trajectory.speed_profile: step      (the zig-zag is flown as their zig-zag + straight-line mode,
-#                                       assumed for the zig-zag alone too) that mode of their trajectory
-#                                       generator (src/trajectory.cpp, case 14) moves the setpoint at
-#                                       constant speed and changes speed instantly at each waypoint
+# The authors' pipeline on the zig-zag of Table II: their public controller
+# code, GitHub andriyukr/controllers at commit 8b1cac0 (2020-07-28; docs/controllers.md, "The
+# authors' pipeline", says why that commit), with their gains and odometry
+# (../controllers/authors_gains.yaml, included last). The vehicle, wind, sensing, pid_fcu and se3
+# are zigzag's. Overrides and the fact behind each (files and lines at 8b1cac0):
+#   trajectory.speed_profile: step      (assumed: the zig-zag alone is flown as their zig-zag +
+#                                       straight-line mode; the paper does not say which mode flew it,
+#                                       and their waypoint mode, case 3, lines 255-273, would publish
+#                                       the velocity (w2 - w1) / d speed instead of zero)
+#                                       the zig-zag + straight-line mode of their trajectory
+#                                       generator (src/trajectory.cpp lines 411-446, case 14, run at
+#                                       100 Hz, line 227) moves the setpoint at constant speed
+#                                       (t += speed dt, line 233; t_straight += straight_speed dt,
+#                                       line 428) and changes speed instantly at each waypoint
 #   pid_pos.feedforward, ann_pd.feedforward: none
-#                                       that mode publishes a velocity reference of zero, and both
-#                                       their PID (src/PID.cpp) and their ANN node (src/ANN.cpp)
-#                                       take e_d = velocity_d - velocity from it
+#                                       that mode publishes a velocity reference of zero
+#                                       (src/trajectory.cpp line 445), and their PID and ANN nodes
+#                                       take e_d = velocity_d - velocity from it (src/PID.cpp
+#                                       line 147, src/ANN.cpp line 131)
 #   pid_pos/ann_pd controller_model.mapping: authors
-#                                       their Y6 interface (src/safeY6.cpp, attitude mode) turns u
-#                                       into roll/pitch = u / pi rotated by yaw, clipped at 5 pi / 18,
-#                                       and throttle (1 / thrust_multiplier + u_z / 7)
-#                                       (1 / cos roll + 1 / cos pitch - 1); thrust_multiplier's GUI
-#                                       default is 4 (cfg/setSafeY6.cfg); pid_fcu flies PX4's own
+#                                       their Y6 interface in attitude mode (src/safeY6.cpp lines
+#                                       516-517: roll/pitch = u / pi rotated by yaw, clipped at
+#                                       5 pi / 18; lines 543-544: throttle (1 / thrust_multiplier +
+#                                       u_z / 7)(1 / cos roll + 1 / cos pitch - 1), bounded to
+#                                       [0, 1]); thrust_multiplier's GUI default is 4
+#                                       (cfg/setSafeY6.cfg line 20); pid_fcu flies PX4's own
 #                                       position mode there, so it keeps the shared mapping
 #   ann_pd.ann.time_base: per_update, dt_s: 0.001
-#                                       their ANN node integrates with a fixed dt = 1/1000 s per call
-#                                       and is called once per odometry message
-#   ann_pd.ann.alpha_rate_factor: 2     their rate law is alpha_d = 2 gamma |u_c|
-#   ann_pd.ann.alpha0: 0.1, gamma: 1.0  their GUI defaults (cfg/setANN.cfg); they only mean
-#                                       something under their time base, hence set together
+#                                       their ANN node runs a 1000 Hz loop with a fixed dt = 1/1000 s
+#                                       (src/ANN.cpp lines 116-117) and updates only when a new
+#                                       odometry message has arrived (line 129)
+#   ann_pd.ann.alpha_rate_factor: 2     their rate law is alpha_d = 2 gamma |u_c| (src/ANN.cpp
+#                                       line 195)
 include:
   - ../zigzag.yaml
+  - ../controllers/authors_gains.yaml
 name: authors_zigzag
-description: zigzag through the authors' pipeline (step speeds, no v_ref, their Y6 mapping and ANN time base)
+description: zigzag through the authors' pipeline (step speeds, no v_ref, their Y6 mapping, ANN time base, gains and odometry)
 trajectory:
   speed_profile: step
 pid_pos:
@@ -39,5 +48,3 @@ ann_pd:
     time_base: per_update
     dt_s: 0.001
     alpha_rate_factor: 2
-    alpha0: 0.1
-    gamma: 1.0

@@ -22,10 +22,18 @@ pid_fcu:                    # PX4 mc_pos_control, offboard position setpoints on
   MPC_Z_VEL_P_ACC: 4.0
   MPC_Z_VEL_I_ACC: 2.0
   MPC_Z_VEL_D_ACC: 0.0
-  MPC_XY_VEL_MAX: 20.0       # the authors' Y6 setting (Table III shows 17.8 m/s); PX4 default 12
+  MPC_XY_VEL_MAX: 20.0       # inferred (PX4 default 12): neither the paper nor the controller code
+                             # (andriyukr/controllers) gives it; the authors' Gazebo start-up file
+                             # for their Y6 sets 20 (andriyukr/uav_model af4e818,
+                             # Gazebo/posix-configs/SITL/init/lpe/y6 line 41), and Table III's
+                             # 17.8 m/s for PID_FCU is above PX4's 12: we assume the real vehicle
+                             # flew the simulation's value
   MPC_Z_VEL_MAX_UP: 3.0
   MPC_Z_VEL_MAX_DN: 1.5
-  MPC_TILTMAX_AIR_deg: 50.0  # the authors' Y6 setting; PX4 default 45
+  MPC_TILTMAX_AIR_deg: 50.0  # inferred (PX4 default 45), as MPC_XY_VEL_MAX: the same Gazebo start-up
+                             # file sets 50 (line 42), and their Y6 interface clips roll and pitch
+                             # at 5 pi / 18 = 50 deg (andriyukr/controllers 8b1cac0,
+                             # src/safeY6.cpp lines 516-517); the real vehicle's value is not published
   MPC_VELD_LP: 5.0
   feedforward: none
 

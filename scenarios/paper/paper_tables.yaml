@@ -102,3 +102,43 @@ max_deviation:
   segments:
     zigzag: {pid_fcu: 2.5, pid_pos: 2.0, ann_pd: 1.0}
     line: {pid_fcu: 13.0, pid_pos: 9.0, ann_pd: 5.0}
+# The paper's central claims (its abstract, Section V and conclusion), each checked by
+# scripts/report.py in both pipelines (REPORT.md, section 4, "The paper's central claims"). A
+# claim's number comes from the tables above, never from its text.
+#   relative_difference: controller a against b on the column `metric` of table `table`
+#                        (the paper's (a - b) / b from that table; ours from the paired comparison)
+#   final_hover:         the controller's motion in segment `segment` of `scenario`, after the
+#                        reference has stopped, against the other controllers'
+#   flat_sweep:          the error column of sweep `sweep` is flat in the swept value
+claims:
+  - id: mae_zigzag_line
+    kind: relative_difference
+    text: "ANN-PD's MAE on the zig-zag + straight line is far below PID_pos's (Table III; the headline improvement)"
+    table: table3
+    metric: mae
+    a: ann_pd
+    b: pid_pos
+  - id: final_hover
+    kind: final_hover
+    text: "after the 15 m/s line the ANN-assisted controller overshoots, then converges to hover (Section V, Figs. 5-7)"
+    scenario: zigzag_line
+    segment: hover_end
+    controller: ann_pd
+  - id: table1_flat
+    kind: flat_sweep
+    text: "no significant change in tracking with the number of hidden neurons, while the time per loop multiplies (Table I)"
+    sweep: table1
+# The paper's statements on Figures 5-7 (Section V), each checked by scripts/report.py on the
+# plotted flight of `scenario` (one seed per controller: an illustration, not statistics) with the
+# check its `check` names:
+#   fastest_on_segment  mean |v| over `segment`, highest first
+#   first_near_end      first time within `radius_m` of the end point, from the start of `segment` on
+#   overshoot_past_end  largest distance past the end point along the direction of `segment`
+#   max_abs_e_z_from    largest |e_z| from the start of `segment` on
+figure_statements:
+  scenario: zigzag_line
+  statements:
+    - {check: fastest_on_segment, segment: zigzag, text: "highest average speeds are observed for the ANN during the zig-zag path"}
+    - {check: first_near_end, segment: line, radius_m: 1.0, text: "the ANN is the fastest to ... complete the trajectory"}
+    - {check: overshoot_past_end, segment: line, text: "an overshoot at the end of the 15 m/s line, then hover"}
+    - {check: max_abs_e_z_from, segment: line, text: "slight deviation in z towards the end of the trajectory"}

@@ -1,6 +1,8 @@
 # Default Y6 (coaxial hexacopter), docs/models.md ("Default vehicle").
-# Mass, geometry and inertia: the paper authors' public Y6 Gazebo model; rotor constants: the
-# RotorS motor model. Units are in the key names or stated per line.
+# Inertia and K_F: the paper authors' public Y6 Gazebo model (GitHub andriyukr/uav_model, commit
+# ee7e5a5, Gazebo/models/y6/y6.sdf lines 12-17 and 593); mass: the 2.206 kg of their Y6 interface
+# (andriyukr/controllers 8b1cac0, src/safeY6.cpp line 391; the model's links sum to 1.85 kg);
+# the other rotor constants: the RotorS motor model. Units are in the key names or stated per line.
 vehicle:
   mass_kg: 2.2
   inertia_kg_m2: [0.018, 0.025, 0.033]   # principal moments Ixx, Iyy, Izz
@@ -17,9 +19,11 @@ vehicle:
     omega_min_rad_s: 100
     omega_max_rad_s: 1100
   drag:
-    # lambda, N per (m/s) per (rad/s) of summed rotor speed. The authors' Y6 file has ten times
-    # this; with it rotor drag alone caps the speed at 45 deg tilt near 7.7 m/s, so the paper's
-    # 15-20 m/s flights would be impossible.
+    # lambda, N per (m/s) per (rad/s) of summed rotor speed. Inferred: the authors' Y6 file has ten
+    # times this (rotorDragCoefficient 0.000806428, andriyukr/uav_model ee7e5a5,
+    # Gazebo/models/y6/y6.sdf line 597 and each rotor's block after it); with it rotor drag alone
+    # caps the speed at 45 deg tilt near 7.7 m/s, so the paper's 15-20 m/s flights would be
+    # impossible. scenarios/variants/ flies the authors' value (results/REPORT.md).
     rotor_drag: 8.06428e-5
     body_cd_area_m2: 0.06                # C_d A: about 20 m/s at 45 deg tilt
     air_density_kg_m3: 1.225

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "y6sim/model/dynamics.hpp"
 #include "y6sim/model/mixer.hpp"
 #include "y6sim/model/vehicle.hpp"
 #include "y6sim/scenario/loaders.hpp"
@@ -63,7 +64,17 @@ int runVehicleInfo(const VehicleInfoOptions& o) {
   }
   std::cout << "  thrust limit with zero torques " << mixer.thrustLimit() << " N (thrust/weight "
             << mixer.thrustLimit() / weight << ")\n"
-            << "  max torque about x, y, z at hover: " << mixer.maxTorque().transpose() << " N m\n"
+            << "  max torque about x, y, z at hover: " << mixer.maxTorque().transpose() << " N m\n";
+  {
+    VehicleParams rotor_only = p;
+    rotor_only.body_cd_area_m2 = 0.0;
+    const double deg = 3.14159265358979323846 / 180.0;
+    std::cout << "  still-air level-flight speed at 45 / 50 deg tilt (the cap drag sets): "
+              << fixed(levelFlightSpeed(p, 45 * deg), 2) << " / " << fixed(levelFlightSpeed(p, 50 * deg), 2)
+              << " m/s; rotor drag alone " << fixed(levelFlightSpeed(rotor_only, 45 * deg), 2) << " / "
+              << fixed(levelFlightSpeed(rotor_only, 50 * deg), 2) << " m/s\n";
+  }
+  std::cout
             << "  PX4 control allocation (CA_*; PX4's body frame is FRD: y and z change sign; CT is the thrust at\n"
             << "  full speed, N; KM = K_tau / K_F, positive for a counter-clockwise rotor):\n"
             << "    param set CA_AIRFRAME 0\n"

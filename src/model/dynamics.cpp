@@ -98,6 +98,47 @@ Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W
   return drag(p, v_rel_W, z_B_W, rotor_speed_sum_rad_s);
 }
 
+LevelFlight levelFlight(const VehicleParams& p, double tilt_rad) {
+  LevelFlight out;
+  if (!(tilt_rad > 0.0) || !(tilt_rad < 0.5 * 3.14159265358979323846)) return out;
+  const double weight = p.mass_kg * p.gravity_m_s2;
+  const double trim_sum = trimRotorSpeeds(p).sum();
+  const double c = std::cos(tilt_rad), s = std::sin(tilt_rad);
+  // At speed v along +x with z_B = (s, 0, c): v_perp = v c (c, 0, -s), so the rotor drag is
+  // lambda Omega_sum v c (-c, 0, s) with Omega_sum = trim_sum sqrt(T / W); the body drag is
+  // -(rho C_d A / 2) v^2 along x. The vertical balance T c + k sqrt(T) = W, k = lambda trim_sum
+  // v s c / sqrt(W), is a quadratic in sqrt(T).
+  auto thrust = [&](double v) {
+    const double k = p.rotor_drag * trim_sum * v * s * c / std::sqrt(weight);
+    const double u = (-k + std::sqrt(k * k + 4.0 * c * weight)) / (2.0 * c);
+    return u * u;
+  };
+  auto surplus = [&](double v) {  // horizontal force left over; falls with v
+    const double t = thrust(v);
+    return t * s - p.rotor_drag * trim_sum * std::sqrt(t / weight) * v * c * c -
+           0.5 * p.air_density_kg_m3 * p.body_cd_area_m2 * v * v;
+  };
+  double lo = 0.0, hi = 1.0;
+  while (surplus(hi) > 0.0) {
+    hi *= 2.0;
+    if (hi > 1e6) {  // no drag to speak of: no cap
+      out.speed_m_s = std::numeric_limits<double>::infinity();
+      out.thrust_N = weight / c;
+      return out;
+    }
+  }
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (surplus(mid) > 0.0 ? lo : hi) = mid;
+  }
+  out.speed_m_s = 0.5 * (lo + hi);
+  out.thrust_N = thrust(out.speed_m_s);
+  out.rotor_speed_sum_rad_s = trim_sum * std::sqrt(out.thrust_N / weight);
+  return out;
+}
+
+double levelFlightSpeed(const VehicleParams& p, double tilt_rad) { return levelFlight(p, tilt_rad).speed_m_s; }
+
 void stateDerivative(const VehicleParams& p, const RotorGeometry& g, const double* x,
                      const RotorArray& omega_cmd_rad_s, const Eigen::Vector3d& wind_W, double* xdot) {
   const double* omega = x + sx::kRotor;

@@ -1,6 +1,7 @@
 #include "y6sim/study/paper.hpp"
 #include "y6sim/study/metrics.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "y6sim/config/config.hpp"
@@ -83,6 +84,55 @@ PaperData parse() {
     segments.finish();
     md.finish();
   }
+  for (ConfigMap& c : root.mapList("claims")) {
+    PaperClaim claim;
+    claim.id = c.string("id");
+    claim.kind = c.choice("kind", {"relative_difference", "final_hover", "flat_sweep"});
+    claim.text = c.string("text");
+    if (claim.kind == "relative_difference") {
+      claim.table = c.string("table");
+      claim.metric = c.string("metric");
+      claim.a = c.string("a");
+      claim.b = c.string("b");
+      const PaperTable* table = nullptr;
+      for (const PaperTable& t : d.tables) {
+        if (t.id == claim.table) table = &t;
+      }
+      if (!table) c.fail("table", "not the id of a table of this file", claim.table);
+      const PaperColumn* column = nullptr;
+      for (const PaperColumn& col : table->columns) {
+        if (col.metric == claim.metric) column = &col;
+      }
+      if (!column) c.fail("metric", "not the metric of a column of table " + claim.table, claim.metric);
+      if (!column->paper.count(claim.a)) c.fail("a", "the column has no paper value for it", claim.a);
+      if (!column->paper.count(claim.b)) c.fail("b", "the column has no paper value for it", claim.b);
+    } else if (claim.kind == "final_hover") {
+      claim.scenario = c.string("scenario");
+      claim.segment = c.string("segment");
+      claim.controller = c.string("controller");
+    } else {
+      claim.sweep = c.string("sweep");
+      bool found = false;
+      for (const PaperSweep& s : d.sweeps) found = found || s.id == claim.sweep;
+      if (!found) c.fail("sweep", "not the id of a sweep of this file", claim.sweep);
+    }
+    c.finish();
+    d.claims.push_back(std::move(claim));
+  }
+  {
+    ConfigMap fs = root.map("figure_statements");
+    d.statements_scenario = fs.string("scenario");
+    for (ConfigMap& st : fs.mapList("statements", 1)) {
+      PaperStatement s;
+      s.check = st.choice("check", {"fastest_on_segment", "first_near_end", "overshoot_past_end", "max_abs_e_z_from"});
+      s.segment = st.string("segment");
+      s.text = st.string("text");
+      if (s.check == "first_near_end") s.radius_m = st.positive("radius_m");
+      st.finish();
+      d.statements.push_back(std::move(s));
+    }
+    fs.finish();
+  }
   root.finish();
   return d;
 }
@@ -135,7 +185,26 @@ std::string paperJson() {
     appendValues(o, values);
     first = false;
   }
-  o << "}}\n  }";
+  o << "}},\n    \"claims\": [";
+  for (std::size_t i = 0; i < d.claims.size(); ++i) {
+    const PaperClaim& c = d.claims[i];
+    o << (i ? "," : "") << "\n      {\"id\": " << jsonString(c.id) << ", \"kind\": " << jsonString(c.kind)
+      << ", \"text\": " << jsonString(c.text);
+    for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"table", &c.table}, {"metric", &c.metric},
+                                     {"a", &c.a}, {"b", &c.b}, {"scenario", &c.scenario}, {"segment", &c.segment},
+                                     {"controller", &c.controller}, {"sweep", &c.sweep}}) {
+      if (!value->empty()) o << ", " << jsonString(key) << ": " << jsonString(*value);
+    }
+    o << "}";
+  }
+  o << "],\n    \"figure_statements\": {\"scenario\": " << jsonString(d.statements_scenario) << ", \"statements\": [";
+  for (std::size_t i = 0; i < d.statements.size(); ++i) {
+    const PaperStatement& st = d.statements[i];
+    o << (i ? ", " : "") << "{\"check\": " << jsonString(st.check) << ", \"segment\": " << jsonString(st.segment);
+    if (!std::isnan(st.radius_m)) o << ", \"radius_m\": " << formatNumber(st.radius_m);
+    o << ", \"text\": " << jsonString(st.text) << "}";
+  }
+  o << "]}\n  }";
   return o.str();
 }
 

@@ -115,6 +115,19 @@ class RotorLag final {
 Eigen::Vector3d dragForce(const VehicleParams& p, const Eigen::Vector3d& v_rel_W, const Eigen::Vector3d& z_B_W,
                           double rotor_speed_sum_rad_s);
 
+/// Steady still-air level flight at a constant tilt (docs/models.md, "vehicle-info"): the speed
+/// where the horizontal thrust T sin(tilt) meets the drag along the flight (dragForce's model),
+/// with T holding the weight against the vertical part of the rotor drag and the summed rotor
+/// speed scaled from trim as sqrt(T / (m g)) (thrust ~ Omega^2). The speed cap that drag sets at
+/// that tilt. Zero speed for a tilt outside (0, pi/2); +infinity when no drag acts.
+struct LevelFlight {
+  double speed_m_s = 0.0;
+  double thrust_N = 0.0;
+  double rotor_speed_sum_rad_s = 0.0;
+};
+LevelFlight levelFlight(const VehicleParams& p, double tilt_rad);
+double levelFlightSpeed(const VehicleParams& p, double tilt_rad);  ///< levelFlight(p, tilt).speed_m_s
+
 /// A hover state at position p_W: level, at rest, rotors at trim speed, heading yaw (rad).
 StateVector hoverState(const VehicleParams& p, const Eigen::Vector3d& p_W, double yaw_rad = 0.0);
 

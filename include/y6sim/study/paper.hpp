@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,8 +48,31 @@ struct PaperSweep {
   std::vector<PaperSweepRow> rows;
 };
 
+/// One of the paper's central claims (paper_tables.yaml `claims`), checked by the report in both
+/// pipelines. kind "relative_difference": controller a against b on the paper column `metric` of
+/// table `table` (the paper's value comes from that table); "final_hover": `controller`'s motion
+/// in segment `segment` of `scenario` after the reference ends; "flat_sweep": the error column of
+/// sweep `sweep` is flat in the swept value. Keys a kind does not use are empty.
+struct PaperClaim {
+  std::string id, kind, text;
+  std::string table, metric, a, b;                ///< relative_difference
+  std::string scenario, segment, controller;      ///< final_hover
+  std::string sweep;                              ///< flat_sweep
+};
+
+/// One of the paper's statements on its figures (paper_tables.yaml `figure_statements`), checked on
+/// the plotted flights: `check` names the check, `segment` the segment it reads, `radius_m` the
+/// distance of first_near_end (NaN for the others).
+struct PaperStatement {
+  std::string check, segment, text;
+  double radius_m = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct PaperData {
   std::string source;
+  std::vector<PaperClaim> claims;
+  std::string statements_scenario;            ///< the scenario whose plotted flights the statements are checked on
+  std::vector<PaperStatement> statements;
   std::vector<PaperTable> tables;
   std::vector<PaperSweep> sweeps;
   std::string max_deviation_scenario;
