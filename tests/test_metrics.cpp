@@ -192,6 +192,132 @@ TEST(MetricsKnownAnswer, SinusoidSpeedAccelerationAndTilt) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Hover motion: mean_speed, ptp_x/y/z (Reduction::kRange) and period (Reduction::kPeriod)
+
+/// A hover at (0, 0, 10) whose error is e(t) = ex(t), ey(t), ez(t) plus, on x, uniform noise in
+/// [-noise, noise] drawn per 250 Hz sample; v = de/dt of the noise-free part.
+struct Oscillation {
+  std::function<double(double)> ex = [](double) { return 0.0; };
+  std::function<double(double)> ey = [](double) { return 0.0; };
+  std::function<double(double)> ez = [](double) { return 0.0; };
+  std::function<Eigen::Vector3d(double)> v = [](double) { return Eigen::Vector3d::Zero(); };
+  double noise_m = 0.0;
+};
+
+Flight hoverFlight(const Oscillation& o, double duration_s, std::vector<double>* noise_out = nullptr) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> noise;
+  const Flight f = sampleFlight(
+      [&](double t) {
+        noise.push_back(o.noise_m * u(rng));
+        Truth x;
+        x.p_ref_W = Eigen::Vector3d(0.0, 0.0, 10.0);
+        x.p_W = x.p_ref_W + Eigen::Vector3d(o.ex(t) + noise.back(), o.ey(t), o.ez(t));
+        x.v_W = o.v(t);
+        return x;
+      },
+      duration_s, 250.0);
+  if (noise_out) *noise_out = noise;
+  return f;
+}
+
+TEST(MetricsHover, RangeAndMeanSpeedMatchADirectReferenceOnTheGrid) {
+  // Given e_x = A sin(2 pi t / T) + noise, e_y = 0.1 cos(2 pi t / T), e_z = -0.05 + 0.02 t, over 12 s
+  const double a = 0.4, period = 1.9, w = 2.0 * M_PI / period;
+  Oscillation o;
+  o.ex = [&](double t) { return a * std::sin(w * t); };
+  o.ey = [&](double t) { return 0.1 * std::cos(w * t); };
+  o.ez = [](double t) { return -0.05 + 0.02 * t; };
+  o.v = [&](double t) { return Eigen::Vector3d(a * w * std::cos(w * t), -0.1 * w * std::sin(w * t), 0.02); };
+  o.noise_m = 0.005;
+  std::vector<double> noise;
+  const Flight f = hoverFlight(o, 12.0, &noise);
+  const auto out = computeMetrics(f.samples(), {{"late", 3.0, 12.0}}, {}, kRateHz);
+  // The direct reference: the same quantities at the 50 Hz grid points, every 5th 250 Hz sample
+  // (the grid interpolates exactly there), in [3, 12) for the segment.
+  for (const auto& [index, t0] : std::vector<std::pair<int, double>>{{0, 0.0}, {1, 3.0}}) {
+    double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9, lo_z = 1e9, hi_z = -1e9, speed = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < f.t_s.size(); k += 5) {
+      const double t = f.t_s[k];
+      if (t < t0 - 1e-9 || (index == 1 && t >= 12.0 - 1e-9)) continue;
+      const Eigen::Vector3d e = f.p_W[k] - f.p_ref_W[k];
+      lo_x = std::min(lo_x, e.x()), hi_x = std::max(hi_x, e.x());
+      lo_y = std::min(lo_y, e.y()), hi_y = std::max(hi_y, e.y());
+      lo_z = std::min(lo_z, e.z()), hi_z = std::max(hi_z, e.z());
+      speed += f.v_W[k].norm();
+      ++n;
+    }
+    const Metrics& m = out.at(index).m;
+    ASSERT_EQ(m["samples"], n) << index;
+    EXPECT_NEAR(m["ptp_x"], hi_x - lo_x, 1e-9) << index;
+    EXPECT_NEAR(m["ptp_y"], hi_y - lo_y, 1e-9) << index;
+    EXPECT_NEAR(m["ptp_z"], hi_z - lo_z, 1e-9) << index;
+    EXPECT_NEAR(m["mean_speed"], speed / n, 1e-9) << index;
+    // Then ptp_x is 2 A widened by at most twice the noise, ptp_y 0.2 m (the grid may miss the
+    // peaks by A (w h)^2 / 2), ptp_z the ramp's 0.02 m/s times the span.
+    EXPECT_NEAR(m["ptp_x"], 2.0 * a, 2.0 * o.noise_m + 1e-3) << index;
+    EXPECT_NEAR(m["ptp_y"], 0.2, 1e-3) << index;
+    EXPECT_NEAR(m["ptp_z"], 0.02 * (12.0 - t0), 1.01 * 0.02 / kRateHz) << index;
+  }
+}
+
+TEST(MetricsHover, PeriodOfANoisySineIsItsPeriodOnTheAxisOfTheLargestSwing) {
+  // Given e_x = 0.4 sin(2 pi t / 1.9) + noise in +-5 mm (below the 0.05 m band) and a smaller
+  // e_y of another period
+  const double a = 0.4, period = 1.9;
+  Oscillation o;
+  o.ex = [&](double t) { return a * std::sin(2.0 * M_PI * t / period); };
+  o.ey = [](double t) { return 0.1 * std::sin(2.0 * M_PI * t / 3.0); };
+  o.noise_m = 0.005;
+  const auto out = computeMetrics(hoverFlight(o, 12.0).samples(), {{"late", 1.0, 12.0}}, {}, kRateHz);
+  // Then the period is 1.9 s in the whole flight and in a segment that starts while e_x falls (its
+  // start is not a turn): the noise moves each maximum by under 0.07 s, the mean of 5 cycles less.
+  EXPECT_NEAR(out.at(0).m["period"], period, 0.03);
+  EXPECT_NEAR(out.at(1).m["period"], period, 0.03);
+  // And noise larger than the band would have made the turns of the noise count: it is the band.
+  ASSERT_GT(kPeriodBand_m, 4.0 * o.noise_m);
+
+  // Given e_y the larger swing (1.0 m against 0.8 m, period 1.2 s): the period is e_y's
+  o.ey = [](double t) { return 0.5 * std::sin(2.0 * M_PI * t / 1.2); };
+  EXPECT_NEAR(computeMetrics(hoverFlight(o, 12.0).samples(), {}, {}, kRateHz).at(0).m["period"], 1.2, 0.03);
+}
+
+TEST(MetricsHover, PeriodIsNaNWithoutTwoCyclesAboveTheBand) {
+  auto periodOf = [](const Oscillation& o, double duration_s) {
+    return computeMetrics(hoverFlight(o, duration_s).samples(), {}, {}, kRateHz).at(0).m["period"];
+  };
+  Oscillation o;
+  // A constant error: no turn at all; its peak-to-peak is 0.
+  o.ex = [](double) { return 0.3; };
+  o.ey = [](double) { return -0.2; };
+  const auto constant = computeMetrics(hoverFlight(o, 10.0).samples(), {}, {}, kRateHz).at(0).m;
+  EXPECT_TRUE(std::isnan(constant["period"])) << constant["period"];
+  EXPECT_EQ(constant["ptp_x"], 0.0);
+  EXPECT_EQ(constant["ptp_y"], 0.0);
+  EXPECT_TRUE(std::isnan(periodOf(o, 10.0)));
+  // A sine whose swing (0.04 m peak-to-peak) is inside the band: no turn counts.
+  o.ex = [](double t) { return 0.02 * std::sin(2.0 * M_PI * t / 1.5); };
+  o.ey = [](double) { return 0.0; };
+  EXPECT_TRUE(std::isnan(periodOf(o, 10.0)));
+  // Noise alone within +-0.02 m (peak-to-peak below the band), every 250 Hz sample.
+  o.ex = [](double) { return 0.0; };
+  o.noise_m = 0.02;
+  EXPECT_TRUE(std::isnan(periodOf(o, 10.0)));
+  // A large sine for 1.5 cycles (2 maxima) is not a period; 2.5 cycles (3 maxima, 2 cycles) is.
+  o.noise_m = 0.0;
+  o.ex = [](double t) { return 0.5 * std::sin(2.0 * M_PI * t / 2.0); };
+  EXPECT_TRUE(std::isnan(periodOf(o, 3.0)));
+  EXPECT_NEAR(periodOf(o, 5.0), 2.0, 1.0 / kRateHz);
+  // An empty segment: NaN like every point metric.
+  const auto empty = computeMetrics(hoverFlight(o, 5.0).samples(), {{"none", 7.0, 8.0}}, {}, kRateHz).at(1).m;
+  EXPECT_TRUE(std::isnan(empty["period"]));
+  EXPECT_TRUE(std::isnan(empty["ptp_x"]));
+  EXPECT_TRUE(std::isnan(empty["mean_speed"]));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Segments
 
 TEST(MetricsSegments, TwoOffsetsGiveTheirOwnValuesAndWholeCoversAll) {
@@ -310,9 +436,11 @@ TEST(MetricsSampling, IndependentOfInputTickRate) {
         // Linear interpolation between 275 Hz ticks errs by dt^2 / 8 |x''|: <= 2e-6 m for positions
         // (|x''| <~ 1 m/s^2), 1.3e-5 deg for the tilt (|tilt''| = 8 deg/s^2); the acceleration
         // differences the velocity error over 0.04 s (6e-6 m/s^2 seen). 1e-4 covers all of them.
+        // A metric undefined at one rate (NaN, e.g. the period of fewer than 2 cycles) is at all.
         const double tol = 1e-4;
-        EXPECT_NEAR(metricValue(out[s].m, d.name), metricValue(ref[s].m, d.name), tol)
-            << d.name << " of segment " << out[s].segment << " at " << tick_hz << " Hz vs 250 Hz";
+        const double got = metricValue(out[s].m, d.name), want = metricValue(ref[s].m, d.name);
+        if (std::isnan(want) && std::isnan(got)) continue;
+        EXPECT_NEAR(got, want, tol) << d.name << " of segment " << out[s].segment << " at " << tick_hz << " Hz vs 250 Hz";
       }
     }
   }
@@ -456,7 +584,9 @@ TEST(MetricsNames, FlagsAreConsistent) {
     if (d.uses & (kGated | kSummary)) {
       EXPECT_TRUE(d.lower_is_better) << d.name;
     }
-    const bool point = d.reduction != Reduction::kDuration && d.reduction != Reduction::kCount;
+    // kPeriod folds e_W itself (the axis is chosen by the peak-to-peak): no point value either
+    const bool point = d.reduction != Reduction::kDuration && d.reduction != Reduction::kCount &&
+                       d.reduction != Reduction::kPeriod;
     if (d.estimate_of.empty()) {
       EXPECT_EQ(point, d.of != nullptr) << d.name;
     } else {

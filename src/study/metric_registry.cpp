@@ -6,10 +6,12 @@
 // plus its test in tests/test_metrics.cpp; `y6sim metrics --markdown` then gives the docs table.
 //
 // A metric is a Reduction (how it folds the grid points of a segment: mean, root mean, max,
-// population standard deviation) of a point value computed from MetricPoint (the time-indexed
+// population standard deviation, range; the period folds e itself) of a point value computed from MetricPoint (the time-indexed
 // error e = p - p_ref, the distance to the path, the speed, the accelerations and the tilt at one
 // point of the fixed-rate metric grid; docs/metrics.md, "Sampling").
 #include "y6sim/study/metrics.hpp"
+
+#include "y6sim/model/number_format.hpp"
 
 namespace y6sim {
 
@@ -56,6 +58,21 @@ const std::vector<MetricDefinition>& metricDefinitions() {
        Reduction::kMax, [](const MetricPoint& x) { return x.tangential_m_s2; }, 0, false, {}},
       {"max_error", "m", "max_t |e(t)|_2, the largest time-indexed error (the peak that euclidean averages)",
        Reduction::kMax, [](const MetricPoint& x) { return x.e_W.norm(); }, kOnEstimate, true, {}},
+      // The motion of a hover (issue 26, the final-hover limit cycle): reported, not in the
+      // summary tables or the gate; docs/metrics.md, "The oscillation period".
+      {"mean_speed", "m/s", "mean_t |v(t)|", Reduction::kMean, [](const MetricPoint& x) { return x.speed_m_s; }, 0,
+       false, {}},
+      {"ptp_x", "m", "peak-to-peak of e_x: max_t e_x(t) - min_t e_x(t) (time-indexed)", Reduction::kRange,
+       [](const MetricPoint& x) { return x.e_W.x(); }, 0, false, {}},
+      {"ptp_y", "m", "peak-to-peak of e_y (time-indexed)", Reduction::kRange,
+       [](const MetricPoint& x) { return x.e_W.y(); }, 0, false, {}},
+      {"ptp_z", "m", "peak-to-peak of e_z (time-indexed)", Reduction::kRange,
+       [](const MetricPoint& x) { return x.e_W.z(); }, 0, false, {}},
+      {"period", "s",
+       "oscillation period of the error component with the largest peak-to-peak: mean interval between its "
+       "maxima, each counted once e has fallen " + numberText(kPeriodBand_m) +
+           " m below it (hysteresis); NaN with fewer than 2 cycles",
+       Reduction::kPeriod, nullptr, 0, false, {}},
   };
   return defs;
 }

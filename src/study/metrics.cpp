@@ -35,6 +35,63 @@ void welford(double x, double n, double& mean, double& m2) {
   m2 += d * (x - mean);
 }
 
+/// One grid point x (m) at t (s) of kPeriod's turning-point detector with hysteresis
+/// kPeriodBand_m (`first`: the segment's first point). Until the direction is known the detector
+/// waits for the component to move a band away from the extremes seen so far (the segment's
+/// start is not a turn); then a maximum counts when the component has fallen a band below it,
+/// a minimum when it has risen a band above it, each at the time of the extreme itself.
+void swingStep(OnlineMetrics::Swing& s, double t, double x, bool first) {
+  if (first) {
+    s = OnlineMetrics::Swing{};
+    s.lo = s.hi = x;
+    return;
+  }
+  const double lo_before = s.lo, hi_before = s.hi;
+  s.lo = std::min(s.lo, x);
+  s.hi = std::max(s.hi, x);
+  if (s.dir == 0) {
+    if (x >= lo_before + kPeriodBand_m) s.dir = +1;
+    else if (x <= hi_before - kPeriodBand_m) s.dir = -1;
+    if (s.dir != 0) {
+      s.ext = x;
+      s.t_ext = t;
+    }
+    return;
+  }
+  if (s.dir > 0) {
+    if (x > s.ext) {
+      s.ext = x;
+      s.t_ext = t;
+    } else if (x <= s.ext - kPeriodBand_m) {
+      if (s.maxima++ == 0) s.t_first_max = s.t_ext;
+      s.t_last_max = s.t_ext;
+      s.dir = -1;
+      s.ext = x;
+      s.t_ext = t;
+    }
+  } else {
+    if (x < s.ext) {
+      s.ext = x;
+      s.t_ext = t;
+    } else if (x >= s.ext + kPeriodBand_m) {
+      s.dir = +1;
+      s.ext = x;
+      s.t_ext = t;
+    }
+  }
+}
+
+/// kPeriod's value: on the axis of the largest peak-to-peak (the first of equal ones), the mean
+/// interval between its counted maxima (s); NaN with fewer than 3 maxima (2 cycles).
+double swingPeriod(const std::array<OnlineMetrics::Swing, 3>& axes) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < 3; ++i)
+    if (axes[i].hi - axes[i].lo > axes[best].hi - axes[best].lo) best = i;
+  const OnlineMetrics::Swing& s = axes[best];
+  if (s.maxima < 3) return kNaN;
+  return (s.t_last_max - s.t_first_max) / static_cast<double>(s.maxima - 1);
+}
+
 /// Linear interpolation (1 - w) a + w b, the one formula of the resampling.
 template <typename T>
 T lerpOf(const T& a, const T& b, double w) {
@@ -277,8 +334,12 @@ void OnlineMetrics::fold(const GridPoint& g, double accel_m_s2, double tangentia
     const double n = static_cast<double>(a.count);
     for (std::size_t k = 0; k < defs.size(); ++k) {
       const MetricDefinition& d = defs[k];
-      if (!d.of) continue;
       Slot& slot = a.slots[k];
+      if (d.reduction == Reduction::kPeriod) {
+        for (int i = 0; i < 3; ++i) swingStep(slot.swing[static_cast<std::size_t>(i)], g.t_s, point.e_W[i], a.count == 1);
+        continue;
+      }
+      if (!d.of) continue;
       const double x = d.of(point);
       switch (d.reduction) {
         case Reduction::kMean:
@@ -287,9 +348,15 @@ void OnlineMetrics::fold(const GridPoint& g, double accel_m_s2, double tangentia
           if (std::isnan(x)) slot.nan = true;
           slot.max = a.count == 1 ? x : std::max(slot.max, x);
           break;
+        case Reduction::kRange:
+          if (std::isnan(x)) slot.nan = true;
+          slot.max = a.count == 1 ? x : std::max(slot.max, x);
+          slot.min = a.count == 1 ? x : std::min(slot.min, x);
+          break;
         case Reduction::kPopulationStd: welford(x, n, slot.mean, slot.m2); break;
         case Reduction::kDuration:
-        case Reduction::kCount: break;
+        case Reduction::kCount:
+        case Reduction::kPeriod: break;
       }
     }
   };
@@ -333,6 +400,8 @@ std::vector<SegmentMetrics> OnlineMetrics::result() const {
         case Reduction::kPopulationStd: v = a.count ? std::sqrt(slot.m2 / n) : kNaN; break;
         case Reduction::kDuration: v = duration_s; break;
         case Reduction::kCount: v = n; break;
+        case Reduction::kRange: v = a.count && !slot.nan ? slot.max - slot.min : kNaN; break;
+        case Reduction::kPeriod: v = a.count ? swingPeriod(slot.swing) : kNaN; break;
       }
     }
     return m;
@@ -433,6 +502,8 @@ const char* reductionName(Reduction r) {
     case Reduction::kPopulationStd: return "std";
     case Reduction::kDuration: return "duration";
     case Reduction::kCount: return "count";
+    case Reduction::kRange: return "range";
+    case Reduction::kPeriod: return "period";
   }
   return "?";
 }

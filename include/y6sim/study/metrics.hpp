@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -66,7 +67,19 @@ enum class Reduction {
   kPopulationStd,  ///< population standard deviation over t (Welford's one-pass update)
   kDuration,       ///< flown time inside the segment (s); no point value
   kCount,          ///< number of grid points in the segment; no point value
+  kRange,          ///< max over t minus min over t of the point value (peak-to-peak)
+  /// Oscillation period (s) of e_W (folded from the point's e_W itself; no point value): the
+  /// mean interval between successive maxima of the error component along the axis of the
+  /// largest peak-to-peak, a maximum counting only once the component has fallen kPeriodBand_m
+  /// below it (and a minimum once it has risen kPeriodBand_m above it), so that wiggles smaller
+  /// than the band are not turns; NaN with fewer than 2 cycles (3 maxima). docs/metrics.md,
+  /// "The oscillation period".
+  kPeriod,
 };
+
+/// The hysteresis band of Reduction::kPeriod (m): a turn of the error component counts only when
+/// it moves this far back from its last extreme.
+constexpr double kPeriodBand_m = 0.05;
 
 /// What a metric is used for (bit flags of MetricDefinition::uses).
 enum MetricUse : unsigned {
@@ -82,7 +95,7 @@ struct MetricDefinition {
   std::string unit;        ///< e.g. "m", "m/s^2", "" for counts
   std::string definition;  ///< one line (docs/metrics.md's table)
   Reduction reduction = Reduction::kMean;
-  double (*of)(const MetricPoint&) = nullptr;  ///< the point value; null for kDuration and kCount
+  double (*of)(const MetricPoint&) = nullptr;  ///< the point value; null for kDuration, kCount and kPeriod
   unsigned uses = 0;                           ///< MetricUse flags
   bool lower_is_better = false;                ///< an error: smaller values are better
   std::string estimate_of;                     ///< est_ metrics: the truth metric's name; else empty
@@ -140,6 +153,17 @@ class OnlineMetrics {
   /// The metrics of the samples added so far: "whole" first, then each segment in order.
   std::vector<SegmentMetrics> result() const;
 
+  /// kPeriod's turning points of one error component (hysteresis kPeriodBand_m).
+  /// (Public for the detector's step function in metrics.cpp; not an interface.)
+  struct Swing {
+    double lo = 0.0, hi = 0.0;   ///< the component's min and max so far (m): its peak-to-peak
+    int dir = 0;                 ///< +1 rising (tracking a maximum), -1 falling, 0 not yet known
+    double ext = 0.0;            ///< the extreme tracked since the last turn (m)
+    double t_ext = 0.0;          ///< its time (s)
+    double t_first_max = 0.0, t_last_max = 0.0;  ///< times of the first and last counted maxima (s)
+    std::size_t maxima = 0;      ///< maxima counted
+  };
+
  private:
   struct Sample {
     double t_s = 0.0;
@@ -155,8 +179,10 @@ class OnlineMetrics {
   struct Slot {
     double sum = 0.0;           ///< kMean, kRootMean: sum of the point values
     double mean = 0.0, m2 = 0.0;  ///< kPopulationStd: Welford's running mean and squared deviations
-    double max = 0.0;           ///< kMax: the largest value so far
-    bool nan = false;           ///< kMax: a point value was NaN
+    double max = 0.0;           ///< kMax, kRange: the largest value so far
+    double min = 0.0;           ///< kRange: the smallest value so far
+    bool nan = false;           ///< kMax, kRange: a point value was NaN
+    std::array<Swing, 3> swing{};  ///< kPeriod: one per axis of e_W
   };
   /// Running sums and extremes of one segment (the first is "whole").
   struct Accumulator {
@@ -187,8 +213,8 @@ class OnlineMetrics {
 
 /// The truth metrics in registry order (the order of the run files and tables): euclidean, rmse,
 /// mae, std, contour, max_deviation, max_speed, max_accel, max_tilt_deg, duration, samples,
-/// mae_x, mae_y, mae_z, max_tangential_accel, then any metric added since (appended, so that
-/// older files keep their row order).
+/// mae_x, mae_y, mae_z, max_tangential_accel, max_error, mean_speed, ptp_x, ptp_y, ptp_z, period,
+/// then any metric added since (appended, so that older files keep their row order).
 const std::vector<MetricDefinition>& metricDefinitions();
 /// The error metrics on the estimate, est_<name> for every truth metric with kOnEstimate.
 const std::vector<MetricDefinition>& estimateMetricDefinitions();
