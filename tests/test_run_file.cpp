@@ -45,6 +45,7 @@ RunRecord sampleRecord() {
   r.controllers_know = "mass";
   r.segments = {{"leg1", 0.0, 1.0 / 3.0}};
   r.metrics_start_s = 2.5;
+  r.final_internals = {{"u_pd_x", -0.12345678901234568}, {"alpha_x", std::nan("")}, {"alpha_y", 5.9}};
   r.integrator_stats.steps = 1000;
   r.integrator_stats.rhs_evals = 4000;
   r.integrator_stats.resets = 3;
@@ -143,6 +144,12 @@ TEST(RunFileReader, ReadsBackEveryFieldOfWhatMetricsJsonWrites) {
   ASSERT_EQ(g.segments.size(), 1u);
   EXPECT_EQ(g.segments[0].t_end_s, 1.0 / 3.0);
   EXPECT_EQ(g.metrics_start_s, 2.5);
+  ASSERT_EQ(g.final_internals.size(), 3u);  // in the file's order, not sorted
+  EXPECT_EQ(g.final_internals[0].first, "u_pd_x");
+  EXPECT_EQ(g.final_internals[0].second, -0.12345678901234568);
+  EXPECT_EQ(g.final_internals[1].first, "alpha_x");
+  EXPECT_TRUE(std::isnan(g.final_internals[1].second));  // written as null
+  EXPECT_EQ(g.final_internals[2].second, 5.9);
   EXPECT_EQ(g.integrator_stats.steps, 1000);
   EXPECT_EQ(g.integrator_stats.rhs_evals, 4000);
   EXPECT_EQ(g.integrator_stats.resets, 3);
@@ -158,6 +165,25 @@ TEST(RunFileReader, ReadsBackEveryFieldOfWhatMetricsJsonWrites) {
   EXPECT_EQ(g.fault_specs[0].description, "rotor 1 off");
   // Written again from what was read: the same bytes.
   EXPECT_EQ(metricsJson(g, &f.batch), text);
+  fs::remove_all(dir);
+}
+
+TEST(RunFileReader, FinalInternalsAreOptionalAndMustBeAnObjectOfNumbers) {
+  const fs::path dir = workDir("final_internals");
+  RunRecord r = sampleRecord();
+  const std::string text = metricsJson(r, nullptr);
+  EXPECT_THAT(text, HasSubstr("\"final_internals\": {\"u_pd_x\": -0.12345678901234568, \"alpha_x\": null, "
+                              "\"alpha_y\": 5.9000000000000004},\n"));
+  // A controller without internals writes no key, and such a file (or one from before) reads empty.
+  r.final_internals.clear();
+  const std::string none = metricsJson(r, nullptr);
+  EXPECT_EQ(none.find("final_internals"), std::string::npos);
+  EXPECT_TRUE(readRunFile(write(dir, "none.json", none).string()).record.final_internals.empty());
+  const std::string from = "\"final_internals\": {\"u_pd_x\": -0.12345678901234568";
+  EXPECT_THAT(refusal(write(dir, "list.json", replaced(text, from, "\"final_internals\": [1], \"x\": {\"u_pd_x\": 1"))),
+              HasSubstr("'final_internals' is not an object"));
+  EXPECT_THAT(refusal(write(dir, "text.json", replaced(text, from, "\"final_internals\": {\"u_pd_x\": \"big\""))),
+              HasSubstr("'u_pd_x' is not a number"));
   fs::remove_all(dir);
 }
 

@@ -65,6 +65,7 @@ RunRecord recordOf(const Scenario& scenario, const Scenario& drawn, const Simula
   r.integrator_stats = run.integrator_stats;
   r.controller_ms_per_update = run.controller_updates > 0 ? run.controller_wall_ns * 1e-6 / run.controller_updates : 0.0;
   r.metrics = run.metrics;
+  r.final_internals = run.final_internals;
   r.fault_specs = setup.faults;
   r.faults = run.faults;
   r.segments = setup.trajectory->segments();
@@ -131,6 +132,13 @@ std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
     << r.integrator_stats.steps << ", \"rhs_evals\": " << r.integrator_stats.rhs_evals << ", \"resets\": "
     << r.integrator_stats.resets << "},\n  \"metrics_start_s\": " << num(r.metrics_start_s)
     << ",\n";
+  if (!r.final_internals.empty()) {
+    o << "  \"final_internals\": {";
+    for (std::size_t i = 0; i < r.final_internals.size(); ++i) {
+      o << (i ? ", " : "") << jsonString(r.final_internals[i].first) << ": " << num(r.final_internals[i].second);
+    }
+    o << "},\n";
+  }
   if (!r.parameters.empty()) {
     // Round-trip precision: the drawn value itself, not a rounding of it.
     o << "  \"parameters\": {";
@@ -806,6 +814,30 @@ std::string summaryCsv(const std::vector<RunRecord>& records, const std::vector<
           }
           const MeanInterval mi = meanInterval95(v);
           row(seg.segment, d.name, mi.n, mi.mean, mi.std, mi.mean - mi.half_width, mi.mean + mi.half_width);
+        }
+      }
+      // The controller's internal signals at the end of the run (final_internals, e.g. ann_pd's
+      // alpha_x), by the names of the first run that has them, over the completed runs: segment
+      // `final_internals`, metric the signal's name.
+      const RunRecord* named = nullptr;
+      for (const RunRecord* r : runs) {
+        if (!r->final_internals.empty()) {
+          named = r;
+          break;
+        }
+      }
+      if (named) {
+        for (const auto& signal : named->final_internals) {
+          const std::string& name = signal.first;
+          std::vector<double> v;
+          for (const RunRecord* r : runs) {
+            if (r->status != RunStatus::kCompleted) continue;
+            for (const auto& [n, x] : r->final_internals) {
+              if (n == name && std::isfinite(x)) v.push_back(x);
+            }
+          }
+          const MeanInterval mi = meanInterval95(v);
+          row("final_internals", csvField(name), mi.n, mi.mean, mi.std, mi.mean - mi.half_width, mi.mean + mi.half_width);
         }
       }
       // Each fault's survival rate (exact interval over every run) and recovery (the runs that recovered).

@@ -310,6 +310,10 @@ RunFile readRunFile(const std::string& path) {
   r.integrator_stats.rhs_evals = static_cast<long>(count(path, integ, "rhs_evals", kLong));
   r.integrator_stats.resets = static_cast<long>(count(path, integ, "resets", kLong));
   r.metrics_start_s = number(path, root, "metrics_start_s");
+  if (find(root, "final_internals")) {  // absent: a controller without internals, or a file from before
+    const Json& internals = object(path, root, "final_internals");
+    for (const auto& kv : internals.items()) r.final_internals.emplace_back(kv.key(), numberOf(path, kv.value(), kv.key()));
+  }
   if (find(root, "parameters")) {
     const Json& params = object(path, root, "parameters");
     for (const auto& kv : params.items()) r.parameters.push_back({kv.key(), numberOf(path, kv.value(), kv.key())});

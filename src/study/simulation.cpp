@@ -334,6 +334,13 @@ bool ClosedLoop::finishTick() {
 
 RunResult ClosedLoop::finish() {
   r_.integrator_stats = truth_->stats();
+  if (r_.status != RunStatus::kControllerError && !controller_->failure()) {
+    const std::vector<std::string> names = controller_->internalNames();
+    controller_->internals(internals_);
+    if (!controller_->failure() && internals_.size() == names.size()) {
+      for (std::size_t i = 0; i < names.size(); ++i) r_.final_internals.emplace_back(names[i], internals_[i]);
+    }
+  }
   for (FaultOutcome& f : r_.faults) f.survived = r_.status == RunStatus::kCompleted;
   if (metrics_) {
     r_.metrics = metrics_->result();

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "y6sim/study/metrics.hpp"
@@ -43,6 +44,9 @@ struct RunRecord {
   std::vector<FaultOutcome> faults;     ///< what each fault gave (docs/faults.md)
   std::vector<TrajectorySegment> segments;  ///< the trajectory's named elements and their times
   double metrics_start_s = 0.0;             ///< metrics use the truth from this time on (s)
+  /// The controller's internal signals at the end of the run (RunResult::final_internals), in
+  /// internalNames() order; written as the run JSON's "final_internals" when not empty.
+  std::vector<std::pair<std::string, double>> final_internals;
   double controller_ms_per_update = 0.0;  ///< measured wall time per position update (not deterministic)
   double wall_s = 0.0;                    ///< wall time of the run (not deterministic)
   IntegratorStats integrator_stats;

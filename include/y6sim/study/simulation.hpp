@@ -30,6 +30,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "y6sim/control/inner_loop.hpp"
@@ -72,6 +73,10 @@ struct RunResult {
   std::vector<Eigen::Vector3d> p_W, p_ref_W, v_W;
   std::vector<double> tilt_deg;  ///< angle between z_B and z_W (deg)
   double max_tilt_deg = 0.0;
+  /// The controller's internal signals (Controller::internalNames, e.g. ann_pd's alpha_x) at the
+  /// end of the run, after its last update; empty for a controller without internals, after a
+  /// controller error, or when reading them at the end failed (the status is left as it was).
+  std::vector<std::pair<std::string, double>> final_internals;
   long controller_updates = 0;      ///< number of controller updates
   double controller_wall_ns = 0.0;  ///< summed wall time of the controller updates (not deterministic)
 };
