@@ -350,6 +350,52 @@ TEST(AnnGuard, ConstructorRejectsInvalidParams) {
   EXPECT_THROW(AnnAxis{p}, std::invalid_argument);
 }
 
+TEST(AnnDeadZone, NoLearningInsideTheDeadZoneAndTheLawUnchangedOutsideIt) {
+  AnnParams p;
+  p.dead_zone_m = 0.1;
+  AnnAxis zone(p), plain(AnnParams{});
+  // Outside the dead zone (|e| >= d, both signs) it steps exactly as the law without one
+  for (const double e : {0.5, -0.1, 0.3}) {
+    EXPECT_EQ(zone.update(1.5, e, 0.2, kDt), plain.update(1.5, e, 0.2, kDt));
+    EXPECT_EQ(zone.weights(), plain.weights());
+    EXPECT_EQ(zone.alpha(), plain.alpha());
+  }
+  // Inside it (|e| < d) the output is computed from the weights, which stay, as alpha does
+  const std::vector<double> w = zone.weights();
+  const double alpha = zone.alpha();
+  for (const double e : {0.0999, -0.05, 0.0}) {
+    const double u = zone.update(3.0, e, 0.4, kDt);
+    EXPECT_FALSE(zone.lastHeld());
+    EXPECT_EQ(zone.weights(), w);
+    EXPECT_EQ(zone.alpha(), alpha);
+    double mean = 0.0;
+    for (double wi : w) mean += wi / static_cast<double>(w.size());
+    EXPECT_NEAR(u, mean, 1e-15);  // v_i = (1, 1): u_ANN is the mean of the weights
+  }
+  // On the double integrator with d = 0 m it is the law without one, step for step
+  p.dead_zone_m = 0.0;
+  AnnAxis off(p), law(AnnParams{});
+  const LoopRun a = runDoubleIntegrator(&off, -2.0, constantReference(1.0), 20.0);
+  const LoopRun b = runDoubleIntegrator(&law, -2.0, constantReference(1.0), 20.0);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.alpha, b.alpha);
+  // With a dead zone of 5 cm the error comes to rest inside it and learning stops there: alpha
+  // and u_ANN constant over the last 20 s of 60 s (without one, alpha grows to the end)
+  p.dead_zone_m = 0.05;
+  AnnAxis dz(p), nozone(AnnParams{});
+  const LoopRun c = runDoubleIntegrator(&dz, -2.0, constantReference(1.0), 60.0);
+  const LoopRun g = runDoubleIntegrator(&nozone, -2.0, constantReference(1.0), 60.0);
+  EXPECT_LT(c.maxAbsAfter(c.e, 40.0), 0.05);
+  for (std::size_t k = 0; k < c.t.size(); ++k) {
+    if (c.t[k] < 40.0) continue;
+    EXPECT_EQ(c.alpha[k], c.alpha.back()) << c.t[k];
+    EXPECT_EQ(c.u_ann[k], c.u_ann.back()) << c.t[k];
+  }
+  EXPECT_GT(g.alpha.back(), g.alpha[static_cast<std::size_t>(std::lround(40.0 / kDt))]);
+  p.dead_zone_m = -0.01;
+  EXPECT_THROW(AnnAxis{p}, std::invalid_argument);
+}
+
 // ---------------------------------------------------------------- extension: adaptive hidden weights
 
 TEST(AnnAdaptiveHidden, StaysBoundedAndConvergesOnTheDoubleIntegrator) {
@@ -410,6 +456,7 @@ TEST(AnnLoader, EmptyBlockGivesTheDocumentedDefaults) {
   EXPECT_EQ(p.e_scale_m, 1.0);
   EXPECT_EQ(p.de_scale_m_s, 1.0);
   EXPECT_FALSE(p.adaptive_hidden.enabled);
+  EXPECT_EQ(p.dead_zone_m, 0.0);
 }
 
 TEST(AnnLoader, FullBlockIsRead) {
@@ -477,6 +524,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadAnn{"ann:\n  hidden_neurons: 2.5\n", "fake.yaml:2:19: ann.hidden_neurons: expected an integer"},
         BadAnn{"ann:\n  alpha0: 20\n", "fake.yaml:2:11: ann.alpha0: must not exceed alpha_max (10), got 20"},
         BadAnn{"ann:\n  e_scale_m: 0\n", "fake.yaml:2:14: ann.e_scale_m: must be positive, got '0'"},
+        BadAnn{"ann:\n  dead_zone_m: -0.1\n", "fake.yaml:2:16: ann.dead_zone_m: must not be negative, got '-0.1'"},
         BadAnn{"ann:\n  initial_weights: {mode: gaussian}\n",
                "fake.yaml:2:27: ann.initial_weights.mode: must be one of uniform, constant, got 'gaussian'"},
         BadAnn{"ann:\n  weight_bound: 1\n  initial_weights:\n    mode: constant\n    value: 2\n",

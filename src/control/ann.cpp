@@ -53,6 +53,7 @@ void validateAnnParams(const AnnParams& p) {
   if (!(p.e_scale_m > 0.0) || !std::isfinite(p.e_scale_m)) invalid("e_scale_m must be positive, got " + numberText(p.e_scale_m));
   if (!(p.de_scale_m_s > 0.0) || !std::isfinite(p.de_scale_m_s)) invalid("de_scale_m_s must be positive, got " + numberText(p.de_scale_m_s));
   if (!(p.eps > 0.0) || !std::isfinite(p.eps)) invalid("eps must be positive, got " + numberText(p.eps));
+  if (!(p.dead_zone_m >= 0.0) || !std::isfinite(p.dead_zone_m)) invalid("dead_zone_m must be >= 0, got " + numberText(p.dead_zone_m));
   const AnnAdaptiveHidden& a = p.adaptive_hidden;
   if (!(a.alpha_v >= 0.0) || !std::isfinite(a.alpha_v)) invalid("adaptive_hidden.alpha_v must be >= 0, got " + numberText(a.alpha_v));
   if (!(a.bound > 0.0) || !std::isfinite(a.bound)) invalid("adaptive_hidden.bound must be positive, got " + numberText(a.bound));
@@ -97,6 +98,7 @@ AnnParams loadAnnParams(ConfigMap& m) {
   p.dt_s = m.inRange("dt_s", 1e-9, 1.0, p.dt_s);
   p.alpha_rate_factor = m.nonNegative("alpha_rate_factor", p.alpha_rate_factor);
   p.freeze_on_saturation = m.boolean("freeze_on_saturation", p.freeze_on_saturation);
+  p.dead_zone_m = m.nonNegative("dead_zone_m", p.dead_zone_m);
   p.alpha0 = m.nonNegative("alpha0", p.alpha0);
   p.gamma = m.nonNegative("gamma", p.gamma);
   p.nu = m.nonNegative("nu", p.nu);
@@ -232,7 +234,8 @@ double AnnAxis::update(double u_pd, double e, double de_dt, double dt_real, bool
     hh += hb[i] * hb[i];
   }
   u_ann_ = u;
-  if (!learn) return u_ann_;
+  // The dead zone: no learning near the reference (0, the default, never holds: |e| < 0 is false).
+  if (!learn || std::abs(e) < params_.dead_zone_m) return u_ann_;
 
   const double sign_upd = signOf(u_pd);
   // Extension first: its gradient uses the start-of-step weights w_i and output u_ANN.

@@ -8,7 +8,8 @@
 //   u_ANN  = sum_i hbar_i w_i
 //   w_i   += dt * (-alpha hbar_i / (hbar . hbar) sign(u_PD)),   w_i clipped to [-B_w, B_w]
 //   alpha += dt * gamma (k |u_PD| - nu alpha),                  alpha clipped to [0, alpha_max]
-// with k = alpha_rate_factor (1; the authors' code has 2) and dt the real interval
+// with k = alpha_rate_factor (1; the authors' code has 2), no learning step while |e| < dead_zone_m
+// (0: off, the paper's law), and dt the real interval
 // (time_base: continuous) or the fixed dt_s of every update (time_base: per_update, the authors'
 // convention: 1 ms per call at about 30 calls per second).
 // Order within a step (explicit Euler of the continuous law, zero-order hold): the output is
@@ -68,6 +69,7 @@ struct AnnParams {
   double dt_s = 1e-3;             ///< per_update: the step of every update (s)
   double alpha_rate_factor = 1.0;  ///< k in dalpha/dt = k gamma |u_PD| - ...; the authors' code has 2
   bool freeze_on_saturation = false;  ///< no learning at updates whose mapping saturated (tilt or thrust)
+  double dead_zone_m = 0.0;  ///< no learning at updates with |e| < dead_zone_m on the axis (m); 0: off
   // Structure
   int hidden_neurons = 3;  ///< N2, 1..5000
   /// Hidden weights v_i = (v_i1 on e/e_s, v_i2 on de/dt/de_s), dimensionless. Empty: every
@@ -101,8 +103,9 @@ class AnnAxis final {
   /// so the x, y and z axes of one controller can share one AnnParams and still differ.
   explicit AnnAxis(const AnnParams& p, std::string_view stream = {});
 
-  /// One controller step; returns u_ANN (m/s^2). With `learn` false the output is computed but
-  /// the weights and alpha stay (freeze_on_saturation). Never throws, never allocates.
+  /// One controller step; returns u_ANN (m/s^2). With `learn` false (freeze_on_saturation) or
+  /// |e| < dead_zone_m the output is computed but the weights and alpha stay. Never throws,
+  /// never allocates.
   double update(double u_pd, double e, double de_dt, double dt, bool learn = true);
 
   /// Back to the initial weights, hidden weights and alpha_0, with the held output 0.
