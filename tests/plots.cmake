@@ -17,6 +17,11 @@ if(Y6SIM_BUILD_TESTS)
              COMMAND ${Y6SIM_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_counts.py
                      --source ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(ReportCounts PROPERTIES TIMEOUT 60 LABELS plots)
+    # The final-hover section of REPORT.md (scripts/report_hover.py) on a constructed results folder.
+    add_test(NAME ReportHover
+             COMMAND ${Y6SIM_PLOT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_report_hover.py
+                     --source ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(ReportHover PROPERTIES TIMEOUT 60 LABELS plots)
   else()
     message(WARNING "/usr/bin/python3 not found: the PlotsSmoke test is not registered")
   endif()

@@ -99,6 +99,64 @@ TEST(Scenario, PaperScenariosLoad) {
   EXPECT_NEAR(zl.setup.gps.noise_std_h_m, 0.02, 1e-12);
 }
 
+TEST(Scenario, HoverBaseIsZigzagLineWithItsFinalHoverContinued) {
+  // scenarios/hover/hover_zigzag_line.yaml repeats zigzag_line's elements (a list replaces) and
+  // adds hover_hold: the repeated ones must stay zigzag_line's, so that hover_end is zigzag_line's.
+  const Scenario zl = loadScenario(test::sourcePath("scenarios/zigzag_line.yaml"));
+  const Scenario hv = loadScenario(test::sourcePath("scenarios/hover/hover_zigzag_line.yaml"));
+  const std::vector<TrajectorySegment> a = zl.setup.trajectory->segments(), b = hv.setup.trajectory->segments();
+  ASSERT_EQ(b.size(), a.size() + 1);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(b[i].name, a[i].name);
+    EXPECT_EQ(b[i].t_start_s, a[i].t_start_s) << a[i].name;
+    EXPECT_EQ(b[i].t_end_s, a[i].t_end_s) << a[i].name;
+  }
+  EXPECT_EQ(b.back().name, "hover_hold");
+  EXPECT_EQ(b.back().t_start_s, a.back().t_end_s);
+  for (double t = 0.0; t <= a.back().t_end_s; t += 0.01) {
+    const ReferenceSample r = zl.setup.trajectory->sample(t), q = hv.setup.trajectory->sample(t);
+    ASSERT_EQ(r.p_W, q.p_W) << t;
+    ASSERT_EQ(r.v_W, q.v_W) << t;
+  }
+  // The hold stays where the final hover is.
+  EXPECT_EQ(hv.setup.trajectory->sample(b.back().t_end_s).p_W, zl.setup.trajectory->sample(a.back().t_end_s).p_W);
+  // Flown: hover_end's metrics are zigzag_line's to the last bit (the continuation comes after).
+  const RunRecord x = runAndMeasure(zl, "ann_pd", 1), y = runAndMeasure(hv, "ann_pd", 1);
+  ASSERT_EQ(x.metrics.size() + 1, y.metrics.size());
+  const Metrics& mx = x.metrics[a.size()].m;
+  const Metrics& my = y.metrics[a.size()].m;
+  ASSERT_EQ(x.metrics[a.size()].segment, "hover_end");
+  ASSERT_EQ(y.metrics[a.size()].segment, "hover_end");
+  for (const MetricDefinition& d : metricDefinitions()) {
+    const double u = mx[d.name], v = my[d.name];
+    EXPECT_TRUE(u == v || (std::isnan(u) && std::isnan(v))) << d.name << ": " << u << " vs " << v;
+  }
+}
+
+TEST(Scenario, FinalInternalsAreTheControllersSignalsAtTheEnd) {
+  // zigzag_line's last tick is logged (250 Hz ticks, 50 Hz rows) after the last update: the run's
+  // final_internals are the last row's internal columns, in internalNames() order.
+  const Scenario zl = loadScenario(test::sourcePath("scenarios/zigzag_line.yaml"));
+  RunResult run;
+  const RunRecord r = runAndMeasure(zl, "ann_pd", 1, &run, true);
+  ASSERT_EQ(r.status, RunStatus::kCompleted);
+  ASSERT_EQ(r.final_internals.size(), 9u);
+  ASSERT_FALSE(run.series.rows.empty());
+  for (const auto& [name, value] : r.final_internals) {
+    const int col = run.series.column(name);
+    ASSERT_GE(col, 0) << name;
+    EXPECT_EQ(value, run.series.rows.back()[static_cast<std::size_t>(col)]) << name;
+  }
+  EXPECT_EQ(r.final_internals[6].first, "alpha_x");
+  EXPECT_GT(r.final_internals[7].second, 1.0);  // alpha_y has grown from alpha0 = 0.1 over the flight
+  // Each controller its own signals (pid_pos: its integrals), in the run JSON in that order.
+  const RunRecord p = runAndMeasure(zl, "pid_pos", 1);
+  ASSERT_EQ(p.final_internals.size(), 3u);
+  EXPECT_EQ(p.final_internals[2].first, "int_z");
+  EXPECT_NE(metricsJson(p).find("\"final_internals\": {\"int_x\": "), std::string::npos);
+  EXPECT_NE(metricsJson(r).find("\"final_internals\": {\"u_pd_x\": "), std::string::npos);
+}
+
 struct BadScenario {
   const char* file;
   const char* message;  ///< expected text after "<path>:"; {controllers}: the registry's names
