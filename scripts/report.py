@@ -46,6 +46,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 # plot.py first: without numpy or matplotlib it prints one line naming the interpreter to use.
 import plot  # noqa: E402  (the sweep and series readers live there)
 import manifest as manifest_mod  # noqa: E402
+import report_hover  # noqa: E402  (the final-hover section, issue 26)
 import numpy as np  # noqa: E402
 
 NOT_IN_PAPER = "-"
@@ -156,16 +157,23 @@ def pct(x):
     return f"{100.0 * x:+.0f} %"
 
 
+def pct1(x):
+    """A percentage with one decimal below 10 % (the claims' intervals), whole above."""
+    return f"{100.0 * x:+.1f} %" if abs(x) < 0.1 else pct(x)
+
+
 def read_compare(path):
     """{(scenario, controller, segment, metric): [values of completed runs]} and the run counts
     {(scenario, controller): (completed, total, {status: count})}. The authors' pipeline's
-    compare.csv (`authors/compare.csv` beside `path`, written by the main job) is read with it."""
+    compare.csv and the final hover's (`authors/compare.csv`, `hover/compare.csv` beside `path`,
+    written by the main job) are read with it."""
     values = Values()
     runs = defaultdict(dict)
     paths = [path]
-    extra = os.path.join(os.path.dirname(path), "authors", "compare.csv")
-    if os.path.exists(extra):
-        paths.append(extra)
+    for folder in ("authors", "hover"):  # the authors' pipeline; the final hover (issue 26)
+        extra = os.path.join(os.path.dirname(path), folder, "compare.csv")
+        if os.path.exists(extra):
+            paths.append(extra)
     for p in paths:
         read_summary(os.path.join(os.path.dirname(p), "summary.csv"), values.summary)
         read_pairs(os.path.join(os.path.dirname(p), "pairs.csv"), values.pairs, values.diffs)
@@ -745,8 +753,8 @@ def claim_relative(mf, values, counts, claim):
             verdict = "**not reproduced**: separated in the opposite direction"
         else:
             verdict = "**not reproduced**: our seeds do not separate the two"
-        out.append(f"  - {label} (`{scen}`, {n} paired seeds): (a - b) / b = {pct(rel)} "
-                   f"[{pct(rlo)}, {pct(rhi)}] (paired difference {fmt(diff)} [{fmt(lo)}, {fmt(hi)}] "
+        out.append(f"  - {label} (`{scen}`, {n} paired seeds): (a - b) / b = {pct1(rel)} "
+                   f"[{pct1(rlo)}, {pct1(rhi)}] (paired difference {fmt(diff)} [{fmt(lo)}, {fmt(hi)}] "
                    f"over {mf.display(b)}'s mean {fmt(mean_b)}; Wilcoxon p {fmt(p)}): {verdict}.")
         variants = variants_of(counts, scen)
         cells = []
@@ -1085,6 +1093,20 @@ def variants_md(results, mf):
             seeds[(row["scenario"], row["controller"])][row["seed"]] = row["status"]
     v_counts = {k: (sum(st == "completed" for st in v.values()), len(v)) for k, v in seeds.items()}
     base_values, base_counts = read_compare(os.path.join(results, "compare.csv"))
+
+    def speed_cap(path, scenario_file=None):
+        """The speed-cap line of `y6sim vehicle-info` (vehicles.txt: one block per file, each
+        starting with "<file>: valid vehicle"), of the block of scenario_file (any when None)."""
+        if not os.path.exists(path):
+            return None
+        block = scenario_file is None
+        with open(path) as f:
+            for line in f:
+                if line.endswith(": valid vehicle\n"):
+                    block = scenario_file is None or line.startswith(scenario_file + ":")
+                elif block and "level-flight speed" in line:
+                    return line.strip()
+        return None
     tables = {t["scenario"]: t for t in mf.tables}
     out = []
     for scen in sorted({s for s, _ in v_counts}):
@@ -1093,7 +1115,11 @@ def variants_md(results, mf):
             continue
         cols = tables[base]["columns"]
         head = "| Controller | scenario | runs | " + " | ".join(c["title"] for c in cols) + " |"
-        out += [f"### `{scen}` beside `{base}`", "", head, "|---|---|---|" + "---|" * len(cols)]
+        out += [f"### `{scen}` beside `{base}`", ""]
+        caps = [(base, speed_cap(os.path.join(results, "vehicle.txt"))),
+                (scen, speed_cap(os.path.join(folder, "vehicles.txt"), f"scenarios/variants/{scen}.yaml"))]
+        out += [f"- `{s_}` (`y6sim vehicle-info`): {cap}." for s_, cap in caps if cap]
+        out += ["", head, "|---|---|---|" + "---|" * len(cols)]
         for c in mf.ordered({k for s, k in v_counts if s == scen}):
             for sc, vals, counts in ((base, base_values, base_counts), (scen, v_values, v_counts)):
                 if (sc, c) not in counts:
@@ -1191,6 +1217,9 @@ def build_report(mf, results, scen_dir, series_dir, out_path, docs_dir="docs"):
         table_lines, notes, tally, pairs = reading_tables(mf, values, counts)
         bad = {k: v for k, v in counts.items() if v[0] < v[1]}
         md += claims_md(mf, values, counts, results)  # issue 26: the reading opens with them
+        hover_claim = next((c["text"] for c in mf.claims if c.get("kind") == "final_hover"), None)
+        md += report_hover.hover_section(results, claim=hover_claim,
+                                         heading="### The final hover: the ANN's limit cycle")
         md += ["### Every paper column", ""]
         md += [f"From `{os.path.relpath(compare_csv, out_dir)}`: whole-flight metrics, means over "
                "the completed seeds of each controller; the paper's numbers and the controllers' "

@@ -34,10 +34,17 @@ for s in zigzag_line zigzag circle; do
             "scenarios/authors/authors_${s}_y6sim_gains.yaml")
 done
 "$y6sim" compare "${authors[@]}" --seeds "$authors_seeds" --out results/authors
-# --- issue 26: one model change each (scenarios/variants/: the authors' rotor drag), every
+# --- issue 26: the final hover (scenarios/hover/): zigzag_line's final hover continued 20 s, every
+# controller, and four ann_pd variants of the learning law, into results/hover/; report.py's
+# final-hover section (scripts/report_hover.py) reads its summary.csv and run JSONs.
+"$y6sim" compare scenarios/hover/*.yaml --seeds "${Y6SIM_HOVER_SEEDS:-1-10}" --out results/hover
+# One model change each (scenarios/variants/: the authors' rotor drag), every
 # controller, into results/variants/ (the report sets it beside the scenario it varies).
 "$y6sim" compare scenarios/variants/zigzag_line_authors_drag.yaml \
   --seeds "${Y6SIM_VARIANT_SEEDS:-1-10}" --out results/variants
+# Their vehicles' derived figures (the speed cap drag sets among them), written whole or not.
+for v in scenarios/variants/*.yaml; do "$y6sim" vehicle-info "$v"; done > results/variants/vehicles.txt.tmp
+mv results/variants/vehicles.txt.tmp results/variants/vehicles.txt
 # --- end issue 26
 # --- issue 23: trajectories from data (scenarios/trajectories/: a Lissajous figure-8, a
 # minimum-snap race through 8 gates, a Crazyflie-format polynomial figure-8), every registered

@@ -121,8 +121,8 @@ claims:
   - id: final_hover
     kind: final_hover
     text: "after the 15 m/s line the ANN-assisted controller overshoots, then converges to hover (Section V, Figs. 5-7)"
-    scenario: zigzag_line
-    segment: hover_end
+    scenario: hover_zigzag_line     # zigzag_line with its final hover continued 20 s (scenarios/hover/)
+    segment: hover_hold
     controller: ann_pd
   - id: table1_flat
     kind: flat_sweep
