@@ -5,7 +5,7 @@
 # about 30 calls per second, so its effective rates are 0.03 alpha and 0.03 gamma; their rate law
 # alpha_d = 2 gamma |u_c| (alpha_rate_factor 2); their GUI alpha 0.1, gamma 1.0, which only mean
 # something under that time base and are set with it (docs/ann.md, "Time base"; the citations of
-# their code are in the authors' file). ann_pd only.
+# their code, andriyukr/controllers at commit 8b1cac0, are in the authors' file). ann_pd only.
 include:
   - hover_zigzag_line.yaml
 name: hover_authors_time_base

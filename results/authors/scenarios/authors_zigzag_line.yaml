@@ -1,7 +1,7 @@
 # The scenario 'authors_zigzag_line' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;
 # paths in it resolve against the files recorded in ../manifest.json).
 name: authors_zigzag_line
-description: zigzag_line through the authors' pipeline (step speeds, no v_ref, their Y6 mapping and ANN time base)
+description: zigzag_line through the authors' pipeline (step speeds, no v_ref, their Y6 mapping, ANN time base, gains and odometry)
 trajectory:
   speed_profile: step
   kind: sequence
@@ -28,11 +28,12 @@ pid_pos:
   feedforward: none
   controller_model: {mapping: authors}
   kp_xy: 2.0
-  kd_xy: 2.2
-  ki_xy: 1.0
-  kp_z: 4.0
-  kd_z: 3.0
-  ki_z: 1.0
+  ki_xy: 0.0
+  kd_xy: 0.6
+  kp_z: 2.0
+  ki_z: 0.0
+  kd_z: 0.5
+  authors_odometry: doubled_velocity
   integral_limit_xy_m_s2: 1.5
   integral_limit_z_m_s2: 1.0
   tilt_max_deg: 50.0
@@ -50,6 +51,7 @@ ann_pd:
     weight_bound: 10.0
     e_scale_m: 1.0
     de_scale_m_s: 1.0
+  authors_odometry: doubled_velocity
 seed: 1
 metrics:
   start_s: 10.0
