@@ -3,7 +3,7 @@
 on the paper's scenarios).
 
 Reads the 50 Hz time-series CSVs and run JSONs that `y6sim run` writes for one scenario, one
-file per controller and seed, optionally a sweep (`y6sim sweep`, its .csv or .md) and a Monte
+file per controller and seed, optionally a sweep (`y6sim sweep`, its tidy .csv) and a Monte
 Carlo's compare.csv (`y6sim compare` with drawn parameters). The controllers, their order,
 display names and colours come from the manifest.json that y6sim writes beside its outputs
 (scripts/manifest.py): every controller of the registry (or external one) that has a run is
@@ -26,7 +26,7 @@ table1_neurons.png, with the paper's points. Nowhere else does a paper number ap
 
 Usage:
   /usr/bin/python3 scripts/plot.py --series DIR --scenario NAME --out FIGURES \
-      [--seed N] [--sweep SWEEP.csv|.md] [--compare MC/compare.csv]
+      [--seed N] [--sweep SWEEP.csv] [--compare MC/compare.csv]
 
 DIR holds `<scenario>/<controller>_seed<N>.csv` (the layout of `y6sim run --out DIR`) or the
 CSVs directly, and manifest.json (in DIR or beside the CSVs). Every seed found is drawn: the
@@ -81,11 +81,13 @@ except ImportError as _e:
     missing_module_exit(_e)
 
 import manifest as manifest_mod  # noqa: E402
+from results_io import (AXES, COMPARE_FIXED, Run, find_batch, find_csvs, find_runs,  # noqa: E402,F401
+                        metrics_start, paper_sweep_columns, read_sweep, segments_of,
+                        series_manifest, sweep_manifest, swept_value)
 
 DPI = 200  # print resolution; every figure has a fixed size in inches, so a fixed pixel size
 
 REF_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.2, "label": "reference"}
-AXES = ("x", "y", "z")
 
 # Pixel sizes follow from these (inches * DPI); tests/test_plots.py checks them.
 # Pixel sizes follow from these (inches * DPI); tests/test_plots.py checks them. The Monte
@@ -124,115 +126,6 @@ plt.rcParams.update({
 
 # ----------------------------------------------------------------------------- loading
 
-class Run:
-    """One flight: its time series (column name -> numpy array) and its run JSON (or {}); its
-    name, label and colour from the manifest."""
-
-    def __init__(self, controller, seed, csv_path, manifest):
-        self.controller = controller
-        self.manifest = manifest
-        self.seed = seed
-        self.csv_path = csv_path
-        with open(csv_path, newline="") as f:
-            header = next(csv.reader(f))
-        data = np.loadtxt(csv_path, delimiter=",", skiprows=1, ndmin=2)
-        if data.shape[0] < 3:
-            raise ValueError(f"{csv_path}: needs at least 3 rows, got {data.shape[0]}")
-        self.col = {name: data[:, i] for i, name in enumerate(header)}
-        json_path = os.path.splitext(csv_path)[0] + ".json"
-        self.meta = {}
-        if os.path.exists(json_path):
-            with open(json_path) as f:
-                self.meta = json.load(f)
-
-    def has(self, *names):
-        return all(n in self.col for n in names)
-
-    def vec(self, prefix):
-        """The (n, 3) array of columns prefix_x, prefix_y, prefix_z."""
-        return np.column_stack([self.col[f"{prefix}_{a}"] for a in AXES])
-
-    @property
-    def t(self):
-        return self.col["t"]
-
-    @property
-    def label(self):
-        status = self.meta.get("status", "completed")
-        text = self.manifest.label(self.controller)
-        if status != "completed":
-            text += f" [{status} at t = {self.meta.get('end_time_s', self.t[-1]):.1f} s]"
-        return text
-
-    @property
-    def display(self):
-        return self.manifest.display(self.controller)
-
-    @property
-    def colour(self):
-        return self.manifest.colour(self.controller)
-
-    @property
-    def linestyle(self):
-        return self.manifest.linestyle(self.controller)
-
-    def style(self, **kw):
-        """Line keywords of this run: its colour, line style and legend label."""
-        return dict(color=self.colour, linestyle=self.linestyle, label=self.label, **kw)
-
-
-CSV_NAME = re.compile(r"^(?P<ctrl>.+)_seed(?P<seed>\d+)\.csv$")
-
-
-def run_folders(series_dir, scenario):
-    """Where the runs of scenario are: <series>/<scenario>/ (y6sim run's layout), else <series>."""
-    return [os.path.join(series_dir, scenario), series_dir]
-
-
-def series_manifest(series_dir, scenario):
-    """The manifest of a series folder: in <series>/<scenario>/ or <series>/."""
-    return manifest_mod.find(run_folders(series_dir, scenario))
-
-
-def find_csvs(series_dir, scenario):
-    """{controller: {seed: CSV path}} of the run CSVs of scenario, whatever the controller."""
-    found = {}
-    for folder in run_folders(series_dir, scenario):
-        for path in sorted(glob.glob(os.path.join(folder, "*_seed*.csv"))):
-            m = CSV_NAME.match(os.path.basename(path))
-            if m:
-                found.setdefault(m.group("ctrl"), {})[int(m.group("seed"))] = path
-        if found:
-            break
-    return found
-
-
-def find_runs(series_dir, scenario, seed, manifest, found=None):
-    """The run of each controller of the manifest's registry for scenario (and seed; default:
-    the lowest seed present), in registry order. A CSV of a controller the manifest does not
-    list is reported on stderr, not drawn."""
-    return find_batch(series_dir, scenario, seed, manifest, found)[0]
-
-
-def find_batch(series_dir, scenario, seed, manifest, found=None):
-    """(runs, spread): the run of each controller at seed (default: its lowest seed), in registry
-    order, and {controller: [its runs at the other seeds, in seed order]}."""
-    if found is None:
-        found = find_csvs(series_dir, scenario)
-    for ctrl in manifest.unknown(found):
-        print(f"warning: {ctrl}: not a controller of {manifest.path}; its runs "
-              f"({', '.join(os.path.basename(p) for p in found[ctrl].values())}) are not drawn",
-              file=sys.stderr)
-    runs, spread = [], {}
-    for ctrl in manifest.ordered(found):
-        seeds = found[ctrl]
-        s = seed if seed is not None else min(seeds)
-        if s in seeds:
-            runs.append(Run(ctrl, s, seeds[s], manifest))
-            spread[ctrl] = [Run(ctrl, k, seeds[k], manifest) for k in sorted(seeds) if k != s]
-    return runs, spread
-
-
 def tracking_error(run):
     return run.vec("p") - run.vec("p_ref")
 
@@ -244,22 +137,6 @@ def acceleration(run):
 
 
 # ----------------------------------------------------------------------------- decoration
-
-def segments_of(runs):
-    """Trajectory segments [(name, t_start, t_end)] from the first run JSON that has them."""
-    for r in runs:
-        segs = r.meta.get("trajectory_segments")
-        if segs:
-            return [(s["name"], float(s["t_start_s"]), float(s["t_end_s"])) for s in segs]
-    return []
-
-
-def metrics_start(runs):
-    for r in runs:
-        if "metrics_start_s" in r.meta:
-            return float(r.meta["metrics_start_s"])
-    return 0.0
-
 
 def mark_segments(ax, segments, t_metrics=0.0, names=True):
     """Vertical lines at segment boundaries, segment names on top, unmeasured time shaded."""
@@ -597,7 +474,6 @@ def environment(job):
 
 # compare.csv's fixed columns; a Monte Carlo adds one column per drawn key between seed and
 # status.
-COMPARE_FIXED = ("scenario", "controller", "seed", "status", "segment", "metric", "value")
 
 
 def read_draws(compare_csv, scenario, metric):
@@ -691,134 +567,6 @@ def montecarlo(compare_csv, scenario, out_dir, manifest):
 
 # ----------------------------------------------------------------------------- Table I
 
-def read_sweep(path):
-    """The sweep as (swept key, {N2: {"contour": [..], "euclidean": [..], "ms": [..]}}), per-seed
-    lists; the key is the swept column's name (e.g. ann_pd.ann.hidden_neurons). Errors from the
-    tidy CSV; the time per update from the timing CSV beside it
-    (`<base>_timing.csv`, column controller_ms_per_update), else from a metric of that name in
-    the tidy CSV, else from the .md table (one mean per N2)."""
-    base, ext = os.path.splitext(path)
-    if base.endswith("_timing"):
-        base = base[: -len("_timing")]
-    csv_path, md_path, timing_path = base + ".csv", base + ".md", base + "_timing.csv"
-    rows = {}
-    keys = set()
-
-    def row_of(n):
-        return rows.setdefault(n, {"contour": [], "euclidean": [], "ms": []})
-
-    def swept_column(fieldnames, known):
-        key = [c for c in fieldnames if c not in known]
-        if len(key) != 1:
-            raise ValueError(f"expected one swept column, got {key}")
-        keys.add(key[0])
-        return key[0]
-
-    if os.path.exists(csv_path):
-        with open(csv_path, newline="") as f:
-            reader = csv.DictReader(f)
-            key = swept_column(reader.fieldnames, ("scenario", "controller", "seed", "status",
-                                                   "segment", "metric", "value"))
-            for row in reader:
-                if row["segment"] != "whole" or row["status"] != "completed":
-                    continue
-                d = row_of(swept_value(row[key]))
-                if row["metric"] in ("contour", "euclidean"):
-                    d[row["metric"]].append(float(row["value"]))
-                elif row["metric"] == "controller_ms_per_update":
-                    d["ms"].append(float(row["value"]))
-    if os.path.exists(timing_path):
-        with open(timing_path, newline="") as f:
-            reader = csv.DictReader(f)
-            key = swept_column(reader.fieldnames, ("scenario", "controller", "seed",
-                                                   "controller_ms_per_update"))
-            timed = {}
-            for row in reader:
-                timed.setdefault(swept_value(row[key]), []).append(
-                    float(row["controller_ms_per_update"]))
-            for n, ms in timed.items():
-                row_of(n)["ms"] = ms
-    if os.path.exists(md_path):
-        md_key, md_rows = parse_sweep_md(md_path)
-        if md_key:
-            keys.add(md_key)
-        for n, cells in md_rows.items():
-            d = row_of(n)
-            if not d["ms"] and cells.get("ms") is not None:
-                d["ms"] = [cells["ms"]]
-            for m in ("contour", "euclidean"):
-                if not d[m] and cells.get(m) is not None:
-                    d[m] = [cells[m]]
-    if not rows:
-        raise ValueError(f"{path}: no sweep data (looked for {csv_path}, {timing_path} and "
-                         f"{md_path})")
-    if len(keys) != 1:
-        raise ValueError(f"{path}: expected one swept key in {csv_path}, {timing_path} and "
-                         f"{md_path}, got {sorted(keys)}")
-    return keys.pop(), dict(sorted(rows.items()))
-
-
-def swept_value(text):
-    """A swept value as a number: an int when whole (hidden neurons), else a float."""
-    v = float(text)
-    return int(v) if v.is_integer() else v
-
-
-def leading_number(cell):
-    m = re.match(r"\s*([-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?)", cell)
-    return float(m.group(1)) if m else None
-
-
-def parse_sweep_md(md_path):
-    """The swept key (the first column's title) and the rows of the sweep's Markdown table:
-    {neurons: {"contour", "euclidean", "ms"}} (means)."""
-    out = {}
-    header = None
-    key = None
-    with open(md_path) as f:
-        for line in f:
-            if not line.startswith("|"):
-                continue
-            cells = [c.strip() for c in line.strip().strip("|").split("|")]
-            if header is None:
-                header = [c.lower() for c in cells]
-                key = cells[0]
-                continue
-            if set("".join(cells)) <= set("-: "):
-                continue
-            n = leading_number(cells[0])
-            if n is None:
-                continue
-            n = swept_value(n)
-            row = {}
-            for c, h in zip(cells, header):
-                if h.startswith("contour"):
-                    row["contour"] = leading_number(c)
-                elif h.startswith("euclidean"):
-                    row["euclidean"] = leading_number(c)
-                elif h.startswith("time per update"):
-                    row["ms"] = leading_number(c)
-            out[n] = row
-    return key, out
-
-
-def paper_sweep_columns(manifest, key):
-    """The paper's rows for the swept key, as {"value": [..], "time_ms": [..], "error_m": [..]}
-    and its title, from the manifest's paper.sweeps; (None, None) when the paper has none."""
-    sweep = manifest.paper_sweep(key)
-    if not sweep or not sweep.get("rows"):
-        return None, None
-    rows = sweep["rows"]
-    return ({k: [float(r[k]) for r in rows] for k in ("value", "time_ms", "error_m")},
-            sweep.get("title", key))
-
-
-def sweep_manifest(sweep_path, fallback):
-    """The manifest beside the sweep's files, else fallback (the series' manifest)."""
-    path = os.path.join(os.path.dirname(os.path.abspath(sweep_path)), manifest_mod.FILENAME)
-    return manifest_mod.load(path) if os.path.isfile(path) else fallback
-
-
 def sweep_figure(sweep_path, out_dir, manifest):
     """Error and time per update against the swept value; the paper's points beside ours (and
     the paper's file name) when the manifest's paper.sweeps has the swept key."""
@@ -901,7 +649,7 @@ def main(argv=None):
     ap.add_argument("--scenario", required=True, help="the scenario's name (its name: key)")
     ap.add_argument("--out", required=True, help="output folder of the PNGs")
     ap.add_argument("--seed", type=int, default=None, help="seed (default: the lowest present)")
-    ap.add_argument("--sweep", default=None, help="a sweep (Table I's): its .csv or .md")
+    ap.add_argument("--sweep", default=None, help="a sweep (Table I's): its tidy .csv (the _timing.csv beside it is read too)")
     ap.add_argument("--compare", default=None,
                     help="a Monte Carlo's compare.csv: the error against each drawn key")
     args = ap.parse_args(argv)
@@ -932,7 +680,11 @@ def main(argv=None):
     for fig in FIGURES:
         fig(job)
     if args.sweep:
-        sweep_figure(args.sweep, args.out, sweep_mf)
+        try:
+            sweep_figure(args.sweep, args.out, sweep_mf)
+        except (OSError, ValueError) as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 1
     if args.compare:
         try:
             montecarlo(args.compare, args.scenario, args.out, compare_mf)

@@ -25,8 +25,8 @@ Usage:
 The reading is computed from the data: orderings of the controllers per table and metric, ours
 against the paper's, with the numbers. Every controller of compare.csv is in every table of the
 reading; where the paper has no value for one, its cell says "-". The report is written whole
-or not at all (temporary file, then os.replace). Needs the standard library and numpy (and
-scripts/plot.py for the sweep and series readers). Without results/manifest.json it stops with
+or not at all (temporary file, then os.replace). Needs the standard library and numpy, not
+matplotlib (scripts/results_io.py reads the sweeps and series). Without results/manifest.json it stops with
 a message.
 """
 
@@ -41,13 +41,17 @@ import sys
 import tempfile
 from collections import defaultdict
 
-sys.dont_write_bytecode = True  # importing plot.py must not leave __pycache__ in scripts/
+sys.dont_write_bytecode = True  # importing the readers must not leave __pycache__ in scripts/
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-# plot.py first: without numpy or matplotlib it prints one line naming the interpreter to use.
-import plot  # noqa: E402  (the sweep and series readers live there)
 import manifest as manifest_mod  # noqa: E402
+try:
+    import numpy as np  # noqa: E402  (the time series; the text needs no matplotlib)
+except ImportError:
+    print(f"error: report.py needs numpy; {sys.executable} cannot import it: run it with "
+          "/usr/bin/python3 (Debian: apt-get install python3-numpy)", file=sys.stderr)
+    sys.exit(1)
+import results_io  # noqa: E402  (the sweep and series readers)
 import report_hover  # noqa: E402  (the final-hover section, issue 26)
-import numpy as np  # noqa: E402
 
 NOT_IN_PAPER = "-"
 
@@ -433,8 +437,8 @@ def reading_sweep(mf, sweep_paths):
     out = []
     for path in sweep_paths:
         try:
-            key, data = plot.read_sweep(path)
-            paper, paper_title = plot.paper_sweep_columns(plot.sweep_manifest(path, mf), key)
+            key, data = results_io.read_sweep(path)
+            paper, paper_title = results_io.paper_sweep_columns(results_io.sweep_manifest(path, mf), key)
         except (ValueError, OSError, manifest_mod.ManifestError) as e:
             out.append(f"- `{os.path.basename(path)}`: not read ({e}).")
             continue
@@ -452,7 +456,7 @@ def reading_sweep(mf, sweep_paths):
             p_lo, p_hi = min(paper["error_m"]), max(paper["error_m"])
             p_mid = sum(paper["error_m"]) / len(paper["error_m"])
             spread, p_spread = (hi - lo) / mid, (p_hi - p_lo) / p_mid
-            out.append(f"- Error (`{metric}`) over N2 = {', '.join(map(str, ns))}: ours "
+            out.append(f"- `{os.path.basename(path)}`, error (`{metric}`) over N2 = {', '.join(map(str, ns))}: ours "
                        f"{fmt(lo)}-{fmt(hi)} m (max - min = {fmt(100 * spread)} % of the "
                        f"mean), paper {fmt(p_lo)}-{fmt(p_hi)} m ({fmt(100 * p_spread)} %): ours "
                        f"varies {'less' if spread < p_spread else 'more'} with N2 than the "
@@ -463,7 +467,7 @@ def reading_sweep(mf, sweep_paths):
             n0, n1 = min(ms), max(ms)
             paper_ms = dict(zip((int(v) for v in paper["value"]), paper["time_ms"]))
             growth = ms[n1] / ms[n0]
-            text = (f"- Time per update (median over seeds) grows {fmt(growth)}-fold from N2 = "
+            text = (f"- `{os.path.basename(path)}`, time per update (median over seeds) grows {fmt(growth)}-fold from N2 = "
                     f"{n0} to {n1} ({fmt(ms[n0])} to {fmt(ms[n1])} ms on this machine)")
             if n0 in paper_ms and n1 in paper_ms:
                 p_growth = paper_ms[n1] / paper_ms[n0]
@@ -487,16 +491,16 @@ def reading_series(mf, series_dir):
     if not scenario or not statements or not series_dir or not os.path.isdir(series_dir):
         return []
     try:
-        series_mf = plot.series_manifest(series_dir, scenario)
+        series_mf = results_io.series_manifest(series_dir, scenario)
     except manifest_mod.ManifestError:
         series_mf = mf
     try:
-        runs = plot.find_runs(series_dir, scenario, None, series_mf)
+        runs = results_io.find_runs(series_dir, scenario, None, series_mf)
     except (ValueError, OSError) as e:
         return [f"- Time series not read: {e}."]
     if not runs:
         return []
-    seg = {name: (t0, t1) for name, t0, t1 in plot.segments_of(runs)}
+    seg = {name: (t0, t1) for name, t0, t1 in results_io.segments_of(runs)}
     seed, names = runs[0].seed, series_mf
     out = []
     for st in statements:
@@ -824,7 +828,7 @@ def claim_flat_sweep(mf, results, claim):
         if not label:
             continue
         try:
-            key, data = plot.read_sweep(path)
+            key, data = results_io.read_sweep(path)
         except (ValueError, OSError) as e:
             out.append(f"  - {label}: `{os.path.basename(path)}` not read ({e}).")
             continue
@@ -1282,7 +1286,7 @@ def build_report(mf, results, scen_dir, series_dir, out_path, docs_dir="docs"):
         md += [f"(compare.csv not found under {results}: no reading of Tables II and III)", ""]
 
     sweep_csvs = [p for p in sweep_files(results, ".csv") if not p.endswith("_timing.csv")]
-    sweep_lines = reading_sweep(mf, sweep_csvs or sweep_mds)
+    sweep_lines = reading_sweep(mf, sweep_csvs)
     if sweep_lines:
         md += ["### Table I (hidden neurons)", ""] + sweep_lines + [""]
     series_lines = reading_series(mf, series_dir)

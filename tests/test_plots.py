@@ -520,14 +520,16 @@ def main():
                  + glob.glob(os.path.join(figures, "*.tmp")))
     c.check(not leftovers, f"no temporary files left in figures/, found {leftovers}")
 
-    # The sweep's .md alone is enough for Table I (time per update parsed from the table).
+    # The sweep's .md alone is not read (the Markdown is for people; the scripts read the CSVs):
+    # plot.py says which CSV is missing, without a traceback.
     md_only = os.path.join(work, "md_only")
     os.makedirs(md_only)
     shutil.copy(os.path.join(sweep_dir, "sweep_plot_smoke.md"), md_only)
-    run([py, plot_py, "--series", series,
-         "--scenario", "zigzag_line", "--out", os.path.join(md_only, "figures"),
-         "--sweep", os.path.join(md_only, "sweep_plot_smoke.md")])
-    check_figure(c, os.path.join(md_only, "figures", "table1_neurons.png"), "table1_neurons.png")
+    proc = run([py, plot_py, "--series", series,
+                "--scenario", "zigzag_line", "--out", os.path.join(md_only, "figures"),
+                "--sweep", os.path.join(md_only, "sweep_plot_smoke.md")], expect_ok=False)
+    c.check(proc.returncode != 0 and "sweep_plot_smoke.csv" in proc.stderr and "Traceback" not in proc.stderr,
+            f"plot.py on a sweep's .md alone: exit {proc.returncode}, stderr {proc.stderr.strip()!r}")
 
     # A folder without runs is an error with a message, not a traceback.
     empty = os.path.join(work, "empty")
