@@ -73,10 +73,10 @@ std::vector<const ${spec}*> ${fn}() { return {${entries}}; }
 ")
   set(Y6SIM_CORE_SOURCES ${Y6SIM_CORE_SOURCES} ${sources} ${CMAKE_CURRENT_BINARY_DIR}/generated/${table} PARENT_SCOPE)
 endfunction()
-# The controllers (include/y6sim/control/registry.hpp) and the trajectory kinds
+# The controllers (include/y6sim/control/registry.hpp and loaders.hpp) and the trajectory kinds
 # (src/scenario/trajectories/kind.hpp).
-y6sim_registry_table(control/controllers ControllerSpec registered generatedControllerSpecs
-                     y6sim/control/registry.hpp controller_table.cpp)
+y6sim_registry_table(control/controllers RegisteredController registered generatedControllerSpecs
+                     y6sim/control/loaders.hpp controller_table.cpp)
 y6sim_registry_table(scenario/trajectories TrajectoryKindSpec registered_trajectories generatedTrajectoryKinds
                      scenario/trajectories/kind.hpp trajectory_table.cpp)
 # The paper's numbers, compiled in (include/y6sim/study/paper.hpp).

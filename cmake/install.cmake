@@ -1,8 +1,9 @@
 # `cmake --install`: the y6sim executable, liby6sim.a, the headers a consumer may use and the
 # CMake package y6sim (find_package(y6sim) -> y6sim::core, y6sim::plugin). Included from the
 # top-level CMakeLists.txt. The installed headers never include yaml-cpp: config/config.hpp,
-# config/canonical.hpp and scenario/loaders.hpp (the YAML readers) stay in the tree, and
-# tests/install.cmake checks the installed headers and compiles them all against the package. The library
+# config/canonical.hpp, control/loaders.hpp and scenario/loaders.hpp (the YAML readers, the only
+# headers naming ConfigMap) stay in the tree, and tests/install.cmake checks that the installed
+# headers expose nothing that is not installed and compiles them all against the package. The library
 # is static, so the package config finds the libraries it links (find_dependency).
 include(CMakePackageConfigHelpers)
 

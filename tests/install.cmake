@@ -1,6 +1,7 @@
 # The installed package, tested as a user would use it (docs/external_controllers.md,
 # "Installing"): `cmake --install` into the build folder, no yaml-cpp or nlohmann header among
-# the installed ones, the out-of-tree plugin of examples/custom_controller built against the
+# the installed ones and no header or type they name left uninstalled (a check shown to fail on
+# doctored copies), the out-of-tree plugin of examples/custom_controller built against the
 # package and flown by the installed y6sim, and a consumer linked with y6sim::core alone
 # (tests/install_consumer). Included from the top-level CMakeLists.txt.
 if(Y6SIM_BUILD_TESTS AND NOT Y6SIM_SANITIZE AND NOT Y6SIM_FUZZ)
@@ -12,7 +13,13 @@ if(Y6SIM_BUILD_TESTS AND NOT Y6SIM_SANITIZE AND NOT Y6SIM_FUZZ)
            COMMAND sh -c "\"$0\" -E rm -rf \"$1\" && \"$0\" --install \"$2\" --prefix \"$1\""
                    ${CMAKE_COMMAND} ${prefix} ${CMAKE_BINARY_DIR})
   add_test(NAME InstalledHeadersKeepYamlPrivate
-           COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_installed_headers.cmake)
+           COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_installed_headers.cmake)
+  # The same check on doctored copies of the installed headers: it must fail on each.
+  add_test(NAME InstalledHeadersCheckFails
+           COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+                   -DWORK=${CMAKE_BINARY_DIR}/test-installed-headers-check
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_installed_headers_fails.cmake)
   add_test(NAME BuildCustomController
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/examples/custom_controller
                    -DBUILD=${CMAKE_BINARY_DIR}/test-custom-controller "-DARGS=${build_args}"
@@ -28,7 +35,7 @@ if(Y6SIM_BUILD_TESTS AND NOT Y6SIM_SANITIZE AND NOT Y6SIM_FUZZ)
                    "-DRUN=${CMAKE_BINARY_DIR}/test-consumer/fly;${CMAKE_CURRENT_SOURCE_DIR}/scenarios/circle.yaml;pid_pos"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/build_project.cmake)
   set_tests_properties(InstallPackage PROPERTIES FIXTURES_SETUP y6sim_installed TIMEOUT 120 LABELS install)
-  set_tests_properties(InstalledHeadersKeepYamlPrivate ConsumerLinksCoreAlone PROPERTIES
+  set_tests_properties(InstalledHeadersKeepYamlPrivate InstalledHeadersCheckFails ConsumerLinksCoreAlone PROPERTIES
                        FIXTURES_REQUIRED y6sim_installed TIMEOUT 300 LABELS install)
   set_tests_properties(BuildCustomController PROPERTIES FIXTURES_REQUIRED y6sim_installed
                        FIXTURES_SETUP y6sim_custom_controller TIMEOUT 300 LABELS install)

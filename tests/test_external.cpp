@@ -18,7 +18,7 @@
 
 namespace y6sim {
 namespace registered {
-const ControllerSpec& my_pd();  // examples/in_tree/my_pd.cpp, compiled into this binary
+const RegisteredController& my_pd();  // examples/in_tree/my_pd.cpp, compiled into this binary
 }  // namespace registered
 
 namespace {
@@ -304,7 +304,7 @@ TEST(ExternalPlugin, FliesTheCircleAsTheBuiltInPd) {
   // fault_plugin.c with no fault is a PD with k_p 2, k_d 2.2 on every axis: my_pd's defaults.
   Scenario sc = loadScenario(kCircle, {}, {writeFragment("plugin.yaml", faultPlugin("plugin_pd", "none", 0))});
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
-  const ControllerSpec& spec = registered::my_pd();
+  const RegisteredController& spec = registered::my_pd();
   sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt, {}});
   expectSameFlight(runAndMeasure(sc, "plugin_pd", 1), runAndMeasure(sc, "my_pd", 1), 1e-9);
 }
@@ -314,7 +314,7 @@ TEST(ExternalPlugin, FliesAQuadXAsTheBuiltInPd) {
   Scenario sc = loadScenario(kCircle, {{"vehicle.airframe.preset", "quad_x"}},
                              {writeFragment("plugin_quad.yaml", faultPlugin("plugin_pd", "none", 0))});
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
-  const ControllerSpec& spec = registered::my_pd();
+  const RegisteredController& spec = registered::my_pd();
   sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt, {}});
   const RunRecord builtin = runAndMeasure(sc, "my_pd", 1);
   ASSERT_EQ(builtin.status, RunStatus::kCompleted) << builtin.message;
@@ -324,7 +324,7 @@ TEST(ExternalPlugin, FliesAQuadXAsTheBuiltInPd) {
 TEST(InTree, ExampleControllerFliesTheCircle) {
   Scenario sc = loadScenario(kCircle);
   ConfigMap empty(YAML::Node(YAML::NodeType::Map), "test", "");
-  const ControllerSpec& spec = registered::my_pd();
+  const RegisteredController& spec = registered::my_pd();
   sc.controller_set.definitions.push_back({spec.name, spec.level, spec.rate, *spec.load(empty), {}, {}, std::nullopt, {}});
   const RunRecord r = runAndMeasure(sc, "my_pd", 1);
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/vehicle.hpp"
 #include "y6sim/scenario/loaders.hpp"

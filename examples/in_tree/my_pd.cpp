@@ -2,7 +2,7 @@
 // position at the acceleration level. Copied into src/control/controllers/ it becomes a
 // registered controller (the build lists that folder); tests/test_external.cpp compiles it
 // from here and flies it, so the example stays correct.
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/units.hpp"
 
@@ -29,9 +29,9 @@ class MyPd final : public Controller {
 }  // namespace
 
 namespace registered {
-const ControllerSpec& my_pd() {
-  static const ControllerSpec spec = [] {
-    ControllerSpec s;
+const RegisteredController& my_pd() {
+  static const RegisteredController spec = [] {
+    RegisteredController s;
     s.name = "my_pd";
     s.display_name = "my PD";
     s.summary = "a PD on position";

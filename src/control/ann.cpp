@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/model/random.hpp"
 
 namespace y6sim {

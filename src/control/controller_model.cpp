@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/model/units.hpp"
 
 namespace y6sim {

@@ -19,7 +19,7 @@
 #include <stdexcept>
 
 #include "y6sim/config/canonical.hpp"
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/controller_plugin.h"
 #include "y6sim/model/number_format.hpp"
 #include "y6sim/model/units.hpp"

@@ -1,5 +1,5 @@
 #include "y6sim/control/inner_loop.hpp"
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/model/units.hpp"
 
 #include <algorithm>

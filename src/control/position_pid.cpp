@@ -1,6 +1,6 @@
 #include "y6sim/control/position_pid.hpp"
 
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 
 namespace y6sim {
 Eigen::Vector3d loadXyzGain(ConfigMap& m, const std::string& xy_key, const std::string& z_key,

@@ -3,21 +3,28 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "y6sim/config/config.hpp"
-#include "y6sim/control/external.hpp"
+#include "y6sim/control/loaders.hpp"
 
 namespace y6sim {
 
 // Generated at build time from the files of src/control/controllers/ (CMakeLists.txt).
-std::vector<const ControllerSpec*> generatedControllerSpecs();
+std::vector<const RegisteredController*> generatedControllerSpecs();
+
+const std::vector<const RegisteredController*>& registeredControllers() {
+  static const std::vector<const RegisteredController*> table = [] {
+    std::vector<const RegisteredController*> t = generatedControllerSpecs();
+    std::sort(t.begin(), t.end(), [](const RegisteredController* a, const RegisteredController* b) {
+      return a->order != b->order ? a->order < b->order : a->name < b->name;
+    });
+    return t;
+  }();
+  return table;
+}
 
 const std::vector<ControllerSpec>& controllerRegistry() {
   static const std::vector<ControllerSpec> table = [] {
     std::vector<ControllerSpec> t;
-    for (const ControllerSpec* s : generatedControllerSpecs()) t.push_back(*s);
-    std::sort(t.begin(), t.end(), [](const ControllerSpec& a, const ControllerSpec& b) {
-      return a.order != b.order ? a.order < b.order : a.name < b.name;
-    });
+    for (const RegisteredController* s : registeredControllers()) t.push_back(*s);  // the description alone
     return t;
   }();
   return table;
@@ -112,9 +119,9 @@ ControllerSet loadControllerSet(ConfigMap& root, const VehicleParams* nominal) {
   }
   std::vector<SharedKeys> shared;
   for (const auto& spec : controllerRegistry()) shared.push_back(readSharedKeys(root, spec, top, nominal != nullptr));
-  const auto& table = controllerRegistry();
+  const auto& table = registeredControllers();
   for (std::size_t i = 0; i < table.size(); ++i) {
-    const ControllerSpec& spec = table[i];
+    const RegisteredController& spec = *table[i];
     if (auto make = spec.load(root)) {
       set.definitions.push_back({spec.name, spec.level, spec.rate, std::move(*make), {}, shared[i].setpoint, shared[i].model, {}});
     }

@@ -1,6 +1,7 @@
 #include "y6sim/scenario/scenario.hpp"
 
 #include "y6sim/config/canonical.hpp"
+#include "y6sim/control/loaders.hpp"
 
 #include <algorithm>
 #include <cstdint>

@@ -11,7 +11,7 @@
 #include <tuple>
 
 #include "scenario/trajectories/kind.hpp"
-#include "y6sim/config/config.hpp"
+#include "y6sim/scenario/loaders.hpp"
 #include "y6sim/model/units.hpp"
 
 namespace y6sim {

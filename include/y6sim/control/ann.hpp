@@ -37,8 +37,6 @@
 
 namespace y6sim {
 
-class ConfigMap;  // y6sim/config/config.hpp
-
 /// How the output weights w_i start.
 struct AnnInitialWeights {
   enum class Mode { Uniform, Constant };
@@ -87,11 +85,8 @@ struct AnnParams {
   AnnAdaptiveHidden adaptive_hidden;  ///< our extension, off by default
 };
 
-/// Reads an `ann:` block (the map passed in), validates it and calls `finish()`. Every key is
-/// optional; absent keys take the AnnParams defaults above (docs/ann.md).
-AnnParams loadAnnParams(ConfigMap& m);
-
-/// Throws std::invalid_argument if `p` breaks a rule loadAnnParams enforces (for code-built params).
+/// Throws std::invalid_argument if `p` breaks a rule the `ann:` block's reader (loadAnnParams,
+/// control/loaders.hpp) enforces (for code-built params).
 void validateAnnParams(const AnnParams& p);
 
 class AnnAxis final {

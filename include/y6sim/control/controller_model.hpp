@@ -34,8 +34,6 @@
 
 namespace y6sim {
 
-class ConfigMap;  // y6sim/config/config.hpp
-
 /// Which v_ref and a_ref the controller sees.
 enum class Feedforward { kReference, kNone, kDifferentiated };
 
@@ -78,14 +76,6 @@ constexpr double kAuthorsMaxUz = 3.0;                   ///< u_z bounded to +-MA
 
 /// The nominal model: the vehicle as written.
 ControllerModel nominalControllerModel(const VehicleParams& v);
-
-/// Reads `feedforward:` and `feedforward_cutoff_hz:` of a controller block (absent: `fallback`).
-SetpointOptions loadSetpointOptions(ConfigMap& block, const SetpointOptions& fallback);
-
-/// Reads a `controller_model:` block over `base` (every numeric key through ConfigMap's numeric
-/// readers with base's value as the fallback) and calls finish(). `top_level`: the scenario's
-/// own block, the only one where `knows` may be given.
-ControllerModel loadControllerModel(ConfigMap& m, const ControllerModel& base, bool top_level = false);
 
 /// The vehicle the controller's mixer and context are built from: the nominal one with the
 /// model's mass, every rotor's K_F scaled, and the lower rotors' eta (everything else as written).

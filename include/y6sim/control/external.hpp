@@ -32,8 +32,6 @@
 
 namespace y6sim {
 
-class ConfigMap;  // y6sim/config/config.hpp
-
 /// One external controller block, read and checked.
 struct ExternalControllerSpec {
   std::string name;
@@ -83,11 +81,6 @@ void endControllerProcesses();
 /// (at least 1): a process for a new run first ends the least recently used idle one. A batch
 /// sets it to its worker count; 0 restores the default (the number of cores).
 void setControllerProcessLimit(std::size_t n);
-
-/// The external controller blocks of `root`: every key not read yet whose value is a map with
-/// `process:` or `plugin:`. ConfigError (located) on a bad block, a name that is a registered
-/// controller's, a missing plugin library or a plugin of another ABI version.
-std::vector<ControllerDefinition> loadExternalControllers(ConfigMap& root);
 
 /// The version of the external-process protocol, sent in every `init` and checked in the reply
 /// (what each version changed: docs/external_controllers.md, "Versions").

@@ -19,8 +19,6 @@
 
 namespace y6sim {
 
-class ConfigMap;  // y6sim/config/config.hpp
-
 struct InnerLoopParams {
   // Gains
   Eigen::Vector3d attitude_p = Eigen::Vector3d(6.5, 6.5, 2.8);   ///< MC_ROLL_P, MC_PITCH_P, MC_YAW_P (1/s)
@@ -32,9 +30,6 @@ struct InnerLoopParams {
   Eigen::Vector3d integral_limit = Eigen::Vector3d(0.3, 0.3, 0.3);  ///< MC_*_INT_LIM (normalised)
   double d_term_cutoff_hz = 30.0;  ///< low-pass on the differentiated rate for the D term (Hz)
 };
-
-/// Reads an `inner_loop:` block (every key optional, defaults above).
-InnerLoopParams loadInnerLoop(ConfigMap& m);
 
 /// Attitude P with tilt priority: the body-rate setpoint (rad/s) for q (measured) to reach q_sp.
 Eigen::Vector3d attitudeRateSetpoint(const Eigen::Quaterniond& q_WB, const Eigen::Quaterniond& q_sp_WB,

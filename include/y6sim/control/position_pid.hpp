@@ -13,8 +13,6 @@
 
 namespace y6sim {
 
-class ConfigMap;  // y6sim/config/config.hpp
-
 struct PositionPidConfig {
   // Gains per axis (x, y, z)
   Eigen::Vector3d kp = Eigen::Vector3d(2.0, 2.0, 4.0);  ///< k_p (1/s^2)
@@ -24,14 +22,6 @@ struct PositionPidConfig {
   Eigen::Vector3d integral_limit_m_s2 = Eigen::Vector3d(2.0, 2.0, 2.0);  ///< |k_i int e| bound (m/s^2)
   double tilt_max_deg = 50.0;  ///< tilt limit of the mapping (deg)
 };
-
-/// Reads a gains block over `base` (absent keys keep base's values) and calls `finish()`.
-PositionPidConfig loadPositionPid(ConfigMap& m, const PositionPidConfig& base);
-
-/// A per-axis gain given as `<xy_key>` (x and y) and `<z_key>` (z), absent keys keeping
-/// `fallback`'s; each >= 0, or > 0 when `positive`.
-Eigen::Vector3d loadXyzGain(ConfigMap& m, const std::string& xy_key, const std::string& z_key,
-                            const Eigen::Vector3d& fallback, bool positive = false);
 
 /// The scalar PID of one axis (the integral dropped when `with_integral` is false).
 PidGains axisGains(const PositionPidConfig& c, int axis, bool with_integral);

@@ -2,12 +2,14 @@
 // display name, its YAML loader and its factory.
 //
 // Each built-in controller lives in one file, src/control/controllers/<name>.cpp, which defines
-// `const ControllerSpec& y6sim::registered::<name>()`. The build generates the table from the
-// files in that folder (an explicit list the linker cannot drop, unlike self-registering static
-// objects in a static library), so adding a controller is one C++ file and one YAML block of
-// gains; nothing else lists controllers. Everything that needs the set of controllers reads this
-// table: scenario validation, the CLI's help and errors, the run manifest the scripts read, and
-// the tests parametrised over it. docs/controllers.md ("Adding a controller") has a worked example.
+// `const RegisteredController& y6sim::registered::<name>()`: the ControllerSpec below and the
+// loader of the controller's YAML block (control/loaders.hpp, not installed, as no YAML reader
+// is). The build generates the table from the files in that folder (an explicit list the linker
+// cannot drop, unlike self-registering static objects in a static library), so adding a
+// controller is one C++ file and one YAML block of gains; nothing else lists controllers.
+// Everything that needs the set of controllers reads this table: scenario validation, the CLI's
+// help and errors, the run manifest the scripts read, and the tests parametrised over it.
+// docs/controllers.md ("Adding a controller") has a worked example.
 #pragma once
 
 #include <functional>
@@ -21,8 +23,6 @@
 #include "y6sim/control/inner_loop.hpp"
 
 namespace y6sim {
-
-class ConfigMap;  // y6sim/config/config.hpp: the strict YAML reader the loaders use
 
 /// Makes a fresh controller for one run (each run has its own state); holds the config.
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
@@ -43,7 +43,7 @@ struct ControllerDefinition {
   std::string external_hash;
 };
 
-/// One built-in controller.
+/// One built-in controller, as the registry describes it (its YAML loader: control/loaders.hpp).
 struct ControllerSpec {
   std::string name;             ///< YAML block and `--controllers` name
   std::string display_name;     ///< name in tables and figures (e.g. "PID_FCU")
@@ -54,11 +54,7 @@ struct ControllerSpec {
   bool flies_reference = true;  ///< false: ignores the reference (open_loop); not in default lists
   /// `feedforward:` when the block does not say (pid_fcu: none, the others: reference).
   Feedforward default_feedforward = Feedforward::kReference;
-  /// Reads the controller's block of the scenario root (absent: its defaults) and returns a
-  /// factory holding the config, or nothing when it cannot fly this scenario (open_loop
-  /// without commands). ConfigError on bad input.
-  std::function<std::optional<ControllerFactory>(ConfigMap& root)> load;
-  std::string needs;            ///< what a scenario must give when `load` can return nothing
+  std::string needs;            ///< what a scenario must give when its loader can return nothing
 };
 
 /// Every built-in controller, ordered by (`order`, name).
@@ -79,14 +75,5 @@ struct ControllerSet {
   /// The definition of `name`; std::invalid_argument naming the known ones otherwise.
   const ControllerDefinition& get(const std::string& name) const;
 };
-
-/// Reads `inner_loop:`, the top-level `controller_model:`, every registered controller's block
-/// of `root` (each optional) and every external controller block (a map with `process:` or
-/// `plugin:`; control/external.hpp). The keys every reference-flying controller's block shares
-/// (`feedforward`, `feedforward_cutoff_hz`, `controller_model`) are read here, before the
-/// controller's own loader. `nominal` is the scenario's vehicle, the fallback of every
-/// controller_model key (null when validating a fragment without a vehicle: the models are then
-/// checked against a placeholder and left absent).
-ControllerSet loadControllerSet(ConfigMap& root, const VehicleParams* nominal = nullptr);
 
 }  // namespace y6sim

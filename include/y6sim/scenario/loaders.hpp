@@ -1,4 +1,7 @@
-// Readers of the YAML blocks of the layers below: `vehicle:`, `wind:`, `gps:` and `estimator:`.
+// Readers of the YAML blocks of the layers below: `vehicle:`, `wind:`, `gps:` and `estimator:`,
+// and of the scenario's own: `trajectory:`, the environment blocks and `faults:`. Not installed
+// (cmake/install.cmake), like every header that names ConfigMap (control/loaders.hpp has the
+// control layer's readers).
 //
 // Each reads the map it is given strictly (ConfigMap: every key read, unknown keys rejected),
 // validates the values against the model's rules, calls `finish()` and returns the plain
@@ -16,6 +19,7 @@
 #include "y6sim/sensing/estimator.hpp"
 #include "y6sim/sensing/gps.hpp"
 #include "y6sim/scenario/scenario.hpp"
+#include "y6sim/scenario/trajectory.hpp"
 
 namespace y6sim {
 
@@ -39,6 +43,16 @@ GpsParams loadGps(ConfigMap& m);
 /// `gps_map` (optional): the scenario's gps block, blamed when the history the estimator keeps
 /// by default is too short for the GPS latency written there.
 EstimatorParams loadEstimator(ConfigMap& m, const GpsParams& gps, const ConfigMap* gps_map = nullptr);
+
+/// Reads a `trajectory:` block (the map passed in) and calls `finish()` on it and every element.
+/// `kind:` is one of the registered kinds (trajectoryKindNames()) or sequence; keys per kind in
+/// docs/trajectories.md. A file named by a kind (a CSV) is relative to the YAML file naming it.
+/// Every problem is a ConfigError `file:line:col: key: what, got X`.
+std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m);
+
+/// Reads the wind, gps, estimator, rates and integrator blocks into `sc.setup` (scenario and
+/// fragment files share it); `altitude` is the default turbulence altitude (m).
+void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc);
 
 /// Reads the scenario's `faults:` list (scenario/faults.hpp, docs/faults.md) into sc.setup: the
 /// rotor faults, the GPS and IMU faults of the sensors, the gusts of the wind and one FaultSpec per

@@ -23,7 +23,6 @@
 
 namespace y6sim {
 
-class ConfigMap;  // y6sim/config/config.hpp (this header stays free of yaml-cpp: it is installed)
 
 /// Upper bounds of what a scenario may ask for (README, "What validate guarantees").
 constexpr double kMaxFlight_s = 7200.0;         ///< flight duration (s)
@@ -116,10 +115,6 @@ Scenario loadSnapshot(const std::string& yaml_path, const ScenarioSnapshot& meta
 /// draw leaves its key's valid range); any other scenario unchanged. Safe to call from several
 /// threads at once.
 Scenario scenarioForSeed(const Scenario& scenario, std::uint64_t seed);
-
-/// Reads the wind, gps, estimator, rates and integrator blocks into `sc.setup` (scenario and
-/// fragment files share it); `altitude` is the default turbulence altitude (m).
-void loadEnvironmentBlocks(ConfigMap& root, double altitude, Scenario& sc);
 
 /// Validates a file meant for `include:` (vehicle, gains and environment blocks, no trajectory).
 void validateFragment(const std::string& path);

@@ -5,8 +5,9 @@
 // (one per element, with start and end time), corners (the times where the velocity reference
 // jumps, the paper's "sharp turns"), the geometric path as a dense polyline (for the contour
 // error) and the path length. `makeSequence` builds every kind of docs/trajectories.md from plain
-// spec structs; `loadTrajectory` reads the same from a `trajectory:` YAML block, each kind by its
-// own file of src/scenario/trajectories/ (the kind registry, scenario/trajectory_kinds.hpp).
+// spec structs; `loadTrajectory` (scenario/loaders.hpp) reads the same from a `trajectory:` YAML
+// block, each kind by its own file of src/scenario/trajectories/ (the kind registry,
+// src/scenario/trajectories/kind.hpp).
 // Moving parts are legs (a straight segment or a horizontal arc) flown with a trapezoidal speed
 // profile: the speed at a junction of two legs is the lower of their speeds (0 next to a hover,
 // a curve or at either end), each leg accelerates at the limit from its entry speed to its own
@@ -28,7 +29,6 @@
 
 namespace y6sim {
 
-class ConfigMap;  // y6sim/config/config.hpp
 
 struct ReferenceSample {
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< position (m)
@@ -192,11 +192,6 @@ class TrajectoryError : public std::invalid_argument {
 std::unique_ptr<Trajectory> makeSequence(const std::vector<TrajectoryElement>& elements,
                                          double accel_limit_m_s2 = kDefaultAccelLimit_m_s2,
                                          const SpeedProfileOptions& profile = {});
-
-/// Reads a `trajectory:` block (the map passed in) and calls `finish()` on it and every element.
-/// `kind:` is one of the registered kinds (trajectoryKindNames()) or sequence; keys per kind in
-/// docs/trajectories.md. A file named by a kind (a CSV) is relative to the YAML file naming it. Every problem is a ConfigError `file:line:col: key: what, got X`.
-std::unique_ptr<Trajectory> loadTrajectory(ConfigMap& m);
 
 /// The registered kinds (src/scenario/trajectories/<kind>.cpp), in name order; `sequence` is not
 /// one of them.

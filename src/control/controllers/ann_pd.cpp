@@ -2,7 +2,7 @@
 // u_PD = k_p e + k_d de/dt using pid_pos's k_p, k_d and tilt limit (so that the comparison
 // isolates the ANN) unless the block has its own `pd:`, and u_ANN from the ANN trained online by
 // the sliding-mode learning law (control/ann.hpp, docs/ann.md); acceleration level.
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/ann.hpp"
 #include "y6sim/control/position_pid.hpp"
 #include "y6sim/control/registry.hpp"
@@ -83,9 +83,9 @@ AnnPdConfig loadAnnPd(ConfigMap& root) {
 }  // namespace
 
 namespace registered {
-const ControllerSpec& ann_pd() {
-  static const ControllerSpec spec = [] {
-    ControllerSpec s;
+const RegisteredController& ann_pd() {
+  static const RegisteredController spec = [] {
+    RegisteredController s;
     s.name = "ann_pd";
     s.display_name = "ANN-PD";
     s.summary = "the paper's PD assisted by an ANN trained online by a sliding-mode law";

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/open_loop.hpp"
 #include "y6sim/control/registry.hpp"
 
@@ -32,7 +32,7 @@ class OpenLoop final : public Controller {
 }  // namespace
 
 namespace registered {
-const ControllerSpec& open_loop();
+const RegisteredController& open_loop();
 }  // namespace registered
 
 ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedule> schedule) {
@@ -51,9 +51,9 @@ ControllerDefinition openLoopDefinition(std::shared_ptr<const RotorCommandSchedu
 }
 
 namespace registered {
-const ControllerSpec& open_loop() {
-  static const ControllerSpec spec = [] {
-    ControllerSpec s;
+const RegisteredController& open_loop() {
+  static const RegisteredController spec = [] {
+    RegisteredController s;
     s.name = "open_loop";
     s.display_name = "open loop";
     s.summary = "rotor speed commands played from a CSV file (ignores the reference)";

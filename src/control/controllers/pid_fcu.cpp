@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/derivative_filter.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/units.hpp"
@@ -131,9 +131,9 @@ PidFcuConfig loadPidFcu(ConfigMap& m) {
 }  // namespace
 
 namespace registered {
-const ControllerSpec& pid_fcu() {
-  static const ControllerSpec spec = [] {
-    ControllerSpec s;
+const RegisteredController& pid_fcu() {
+  static const RegisteredController spec = [] {
+    RegisteredController s;
     s.name = "pid_fcu";
     s.display_name = "PID_FCU";
     s.summary = "PX4 position cascade on position setpoints only (offboard position mode)";

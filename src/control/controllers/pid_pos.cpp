@@ -3,7 +3,7 @@
 // while the shared mapping saturates (tilt or thrust); acceleration level
 // (docs/controllers.md, "pid_pos"). Through de/dt it sees the reference velocity, which pid_fcu
 // does not.
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/position_pid.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/units.hpp"
@@ -43,9 +43,9 @@ class PidPos final : public Controller {
 }  // namespace
 
 namespace registered {
-const ControllerSpec& pid_pos() {
-  static const ControllerSpec spec = [] {
-    ControllerSpec s;
+const RegisteredController& pid_pos() {
+  static const RegisteredController spec = [] {
+    RegisteredController s;
     s.name = "pid_pos";
     s.display_name = "PID_pos";
     s.summary = "per-axis PID on position with the reference velocity in de/dt";

@@ -23,7 +23,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "y6sim/config/config.hpp"
+#include "y6sim/control/loaders.hpp"
 #include "y6sim/control/position_pid.hpp"
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/units.hpp"
@@ -132,9 +132,9 @@ Se3Config loadSe3(ConfigMap& m) {
 }  // namespace
 
 namespace registered {
-const ControllerSpec& se3() {
-  static const ControllerSpec spec = [] {
-    ControllerSpec s;
+const RegisteredController& se3() {
+  static const RegisteredController spec = [] {
+    RegisteredController s;
     s.name = "se3";
     s.display_name = "SE(3)";
     s.summary = "geometric tracking on SE(3) (Lee, Leok, McClamroch 2010), thrust and torques at the inner rate";
