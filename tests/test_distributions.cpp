@@ -11,6 +11,8 @@
 #include <fstream>
 
 #include "test_helpers.hpp"
+#include "y6sim/config/distribution.hpp"
+#include "y6sim/model/random.hpp"
 #include "y6sim/study/batch.hpp"
 
 namespace y6sim {
@@ -118,6 +120,79 @@ TEST(Distribution, BadSpecsAreLocatedErrors) {
       EXPECT_THAT(e.what(), HasSubstr(c[1])) << c[0];
     }
   }
+}
+
+// The sampler apart from the reader (config/distribution.hpp): a read that adds what it parses
+// fills the table, and a seeded read of the same tree draws from the parsed description instead
+// of its YAML, giving exactly the values of a read that parses everything itself.
+TEST(Distribution, ParsedOnceThenDrawnFromTheDescription) {
+  const std::string text =
+      "a: {normal: [1, 0.5], truncate: [0.2, 2]}\nb: {uniform: [3, 4]}\nc: {lognormal: [0.1, 0.2]}\n"
+      "d: {scale_normal: 0.1}\ne: {choice: [7, 8, 9]}\nn: {uniform: [2, 6]}\n";
+  auto read_all = [&](const std::shared_ptr<ParameterDraws>& draws) {
+    ConfigMap m(YAML::Load(text), "test.yaml", "", nullptr, draws);
+    return std::vector<double>{m.positive("a"), m.number("b"), m.positive("c"), m.number("d", 5.0),
+                               m.number("e"), static_cast<double>(m.integer("n", 0, 10))};
+  };
+  auto table = std::make_shared<ParsedDistributions>();
+  auto first = std::make_shared<ParameterDraws>();
+  first->parsed = table;
+  first->adds_parsed = true;
+  const std::vector<double> nominal = read_all(first);
+  EXPECT_EQ(nominal, (std::vector<double>{1.0, 3.5, std::exp(0.1), 5.0, 7.0, 4.0}));
+  ASSERT_EQ(table->size(), 6u);
+  EXPECT_STREQ(table->at("c").distribution.kindName(), "lognormal");
+  EXPECT_TRUE(table->at("n").distribution.integer);
+  EXPECT_TRUE(table->at("d").nominal_from_fallback);
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    auto from_table = std::make_shared<ParameterDraws>(seed);
+    from_table->parsed = table;
+    EXPECT_EQ(read_all(from_table), read_all(std::make_shared<ParameterDraws>(seed))) << seed;
+  }
+  EXPECT_EQ(table->size(), 6u);  // a read that does not add leaves the table as it was
+
+  // The seeded read takes the description, not the YAML: one put in the table for `b` is drawn.
+  table->at("b").distribution.law = UniformDistribution{100.0, 101.0};
+  auto doctored = std::make_shared<ParameterDraws>(3);
+  doctored->parsed = table;
+  const double b = read_all(doctored)[1];
+  EXPECT_GE(b, 100.0);
+  EXPECT_LE(b, 101.0);
+  // A description parsed for another fallback (a scale_normal) or for an integer key is not
+  // reused for a read that differs: it parses its own.
+  ConfigMap other(YAML::Load(text), "test.yaml", "", nullptr, doctored);
+  EXPECT_DOUBLE_EQ(ConfigMap(YAML::Load(text), "test.yaml", "", nullptr, first).number("d", 9.0), 9.0);
+  table->at("e").distribution.law = ChoiceDistribution{{100.0}};
+  table->at("e").distribution.integer = true;
+  const double e = other.number("e");  // read as a number, not as an integer key
+  EXPECT_TRUE(e == 7 || e == 8 || e == 9) << e;
+}
+
+// The sampler alone: the same draws as the reader for a seed and key path, and the support and
+// kept mass its checks use.
+TEST(Distribution, TheDescriptionDrawsWithoutYaml) {
+  Distribution d;
+  d.law = NormalDistribution{2.0, 0.5};
+  d.nominal = 2.0;
+  d.truncated = true;
+  d.truncate_lo = 1.5;
+  d.truncate_hi = 3.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Rng rng(parameterStream(seed, "x"));
+    EXPECT_EQ(*d.draw(rng), drawn("x: {normal: [2, 0.5], truncate: [1.5, 3]}", seed)) << seed;
+  }
+  EXPECT_EQ(d.support().lo, 1.5);
+  EXPECT_EQ(d.support().hi, 3.0);
+  EXPECT_NEAR(d.keptMass(), 0.5 * (std::erfc(-2.0 / std::sqrt(2.0)) - std::erfc(1.0 / std::sqrt(2.0))), 1e-15);
+  // Rejection that never lands inside gives nothing (the reader reports it at `truncate`).
+  d.truncate_lo = 100.0;
+  d.truncate_hi = 101.0;
+  Rng rng(1);
+  EXPECT_FALSE(d.draw(rng).has_value());
+  Distribution l;
+  l.law = LognormalDistribution{0.0, 1.0};
+  EXPECT_EQ(l.support().lo, 0.0);
+  EXPECT_TRUE(l.support().open_at_zero);
 }
 
 TEST(Distribution, ValuesOutsideTheKeysRangeAreRefusedUnlessTruncated) {

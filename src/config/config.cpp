@@ -515,19 +515,12 @@ std::string flowText(const YAML::Node& node) {
   return e.c_str();
 }
 
-/// Probability that N(0, 1) lies in [a, b].
-double normalMass(double a, double b) { return 0.5 * (std::erfc(-b / std::sqrt(2.0)) - std::erfc(-a / std::sqrt(2.0))); }
-
 constexpr const char* kDistributionKinds = "normal, uniform, lognormal, scale_normal or choice";
-/// Truncation must keep at least this share of a normal-family distribution (so that drawing by
-/// rejection ends quickly), and rejection gives up after kMaxRejections draws.
-constexpr double kMinTruncatedMass = 0.01;
-constexpr int kMaxRejections = 100000;
 
 }  // namespace
 
-double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key, const double* fallback,
-                                    bool integer, const ValidRange& range) const {
+Distribution ConfigMap::parseDistribution(const YAML::Node& v, const std::string& key, const double* fallback,
+                                          bool integer, bool* nominal_from_fallback) const {
   const std::string path = keyPath(key);
   std::string kind;
   YAML::Node params, truncate;
@@ -560,18 +553,24 @@ double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key,
   if (integer && kind != "choice" && kind != "uniform") {
     failAt(v, key, "an integer key takes only choice or uniform", flowText(v));
   }
-  double nominal = 0.0;
-  double a = 0.0, b = 0.0;  // the kind's two parameters
-  std::vector<double> choices;
+  Distribution d;
+  d.integer = integer;
+  *nominal_from_fallback = false;
   if (kind == "normal" || kind == "lognormal") {
-    std::tie(a, b) = pair(params, pkey, kind == "normal" ? "[mean, std]" : "[mu, sigma] (of the log)");
+    const auto [a, b] = pair(params, pkey, kind == "normal" ? "[mean, std]" : "[mu, sigma] (of the log)");
     if (b < 0.0) failAt(params[1], pkey + "[1]", "must not be negative", describeNode(params[1]));
     if (kind == "lognormal" && !(std::abs(a) + 10.0 * b < 700.0)) {
       failAt(params, pkey, "mu and sigma must keep exp(mu + 10 sigma) finite (|mu| + 10 sigma < 700)", flowText(params));
     }
-    nominal = kind == "normal" ? a : std::exp(a);
+    if (kind == "normal") {
+      d.law = NormalDistribution{a, b};
+      d.nominal = a;
+    } else {
+      d.law = LognormalDistribution{a, b};
+      d.nominal = std::exp(a);
+    }
   } else if (kind == "uniform") {
-    std::tie(a, b) = pair(params, pkey, "[lo, hi]");
+    const auto [a, b] = pair(params, pkey, "[lo, hi]");
     if (b < a) failAt(params, pkey, "lo must not exceed hi", flowText(params));
     if (integer) {
       if (a != std::floor(a) || b != std::floor(b)) {
@@ -580,78 +579,83 @@ double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key,
       if (std::abs(a) > 1e9 || std::abs(b) > 1e9) {
         failAt(params, pkey, "the bounds of an integer key must be at most 1e9 in magnitude", flowText(params));
       }
-      nominal = std::floor(0.5 * (a + b) + 0.5);
+      d.nominal = std::floor(0.5 * (a + b) + 0.5);
     } else {
-      nominal = 0.5 * (a + b);
+      d.nominal = 0.5 * (a + b);
     }
+    d.law = UniformDistribution{a, b};
   } else if (kind == "scale_normal") {
-    a = plainNumber(params, pkey);
+    const double a = plainNumber(params, pkey);
     if (a < 0.0) failAt(params, pkey, "must not be negative", describeNode(params));
     const auto below = draws_ ? draws_->beneath.find(path) : decltype(draws_->beneath.end()){};
     if (draws_ && below != draws_->beneath.end()) {
-      nominal = plainNumber(below->second, key);
+      d.nominal = plainNumber(below->second, key);
     } else if (fallback) {
-      nominal = *fallback;
+      d.nominal = *fallback;
+      *nominal_from_fallback = true;
     } else {
       failAt(v, key, "scale_normal needs a nominal value to scale: a number beneath it in an included file or an "
                      "earlier --set, or a key that has a default", flowText(v));
     }
+    d.law = ScaleNormalDistribution{a};
   } else {  // choice
     if (!params.IsSequence() || params.size() == 0) failAt(params, pkey, "expected a non-empty list of numbers", describeNode(params));
+    ChoiceDistribution c;
     for (std::size_t i = 0; i < params.size(); ++i) {
       const std::string ik = pkey + "[" + std::to_string(i) + "]";
-      choices.push_back(integer ? static_cast<double>(decimalInteger(params[i], ik, "expected an integer"))
-                                : plainNumber(params[i], ik));
+      c.values.push_back(integer ? static_cast<double>(decimalInteger(params[i], ik, "expected an integer"))
+                                 : plainNumber(params[i], ik));
     }
-    nominal = choices.front();
+    d.nominal = c.values.front();
+    d.law = std::move(c);
   }
-  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   if (truncated) {
-    std::tie(lo, hi) = pair(truncate, key + ".truncate", "[lo, hi]");
-    if (hi < lo) failAt(truncate, key + ".truncate", "lo must not exceed hi", flowText(truncate));
-    if (nominal < lo || nominal > hi) {
-      failAt(truncate, key + ".truncate", "must contain the nominal value " + numberText(nominal), flowText(truncate));
+    std::tie(d.truncate_lo, d.truncate_hi) = pair(truncate, key + ".truncate", "[lo, hi]");
+    d.truncated = true;
+    if (d.truncate_hi < d.truncate_lo) failAt(truncate, key + ".truncate", "lo must not exceed hi", flowText(truncate));
+    if (d.nominal < d.truncate_lo || d.nominal > d.truncate_hi) {
+      failAt(truncate, key + ".truncate", "must contain the nominal value " + numberText(d.nominal), flowText(truncate));
     }
     // Share of the distribution the truncation keeps, where drawing is by rejection.
-    double mass = 1.0;
-    if (kind == "normal" && b > 0.0) mass = normalMass((lo - a) / b, (hi - a) / b);
-    if (kind == "lognormal" && b > 0.0) {
-      mass = normalMass(lo > 0.0 ? (std::log(lo) - a) / b : -INFINITY, hi > 0.0 ? (std::log(hi) - a) / b : -INFINITY);
-    }
-    if (kind == "scale_normal" && a > 0.0 && nominal != 0.0) {
-      const double f1 = (lo / nominal - 1.0) / a, f2 = (hi / nominal - 1.0) / a;
-      mass = normalMass(std::min(f1, f2), std::max(f1, f2));
-    }
+    const double mass = d.keptMass();
     if (mass < kMinTruncatedMass) {
       failAt(truncate, key + ".truncate",
              "keeps only " + numberText(100.0 * mass) + " % of the distribution (at least 1 % is needed)", flowText(truncate));
     }
   }
+  return d;
+}
+
+double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key, const double* fallback,
+                                    bool integer, const ValidRange& range) const {
+  const std::string path = keyPath(key);
+  // The description parsed by an earlier read of this tree, if it was read the same way (an
+  // integer key; a scale_normal scaling the same fallback); else parsed here.
+  const Distribution* d = nullptr;
+  Distribution here;
+  if (draws_ && draws_->parsed) {
+    const auto it = draws_->parsed->find(path);
+    if (it != draws_->parsed->end() && it->second.distribution.integer == integer &&
+        (!it->second.nominal_from_fallback || (fallback && *fallback == it->second.fallback))) {
+      d = &it->second.distribution;
+    }
+  }
+  if (!d) {
+    bool from_fallback = false;
+    here = parseDistribution(v, key, fallback, integer, &from_fallback);
+    d = &here;
+    if (draws_ && draws_->parsed && draws_->adds_parsed) {
+      ParsedDistribution& p = (*draws_->parsed)[path];
+      p = {here, from_fallback, from_fallback ? *fallback : 0.0};
+      d = &p.distribution;
+    }
+  }
   // Every value the distribution can give (after truncation) must lie in the key's valid range,
   // so that a scenario `validate` accepts never draws an invalid value for this key.
   {
-    const double inf = std::numeric_limits<double>::infinity();
-    double s_lo = -inf, s_hi = inf;
-    bool open_at_zero = false;
-    if (kind == "normal") {
-      if (b == 0.0) s_lo = s_hi = a;
-    } else if (kind == "uniform") {
-      s_lo = a, s_hi = b;
-    } else if (kind == "lognormal") {
-      s_lo = b == 0.0 ? std::exp(a) : 0.0, s_hi = b == 0.0 ? std::exp(a) : inf;
-      open_at_zero = b != 0.0;
-    } else if (kind == "scale_normal") {
-      if (a == 0.0) s_lo = s_hi = nominal;
-    } else {
-      s_lo = *std::min_element(choices.begin(), choices.end());
-      s_hi = *std::max_element(choices.begin(), choices.end());
-    }
-    if (truncated) {
-      if (lo > s_lo) s_lo = lo, open_at_zero = false;
-      s_hi = std::min(s_hi, hi);
-    }
-    const bool below = s_lo < range.lo || (range.lo_open && s_lo == range.lo && !(open_at_zero && s_lo == 0.0));
-    if (below || s_hi > range.hi) {
+    const Distribution::Support s = d->support();
+    const bool below = s.lo < range.lo || (range.lo_open && s.lo == range.lo && !(s.open_at_zero && s.lo == 0.0));
+    if (below || s.hi > range.hi) {
       std::ostringstream what;
       // An infinite end is open: (0, inf), (-inf, inf).
       auto interval = [](double lo, bool lo_open, double hi) {
@@ -660,42 +664,21 @@ double ConfigMap::distributionValue(const YAML::Node& v, const std::string& key,
         return o.str();
       };
       what << "can draw values outside the key's valid range " << interval(range.lo, range.lo_open, range.hi)
-           << " (the distribution's values span " << interval(s_lo, false, s_hi)
+           << " (the distribution's values span " << interval(s.lo, false, s.hi)
            << "): narrow it or add truncate: [lo, hi]";
       failAt(v, key, what.str(), flowText(v));
     }
   }
-  double x = nominal;
+  double x = d->nominal;
   if (draws_ && draws_->seeded()) {
-    Rng rng(deriveSeed(draws_->seed(), "parameter " + path));
-    if (kind == "uniform") {
-      const double l = std::max(a, lo), h = std::min(b, hi);
-      if (integer) {
-        const double cl = std::ceil(l), ch = std::floor(h);
-        x = cl + std::floor(rng.uniform() * (ch - cl + 1.0));
-        x = std::min(x, ch);
-      } else {
-        const double u = rng.uniform();
-        x = l * (1.0 - u) + h * u;  // not l + (h - l) u, which overflows for [-1e308, 1e308]
-      }
-    } else if (kind == "choice") {
-      std::vector<double> kept;
-      for (const double c : choices) {
-        if (c >= lo && c <= hi) kept.push_back(c);
-      }
-      const auto n = static_cast<double>(kept.size());  // >= 1: the nominal is kept
-      x = kept[std::min(kept.size() - 1, static_cast<std::size_t>(rng.uniform() * n))];
-    } else {
-      int tries = 0;
-      do {
-        if (++tries > kMaxRejections) {
-          failAt(truncate, key + ".truncate", "no draw fell inside it in " + std::to_string(kMaxRejections) + " tries",
-                 flowText(truncate));
-        }
-        const double z = rng.normal();
-        x = kind == "normal" ? a + b * z : kind == "lognormal" ? std::exp(a + b * z) : nominal * (1.0 + a * z);
-      } while (x < lo || x > hi);
+    Rng rng(parameterStream(draws_->seed(), path));
+    const std::optional<double> drawn = d->draw(rng);
+    if (!drawn) {
+      const YAML::Node truncate = v["truncate"];
+      failAt(truncate, key + ".truncate", "no draw fell inside it in " + std::to_string(kMaxRejections) + " tries",
+             flowText(truncate));
     }
+    x = *drawn;
   }
   if (!std::isfinite(x)) failAt(v, key, "drew a value that is not finite", flowText(v));
   if (draws_) draws_->record(path, x);

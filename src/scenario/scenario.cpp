@@ -417,7 +417,11 @@ MergedYaml loadMergedYaml(const std::string& path, const std::vector<ConfigOverr
 struct ScenarioSource {
   std::string path;
   MergedYaml merged;
-  /// yaml-cpp trees are not safe to read from several threads at once: draws read under it.
+  /// The tree's distributions, parsed by the first read (at the nominal values) and only drawn
+  /// from by the reads for each seed (config/distribution.hpp).
+  std::shared_ptr<ParsedDistributions> distributions = std::make_shared<ParsedDistributions>();
+  /// yaml-cpp trees are not safe to read from several threads at once: the reads for each seed
+  /// (the loaders, which derive and check values from the draws) walk the tree under it.
   mutable std::mutex mutex;
 };
 
@@ -453,6 +457,7 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
   if (draws->seeded() && !sc.controllers_know_truth) {
     auto nominal_draws = std::make_shared<ParameterDraws>();
     nominal_draws->beneath = draws->beneath;
+    nominal_draws->parsed = draws->parsed;
     ConfigMap nominal_root(merged.root, path, "", merged.origins, nominal_draws);
     ConfigMap v = nominal_root.map("vehicle");
     nominal = loadVehicle(v);
@@ -514,6 +519,14 @@ Scenario readScenario(const std::string& path, const MergedYaml& merged, const s
   return sc;
 }
 
+/// The draws of a scenario's first read: nominal values, every distribution parsed kept.
+std::shared_ptr<ParameterDraws> firstDraws(const ScenarioSource& source) {
+  auto draws = std::make_shared<ParameterDraws>();
+  draws->parsed = source.distributions;
+  draws->adds_parsed = true;
+  return draws;
+}
+
 }  // namespace
 
 std::string Scenario::knowledgeText() const {
@@ -529,7 +542,7 @@ Scenario loadScenario(const std::string& path, const std::vector<ConfigOverride>
   auto source = std::make_shared<ScenarioSource>();
   source->path = path;
   source->merged = loadMergedYaml(path, overrides, includes);
-  Scenario sc = readScenario(path, source->merged, std::make_shared<ParameterDraws>());
+  Scenario sc = readScenario(path, source->merged, firstDraws(*source));
   sc.source = std::move(source);
   return sc;
 }
@@ -624,7 +637,7 @@ Scenario loadSnapshot(const std::string& yaml_path, const ScenarioSnapshot& meta
   beneath.clear();
   for (const auto& [key, text] : meta.beneath) beneath[key] = YAML::Load(text);
   for (const auto& o : overrides) applyOverride(source->merged, o);
-  Scenario sc = readScenario(yaml_path, source->merged, std::make_shared<ParameterDraws>());
+  Scenario sc = readScenario(yaml_path, source->merged, firstDraws(*source));
   sc.source = std::move(source);
   return sc;
 }
@@ -633,6 +646,7 @@ Scenario scenarioForSeed(const Scenario& scenario, std::uint64_t seed) {
   if (!scenario.random() || !scenario.source) return scenario;
   Scenario drawn;
   const auto draws = std::make_shared<ParameterDraws>(seed);
+  draws->parsed = scenario.source->distributions;  // only drawn from (adds_parsed false)
   try {
     const std::lock_guard<std::mutex> lock(scenario.source->mutex);
     drawn = readScenario(scenario.source->path, scenario.source->merged, draws);

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "y6sim/config/distribution.hpp"
 #include "y6sim/config/drawn_value.hpp"
 #include "y6sim/model/number_format.hpp"
 
@@ -95,6 +96,15 @@ using ConfigOrigins = std::map<std::string, std::string>;
 /// `scale_normal` scales).
 using ValuesBeneath = std::map<std::string, YAML::Node>;
 
+/// A distribution of a tree as first parsed (config/distribution.hpp), by key path
+/// (ParameterDraws::parsed): the description, and for a scale_normal whose nominal value was the
+/// reader's fallback (nothing beneath it), that fallback.
+struct ParsedDistribution {
+  Distribution distribution;
+  bool nominal_from_fallback = false;
+  double fallback = 0.0;
+};
+using ParsedDistributions = std::map<std::string, ParsedDistribution>;
 
 /// How the numeric readers of ConfigMap treat a distribution written in place of a number
 /// (README, "Random parameters"): `{normal: [mean, std]}`, `{uniform: [lo, hi]}`,
@@ -107,6 +117,11 @@ using ValuesBeneath = std::map<std::string, YAML::Node>;
 /// each reads as a draw from its own stream, seeded from the run's seed and the key path, so a
 /// key gets the same value at a seed whatever else is random and in whatever order keys are read
 /// (every controller meets the same vehicle at a seed). Every value read is recorded.
+///
+/// A distribution's YAML is parsed (and checked) once per tree: `parsed`, shared by every read of
+/// one tree, holds the descriptions by key path; a read draws from the description found there,
+/// and a read that `adds_parsed` (a scenario's first read, at its nominal values) adds each one
+/// it parses. The reads for each seed then only draw.
 class ParameterDraws {
  public:
   ParameterDraws() = default;
@@ -120,6 +135,9 @@ class ParameterDraws {
 
   /// What a `scale_normal` scales: the node it replaced in an include or a `--set`, by key path.
   ValuesBeneath beneath;
+  /// The distributions of the tree parsed so far (null: each read parses its own).
+  std::shared_ptr<ParsedDistributions> parsed;
+  bool adds_parsed = false;  ///< whether a distribution parsed by this read is added to `parsed`
 
  private:
   bool seeded_ = false;
@@ -230,6 +248,9 @@ class ConfigMap {
   double plainNumber(const YAML::Node& value, const std::string& key) const;
   double distributionValue(const YAML::Node& value, const std::string& key, const double* fallback,
                            bool integer, const ValidRange& range) const;
+  /// Parses and checks a distribution's YAML (every rule but the key's valid range).
+  Distribution parseDistribution(const YAML::Node& value, const std::string& key, const double* fallback,
+                                 bool integer, bool* nominal_from_fallback) const;
   /// "got" text of a number that failed a range check: the scalar, or the value drawn and the
   /// distribution it came from.
   std::string gotNumber(const YAML::Node& value, double x) const;
