@@ -6,8 +6,8 @@
 #   - includes a y6sim header that is not installed;
 #   - names, outside a comment, a type declared by a header that is not installed: a header of
 #     SOURCE/include/y6sim absent from the prefix (config/config.hpp, control/loaders.hpp, ...)
-#     or a header under SOURCE/src (types declared at namespace scope: class, struct, union,
-#     enum, `using X =`).
+#     or a header under SOURCE/src (types defined at namespace scope: class, struct, union,
+#     enum, `using X =`; a forward declaration there does not make a type theirs).
 # A forward declaration (`class ConfigMap;`) counts: the type is named, and a consumer cannot
 # complete it. tests/install.cmake runs it on the installed package, and
 # tests/check_installed_headers_fails.cmake on doctored copies of it (so the check can fail).
@@ -38,7 +38,9 @@ set(type_origin_)
 foreach(f IN LISTS internal_files)
   file(STRINGS ${f} decls REGEX "^(class|struct|union|enum|enum class|using) [A-Za-z_][A-Za-z0-9_]*")
   foreach(d IN LISTS decls)
-    if(d MATCHES "^using namespace")
+    # `using namespace`, and a forward declaration (`struct RunRecord;`): it declares a type of
+    # another header, which may be installed.
+    if(d MATCHES "^using namespace" OR d MATCHES "^(class|struct|union|enum class|enum) [A-Za-z_][A-Za-z0-9_]*[ \t]*;")
       continue()
     endif()
     if(d MATCHES "^(class|struct|union|enum class|enum|using) ([A-Za-z_][A-Za-z0-9_]*)")
