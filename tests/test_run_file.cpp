@@ -13,6 +13,7 @@
 #include <string>
 
 #include "test_helpers.hpp"
+#include "y6sim/model/version.hpp"
 #include "y6sim/study/batch.hpp"
 #include "y6sim/study/run_file.hpp"
 
@@ -242,6 +243,91 @@ TEST(RunFileReader, RefusesAFifoWithoutBlockingAndALargeFileBeforeReadingIt) {
   fs::resize_file(big, kRunFileMaxBytes + 1);
   EXPECT_THAT(refusal(big), HasSubstr("big.json: not a complete y6sim run file: larger than 67108864 bytes"));
   fs::remove_all(dir);
+}
+
+// The run JSON's bytes, pinned: the layout (one top-level key per line, `faults` and `segments`
+// one item per line, an empty list as "[\n  ]"), floats at 17 significant digits, integers in
+// decimal (a uint64 seed whole), null for what is not finite, strings escaped. Written by hand
+// from the emitter that built the file with ostringstream; the nlohmann-built writer must match.
+TEST(RunFileLayout, MetricsJsonBytesArePinned) {
+  RunRecord r;
+  r.scenario = "s\"q";
+  r.controller = "ext";
+  r.controller_external = "process: x";
+  r.seed = 18446744073709551615ull;
+  r.sweep_value = "p0001";
+  r.point_values = {"1.5"};
+  r.config_hash = "abc";
+  r.run_index = 3;
+  r.status = RunStatus::kFailed;
+  r.message = "a\nb";
+  r.end_time_s = std::nan("");
+  r.integrator_stats.steps = 5;
+  r.integrator_stats.rhs_evals = -1;
+  r.metrics_start_s = 0.1;
+  r.parameters = {{"vehicle.mass_kg", 2.2}};
+  r.controllers_know = "told";
+  FaultSpec f;
+  f.name = "fault_1";
+  f.target = "gps";
+  f.mode = "off";
+  f.description = "d";
+  f.start_s = 3.0;
+  r.fault_specs = {f};
+  r.faults = {FaultOutcome{"fault_1", false}};
+  r.segments = {{"hover", 0.0, 1.5}};
+  BatchIdentity b;
+  b.command = "sweep";
+  b.scenarios = {"s\"q"};
+  b.sweep_keys = {"k"};
+  b.sweep_scenario = "s\"q";
+  b.runs = 8;
+  b.hash = "h";
+  const std::string head = std::string("{\n  \"y6sim_version\": \"") + Y6SIM_VERSION + "\",\n  \"y6sim_build\": \"" +
+                           buildId() + "\",\n";
+  EXPECT_EQ(metricsJson(r, &b),
+            head +
+                "  \"config_hash\": \"abc\",\n"
+                "  \"scenario\": \"s\\\"q\",\n"
+                "  \"controller\": \"ext\",\n"
+                "  \"controller_info\": {\"name\": \"ext\", \"display_name\": \"ext\", \"level\": \"acceleration\", "
+                "\"rate\": \"position\", \"external\": \"process: x\"},\n"
+                "  \"seed\": 18446744073709551615,\n"
+                "  \"sweep_point\": \"p0001\",\n"
+                "  \"sweep_values\": {\"k\": \"1.5\"},\n"
+                "  \"batch\": {\"command\": \"sweep\", \"run_index\": 3, \"runs\": 8, \"hash\": \"h\", \"scenarios\": "
+                "[\"s\\\"q\"], \"controllers\": [], \"sweep_keys\": [\"k\"], \"sweep_scenario\": \"s\\\"q\"},\n"
+                "  \"status\": \"failed\",\n"
+                "  \"message\": \"a\\nb\",\n"
+                "  \"end_time_s\": null,\n"
+                "  \"integrator\": {\"steps\": 5, \"rhs_evals\": -1, \"resets\": 0},\n"
+                "  \"metrics_start_s\": 0.10000000000000001,\n"
+                "  \"parameters\": {\"vehicle.mass_kg\": 2.2000000000000002},\n"
+                "  \"controllers_know\": \"told\",\n"
+                "  \"faults\": [\n"
+                "    {\"name\": \"fault_1\", \"target\": \"gps\", \"mode\": \"off\", \"description\": \"d\", \"t_s\": 3, "
+                "\"end_s\": null, \"recovery_band_m\": 0.5, \"recovery_hold_s\": 2, \"survived\": false, \"recovery_s\": "
+                "null, \"max_deviation_after_m\": null, \"mae_after_m\": null}\n"
+                "  ],\n"
+                "  \"trajectory_segments\": [{\"name\": \"hover\", \"t_start_s\": 0, \"t_end_s\": 1.5}],\n"
+                "  \"segments\": [\n"
+                "  ]\n"
+                "}\n");
+  // A registered controller's info, no batch, no sweep, parameters or faults; two segments.
+  RunRecord p;
+  p.controller = "pid_pos";
+  p.seed = 7;
+  p.end_time_s = 52.948;
+  p.metrics = {SegmentMetrics{}, SegmentMetrics{}};
+  p.metrics[0].segment = "whole";
+  p.metrics[1].segment = "circle";
+  const std::string json = metricsJson(p);
+  EXPECT_THAT(json, ::testing::HasSubstr("\n  \"controller_info\": {\"name\": \"pid_pos\", \"display_name\": \"PID_pos\", "
+                                         "\"level\": \"acceleration\", \"rate\": \"position\"},\n  \"seed\": 7,\n  "
+                                         "\"status\": \"completed\",\n  \"message\": \"\",\n  \"end_time_s\": 52.948,\n"));
+  EXPECT_THAT(json, ::testing::HasSubstr("\n  \"trajectory_segments\": [],\n  \"segments\": [\n    {\"segment\": \"whole\", "));
+  EXPECT_THAT(json, ::testing::HasSubstr("},\n    {\"segment\": \"circle\", "));
+  EXPECT_THAT(json, ::testing::EndsWith("}\n  ]\n}\n"));
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "study/json_writer.hpp"
 #include "y6sim/study/output.hpp"
 #include "y6sim/study/paper.hpp"
 #include "y6sim/study/check.hpp"
@@ -99,84 +100,87 @@ const Metrics* faultMetrics(const RunRecord& r, const std::string& fault) {
 std::string metricsJson(const RunRecord& r, const BatchIdentity* batch) {
   // Round-trip precision: `y6sim merge` rebuilds the CSV and tables from these numbers. JSON has
   // no NaN or infinity: a value that is not finite (a run that failed before flying) is null,
-  // which the reader takes back as NaN.
-  auto num = [](double x) { return std::isfinite(x) ? formatNumber(x, 17) : std::string("null"); };
-  auto strList = [](const std::vector<std::string>& v) {
-    std::string out = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + jsonString(v[i]);
-    return out + "]";
-  };
-  std::ostringstream o;
-  o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"y6sim_build\": " << jsonString(buildId())
-    << ",\n  \"config_hash\": " << jsonString(r.config_hash)
-    << ",\n  \"scenario\": " << jsonString(r.scenario) << ",\n  \"controller\": " << jsonString(r.controller)
-    << ",\n  \"controller_info\": " << controllerInfoJson(r) << ",\n  \"seed\": " << r.seed << ",\n";
+  // which the reader takes back as NaN (json_writer.hpp writes every float so).
+  Json o;
+  o["y6sim_version"] = Y6SIM_VERSION;
+  o["y6sim_build"] = buildId();
+  o["config_hash"] = r.config_hash;
+  o["scenario"] = r.scenario;
+  o["controller"] = r.controller;
+  o["controller_info"] = controllerInfo(r);
+  o["seed"] = r.seed;
   if (!r.sweep_value.empty()) {
-    o << "  \"sweep_point\": " << jsonString(r.sweep_value) << ",\n  \"sweep_values\": {";
+    o["sweep_point"] = r.sweep_value;
+    Json values = Json::object();
     for (std::size_t i = 0; i < r.point_values.size(); ++i) {
       const std::string key = batch && i < batch->sweep_keys.size() ? batch->sweep_keys[i] : std::to_string(i);
-      o << (i ? ", " : "") << jsonString(key) << ": " << jsonString(r.point_values[i]);
+      values[key] = r.point_values[i];
     }
-    o << "},\n";
+    o["sweep_values"] = std::move(values);
   }
   if (batch) {
-    o << "  \"batch\": {\"command\": " << jsonString(batch->command) << ", \"run_index\": " << r.run_index
-      << ", \"runs\": " << batch->runs << ", \"hash\": " << jsonString(batch->hash)
-      << ", \"scenarios\": " << strList(batch->scenarios) << ", \"controllers\": " << strList(batch->controllers)
-      << ", \"sweep_keys\": " << strList(batch->sweep_keys) << ", \"sweep_scenario\": " << jsonString(batch->sweep_scenario)
-      << "},\n";
+    o["batch"] = {{"command", batch->command},
+                  {"run_index", r.run_index},
+                  {"runs", batch->runs},
+                  {"hash", batch->hash},
+                  {"scenarios", batch->scenarios},
+                  {"controllers", batch->controllers},
+                  {"sweep_keys", batch->sweep_keys},
+                  {"sweep_scenario", batch->sweep_scenario}};
   }
-  o << "  \"status\": " << jsonString(toString(r.status)) << ",\n  \"message\": " << jsonString(r.message)
-    << ",\n  \"end_time_s\": " << num(r.end_time_s) << ",\n  \"integrator\": {\"steps\": "
-    << r.integrator_stats.steps << ", \"rhs_evals\": " << r.integrator_stats.rhs_evals << ", \"resets\": "
-    << r.integrator_stats.resets << "},\n  \"metrics_start_s\": " << num(r.metrics_start_s)
-    << ",\n";
+  o["status"] = toString(r.status);
+  o["message"] = r.message;
+  o["end_time_s"] = r.end_time_s;
+  o["integrator"] = {{"steps", r.integrator_stats.steps},
+                     {"rhs_evals", r.integrator_stats.rhs_evals},
+                     {"resets", r.integrator_stats.resets}};
+  o["metrics_start_s"] = r.metrics_start_s;
   if (!r.parameters.empty()) {
     // Round-trip precision: the drawn value itself, not a rounding of it.
-    o << "  \"parameters\": {";
-    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
-      o << (i ? ", " : "") << jsonString(r.parameters[i].key_path) << ": " << num(r.parameters[i].value);
-    }
-    o << "},\n  \"controllers_know\": " << jsonString(r.controllers_know) << ",\n";
+    Json p = Json::object();
+    for (const DrawnValue& d : r.parameters) p[d.key_path] = d.value;
+    o["parameters"] = std::move(p);
+    o["controllers_know"] = r.controllers_know;
   }
   if (!r.faults.empty()) {
-    o << "  \"faults\": [\n";
+    Json faults = Json::array();
     for (std::size_t i = 0; i < r.faults.size(); ++i) {
       const FaultOutcome& f = r.faults[i];
       const FaultSpec* spec = i < r.fault_specs.size() ? &r.fault_specs[i] : nullptr;
       const Metrics* after = faultMetrics(r, f.name);
-      auto opt = [&num](double v) { return std::isfinite(v) ? num(v) : std::string("null"); };
-      o << "    {\"name\": " << jsonString(f.name);
+      Json e;
+      e["name"] = f.name;
       if (spec) {
-        o << ", \"target\": " << jsonString(spec->target) << ", \"mode\": " << jsonString(spec->mode)
-          << ", \"description\": " << jsonString(spec->description) << ", \"t_s\": " << num(spec->start_s)
-          << ", \"end_s\": " << opt(spec->end_s) << ", \"recovery_band_m\": " << num(spec->recovery_band_m)
-          << ", \"recovery_hold_s\": " << num(spec->recovery_hold_s);
+        e["target"] = spec->target;
+        e["mode"] = spec->mode;
+        e["description"] = spec->description;
+        e["t_s"] = spec->start_s;
+        e["end_s"] = spec->end_s;
+        e["recovery_band_m"] = spec->recovery_band_m;
+        e["recovery_hold_s"] = spec->recovery_hold_s;
       }
-      o << ", \"survived\": " << (f.survived ? "true" : "false") << ", \"recovery_s\": " << opt(f.recovery_s)
-        << ", \"max_deviation_after_m\": " << opt(after ? (*after)["max_deviation"] : std::nan(""))
-        << ", \"mae_after_m\": " << opt(after ? (*after)["mae"] : std::nan("")) << "}" << (i + 1 < r.faults.size() ? "," : "")
-        << "\n";
+      e["survived"] = f.survived;
+      e["recovery_s"] = f.recovery_s;
+      e["max_deviation_after_m"] = after ? (*after)["max_deviation"] : std::nan("");
+      e["mae_after_m"] = after ? (*after)["mae"] : std::nan("");
+      faults.push_back(std::move(e));
     }
-    o << "  ],\n";
+    o["faults"] = std::move(faults);
   }
-  o << "  \"trajectory_segments\": [";
-  for (std::size_t i = 0; i < r.segments.size(); ++i) {
-    o << (i ? ", " : "") << "{\"name\": " << jsonString(r.segments[i].name) << ", \"t_start_s\": "
-      << num(r.segments[i].t_start_s) << ", \"t_end_s\": " << num(r.segments[i].t_end_s) << "}";
+  Json trajectory = Json::array();
+  for (const auto& seg : r.segments) {
+    trajectory.push_back({{"name", seg.name}, {"t_start_s", seg.t_start_s}, {"t_end_s", seg.t_end_s}});
   }
-  o << "],\n  \"segments\": [\n";
-  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
-    const SegmentMetrics& s = r.metrics[i];
-    o << "    {\"segment\": " << jsonString(s.segment);
-    for (const auto& d : reportedMetricDefinitions()) {
-      const double v = metricValue(s.m, d.name);
-      o << ", " << jsonString(d.name) << ": " << (std::isfinite(v) ? num(v) : "null");
-    }
-    o << "}" << (i + 1 < r.metrics.size() ? "," : "") << "\n";
+  o["trajectory_segments"] = std::move(trajectory);
+  Json segments = Json::array();
+  for (const SegmentMetrics& s : r.metrics) {
+    Json e;
+    e["segment"] = s.segment;
+    for (const auto& d : reportedMetricDefinitions()) e[d.name] = metricValue(s.m, d.name);
+    segments.push_back(std::move(e));
   }
-  o << "  ]\n}\n";
-  return o.str();
+  o["segments"] = std::move(segments);
+  return writeJsonFile(o, {"faults", "segments"});
 }
 
 std::vector<RunRecord> finishedOnly(std::vector<RunRecord> records) {

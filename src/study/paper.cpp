@@ -7,6 +7,7 @@
 #include "y6sim/control/registry.hpp"
 #include "y6sim/model/version.hpp"
 #include "y6sim/study/batch.hpp"
+#include "study/json_writer.hpp"
 #include "y6sim/study/output.hpp"
 
 namespace y6sim {
@@ -153,17 +154,21 @@ const PaperData& paperData() {
   return data;
 }
 
-std::string controllerInfoJson(const RunRecord& r) {
+Json controllerInfo(const RunRecord& r) {
   if (const ControllerSpec* s = findController(r.controller)) {
-    return std::string("{\"name\": ") + jsonString(s->name) + ", \"display_name\": " + jsonString(s->display_name) +
-           ", \"level\": " + jsonString(toString(s->level)) + ", \"rate\": " + jsonString(toString(s->rate)) + "}";
+    return {{"name", s->name}, {"display_name", s->display_name}, {"level", toString(s->level)}, {"rate", toString(s->rate)}};
   }
-  if (r.controller_external.empty()) return "null";
-  return std::string("{\"name\": ") + jsonString(r.controller) + ", \"display_name\": " + jsonString(r.controller) +
-         ", \"level\": " + jsonString(toString(r.controller_level)) + ", \"rate\": " +
-         jsonString(toString(r.controller_rate)) + ", \"external\": " + jsonString(r.controller_external) +
-         (r.controller_external_hash.empty() ? "" : ", \"external_hash\": " + jsonString(r.controller_external_hash)) + "}";
+  if (r.controller_external.empty()) return nullptr;
+  Json info = {{"name", r.controller},
+               {"display_name", r.controller},
+               {"level", toString(r.controller_level)},
+               {"rate", toString(r.controller_rate)},
+               {"external", r.controller_external}};
+  if (!r.controller_external_hash.empty()) info["external_hash"] = r.controller_external_hash;
+  return info;
 }
+
+std::string controllerInfoJson(const RunRecord& r) { return inlineJson(controllerInfo(r)); }
 
 void addExternal(ManifestBatch& batch, const RunRecord& r) {
   // A registered name is never an external one (a run file that says otherwise was edited).
