@@ -249,7 +249,8 @@ TEST(TimeSeriesCsv, ReadsBackWhatItWrites) {
 }
 
 // The replay files' numbers (writeSignificant) are std::to_chars' to the character: random
-// values over 60 decades, random bit patterns, halves, ties and round-ups to the next decade.
+// values over 60 decades, random bit patterns, halves, ties, round-ups to the next decade and
+// the doubles nearest each power of ten.
 TEST(WriteSignificant, SameTextAsToChars) {
   std::mt19937_64 g(24);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -262,6 +263,14 @@ TEST(WriteSignificant, SameTextAsToChars) {
     double x = 0.0;
     std::memcpy(&x, &bits, sizeof x);
     if (std::isfinite(x)) xs.push_back(x);
+  }
+  for (int k = -30; k <= 30; ++k) {  // each side of every power of ten (the decade chosen without a branch)
+    double x = std::pow(10.0, k);
+    for (int i = 0; i < 4; ++i) x = std::nextafter(x, 0.0);
+    for (int i = 0; i < 9; ++i, x = std::nextafter(x, 2 * x)) {
+      xs.push_back(x);
+      xs.push_back(-x);
+    }
   }
   for (long k = 1; k < 100000; k += 3) {
     xs.push_back(static_cast<double>(k) * 0.5);

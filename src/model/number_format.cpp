@@ -41,6 +41,18 @@ constexpr char kDigitPairs[] =
     "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
+void write4(char* p, std::uint32_t v) {  // the 4 digits of v < 10^4
+  std::memcpy(p, kDigitPairs + 2 * (v / 100), 2);
+  std::memcpy(p + 2, kDigitPairs + 2 * (v % 100), 2);
+}
+/// The 12 digits of v < 10^12 (leading zeros included) at p: three groups of four, computed
+/// side by side rather than two digits at a time in one chain of divisions.
+void write12(char* p, std::uint64_t v) {
+  const std::uint64_t hi = v / 100000000u, lo = v % 100000000u;
+  write4(p, static_cast<std::uint32_t>(hi));
+  write4(p + 4, static_cast<std::uint32_t>(lo / 10000u));
+  write4(p + 8, static_cast<std::uint32_t>(lo % 10000u));
+}
 char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v, two at a time
   int i = n;
   while (i >= 2) {
@@ -68,56 +80,60 @@ char* writeSignificant(char* first, double x, int digits) {
   const int e2 = static_cast<int>(bits >> 52) - 1023;    // 2^e2 <= a < 2^(e2+1) (normal a)
   if (e2 < -1000) return exact();                         // subnormal
   int e = (e2 * 78913) >> 18;                             // floor(e2 log10 2): e or e - 1 of 10^e <= a
-  const double top = kPow10[digits];                      // 10^digits
-  double y = 0.0;
-  for (int attempt = 0;; ++attempt) {
-    if (attempt == 3 || !scaled(a, digits - 1 - e, y)) return exact();
-    if (y >= top) { ++e; continue; }
-    if (y < kPow10[digits - 1]) { --e; continue; }
-    break;
+  const double top = kPow10[digits], bottom = kPow10[digits - 1];
+  double y = 0.0;  // a * 10^(digits - 1 - e), in [10^(digits-1), 10^digits)
+  const int s = digits - 1 - e;
+  if (s >= 1 && s <= 22) {  // both candidates by multiplication, the right one chosen without a branch
+    const double y_lo = a * kPow10[s], y_hi = a * kPow10[s - 1];
+    const bool up = y_lo >= top;
+    y = up ? y_hi : y_lo;
+    e += up ? 1 : 0;
+  } else {
+    for (int attempt = 0;; ++attempt) {
+      if (attempt == 3 || !scaled(a, digits - 1 - e, y)) return exact();
+      if (y >= top) { ++e; continue; }
+      if (y < bottom) { --e; continue; }
+      break;
+    }
   }
-  // y carries a relative error of at most 2^-53; a fraction that close to 1/2 is decided exactly.
-  auto m = static_cast<std::uint64_t>(y);
-  const double frac = y - static_cast<double>(m);
-  if (std::fabs(frac - 0.5) <= y * 4.5e-16) return exact();
-  if (frac > 0.5) ++m;
-  if (static_cast<double>(m) >= top) {  // 9.99..95 rounded up to 10^digits: one decade up
+  if (!(y >= bottom && y < top)) return exact();
+  // y to the nearest integer (y < 2^52: adding and taking away 2^52 rounds it); y carries a
+  // relative error of at most 2^-53, so a fraction that close to 1/2 is decided exactly.
+  constexpr double kTwo52 = 4503599627370496.0;
+  const double r = (y + kTwo52) - kTwo52;
+  if (0.5 - std::fabs(y - r) <= y * 4.5e-16) return exact();
+  auto m = static_cast<std::uint64_t>(r);
+  if (r >= top) {  // 9.99..95 rounded up to 10^digits: one decade up
     m /= 10;
     ++e;
   }
-  int n = digits;  // significant digits left after the trailing zeros
-  while (n > 1 && m % 10 == 0) {
-    m /= 10;
-    --n;
-  }
+  // field: four '0's, the 12-digit field whose last `digits` are m's, then '0's; d: m's digits,
+  // n of them before its trailing zeros. Each piece is copied with a fixed length of 16 (first
+  // has room for 32 characters).
+  char field[32];
+  std::memset(field, '0', sizeof field);
+  write12(field + 4, m);
+  const char* d = field + 16 - digits;
+  int n = digits;
+  while (n > 1 && d[n - 1] == '0') --n;
   char* p = first;
-  if (x < 0) *p++ = '-';
-  char d[16];
-  writeDigits(d, m, n);
+  *p = '-';
+  p += x < 0 ? 1 : 0;
   if (e >= -4 && e < digits) {
-    if (e >= 0) {
-      const int whole = e + 1;
-      if (n <= whole) {
-        std::memcpy(p, d, static_cast<std::size_t>(n));
-        std::memset(p + n, '0', static_cast<std::size_t>(whole - n));
-        return p + whole;
-      }
-      std::memcpy(p, d, static_cast<std::size_t>(whole));
-      p[whole] = '.';
-      std::memcpy(p + whole + 1, d + whole, static_cast<std::size_t>(n - whole));
-      return p + n + 1;
-    }
-    const int zeros = -e - 1;
-    p[0] = '0';
-    p[1] = '.';
-    std::memset(p + 2, '0', static_cast<std::size_t>(zeros));
-    std::memcpy(p + 2 + zeros, d, static_cast<std::size_t>(n));
-    return p + 2 + zeros + n;
+    // Fixed notation: 0.000ddd as the digits of 000ddd with one whole digit.
+    const int z = e < 0 ? -e : 0;
+    const int whole = e < 0 ? 1 : e + 1;
+    const char* from = d - z;
+    const int len = n + z;
+    std::memcpy(p, from, 16);
+    std::memcpy(p + whole + 1, from + whole, 16);
+    p[whole] = '.';  // past the end when the number has no fraction
+    return p + (len > whole ? len + 1 : whole);
   }
   *p++ = d[0];
   if (n > 1) {
     *p++ = '.';
-    std::memcpy(p, d + 1, static_cast<std::size_t>(n - 1));
+    std::memcpy(p, d + 1, 16);
     p += n - 1;
   }
   *p++ = 'e';

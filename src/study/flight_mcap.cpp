@@ -23,26 +23,86 @@ constexpr double kPi = 3.14159265358979323846;
 /// The CSV's significant digits (formatNumber's default).
 constexpr int kDataDigits = 10;
 
-/// JSON text appended to a buffer (a message's data straight into the open chunk: no string per
-/// number or message). Numbers: 10 significant digits and -0 as 0, as the CSV's (formatNumber's
-/// default; writeSignificant, no locale), so that /state has the CSV's text; NaN and infinities
-/// as null.
+/// A std::string as Json's output (the text formatted once per file).
+struct StringOut {
+  std::string& s;
+  char buf[32] = {};
+  char* room(std::size_t n) {
+    if (n > sizeof buf) throw std::logic_error("StringOut::room: more than 32 bytes");
+    return buf;
+  }
+  void advance(char* end) { s.append(buf, static_cast<std::size_t>(end - buf)); }
+  void append(const char* p, std::size_t n) { s.append(p, n); }
+};
+
+/// The value of number text [first, last) as writeSignificant writes it, what std::from_chars
+/// reads: the digits as an integer below 2^53 and its power of ten (at most 22) are both exact
+/// in a double, so their one product or quotient is the correctly rounded value; from_chars
+/// otherwise (NaN for text that is not a number).
+double readBack(const char* first, const char* last) {
+  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* p = first;
+  const bool negative = p < last && *p == '-';
+  if (negative) ++p;
+  std::uint64_t m = 0;
+  int digits = 0, scale = 0;
+  auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
+  for (; p < last && isDigit(*p); ++p, ++digits) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+  if (p < last && *p == '.') {
+    for (++p; p < last && isDigit(*p); ++p, ++digits, --scale) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+  }
+  if (p < last && *p == 'e' && last - p <= 5) {
+    ++p;
+    const bool down = p < last && *p == '-';
+    if (p < last && (*p == '-' || *p == '+')) ++p;
+    int x = 0;
+    for (; p < last && isDigit(*p); ++p) x = 10 * x + (*p - '0');
+    scale += down ? -x : x;
+  }
+  if (p == last && digits > 0 && digits <= 18 && m < (std::uint64_t{1} << 53) && scale >= -22 && scale <= 22) {
+    const double v = scale >= 0 ? static_cast<double>(m) * kPow10[scale] : static_cast<double>(m) / kPow10[-scale];
+    return negative ? -v : v;
+  }
+  double v = std::numeric_limits<double>::quiet_NaN();
+  std::from_chars(first, last, v);
+  return v;
+}
+
+/// JSON text written to `Out` (McapWriter::Data: a message's data straight into the open chunk,
+/// no call per number or literal; StringOut: once-per-file text). Numbers: 10 significant digits
+/// and -0 as 0, as the CSV's (formatNumber's default; writeSignificant, no locale), so that
+/// /state has the CSV's text; NaN and infinities as null.
+template <typename Out>
 struct Json {
-  std::string& b;
+  Out& b;
   template <std::size_t N>
   Json& raw(const char (&s)[N]) { b.append(s, N - 1); return *this; }  // a literal: its length known
-  Json& raw(const std::string& s) { b += s; return *this; }
-  Json& raw(const char* s, std::size_t n) { b.append(s, n); return *this; }
+  Json& raw(const std::string& s) { b.append(s.data(), s.size()); return *this; }
   Json& num(double x, int digits = kDataDigits) {
     if (!std::isfinite(x)) return raw("null");
     if (x == 0.0) return raw("0");
-    char buf[32];
-    b.append(buf, writeSignificant(buf, x, digits));
+    b.advance(writeSignificant(b.room(32), x, digits));
     return *this;
   }
+  /// num(x), and the value its text reads back as (NaN for null).
+  double numRead(double x) {
+    if (!std::isfinite(x)) {
+      raw("null");
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    if (x == 0.0) {
+      raw("0");
+      return 0.0;
+    }
+    char* first = b.room(32);
+    char* last = writeSignificant(first, x, kDataDigits);
+    b.advance(last);
+    return readBack(first, last);
+  }
   Json& uint(std::uint64_t v) {
-    char buf[24];
-    b.append(buf, std::to_chars(buf, buf + sizeof(buf), v).ptr);
+    char* p = b.room(24);
+    b.advance(std::to_chars(p, p + 24, v).ptr);
     return *this;
   }
   Json& vec3(const Eigen::Vector3d& v, int digits = kDataDigits) {
@@ -128,7 +188,7 @@ std::string stateSchema(const std::vector<std::string>& columns) {
 
 /// A SceneEntity with every field Foxglove's schema requires, lifetime 0 (it stays until a
 /// message replaces it by its id); `arrows`, `cylinders` and `lines` are the lists' contents.
-void entity(Json& j, std::uint64_t ns, const char* frame, const char* id, const std::string& arrows,
+void entity(Json<McapWriter::Data>& j, std::uint64_t ns, const char* frame, const char* id, const std::string& arrows,
             const std::string& cylinders, const std::string& lines) {
   j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"").raw(std::string(frame)).raw("\",\"id\":\"").raw(std::string(id));
   j.raw("\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,\"metadata\":[],\"arrows\":[").raw(arrows);
@@ -137,7 +197,8 @@ void entity(Json& j, std::uint64_t ns, const char* frame, const char* id, const 
 }
 std::string line(int type, double thickness, const std::vector<Eigen::Vector3d>& points, double r, double g, double b) {
   std::string s;
-  Json j{s};
+  StringOut so{s};
+  Json<StringOut> j{so};
   j.raw("{\"type\":").uint(static_cast<std::uint64_t>(type)).raw(",\"pose\":");
   j.pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()).raw(",\"thickness\":").num(thickness);
   j.raw(",\"scale_invariant\":true,\"points\":[");
@@ -200,7 +261,8 @@ std::string flightMcap(const FlightMcapInput& in) {
   std::vector<std::string> disc_head;  // a rotor's cylinder up to its colour's red
   for (const auto& r : vp.rotors) {
     std::string s;
-    Json j{s};
+    StringOut so{s};
+    Json<StringOut> j{so};
     const Eigen::Quaterniond tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), r.axis_B);
     j.raw("{\"pose\":").pose(r.position_B_m, tilt, kDrawDigits).raw(",\"size\":");
     j.vec3(Eigen::Vector3d(disc, disc, 0.01), kDrawDigits).raw(",\"bottom_scale\":1,\"top_scale\":1,\"color\":{\"r\":");
@@ -209,9 +271,10 @@ std::string flightMcap(const FlightMcapInput& in) {
   const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));  // an arrow points along +x
   std::string arrow_head, arrow_tail;  // the thrust arrow around its shaft length
   {
-    Json j{arrow_head};
+    StringOut head_out{arrow_head}, tail_out{arrow_tail};
+    Json<StringOut> j{head_out};
     j.raw("{\"pose\":").pose(Eigen::Vector3d::Zero(), x_to_z, kDrawDigits).raw(",\"shaft_length\":");
-    Json k{arrow_tail};
+    Json<StringOut> k{tail_out};
     k.raw(",\"shaft_diameter\":").num(0.04 * arm, kDrawDigits).raw(",\"head_length\":").num(0.2 * arm, kDrawDigits);
     k.raw(",\"head_diameter\":").num(0.1 * arm, kDrawDigits).raw(",\"color\":").color(1.0, 0.6, 0.0, 1.0).raw("}");
   }
@@ -229,7 +292,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     for (; next_event < ev.size() && (all || ev[next_event].t_s <= up_to_s); ++next_event) {
       const FlightEvent& e = ev[next_event];
       const std::uint64_t ns = nsOf(std::clamp(e.t_s, first_s, last_s));
-      Json j{w.beginMessage(events, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(events, ns, ns)};
       j.raw("{\"timestamp\":").stamp(ns).raw(",\"level\":").uint(static_cast<std::uint64_t>(std::clamp(e.level, 0, 5)));
       j.raw(",\"message\":").raw(jsonString(e.message)).raw(",\"name\":\"y6sim\",\"file\":\"\",\"line\":0}");
       w.endMessage();
@@ -252,36 +315,38 @@ std::string flightMcap(const FlightMcapInput& in) {
     writeEvents(std::max(0.0, row[t]), false);
     // The pose's text, once for /tf and /vehicle/pose.
     pos_text.clear();
-    Json{pos_text}.vec3(p);
+    StringOut pos_out{pos_text};
+    Json<StringOut>{pos_out}.vec3(p);
     rot_text.clear();
-    Json{rot_text}.quat(q);
+    StringOut rot_out{rot_text};
+    Json<StringOut>{rot_out}.quat(q);
     {
-      Json j{w.beginMessage(tf, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(tf, ns, ns)};
       j.raw("{\"timestamp\":").stamp(ns).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
       j.raw(pos_text).raw(",\"rotation\":").raw(rot_text).raw("}");
       w.endMessage();
     }
     {
-      Json j{w.beginMessage(vehicle_pose, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(vehicle_pose, ns, ns)};
       j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").raw(pos_text);
       j.raw(",\"orientation\":").raw(rot_text).raw("}}");
       w.endMessage();
     }
     {
-      Json j{w.beginMessage(reference_pose, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(reference_pose, ns, ns)};
       j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").vec3(p_ref);
       j.raw(",\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}}");
       w.endMessage();
     }
     if (k == 0) {
       {
-        Json j{w.beginMessage(reference_path, ns, ns)};
+        Json<McapWriter::Data> j{w.beginMessage(reference_path, ns, ns)};
         j.raw("{\"deletions\":[],\"entities\":[");
         entity(j, ns, "world", "reference", "", "", line(0, 2.0, in.reference_path, 0.1, 0.8, 0.2));
         j.raw("]}");
         w.endMessage();
       }
-      Json j{w.beginMessage(airframe, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(airframe, ns, ns)};
       j.raw("{\"deletions\":[],\"entities\":[");
       entity(j, ns, "base_link", "airframe", "", "", arms);
       j.raw("]}");
@@ -290,7 +355,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     {
       // Rotors coloured by speed: blue at omega_min, red at omega_max; the thrust setpoint as an
       // arrow along z_B, its length the thrust over the hover thrust times the longest arm.
-      Json j{w.beginMessage(model, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(model, ns, ns)};
       j.raw("{\"deletions\":[],\"entities\":[{\"timestamp\":").stamp(ns);
       j.raw(",\"frame_id\":\"base_link\",\"id\":\"rotors\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,"
             "\"metadata\":[],\"arrows\":[");
@@ -309,25 +374,19 @@ std::string flightMcap(const FlightMcapInput& in) {
       w.endMessage();
     }
     {
-      Json j{w.beginMessage(state, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(state, ns, ns)};
       j.raw("{");
       // The error from p and p_ref as written here (the CSV's text, read back), so that a file
       // exported from the CSV has the same.
-      std::size_t at[6][2] = {};
+      double v[6];  // p and p_ref as their text reads back
       for (std::size_t c = 0; c < ts.columns.size(); ++c) {
         j.raw(keys[c]);
-        const std::size_t from = j.b.size();
-        j.num(row[c]);
         const int slot = c >= px && c < px + 3 ? static_cast<int>(c - px) : c >= rx && c < rx + 3 ? static_cast<int>(3 + c - rx) : -1;
         if (slot >= 0) {
-          at[slot][0] = from;
-          at[slot][1] = j.b.size();
+          v[slot] = j.numRead(row[c]);
+        } else {
+          j.num(row[c]);
         }
-      }
-      double v[6];
-      for (int i = 0; i < 6; ++i) {
-        v[i] = std::numeric_limits<double>::quiet_NaN();  // null: NaN
-        std::from_chars(j.b.data() + at[i][0], j.b.data() + at[i][1], v[i]);
       }
       const Eigen::Vector3d e(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
       j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());

@@ -72,6 +72,7 @@ McapWriter::McapWriter(std::string profile, std::string library, std::size_t chu
 
 std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& encoding, const std::string& data) {
   if (schemas_.size() >= 0xFFFE) throw std::runtime_error("MCAP: too many schemas");
+  trimSlack();
   const auto id = static_cast<std::uint16_t>(schemas_.size() + 1);  // 0 means "no schema"
   std::string body;
   put16(body, id);
@@ -87,6 +88,7 @@ std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& 
 std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                                      const std::vector<std::pair<std::string, std::string>>& metadata) {
   if (channels_.size() >= 0xFFFE) throw std::runtime_error("MCAP: too many channels");
+  trimSlack();
   const auto id = static_cast<std::uint16_t>(channels_.size() + 1);
   std::string body;
   put16(body, id);
@@ -98,47 +100,87 @@ std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string&
   putRecord(out_, kChannel, body);
   channels_.push_back(body);
   sequence_.push_back(0);
+  chunk_index_.emplace_back();
+  channel_counts_.push_back(0);
   return id;
 }
 
 void McapWriter::addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
                             const std::string& data) {
-  beginMessage(channel_id, log_time_ns, publish_time_ns) += data;
+  beginMessage(channel_id, log_time_ns, publish_time_ns).append(data);
   endMessage();
 }
 
-std::string& McapWriter::beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns) {
+namespace {
+/// Bytes added to the file's buffer at a time while messages are written (each block zeroed
+/// once by std::string::resize, then written over; a message never waits on a call per append).
+constexpr std::size_t kGrowBytes = std::size_t{64} << 10;
+/// v as `n` little-endian bytes at p.
+template <typename T>
+char* storeLE(char* p, T v) {
+  for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF);
+  return p + sizeof(T);
+}
+}  // namespace
+
+void McapWriter::Data::grow(std::size_t n) {
+  std::string& out = w_.out_;
+  const std::size_t at = static_cast<std::size_t>(p_ - out.data());
+  out.resize(out.size() + std::max(n, kGrowBytes));
+  p_ = out.data() + at;
+  end_ = out.data() + out.size();
+}
+
+void McapWriter::trimSlack() {
+  out_.resize(out_.size() - slack_);
+  slack_ = 0;
+}
+
+void McapWriter::reserve(std::size_t bytes) { out_.reserve(bytes); }
+
+McapWriter::Data& McapWriter::beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns,
+                                           std::uint64_t publish_time_ns) {
   if (channel_id == 0 || channel_id > channels_.size()) throw std::runtime_error("MCAP: unknown channel");
   if (open_message_) throw std::logic_error("McapWriter::beginMessage: the previous message is still open");
-  openChunk();
-  open_message_ = out_.size() - records_at_ + 1;
+  if (!chunk_open_) {
+    trimSlack();
+    openChunk();
+  }
+  const std::size_t at = out_.size() - slack_;
+  open_message_ = at - records_at_ + 1;
   open_channel_ = channel_id;
   open_time_ns_ = log_time_ns;
-  put8(out_, kMessage);
-  put64(out_, 0);  // the length, set by endMessage
-  put16(out_, channel_id);
-  put32(out_, sequence_[channel_id - 1u]++);
-  put64(out_, log_time_ns);
-  put64(out_, publish_time_ns);
-  return out_;
+  data_.p_ = out_.data() + at;
+  data_.end_ = out_.data() + out_.size();
+  char* p = data_.room(1 + 8 + 2 + 4 + 8 + 8);
+  *p++ = static_cast<char>(kMessage);
+  p = storeLE<std::uint64_t>(p, 0);  // the length, set by endMessage
+  p = storeLE(p, channel_id);
+  p = storeLE(p, sequence_[channel_id - 1u]++);
+  p = storeLE(p, log_time_ns);
+  p = storeLE(p, publish_time_ns);
+  data_.advance(p);
+  return data_;
 }
 
 void McapWriter::endMessage() {
   if (!open_message_) throw std::logic_error("McapWriter::endMessage without beginMessage");
+  const std::size_t end = static_cast<std::size_t>(data_.p_ - out_.data());
+  slack_ = out_.size() - end;
   const std::uint64_t offset = open_message_ - 1;
   open_message_ = 0;
-  const std::uint64_t length = out_.size() - records_at_ - offset - 9;
+  const std::uint64_t length = end - records_at_ - offset - 9;
   for (std::size_t i = 0; i < 8; ++i) out_[records_at_ + offset + 1 + i] = static_cast<char>((length >> (8 * i)) & 0xFF);
   const std::uint64_t log_time_ns = open_time_ns_;
-  chunk_index_[open_channel_].emplace_back(log_time_ns, offset);
+  chunk_index_[open_channel_ - 1u].emplace_back(log_time_ns, offset);
   if (!chunk_has_messages_ || log_time_ns < chunk_start_ns_) chunk_start_ns_ = log_time_ns;
   if (!chunk_has_messages_ || log_time_ns > chunk_end_ns_) chunk_end_ns_ = log_time_ns;
   if (message_count_ == 0 || log_time_ns < start_ns_) start_ns_ = log_time_ns;
   if (message_count_ == 0 || log_time_ns > end_ns_) end_ns_ = log_time_ns;
   chunk_has_messages_ = true;
   ++message_count_;
-  ++channel_counts_[open_channel_];
-  if (out_.size() - records_at_ >= chunk_bytes_) flushChunk();
+  ++channel_counts_[open_channel_ - 1u];
+  if (end - records_at_ >= chunk_bytes_) flushChunk();
 }
 
 std::size_t McapWriter::chunkHeaderSize() const { return 9 + 8 + 8 + 8 + 4 + 4 + (zstd_ ? 4 : 0) + 8; }
@@ -159,6 +201,7 @@ void McapWriter::crcDataTo(std::size_t end) {
 
 void McapWriter::flushChunk() {
   if (!chunk_open_) return;
+  trimSlack();
   // The records were written in place after room for the chunk's fields: the fields now, the
   // records compressed in place with zstd.
   ChunkIndex ci{};
@@ -195,21 +238,20 @@ void McapWriter::flushChunk() {
   }
   ci.length = out_.size() - ci.offset;
   const std::uint64_t index_start = out_.size();
-  for (const auto& [channel, entries] : chunk_index_) {  // channel order
+  for (std::size_t c = 0; c < chunk_index_.size(); ++c) {  // channel order, the channels with messages in the chunk
+    const auto& entries = chunk_index_[c];
+    if (entries.empty()) continue;
+    const auto channel = static_cast<std::uint16_t>(c + 1);
     ci.index_offsets[channel] = out_.size();
-    std::string idx;
-    put16(idx, channel);
-    put32(idx, static_cast<std::uint32_t>(entries.size() * 16));
-    for (const auto& [t, off] : entries) {
-      put64(idx, t);
-      put64(idx, off);
-    }
+    std::string idx(2 + 4 + 16 * entries.size(), '\0');
+    char* p = storeLE(storeLE(&idx[0], channel), static_cast<std::uint32_t>(entries.size() * 16));
+    for (const auto& [t, off] : entries) p = storeLE(storeLE(p, t), off);
     putRecord(out_, kMessageIndex, idx);
   }
   ci.index_length = out_.size() - index_start;
   chunks_.push_back(std::move(ci));
   chunk_open_ = false;
-  chunk_index_.clear();
+  for (auto& entries : chunk_index_) entries.clear();
   chunk_has_messages_ = false;
 }
 
@@ -239,6 +281,7 @@ std::string McapWriter::finish() {
   if (finished_) throw std::logic_error("McapWriter::finish called twice");
   if (open_message_) throw std::logic_error("McapWriter::finish: a message is still open");
   finished_ = true;
+  trimSlack();
   flushChunk();
   std::vector<std::pair<std::uint64_t, std::uint64_t>> attachment_at, metadata_at;  // offset, length
   for (const auto& a : attachments_) {
@@ -280,9 +323,10 @@ std::string McapWriter::finish() {
     put64(s, start_ns_);
     put64(s, end_ns_);
     std::string counts;
-    for (const auto& [channel, n] : channel_counts_) {
-      put16(counts, channel);
-      put64(counts, n);
+    for (std::size_t c = 0; c < channel_counts_.size(); ++c) {  // the channels with messages
+      if (channel_counts_[c] == 0) continue;
+      put16(counts, static_cast<std::uint16_t>(c + 1));
+      put64(counts, channel_counts_[c]);
     }
     putString(s, counts);
     group(kStatistics, {s});

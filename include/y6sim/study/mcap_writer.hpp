@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <string>
 #include <utility>
@@ -41,14 +42,40 @@ class McapWriter {
   /// One message; log times must not decrease per channel (the Message Indexes list them in order).
   void addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
                   const std::string& data);
-  /// The same without a copy of the data: append the message's data to the returned buffer,
+  /// Where beginMessage's data goes, straight into the open chunk: room(n) makes room for n
+  /// bytes and returns where they go, advance(end) keeps what was written up to end. No call
+  /// per append: the file's buffer grows a block at a time (docs/replay.md).
+  class Data {
+   public:
+    char* room(std::size_t n) {
+      if (static_cast<std::size_t>(end_ - p_) < n) grow(n);
+      return p_;
+    }
+    void advance(char* end) { p_ = end; }
+    void append(const char* s, std::size_t n) {
+      std::memcpy(room(n), s, n);
+      p_ += n;
+    }
+    void append(const std::string& s) { append(s.data(), s.size()); }
+    template <std::size_t N>
+    void append(const char (&s)[N]) { append(s, N - 1); }  // a literal: its length known
+
+   private:
+    friend class McapWriter;
+    explicit Data(McapWriter& w) : w_(w) {}
+    void grow(std::size_t n);
+    McapWriter& w_;
+    char* p_ = nullptr;
+    char* end_ = nullptr;
+  };
+  /// The same without a copy of the data: write the message's data through the returned Data,
   /// then call endMessage() before any other call of the writer.
-  std::string& beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns);
+  Data& beginMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns);
   void endMessage();
   /// Room for a file of about `bytes` (saves the copies of a growing buffer; optional).
-  void reserve(std::size_t bytes) { out_.reserve(bytes); }
+  void reserve(std::size_t bytes);
   /// Bytes written so far (the file and the open chunk).
-  std::size_t bytesSoFar() const { return out_.size(); }
+  std::size_t bytesSoFar() const { return out_.size() - slack_; }
   /// A Metadata record (written after the last chunk), keys in the given order.
   void addMetadata(const std::string& name, const std::vector<std::pair<std::string, std::string>>& entries);
   /// An Attachment record (written after the last chunk).
@@ -68,7 +95,11 @@ class McapWriter {
   std::size_t chunkHeaderSize() const;
   void crcDataTo(std::size_t end);  ///< extends data_crc_ over out_[data_crc_at_, end)
 
-  std::string out_;                 ///< the file so far
+  void trimSlack();  ///< out_ cut to the file so far (before any write other than a message's)
+
+  std::string out_;                 ///< the file so far, then slack_ bytes of room for messages
+  std::size_t slack_ = 0;
+  Data data_{*this};                ///< the open message's (beginMessage)
   bool chunk_open_ = false;         ///< a chunk's records are being written into out_
   std::size_t chunk_at_ = 0;        ///< the open chunk's offset in out_ (its fields, set at flushChunk)
   std::size_t records_at_ = 0;      ///< where its records start in out_
@@ -77,10 +108,10 @@ class McapWriter {
   std::string compressed_;          ///< a zstd chunk's records (reused)
   bool chunk_has_messages_ = false;
   std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
-  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< channel: (time, offset)
+  std::vector<std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< per channel (id - 1): (time, offset)
   std::vector<std::string> schemas_, channels_;  ///< record bodies, for the summary
   std::vector<std::uint32_t> sequence_;          ///< next sequence number per channel (index id - 1)
-  std::map<std::uint16_t, std::uint64_t> channel_counts_;
+  std::vector<std::uint64_t> channel_counts_;    ///< messages per channel (id - 1)
   std::vector<ChunkIndex> chunks_;
   std::vector<std::string> metadata_, attachments_;  ///< record bodies, written at finish
   std::vector<std::string> metadata_names_;
