@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -22,6 +23,14 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// The CSV's significant digits (formatNumber's default).
 constexpr int kDataDigits = 10;
+
+/// A short text copied whole with a fixed length (no call per copy): a /state key or a number.
+struct Text {
+  char text[32] = {};
+  std::size_t size = 0;
+};
+/// A number as Json::num writes it (kDataDigits).
+Text dataText(double x);
 
 /// A std::string as Json's output (the text formatted once per file).
 struct StringOut {
@@ -79,26 +88,15 @@ struct Json {
   template <std::size_t N>
   Json& raw(const char (&s)[N]) { b.append(s, N - 1); return *this; }  // a literal: its length known
   Json& raw(const std::string& s) { b.append(s.data(), s.size()); return *this; }
+  Json& raw(const Text& t) {
+    b.advance(static_cast<char*>(std::memcpy(b.room(sizeof t.text), t.text, sizeof t.text)) + t.size);
+    return *this;
+  }
   Json& num(double x, int digits = kDataDigits) {
     if (!std::isfinite(x)) return raw("null");
     if (x == 0.0) return raw("0");
     b.advance(writeSignificant(b.room(32), x, digits));
     return *this;
-  }
-  /// num(x), and the value its text reads back as (NaN for null).
-  double numRead(double x) {
-    if (!std::isfinite(x)) {
-      raw("null");
-      return std::numeric_limits<double>::quiet_NaN();
-    }
-    if (x == 0.0) {
-      raw("0");
-      return 0.0;
-    }
-    char* first = b.room(32);
-    char* last = writeSignificant(first, x, kDataDigits);
-    b.advance(last);
-    return readBack(first, last);
   }
   Json& uint(std::uint64_t v) {
     char* p = b.room(24);
@@ -123,6 +121,20 @@ struct Json {
     return raw(",\"a\":").num(a, 3).raw("}");
   }
 };
+
+Text dataText(double x) {
+  Text t;
+  if (!std::isfinite(x)) {
+    std::memcpy(t.text, "null", 4);
+    t.size = 4;
+  } else if (x == 0.0) {
+    t.text[0] = '0';
+    t.size = 1;
+  } else {
+    t.size = static_cast<std::size_t>(writeSignificant(t.text, x, kDataDigits) - t.text);
+  }
+  return t;
+}
 
 /// Geometry that is only drawn (the airframe, the reference line) has 6 significant digits.
 constexpr int kDrawDigits = 6;
@@ -282,6 +294,14 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   std::vector<std::string> keys;  // `"column":` of /state, with the comma before all but the first
   for (std::size_t c = 0; c < ts.columns.size(); ++c) keys.push_back((c ? "," : "") + jsonString(ts.columns[c]) + ":");
+  std::vector<Text> short_keys(keys.size());  // the same, copied with a fixed length where they fit
+  bool keys_short = true;
+  for (std::size_t c = 0; c < keys.size(); ++c) {
+    keys_short = keys_short && keys[c].size() <= sizeof(Text::text);
+    if (keys[c].size() > sizeof(Text::text)) continue;
+    std::memcpy(short_keys[c].text, keys[c].data(), keys[c].size());
+    short_keys[c].size = keys[c].size();
+  }
 
   std::vector<FlightEvent> ev = in.events;
   std::stable_sort(ev.begin(), ev.end(), [](const FlightEvent& a, const FlightEvent& b) { return a.t_s < b.t_s; });
@@ -301,40 +321,51 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   const std::string discs_sep = ",";
   std::size_t before_second_row = 0;
-  std::string pos_text, rot_text;
   for (std::size_t k = 0; k < ts.rows.size(); ++k) {
     if (k == 1) before_second_row = w.bytesSoFar();
     const std::vector<double>& row = ts.rows[k];
     const std::uint64_t ns = nsOf(row[t]);
-    const Eigen::Vector3d p(row[px], row[px + 1], row[px + 2]);
-    const Eigen::Vector3d p_ref(row[rx], row[rx + 1], row[rx + 2]);
     const double d = kPi / 180.0;
     const Eigen::Quaterniond q = Eigen::AngleAxisd(row[yaw] * d, Eigen::Vector3d::UnitZ()) *
                                  Eigen::AngleAxisd(row[pitch] * d, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(row[roll] * d, Eigen::Vector3d::UnitX());
     writeEvents(std::max(0.0, row[t]), false);
-    // The pose's text, once for /tf and /vehicle/pose.
-    pos_text.clear();
-    StringOut pos_out{pos_text};
-    Json<StringOut>{pos_out}.vec3(p);
-    rot_text.clear();
-    StringOut rot_out{rot_text};
-    Json<StringOut>{rot_out}.quat(q);
+    // The numbers written more than once, formatted once: p and p_ref (/tf, /vehicle/pose,
+    // /reference/pose, /state) and the attitude (/tf, /vehicle/pose).
+    Text pt[6];  // p, p_ref
+    for (std::size_t i = 0; i < 3; ++i) {
+      pt[i] = dataText(row[px + i]);
+      pt[3 + i] = dataText(row[rx + i]);
+    }
+    const Text qt[4] = {dataText(q.x()), dataText(q.y()), dataText(q.z()), dataText(q.w())};
+    auto vec3 = [](Json<McapWriter::Data>& j, const Text* xyz) {
+      j.raw("{\"x\":").raw(xyz[0]).raw(",\"y\":").raw(xyz[1]).raw(",\"z\":").raw(xyz[2]).raw("}");
+    };
+    auto quat = [&qt](Json<McapWriter::Data>& j) {
+      j.raw("{\"x\":").raw(qt[0]).raw(",\"y\":").raw(qt[1]).raw(",\"z\":").raw(qt[2]).raw(",\"w\":").raw(qt[3]).raw("}");
+    };
     {
       Json<McapWriter::Data> j{w.beginMessage(tf, ns, ns)};
       j.raw("{\"timestamp\":").stamp(ns).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
-      j.raw(pos_text).raw(",\"rotation\":").raw(rot_text).raw("}");
+      vec3(j, pt);
+      j.raw(",\"rotation\":");
+      quat(j);
+      j.raw("}");
       w.endMessage();
     }
     {
       Json<McapWriter::Data> j{w.beginMessage(vehicle_pose, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").raw(pos_text);
-      j.raw(",\"orientation\":").raw(rot_text).raw("}}");
+      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
+      vec3(j, pt);
+      j.raw(",\"orientation\":");
+      quat(j);
+      j.raw("}}");
       w.endMessage();
     }
     {
       Json<McapWriter::Data> j{w.beginMessage(reference_pose, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").vec3(p_ref);
+      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
+      vec3(j, pt + 3);
       j.raw(",\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}}");
       w.endMessage();
     }
@@ -379,11 +410,16 @@ std::string flightMcap(const FlightMcapInput& in) {
       // The error from p and p_ref as written here (the CSV's text, read back), so that a file
       // exported from the CSV has the same.
       double v[6];  // p and p_ref as their text reads back
+      for (std::size_t i = 0; i < 6; ++i) v[i] = readBack(pt[i].text, pt[i].text + pt[i].size);
       for (std::size_t c = 0; c < ts.columns.size(); ++c) {
-        j.raw(keys[c]);
+        if (keys_short) {
+          j.raw(short_keys[c]);
+        } else {
+          j.raw(keys[c]);
+        }
         const int slot = c >= px && c < px + 3 ? static_cast<int>(c - px) : c >= rx && c < rx + 3 ? static_cast<int>(3 + c - rx) : -1;
         if (slot >= 0) {
-          v[slot] = j.numRead(row[c]);
+          j.raw(pt[slot]);
         } else {
           j.num(row[c]);
         }

@@ -170,6 +170,8 @@ namespace {
 /// Bytes added to the file's buffer at a time while messages are written (each block zeroed
 /// once by std::string::resize, then written over; a message never waits on a call per append).
 constexpr std::size_t kGrowBytes = std::size_t{64} << 10;
+/// The open chunk's CRC is extended over its last messages when they reach this many bytes.
+constexpr std::size_t kCrcStepBytes = std::size_t{16} << 10;
 /// v as `n` little-endian bytes at p.
 template <typename T>
 char* storeLE(char* p, T v) {
@@ -226,6 +228,10 @@ void McapWriter::endMessage() {
   open_message_ = 0;
   const std::uint64_t length = end - records_at_ - offset - 9;
   for (std::size_t i = 0; i < 8; ++i) out_[records_at_ + offset + 1 + i] = static_cast<char>((length >> (8 * i)) & 0xFF);
+  if (end - records_crc_at_ >= kCrcStepBytes) {  // the chunk's CRC over what is still in the cache
+    records_crc_ = mcapCrc32(records_crc_, out_.data() + records_crc_at_, end - records_crc_at_);
+    records_crc_at_ = end;
+  }
   const std::uint64_t log_time_ns = open_time_ns_;
   chunk_index_[open_channel_ - 1u].emplace_back(log_time_ns, offset);
   if (!chunk_has_messages_ || log_time_ns < chunk_start_ns_) chunk_start_ns_ = log_time_ns;
@@ -246,6 +252,8 @@ void McapWriter::openChunk() {
   chunk_at_ = out_.size();
   out_.append(chunkHeaderSize(), '\0');  // set by flushChunk
   records_at_ = out_.size();
+  records_crc_ = 0;
+  records_crc_at_ = records_at_;
 }
 
 void McapWriter::crcDataTo(std::size_t end) {
@@ -263,7 +271,7 @@ void McapWriter::flushChunk() {
   ci.end_ns = chunk_has_messages_ ? chunk_end_ns_ : 0;
   ci.offset = chunk_at_;
   ci.records_size = out_.size() - records_at_;
-  const std::uint32_t records_crc = crc(out_, records_at_, out_.size());
+  const std::uint32_t records_crc = mcapCrc32(records_crc_, out_.data() + records_crc_at_, out_.size() - records_crc_at_);
   if (zstd_) {
     compressed_.resize(ZSTD_compressBound(ci.records_size));
     const std::size_t n =

@@ -108,6 +108,8 @@ class McapWriter {
   bool chunk_open_ = false;         ///< a chunk's records are being written into out_
   std::size_t chunk_at_ = 0;        ///< the open chunk's offset in out_ (its fields, set at flushChunk)
   std::size_t records_at_ = 0;      ///< where its records start in out_
+  std::uint32_t records_crc_ = 0;   ///< CRC-32 of its records in out_[records_at_, records_crc_at_)
+  std::size_t records_crc_at_ = 0;
   std::size_t chunk_bytes_;
   bool zstd_ = false;
   std::string compressed_;          ///< a zstd chunk's records (reused)
