@@ -321,6 +321,10 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   const std::string discs_sep = ",";
   std::size_t before_second_row = 0;
+  // The text of each /state column's last value (a fifth of the values repeat the row before's:
+  // GPS at its own rate, constant references), 0 at first.
+  std::vector<std::uint64_t> last_bits(ts.columns.size(), 0);
+  std::vector<Text> last_text(ts.columns.size(), dataText(0.0));
   for (std::size_t k = 0; k < ts.rows.size(); ++k) {
     if (k == 1) before_second_row = w.bytesSoFar();
     const std::vector<double>& row = ts.rows[k];
@@ -420,9 +424,15 @@ std::string flightMcap(const FlightMcapInput& in) {
         const int slot = c >= px && c < px + 3 ? static_cast<int>(c - px) : c >= rx && c < rx + 3 ? static_cast<int>(3 + c - rx) : -1;
         if (slot >= 0) {
           j.raw(pt[slot]);
-        } else {
-          j.num(row[c]);
+          continue;
         }
+        std::uint64_t bits = 0;  // a value equal to the row before's (to the bit) has its text
+        std::memcpy(&bits, &row[c], sizeof bits);
+        if (bits != last_bits[c]) {
+          last_bits[c] = bits;
+          last_text[c] = dataText(row[c]);
+        }
+        j.raw(last_text[c]);
       }
       const Eigen::Vector3d e(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
       j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());
