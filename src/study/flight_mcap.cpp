@@ -24,11 +24,13 @@ constexpr double kPi = 3.14159265358979323846;
 /// The CSV's significant digits (formatNumber's default).
 constexpr int kDataDigits = 10;
 
-/// A short text copied whole with a fixed length (no call per copy): a /state key or a number.
-struct Text {
-  char text[32] = {};
+/// A short text copied whole with a fixed length (no call per copy): a /state key, a number, a stamp.
+template <std::size_t N>
+struct FixedText {
+  char text[N] = {};
   std::size_t size = 0;
 };
+using Text = FixedText<32>;
 /// A number as Json::num writes it (kDataDigits).
 Text dataText(double x);
 
@@ -88,7 +90,8 @@ struct Json {
   template <std::size_t N>
   Json& raw(const char (&s)[N]) { b.append(s, N - 1); return *this; }  // a literal: its length known
   Json& raw(const std::string& s) { b.append(s.data(), s.size()); return *this; }
-  Json& raw(const Text& t) {
+  template <std::size_t N>
+  Json& raw(const FixedText<N>& t) {
     b.advance(static_cast<char*>(std::memcpy(b.room(sizeof t.text), t.text, sizeof t.text)) + t.size);
     return *this;
   }
@@ -133,6 +136,20 @@ Text dataText(double x) {
   } else {
     t.size = static_cast<std::size_t>(writeSignificant(t.text, x, kDataDigits) - t.text);
   }
+  return t;
+}
+
+/// Json::stamp's text.
+FixedText<48> stampText(std::uint64_t ns) {
+  FixedText<48> t;
+  char* p = t.text;
+  char* const end = t.text + sizeof t.text;
+  std::memcpy(p, "{\"sec\":", 7);
+  p = std::to_chars(p + 7, end, ns / 1000000000u).ptr;
+  std::memcpy(p, ",\"nsec\":", 8);
+  p = std::to_chars(p + 8, end, ns % 1000000000u).ptr;
+  *p++ = '}';
+  t.size = static_cast<std::size_t>(p - t.text);
   return t;
 }
 
@@ -341,6 +358,7 @@ std::string flightMcap(const FlightMcapInput& in) {
       pt[i] = dataText(row[px + i]);
       pt[3 + i] = dataText(row[rx + i]);
     }
+    const FixedText<48> stamp_text = stampText(ns);  // the same in the row's four messages that have one
     const Text qt[4] = {dataText(q.x()), dataText(q.y()), dataText(q.z()), dataText(q.w())};
     auto vec3 = [](Json<McapWriter::Data>& j, const Text* xyz) {
       j.raw("{\"x\":").raw(xyz[0]).raw(",\"y\":").raw(xyz[1]).raw(",\"z\":").raw(xyz[2]).raw("}");
@@ -350,7 +368,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     };
     {
       Json<McapWriter::Data> j{w.beginMessage(tf, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
+      j.raw("{\"timestamp\":").raw(stamp_text).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
       vec3(j, pt);
       j.raw(",\"rotation\":");
       quat(j);
@@ -359,7 +377,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     }
     {
       Json<McapWriter::Data> j{w.beginMessage(vehicle_pose, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
+      j.raw("{\"timestamp\":").raw(stamp_text).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
       vec3(j, pt);
       j.raw(",\"orientation\":");
       quat(j);
@@ -368,7 +386,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     }
     {
       Json<McapWriter::Data> j{w.beginMessage(reference_pose, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
+      j.raw("{\"timestamp\":").raw(stamp_text).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
       vec3(j, pt + 3);
       j.raw(",\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}}");
       w.endMessage();
@@ -391,7 +409,7 @@ std::string flightMcap(const FlightMcapInput& in) {
       // Rotors coloured by speed: blue at omega_min, red at omega_max; the thrust setpoint as an
       // arrow along z_B, its length the thrust over the hover thrust times the longest arm.
       Json<McapWriter::Data> j{w.beginMessage(model, ns, ns)};
-      j.raw("{\"deletions\":[],\"entities\":[{\"timestamp\":").stamp(ns);
+      j.raw("{\"deletions\":[],\"entities\":[{\"timestamp\":").raw(stamp_text);
       j.raw(",\"frame_id\":\"base_link\",\"id\":\"rotors\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,"
             "\"metadata\":[],\"arrows\":[");
       const double shaft = std::isfinite(row[thrust]) && hover_N > 0 ? arm * row[thrust] / hover_N : 0.0;
@@ -428,11 +446,15 @@ std::string flightMcap(const FlightMcapInput& in) {
         }
         std::uint64_t bits = 0;  // a value equal to the row before's (to the bit) has its text
         std::memcpy(&bits, &row[c], sizeof bits);
-        if (bits != last_bits[c]) {
-          last_bits[c] = bits;
-          last_text[c] = dataText(row[c]);
+        if (bits == last_bits[c]) {
+          j.raw(last_text[c]);
+          continue;
         }
-        j.raw(last_text[c]);
+        last_bits[c] = bits;  // formatted in place, then kept
+        char* first = j.b.room(32);
+        j.num(row[c]);
+        std::memcpy(last_text[c].text, first, sizeof(Text::text));
+        last_text[c].size = static_cast<std::size_t>(j.b.room(0) - first);
       }
       const Eigen::Vector3d e(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
       j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());
