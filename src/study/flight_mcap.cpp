@@ -338,10 +338,15 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   const std::string discs_sep = ",";
   std::size_t before_second_row = 0;
-  // The text of each /state column's last value (a fifth of the values repeat the row before's:
-  // GPS at its own rate, constant references), 0 at first.
-  std::vector<std::uint64_t> last_bits(ts.columns.size(), 0);
-  std::vector<Text> last_text(ts.columns.size(), dataText(0.0));
+  // Where the row before's /state has each column's text (a fifth of the values repeat the row
+  // before's: GPS at its own rate, constant references): copied from there when the value is the
+  // same to the bit and no chunk was closed since (a zstd chunk is compressed in place).
+  struct LastText {
+    std::uint64_t bits = 0;
+    std::size_t at = 0, size = 0;  // in the file's buffer
+  };
+  std::vector<LastText> last(ts.columns.size());
+  std::size_t last_chunks = std::numeric_limits<std::size_t>::max();
   for (std::size_t k = 0; k < ts.rows.size(); ++k) {
     if (k == 1) before_second_row = w.bytesSoFar();
     const std::vector<double>& row = ts.rows[k];
@@ -431,6 +436,8 @@ std::string flightMcap(const FlightMcapInput& in) {
       j.raw("{");
       // The error from p and p_ref as written here (the CSV's text, read back), so that a file
       // exported from the CSV has the same.
+      const bool reuse = w.chunksWritten() == last_chunks;
+      last_chunks = w.chunksWritten();
       double v[6];  // p and p_ref as their text reads back
       for (std::size_t i = 0; i < 6; ++i) v[i] = readBack(pt[i].text, pt[i].text + pt[i].size);
       for (std::size_t c = 0; c < ts.columns.size(); ++c) {
@@ -444,17 +451,19 @@ std::string flightMcap(const FlightMcapInput& in) {
           j.raw(pt[slot]);
           continue;
         }
-        std::uint64_t bits = 0;  // a value equal to the row before's (to the bit) has its text
+        std::uint64_t bits = 0;
         std::memcpy(&bits, &row[c], sizeof bits);
-        if (bits == last_bits[c]) {
-          j.raw(last_text[c]);
+        LastText& l = last[c];
+        if (reuse && bits == l.bits) {  // 32 bytes from the row before's message (there are more after it)
+          char* to = j.b.room(32);
+          std::memcpy(to, j.b.at(l.at), 32);
+          j.b.advance(to + l.size);
           continue;
         }
-        last_bits[c] = bits;  // formatted in place, then kept
-        char* first = j.b.room(32);
+        l.bits = bits;
+        l.at = j.b.offset();
         j.num(row[c]);
-        std::memcpy(last_text[c].text, first, sizeof(Text::text));
-        last_text[c].size = static_cast<std::size_t>(j.b.room(0) - first);
+        l.size = j.b.offset() - l.at;
       }
       const Eigen::Vector3d e(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
       j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());
