@@ -272,6 +272,10 @@ TEST(WriteSignificant, SameTextAsToChars) {
       xs.push_back(-x);
     }
   }
+  for (int m = 0; m <= 20000; ++m) {  // thousandths and their halves in [0, 1] (the replay's colours, 3 digits)
+    const double x = m / 20000.0;
+    xs.insert(xs.end(), {x, std::nextafter(x, 0.0), std::nextafter(x, 2.0), 0.5 * (u(g) + 1.0)});
+  }
   for (long k = 1; k < 100000; k += 3) {
     xs.push_back(static_cast<double>(k) * 0.5);
     xs.push_back(static_cast<double>(k) * 0.05);

@@ -53,6 +53,30 @@ void write12(char* p, std::uint64_t v) {
   write4(p + 4, static_cast<std::uint32_t>(lo / 10000u));
   write4(p + 8, static_cast<std::uint32_t>(lo % 10000u));
 }
+/// The text of m / 1000 at 3 significant digits for m in [100, 1000] ("0.1" .. "0.999", "1"), its
+/// length in the last byte: the replay files' colours (docs/replay.md) are such numbers.
+struct Thousandths {
+  char text[901][8] = {};
+  constexpr Thousandths() {
+    for (int m = 100; m <= 1000; ++m) {
+      char* t = text[m - 100];
+      if (m == 1000) {
+        t[0] = '1';
+        t[7] = 1;
+        continue;
+      }
+      const char d[3] = {static_cast<char>('0' + m / 100), static_cast<char>('0' + m / 10 % 10), static_cast<char>('0' + m % 10)};
+      int n = 3;
+      while (d[n - 1] == '0') --n;
+      t[0] = '0';
+      t[1] = '.';
+      for (int i = 0; i < n; ++i) t[2 + i] = d[i];
+      t[7] = static_cast<char>(2 + n);
+    }
+  }
+};
+constexpr Thousandths kThousandths{};
+
 char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v, two at a time
   int i = n;
   while (i >= 2) {
@@ -68,6 +92,16 @@ char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v, 
 char* writeSignificant(char* first, double x, int digits) {
   auto exact = [&] { return std::to_chars(first, first + 32, x, std::chars_format::general, digits).ptr; };
   if (!std::isfinite(x) || digits < 1 || digits > 12) return exact();
+  if (digits == 3 && x >= 0.1 && x <= 1.0) {  // from the table, unless x * 1000 is too near a half
+    const double y = x * 1000.0;
+    constexpr double kTwo52 = 4503599627370496.0;
+    const double r = (y + kTwo52) - kTwo52;  // y to the nearest integer (ties are decided exactly)
+    if (0.5 - std::fabs(y - r) > y * 4.5e-16) {
+      const char* t = kThousandths.text[static_cast<int>(r) - 100];
+      std::memcpy(first, t, 8);
+      return first + t[7];
+    }
+  }
   if (x == 0.0) {
     char* p = first;
     if (std::signbit(x)) *p++ = '-';
