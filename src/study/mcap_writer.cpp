@@ -233,7 +233,7 @@ void McapWriter::addMessage(std::uint16_t channel_id, std::uint64_t log_time_ns,
 namespace {
 /// Bytes added to the file's buffer at a time while messages are written (each block zeroed
 /// once by std::string::resize, then written over; a message never waits on a call per append).
-constexpr std::size_t kGrowBytes = std::size_t{64} << 10;
+constexpr std::size_t kGrowBytes = std::size_t{16} << 10;
 /// The open chunk's CRC is extended over its last messages when they reach this many bytes.
 constexpr std::size_t kCrcStepBytes = std::size_t{16} << 10;
 /// v as `n` little-endian bytes at p.
