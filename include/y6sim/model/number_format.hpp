@@ -22,8 +22,9 @@ std::string formatNumber(double x, int significant_digits = 10);
 /// significant_digits) does ("%.<significant_digits>g" in the C locale; "-0" for -0) and returns
 /// the end; `first` needs room for 32 characters. Several times faster for 1 to 12 digits: the
 /// digits come from one multiplication by an exact power of ten and an integer, unless the
-/// product lies too near a rounding boundary for its rounding error, where std::to_chars decides
-/// (the replay files write millions of numbers, docs/replay.md).
+/// product lies too near a rounding boundary for its rounding error, where std::to_chars decides;
+/// 3 digits of x in [0.1, 1] from a table of thousandths (the replay files write millions of
+/// numbers, docs/replay.md).
 char* writeSignificant(char* first, double x, int significant_digits);
 
 }  // namespace y6sim
