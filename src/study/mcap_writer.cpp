@@ -67,42 +67,6 @@ Y6SIM_CLMUL_TARGET inline __m128i load(const unsigned char* q) { return _mm_load
 Y6SIM_CLMUL_TARGET inline __m128i fold(__m128i x, __m128i k, __m128i next) {
   return _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x11), _mm_clmulepi64_si128(x, k, 0x00)), next);
 }
-#define Y6SIM_VCLMUL_TARGET __attribute__((target("avx512f,avx512vl,avx512dq,vpclmulqdq,pclmul,sse2")))
-Y6SIM_VCLMUL_TARGET inline __m512i fold512(__m512i x, __m512i k, __m512i next) {  // fold() in each 128-bit lane
-  return _mm512_ternarylogic_epi64(_mm512_clmulepi64_epi128(x, k, 0x11), _mm512_clmulepi64_epi128(x, k, 0x00), next, 0x96);
-}
-/// The four lanes x[0..3] (the 64 bytes before p) carried over the next 256-byte blocks with
-/// 512-bit registers (four lanes each, sixteen in flight), while n >= 256; p and n advanced.
-Y6SIM_VCLMUL_TARGET void foldBlocks512(__m128i x[4], const unsigned char*& p, std::size_t& n) {
-  // In each lane x^(2048+32) and x^(2048-32) mod P (256 bytes on), and k1k2 (64 bytes on).
-  const __m512i k256 = _mm512_set_epi64(0x01322d1430, 0x011542778a, 0x01322d1430, 0x011542778a, 0x01322d1430,
-                                        0x011542778a, 0x01322d1430, 0x011542778a);
-  const __m512i k64 = _mm512_set_epi64(0x01c6e41596, 0x0154442bd4, 0x01c6e41596, 0x0154442bd4, 0x01c6e41596,
-                                       0x0154442bd4, 0x01c6e41596, 0x0154442bd4);
-  __m512i z1 = _mm512_inserti64x2(
-      _mm512_inserti64x2(_mm512_inserti64x2(_mm512_inserti64x2(_mm512_setzero_si512(), x[0], 0), x[1], 1), x[2], 2), x[3], 3);
-  __m512i z2 = _mm512_loadu_si512(p), z3 = _mm512_loadu_si512(p + 64), z4 = _mm512_loadu_si512(p + 128);
-  p += 192;
-  n -= 192;
-  for (; n >= 256; p += 256, n -= 256) {
-    z1 = fold512(z1, k256, _mm512_loadu_si512(p));
-    z2 = fold512(z2, k256, _mm512_loadu_si512(p + 64));
-    z3 = fold512(z3, k256, _mm512_loadu_si512(p + 128));
-    z4 = fold512(z4, k256, _mm512_loadu_si512(p + 192));
-  }
-  z2 = fold512(z1, k64, z2);
-  z3 = fold512(z2, k64, z3);
-  z4 = fold512(z3, k64, z4);
-  x[0] = _mm512_extracti64x2_epi64(z4, 0);
-  x[1] = _mm512_extracti64x2_epi64(z4, 1);
-  x[2] = _mm512_extracti64x2_epi64(z4, 2);
-  x[3] = _mm512_extracti64x2_epi64(z4, 3);
-}
-bool haveVclmul() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("vpclmulqdq");
-  return yes;
-}
 Y6SIM_CLMUL_TARGET std::uint32_t crcFold(std::uint32_t crc, const unsigned char* p, std::size_t n) {
   const __m128i k1k2 = _mm_set_epi64x(0x01c6e41596, 0x0154442bd4);
   const __m128i k3k4 = _mm_set_epi64x(0x00ccaa009e, 0x01751997d0);
@@ -113,34 +77,6 @@ Y6SIM_CLMUL_TARGET std::uint32_t crcFold(std::uint32_t crc, const unsigned char*
   __m128i x2 = load(p + 16), x3 = load(p + 32), x4 = load(p + 48);
   p += 64;
   n -= 64;
-  if (n >= 512 && haveVclmul()) {
-    __m128i x[4] = {x1, x2, x3, x4};
-    foldBlocks512(x, p, n);
-    x1 = x[0];
-    x2 = x[1];
-    x3 = x[2];
-    x4 = x[3];
-  }
-  if (n >= 128) {  // eight lanes while 128 bytes remain (twice as many folds in flight), then back to four
-    const __m128i k8 = _mm_set_epi64x(0x014a7fe880, 0x01e88ef372);  // x^(8*128-32), x^(8*128+32) mod P
-    __m128i y1 = load(p), y2 = load(p + 16), y3 = load(p + 32), y4 = load(p + 48);
-    p += 64;
-    n -= 64;
-    for (; n >= 128; p += 128, n -= 128) {
-      x1 = fold(x1, k8, load(p));
-      x2 = fold(x2, k8, load(p + 16));
-      x3 = fold(x3, k8, load(p + 32));
-      x4 = fold(x4, k8, load(p + 48));
-      y1 = fold(y1, k8, load(p + 64));
-      y2 = fold(y2, k8, load(p + 80));
-      y3 = fold(y3, k8, load(p + 96));
-      y4 = fold(y4, k8, load(p + 112));
-    }
-    x1 = fold(x1, k1k2, y1);
-    x2 = fold(x2, k1k2, y2);
-    x3 = fold(x3, k1k2, y3);
-    x4 = fold(x4, k1k2, y4);
-  }
   for (; n >= 64; p += 64, n -= 64) {
     x1 = fold(x1, k1k2, load(p));
     x2 = fold(x2, k1k2, load(p + 16));
