@@ -317,28 +317,5 @@ TEST(FlightMcap, WritesEveryTopicOncePerRow) {
   EXPECT_THROW(flightMcap(in), std::runtime_error);
 }
 
-// mcapCrc32 is zlib's crc32 whatever the length, the alignment and the starting CRC (its bulk
-// folded by carry-less multiplication where the CPU has it).
-TEST(McapCrc32, SameAsZlib) {
-  std::mt19937_64 g(32);
-  std::vector<unsigned char> buf(70000 + 64);
-  for (auto& b : buf) b = static_cast<unsigned char>(g());
-  int mismatches = 0;
-  auto check = [&](std::size_t at, std::size_t n, std::uint32_t start) {
-    const auto ours = mcapCrc32(start, buf.data() + at, n);
-    const auto theirs = static_cast<std::uint32_t>(crc32_z(start, buf.data() + at, n));
-    if (ours != theirs && ++mismatches <= 5) ADD_FAILURE() << "at " << at << ", " << n << " bytes: " << ours << " != " << theirs;
-  };
-  for (std::size_t n = 0; n <= 600; ++n) check(n % 17, n, static_cast<std::uint32_t>(g()));
-  for (std::size_t n : {1000u, 4095u, 4096u, 65536u, 65599u, 70000u}) {
-    for (std::size_t at = 0; at < 64; at += 7) check(at, n, 0);
-  }
-  std::vector<unsigned char> zeros(5000, 0), ones(5000, 0xFF);
-  EXPECT_EQ(mcapCrc32(0, zeros.data(), zeros.size()), static_cast<std::uint32_t>(crc32_z(0, zeros.data(), zeros.size())));
-  EXPECT_EQ(mcapCrc32(0, ones.data(), ones.size()), static_cast<std::uint32_t>(crc32_z(0, ones.data(), ones.size())));
-  EXPECT_EQ(mcapCrc32(0, "123456789", 9), 0xCBF43926u);  // the CRC-32 check value
-  EXPECT_EQ(mismatches, 0);
-}
-
 }  // namespace
 }  // namespace y6sim

@@ -7,11 +7,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#include <immintrin.h>
-#define Y6SIM_CRC_CLMUL 1
-#endif
-
 namespace y6sim {
 
 const char kMcapMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
@@ -52,69 +47,19 @@ void putRecord(std::string& b, Opcode op, const std::string& body) {
 }
 std::uint32_t crc(const std::string& s, std::size_t from = 0, std::size_t to = std::string::npos) {
   if (to == std::string::npos) to = s.size();
-  return mcapCrc32(0, s.data() + from, to - from);
-}
-
-#ifdef Y6SIM_CRC_CLMUL
-/// The CRC-32 register (not inverted) over n bytes, n a multiple of 16 and at least 64: four
-/// 128-bit lanes folded 64 bytes at a time by carry-less multiplication, folded into one, then
-/// reduced to 32 bits (Barrett), as in Gopal et al., "Fast CRC Computation for Generic
-/// Polynomials Using PCLMULQDQ Instruction" (Intel, 2009), with its constants for the
-/// bit-reflected CRC-32 polynomial 0x04C11DB7 (zlib's).
-#define Y6SIM_CLMUL_TARGET __attribute__((target("pclmul,sse2")))
-Y6SIM_CLMUL_TARGET inline __m128i load(const unsigned char* q) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(q)); }
-/// x times x^(128 or 512) mod P (the constants k), plus next.
-Y6SIM_CLMUL_TARGET inline __m128i fold(__m128i x, __m128i k, __m128i next) {
-  return _mm_xor_si128(_mm_xor_si128(_mm_clmulepi64_si128(x, k, 0x11), _mm_clmulepi64_si128(x, k, 0x00)), next);
-}
-Y6SIM_CLMUL_TARGET std::uint32_t crcFold(std::uint32_t crc, const unsigned char* p, std::size_t n) {
-  const __m128i k1k2 = _mm_set_epi64x(0x01c6e41596, 0x0154442bd4);
-  const __m128i k3k4 = _mm_set_epi64x(0x00ccaa009e, 0x01751997d0);
-  const __m128i k5 = _mm_set_epi64x(0, 0x0163cd6124);
-  const __m128i poly = _mm_set_epi64x(0x01f7011641, 0x01db710641);
-  const __m128i low32 = _mm_setr_epi32(~0, 0, ~0, 0);
-  __m128i x1 = _mm_xor_si128(load(p), _mm_cvtsi32_si128(static_cast<int>(crc)));
-  __m128i x2 = load(p + 16), x3 = load(p + 32), x4 = load(p + 48);
-  p += 64;
-  n -= 64;
-  for (; n >= 64; p += 64, n -= 64) {
-    x1 = fold(x1, k1k2, load(p));
-    x2 = fold(x2, k1k2, load(p + 16));
-    x3 = fold(x3, k1k2, load(p + 32));
-    x4 = fold(x4, k1k2, load(p + 48));
+  uLong c = crc32(0L, Z_NULL, 0);
+  const auto* p = reinterpret_cast<const Bytef*>(s.data()) + from;
+  std::size_t n = to - from;
+  while (n > 0) {  // crc32 takes a uInt length
+    const uInt step = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
+    c = crc32(c, p, step);
+    p += step;
+    n -= step;
   }
-  x1 = fold(x1, k3k4, x2);
-  x1 = fold(x1, k3k4, x3);
-  x1 = fold(x1, k3k4, x4);
-  for (; n >= 16; p += 16, n -= 16) x1 = fold(x1, k3k4, load(p));
-  // 128 bits to 64, then Barrett's reduction to 32.
-  __m128i x = _mm_xor_si128(_mm_srli_si128(x1, 8), _mm_clmulepi64_si128(x1, k3k4, 0x10));
-  x = _mm_xor_si128(_mm_clmulepi64_si128(_mm_and_si128(x, low32), k5, 0x00), _mm_srli_si128(x, 4));
-  __m128i t = _mm_clmulepi64_si128(_mm_and_si128(x, low32), poly, 0x10);
-  t = _mm_clmulepi64_si128(_mm_and_si128(t, low32), poly, 0x00);
-  x = _mm_xor_si128(x, t);
-  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(x, 4)));
+  return static_cast<std::uint32_t>(c);
 }
-bool haveClmul() {
-  static const bool yes = __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("sse2");
-  return yes;
-}
-#endif
 
 }  // namespace
-
-std::uint32_t mcapCrc32(std::uint32_t crc, const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-#ifdef Y6SIM_CRC_CLMUL
-  if (n >= 64 && haveClmul()) {
-    const std::size_t bulk = n & ~std::size_t{15};
-    crc = ~crcFold(~crc, p, bulk);
-    p += bulk;
-    n -= bulk;
-  }
-#endif
-  return static_cast<std::uint32_t>(crc32_z(crc, p, n));
-}
 
 McapWriter::McapWriter(std::string profile, std::string library, std::size_t chunk_bytes, bool zstd)
     : chunk_bytes_(chunk_bytes), zstd_(zstd) {
@@ -257,7 +202,8 @@ void McapWriter::openChunk() {
 }
 
 void McapWriter::crcDataTo(std::size_t end) {
-  data_crc_ = mcapCrc32(data_crc_, out_.data() + data_crc_at_, end - data_crc_at_);
+  data_crc_ = static_cast<std::uint32_t>(
+      crc32_z(data_crc_, reinterpret_cast<const Bytef*>(out_.data()) + data_crc_at_, end - data_crc_at_));
   data_crc_at_ = end;
 }
 

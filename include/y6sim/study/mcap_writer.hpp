@@ -7,7 +7,7 @@
 // the summary section (Schemas, Channels, Statistics, Chunk Indexes, Attachment Indexes, Metadata
 // Indexes), one Summary Offset record per group, Footer (summary start, summary offset start, CRC
 // of the summary through the footer's second field) and the magic again. Integers are
-// little-endian; CRCs are zlib's crc32 (mcapCrc32). Nothing of the wall clock is written: the same calls give
+// little-endian; CRCs are zlib's crc32. Nothing of the wall clock is written: the same calls give
 // byte-identical files.
 #pragma once
 
@@ -23,11 +23,6 @@ namespace y6sim {
 
 /// The zstd level of compressed chunks (1: the fastest; the replay files' JSON shrinks about eightfold at it).
 constexpr int kMcapZstdLevel = 1;
-
-/// zlib's crc32(crc, data, n): the CRC-32 of the MCAP records (the bit-reflected polynomial
-/// 0x04C11DB7), its bulk folded by carry-less multiplication where the CPU has it (x86-64
-/// PCLMULQDQ, several times faster over the megabytes of a file), the rest by zlib.
-std::uint32_t mcapCrc32(std::uint32_t crc, const void* data, std::size_t n);
 
 /// The eight bytes that open and close every MCAP file.
 extern const char kMcapMagic[8];
