@@ -174,7 +174,8 @@ void McapWriter::endMessage() {
   const std::uint64_t length = end - records_at_ - offset - 9;
   for (std::size_t i = 0; i < 8; ++i) out_[records_at_ + offset + 1 + i] = static_cast<char>((length >> (8 * i)) & 0xFF);
   if (end - records_crc_at_ >= kCrcStepBytes) {  // the chunk's CRC over what is still in the cache
-    records_crc_ = mcapCrc32(records_crc_, out_.data() + records_crc_at_, end - records_crc_at_);
+    records_crc_ = static_cast<std::uint32_t>(
+        crc32_z(records_crc_, reinterpret_cast<const Bytef*>(out_.data()) + records_crc_at_, end - records_crc_at_));
     records_crc_at_ = end;
   }
   const std::uint64_t log_time_ns = open_time_ns_;
@@ -217,7 +218,8 @@ void McapWriter::flushChunk() {
   ci.end_ns = chunk_has_messages_ ? chunk_end_ns_ : 0;
   ci.offset = chunk_at_;
   ci.records_size = out_.size() - records_at_;
-  const std::uint32_t records_crc = mcapCrc32(records_crc_, out_.data() + records_crc_at_, out_.size() - records_crc_at_);
+  const std::uint32_t records_crc = static_cast<std::uint32_t>(crc32_z(
+      records_crc_, reinterpret_cast<const Bytef*>(out_.data()) + records_crc_at_, out_.size() - records_crc_at_));
   if (zstd_) {
     compressed_.resize(ZSTD_compressBound(ci.records_size));
     const std::size_t n =
