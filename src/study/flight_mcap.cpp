@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -23,26 +24,86 @@ constexpr double kPi = 3.14159265358979323846;
 /// The CSV's significant digits (formatNumber's default).
 constexpr int kDataDigits = 10;
 
-/// JSON text appended to a buffer (a message's data straight into the open chunk: no string per
-/// number or message). Numbers: 10 significant digits and -0 as 0, as the CSV's (formatNumber's
-/// default; writeSignificant, no locale), so that /state has the CSV's text; NaN and infinities
-/// as null.
+/// A short text copied whole with a fixed length (no call per copy): a /state key, a number, a stamp.
+template <std::size_t N>
+struct FixedText {
+  char text[N] = {};
+  std::size_t size = 0;
+};
+using Text = FixedText<32>;
+/// A number as Json::num writes it (kDataDigits).
+Text dataText(double x);
+
+/// A std::string as Json's output (the text formatted once per file).
+struct StringOut {
+  std::string& s;
+  char buf[32] = {};
+  char* room(std::size_t n) {
+    if (n > sizeof buf) throw std::logic_error("StringOut::room: more than 32 bytes");
+    return buf;
+  }
+  void advance(char* end) { s.append(buf, static_cast<std::size_t>(end - buf)); }
+  void append(const char* p, std::size_t n) { s.append(p, n); }
+};
+
+/// The value of number text [first, last) as writeSignificant writes it, what std::from_chars
+/// reads: the digits as an integer below 2^53 and its power of ten (at most 22) are both exact
+/// in a double, so their one product or quotient is the correctly rounded value; from_chars
+/// otherwise (NaN for text that is not a number).
+double readBack(const char* first, const char* last) {
+  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* p = first;
+  const bool negative = p < last && *p == '-';
+  if (negative) ++p;
+  std::uint64_t m = 0;
+  int digits = 0, scale = 0;
+  auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
+  for (; p < last && isDigit(*p); ++p, ++digits) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+  if (p < last && *p == '.') {
+    for (++p; p < last && isDigit(*p); ++p, ++digits, --scale) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+  }
+  if (p < last && *p == 'e' && last - p <= 5) {
+    ++p;
+    const bool down = p < last && *p == '-';
+    if (p < last && (*p == '-' || *p == '+')) ++p;
+    int x = 0;
+    for (; p < last && isDigit(*p); ++p) x = 10 * x + (*p - '0');
+    scale += down ? -x : x;
+  }
+  if (p == last && digits > 0 && digits <= 18 && m < (std::uint64_t{1} << 53) && scale >= -22 && scale <= 22) {
+    const double v = scale >= 0 ? static_cast<double>(m) * kPow10[scale] : static_cast<double>(m) / kPow10[-scale];
+    return negative ? -v : v;
+  }
+  double v = std::numeric_limits<double>::quiet_NaN();
+  std::from_chars(first, last, v);
+  return v;
+}
+
+/// JSON text written to `Out` (McapWriter::Data: a message's data straight into the open chunk,
+/// no call per number or literal; StringOut: once-per-file text). Numbers: 10 significant digits
+/// and -0 as 0, as the CSV's (formatNumber's default; writeSignificant, no locale), so that
+/// /state has the CSV's text; NaN and infinities as null.
+template <typename Out>
 struct Json {
-  std::string& b;
+  Out& b;
   template <std::size_t N>
   Json& raw(const char (&s)[N]) { b.append(s, N - 1); return *this; }  // a literal: its length known
-  Json& raw(const std::string& s) { b += s; return *this; }
-  Json& raw(const char* s, std::size_t n) { b.append(s, n); return *this; }
+  Json& raw(const std::string& s) { b.append(s.data(), s.size()); return *this; }
+  template <std::size_t N>
+  Json& raw(const FixedText<N>& t) {
+    b.advance(static_cast<char*>(std::memcpy(b.room(sizeof t.text), t.text, sizeof t.text)) + t.size);
+    return *this;
+  }
   Json& num(double x, int digits = kDataDigits) {
     if (!std::isfinite(x)) return raw("null");
     if (x == 0.0) return raw("0");
-    char buf[32];
-    b.append(buf, writeSignificant(buf, x, digits));
+    b.advance(writeSignificant(b.room(32), x, digits));
     return *this;
   }
   Json& uint(std::uint64_t v) {
-    char buf[24];
-    b.append(buf, std::to_chars(buf, buf + sizeof(buf), v).ptr);
+    char* p = b.room(24);
+    b.advance(std::to_chars(p, p + 24, v).ptr);
     return *this;
   }
   Json& vec3(const Eigen::Vector3d& v, int digits = kDataDigits) {
@@ -63,6 +124,34 @@ struct Json {
     return raw(",\"a\":").num(a, 3).raw("}");
   }
 };
+
+Text dataText(double x) {
+  Text t;
+  if (!std::isfinite(x)) {
+    std::memcpy(t.text, "null", 4);
+    t.size = 4;
+  } else if (x == 0.0) {
+    t.text[0] = '0';
+    t.size = 1;
+  } else {
+    t.size = static_cast<std::size_t>(writeSignificant(t.text, x, kDataDigits) - t.text);
+  }
+  return t;
+}
+
+/// Json::stamp's text.
+FixedText<48> stampText(std::uint64_t ns) {
+  FixedText<48> t;
+  char* p = t.text;
+  char* const end = t.text + sizeof t.text;
+  std::memcpy(p, "{\"sec\":", 7);
+  p = std::to_chars(p + 7, end, ns / 1000000000u).ptr;
+  std::memcpy(p, ",\"nsec\":", 8);
+  p = std::to_chars(p + 8, end, ns % 1000000000u).ptr;
+  *p++ = '}';
+  t.size = static_cast<std::size_t>(p - t.text);
+  return t;
+}
 
 /// Geometry that is only drawn (the airframe, the reference line) has 6 significant digits.
 constexpr int kDrawDigits = 6;
@@ -128,7 +217,7 @@ std::string stateSchema(const std::vector<std::string>& columns) {
 
 /// A SceneEntity with every field Foxglove's schema requires, lifetime 0 (it stays until a
 /// message replaces it by its id); `arrows`, `cylinders` and `lines` are the lists' contents.
-void entity(Json& j, std::uint64_t ns, const char* frame, const char* id, const std::string& arrows,
+void entity(Json<McapWriter::Data>& j, std::uint64_t ns, const char* frame, const char* id, const std::string& arrows,
             const std::string& cylinders, const std::string& lines) {
   j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"").raw(std::string(frame)).raw("\",\"id\":\"").raw(std::string(id));
   j.raw("\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,\"metadata\":[],\"arrows\":[").raw(arrows);
@@ -137,7 +226,8 @@ void entity(Json& j, std::uint64_t ns, const char* frame, const char* id, const 
 }
 std::string line(int type, double thickness, const std::vector<Eigen::Vector3d>& points, double r, double g, double b) {
   std::string s;
-  Json j{s};
+  StringOut so{s};
+  Json<StringOut> j{so};
   j.raw("{\"type\":").uint(static_cast<std::uint64_t>(type)).raw(",\"pose\":");
   j.pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()).raw(",\"thickness\":").num(thickness);
   j.raw(",\"scale_invariant\":true,\"points\":[");
@@ -200,7 +290,8 @@ std::string flightMcap(const FlightMcapInput& in) {
   std::vector<std::string> disc_head;  // a rotor's cylinder up to its colour's red
   for (const auto& r : vp.rotors) {
     std::string s;
-    Json j{s};
+    StringOut so{s};
+    Json<StringOut> j{so};
     const Eigen::Quaterniond tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), r.axis_B);
     j.raw("{\"pose\":").pose(r.position_B_m, tilt, kDrawDigits).raw(",\"size\":");
     j.vec3(Eigen::Vector3d(disc, disc, 0.01), kDrawDigits).raw(",\"bottom_scale\":1,\"top_scale\":1,\"color\":{\"r\":");
@@ -209,9 +300,10 @@ std::string flightMcap(const FlightMcapInput& in) {
   const Eigen::Quaterniond x_to_z(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));  // an arrow points along +x
   std::string arrow_head, arrow_tail;  // the thrust arrow around its shaft length
   {
-    Json j{arrow_head};
+    StringOut head_out{arrow_head}, tail_out{arrow_tail};
+    Json<StringOut> j{head_out};
     j.raw("{\"pose\":").pose(Eigen::Vector3d::Zero(), x_to_z, kDrawDigits).raw(",\"shaft_length\":");
-    Json k{arrow_tail};
+    Json<StringOut> k{tail_out};
     k.raw(",\"shaft_diameter\":").num(0.04 * arm, kDrawDigits).raw(",\"head_length\":").num(0.2 * arm, kDrawDigits);
     k.raw(",\"head_diameter\":").num(0.1 * arm, kDrawDigits).raw(",\"color\":").color(1.0, 0.6, 0.0, 1.0).raw("}");
   }
@@ -219,6 +311,14 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   std::vector<std::string> keys;  // `"column":` of /state, with the comma before all but the first
   for (std::size_t c = 0; c < ts.columns.size(); ++c) keys.push_back((c ? "," : "") + jsonString(ts.columns[c]) + ":");
+  std::vector<Text> short_keys(keys.size());  // the same, copied with a fixed length where they fit
+  bool keys_short = true;
+  for (std::size_t c = 0; c < keys.size(); ++c) {
+    keys_short = keys_short && keys[c].size() <= sizeof(Text::text);
+    if (keys[c].size() > sizeof(Text::text)) continue;
+    std::memcpy(short_keys[c].text, keys[c].data(), keys[c].size());
+    short_keys[c].size = keys[c].size();
+  }
 
   std::vector<FlightEvent> ev = in.events;
   std::stable_sort(ev.begin(), ev.end(), [](const FlightEvent& a, const FlightEvent& b) { return a.t_s < b.t_s; });
@@ -229,7 +329,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     for (; next_event < ev.size() && (all || ev[next_event].t_s <= up_to_s); ++next_event) {
       const FlightEvent& e = ev[next_event];
       const std::uint64_t ns = nsOf(std::clamp(e.t_s, first_s, last_s));
-      Json j{w.beginMessage(events, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(events, ns, ns)};
       j.raw("{\"timestamp\":").stamp(ns).raw(",\"level\":").uint(static_cast<std::uint64_t>(std::clamp(e.level, 0, 5)));
       j.raw(",\"message\":").raw(jsonString(e.message)).raw(",\"name\":\"y6sim\",\"file\":\"\",\"line\":0}");
       w.endMessage();
@@ -238,50 +338,73 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   const std::string discs_sep = ",";
   std::size_t before_second_row = 0;
-  std::string pos_text, rot_text;
+  // Where the row before's /state has each column's text (a fifth of the values repeat the row
+  // before's: GPS at its own rate, constant references): copied from there when the value is the
+  // same to the bit and no chunk was closed since (a zstd chunk is compressed in place).
+  struct LastText {
+    std::uint64_t bits = 0;
+    std::size_t at = 0, size = 0;  // in the file's buffer
+  };
+  std::vector<LastText> last(ts.columns.size());
+  std::size_t last_chunks = std::numeric_limits<std::size_t>::max();
   for (std::size_t k = 0; k < ts.rows.size(); ++k) {
     if (k == 1) before_second_row = w.bytesSoFar();
     const std::vector<double>& row = ts.rows[k];
     const std::uint64_t ns = nsOf(row[t]);
-    const Eigen::Vector3d p(row[px], row[px + 1], row[px + 2]);
-    const Eigen::Vector3d p_ref(row[rx], row[rx + 1], row[rx + 2]);
     const double d = kPi / 180.0;
     const Eigen::Quaterniond q = Eigen::AngleAxisd(row[yaw] * d, Eigen::Vector3d::UnitZ()) *
                                  Eigen::AngleAxisd(row[pitch] * d, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(row[roll] * d, Eigen::Vector3d::UnitX());
     writeEvents(std::max(0.0, row[t]), false);
-    // The pose's text, once for /tf and /vehicle/pose.
-    pos_text.clear();
-    Json{pos_text}.vec3(p);
-    rot_text.clear();
-    Json{rot_text}.quat(q);
+    // The numbers written more than once, formatted once: p and p_ref (/tf, /vehicle/pose,
+    // /reference/pose, /state) and the attitude (/tf, /vehicle/pose).
+    Text pt[6];  // p, p_ref
+    for (std::size_t i = 0; i < 3; ++i) {
+      pt[i] = dataText(row[px + i]);
+      pt[3 + i] = dataText(row[rx + i]);
+    }
+    const FixedText<48> stamp_text = stampText(ns);  // the same in the row's four messages that have one
+    const Text qt[4] = {dataText(q.x()), dataText(q.y()), dataText(q.z()), dataText(q.w())};
+    auto vec3 = [](Json<McapWriter::Data>& j, const Text* xyz) {
+      j.raw("{\"x\":").raw(xyz[0]).raw(",\"y\":").raw(xyz[1]).raw(",\"z\":").raw(xyz[2]).raw("}");
+    };
+    auto quat = [&qt](Json<McapWriter::Data>& j) {
+      j.raw("{\"x\":").raw(qt[0]).raw(",\"y\":").raw(qt[1]).raw(",\"z\":").raw(qt[2]).raw(",\"w\":").raw(qt[3]).raw("}");
+    };
     {
-      Json j{w.beginMessage(tf, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
-      j.raw(pos_text).raw(",\"rotation\":").raw(rot_text).raw("}");
+      Json<McapWriter::Data> j{w.beginMessage(tf, ns, ns)};
+      j.raw("{\"timestamp\":").raw(stamp_text).raw(",\"parent_frame_id\":\"world\",\"child_frame_id\":\"base_link\",\"translation\":");
+      vec3(j, pt);
+      j.raw(",\"rotation\":");
+      quat(j);
+      j.raw("}");
       w.endMessage();
     }
     {
-      Json j{w.beginMessage(vehicle_pose, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").raw(pos_text);
-      j.raw(",\"orientation\":").raw(rot_text).raw("}}");
+      Json<McapWriter::Data> j{w.beginMessage(vehicle_pose, ns, ns)};
+      j.raw("{\"timestamp\":").raw(stamp_text).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
+      vec3(j, pt);
+      j.raw(",\"orientation\":");
+      quat(j);
+      j.raw("}}");
       w.endMessage();
     }
     {
-      Json j{w.beginMessage(reference_pose, ns, ns)};
-      j.raw("{\"timestamp\":").stamp(ns).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":").vec3(p_ref);
+      Json<McapWriter::Data> j{w.beginMessage(reference_pose, ns, ns)};
+      j.raw("{\"timestamp\":").raw(stamp_text).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
+      vec3(j, pt + 3);
       j.raw(",\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}}");
       w.endMessage();
     }
     if (k == 0) {
       {
-        Json j{w.beginMessage(reference_path, ns, ns)};
+        Json<McapWriter::Data> j{w.beginMessage(reference_path, ns, ns)};
         j.raw("{\"deletions\":[],\"entities\":[");
         entity(j, ns, "world", "reference", "", "", line(0, 2.0, in.reference_path, 0.1, 0.8, 0.2));
         j.raw("]}");
         w.endMessage();
       }
-      Json j{w.beginMessage(airframe, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(airframe, ns, ns)};
       j.raw("{\"deletions\":[],\"entities\":[");
       entity(j, ns, "base_link", "airframe", "", "", arms);
       j.raw("]}");
@@ -290,8 +413,8 @@ std::string flightMcap(const FlightMcapInput& in) {
     {
       // Rotors coloured by speed: blue at omega_min, red at omega_max; the thrust setpoint as an
       // arrow along z_B, its length the thrust over the hover thrust times the longest arm.
-      Json j{w.beginMessage(model, ns, ns)};
-      j.raw("{\"deletions\":[],\"entities\":[{\"timestamp\":").stamp(ns);
+      Json<McapWriter::Data> j{w.beginMessage(model, ns, ns)};
+      j.raw("{\"deletions\":[],\"entities\":[{\"timestamp\":").raw(stamp_text);
       j.raw(",\"frame_id\":\"base_link\",\"id\":\"rotors\",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":true,"
             "\"metadata\":[],\"arrows\":[");
       const double shaft = std::isfinite(row[thrust]) && hover_N > 0 ? arm * row[thrust] / hover_N : 0.0;
@@ -309,25 +432,38 @@ std::string flightMcap(const FlightMcapInput& in) {
       w.endMessage();
     }
     {
-      Json j{w.beginMessage(state, ns, ns)};
+      Json<McapWriter::Data> j{w.beginMessage(state, ns, ns)};
       j.raw("{");
       // The error from p and p_ref as written here (the CSV's text, read back), so that a file
       // exported from the CSV has the same.
-      std::size_t at[6][2] = {};
+      const bool reuse = w.chunksWritten() == last_chunks;
+      last_chunks = w.chunksWritten();
+      double v[6];  // p and p_ref as their text reads back
+      for (std::size_t i = 0; i < 6; ++i) v[i] = readBack(pt[i].text, pt[i].text + pt[i].size);
       for (std::size_t c = 0; c < ts.columns.size(); ++c) {
-        j.raw(keys[c]);
-        const std::size_t from = j.b.size();
-        j.num(row[c]);
+        if (keys_short) {
+          j.raw(short_keys[c]);
+        } else {
+          j.raw(keys[c]);
+        }
         const int slot = c >= px && c < px + 3 ? static_cast<int>(c - px) : c >= rx && c < rx + 3 ? static_cast<int>(3 + c - rx) : -1;
         if (slot >= 0) {
-          at[slot][0] = from;
-          at[slot][1] = j.b.size();
+          j.raw(pt[slot]);
+          continue;
         }
-      }
-      double v[6];
-      for (int i = 0; i < 6; ++i) {
-        v[i] = std::numeric_limits<double>::quiet_NaN();  // null: NaN
-        std::from_chars(j.b.data() + at[i][0], j.b.data() + at[i][1], v[i]);
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &row[c], sizeof bits);
+        LastText& l = last[c];
+        if (reuse && bits == l.bits) {  // 32 bytes from the row before's message (there are more after it)
+          char* to = j.b.room(32);
+          std::memcpy(to, j.b.at(l.at), 32);
+          j.b.advance(to + l.size);
+          continue;
+        }
+        l.bits = bits;
+        l.at = j.b.offset();
+        j.num(row[c]);
+        l.size = j.b.offset() - l.at;
       }
       const Eigen::Vector3d e(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
       j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());
