@@ -46,14 +46,35 @@ else()
 endif()
 
 if(Y6SIM_BUILD_TESTS)
-  if(Y6SIM_PYTHON_REASON STREQUAL "")
+  set(Y6SIM_PYTHON_TEST_SKIP "${Y6SIM_PYTHON_REASON}")
+  set(Y6SIM_PYTHON_TEST_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  if(Y6SIM_PYTHON_TEST_SKIP STREQUAL "" AND Y6SIM_SANITIZE)
+    # An ASan-instrumented extension in the uninstrumented interpreter: the ASan runtime must be
+    # the first library loaded (LD_PRELOAD), and the interpreter's own allocations at exit are not
+    # ours to report (detect_leaks=0; the C++ tests keep leak detection). UBSan's runtime is a
+    # dependency of the module and loads with it. GCC's shared runtime is libasan.so, clang's
+    # (with UBSan's handlers) libclang_rt.asan-<arch>.so.
+    set(Y6SIM_ASAN_RUNTIME libasan.so)
+    if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+      set(Y6SIM_ASAN_RUNTIME libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so)
+    endif()
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${Y6SIM_ASAN_RUNTIME}
+                    OUTPUT_VARIABLE Y6SIM_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(IS_ABSOLUTE "${Y6SIM_LIBASAN}" AND EXISTS "${Y6SIM_LIBASAN}")
+      list(APPEND Y6SIM_PYTHON_TEST_ENV "LD_PRELOAD=${Y6SIM_LIBASAN}" "ASAN_OPTIONS=detect_leaks=0")
+    else()
+      set(Y6SIM_PYTHON_TEST_SKIP "no shared ASan runtime to preload into ${PYTHON_EXECUTABLE} (${CMAKE_CXX_COMPILER} -print-file-name=${Y6SIM_ASAN_RUNTIME} gives '${Y6SIM_LIBASAN}')")
+    endif()
+  endif()
+  if(Y6SIM_PYTHON_TEST_SKIP STREQUAL "")
     add_test(NAME PythonModule
              COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/tests/test_module.py
                      --y6sim $<TARGET_FILE:y6sim> --work ${CMAKE_BINARY_DIR}/python_tests
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    set_tests_properties(PythonModule PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+    set_tests_properties(PythonModule PROPERTIES ENVIRONMENT "${Y6SIM_PYTHON_TEST_ENV}"
                          TIMEOUT 300 LABELS python)
-    # The installed package imports from its documented path and flies (tests/install.cmake's prefix).
+    # The installed package imports from its documented path and flies (tests/install.cmake's
+    # prefix; the install tests are not registered in a sanitizer build).
     if(NOT Y6SIM_SANITIZE)
       add_test(NAME PythonModuleInstalled
                COMMAND ${PYTHON_EXECUTABLE} -c "import y6sim, sys; r = y6sim.run(sys.argv[1], 'pid_pos', series=False); print(y6sim.__file__, r.status)"
@@ -65,7 +86,7 @@ if(Y6SIM_BUILD_TESTS)
     endif()
   else()
     # Registered, so that ctest shows it skipped and why.
-    add_test(NAME PythonModule COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${Y6SIM_PYTHON_REASON}")
+    add_test(NAME PythonModule COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${Y6SIM_PYTHON_TEST_SKIP}")
     set_tests_properties(PythonModule PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:" LABELS python)
   endif()
 endif()
