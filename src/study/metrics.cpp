@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -204,12 +206,36 @@ std::vector<SegmentMetrics> computeMetrics(const FlightSamples& flight, const st
 // ---------------------------------------------------------------------------------------------
 // OnlineMetrics
 
+namespace {
+
+/// The search tree of a polyline, shared by the OnlineMetrics of one path alive at the same time:
+/// a flight's truth and estimate metrics, the flights of a VecSim (python/) flying one reference
+/// in lockstep, or of a batch's threads. One tree in memory (and in the cache) instead of one per
+/// user. The tree is a function of the polyline alone and is only read, so sharing it changes no
+/// result; the last tree built is remembered while someone still holds it.
+std::shared_ptr<const PolylineDistance> sharedPolylineDistance(const std::vector<Eigen::Vector3d>& polyline) {
+  static std::mutex m;
+  static std::vector<Eigen::Vector3d> last_polyline;
+  static std::weak_ptr<const PolylineDistance> last;
+  {
+    std::lock_guard<std::mutex> l(m);
+    if (std::shared_ptr<const PolylineDistance> p = last.lock(); p && last_polyline == polyline) return p;
+  }
+  auto p = std::make_shared<const PolylineDistance>(polyline);  // built outside the lock
+  std::lock_guard<std::mutex> l(m);
+  last = p;
+  last_polyline = polyline;
+  return p;
+}
+
+}  // namespace
+
 OnlineMetrics::OnlineMetrics(std::vector<MetricSegment> segments, const std::vector<Eigen::Vector3d>& path_polyline,
                              double sample_rate_hz)
     : segments_(std::move(segments)), rate_hz_(sample_rate_hz), acc_(segments_.size() + 1) {
   validateRate(sample_rate_hz);
   validateSegments(segments_);
-  if (!path_polyline.empty()) distance_ = std::make_shared<const PolylineDistance>(path_polyline);
+  if (!path_polyline.empty()) distance_ = sharedPolylineDistance(path_polyline);
 }
 
 void OnlineMetrics::add(double t_s, const Eigen::Vector3d& p_W, const Eigen::Vector3d& p_ref_W,
