@@ -451,14 +451,18 @@ ControllerDefinition pythonDefinition(const py::object& obj, const std::string& 
 
 // ---------------------------------------------------------------- a pool of threads for VecSim
 
-/// `threads` threads (the caller's among them) sharing f(0) .. f(n - 1): each takes the next
-/// index not yet taken. The caller never waits for a thread the system has not woken yet: it
-/// works through the indices itself, waits only for those taken by others to finish, and a
-/// thread that wakes after the work is all taken goes back to sleep.
+/// `threads` threads (the caller's among them) sharing f(0) .. f(n - 1). The indices are cut into
+/// one contiguous part per thread and each thread works through its own part first, so that an
+/// environment is stepped by the same thread step after step (its state stays in that core's
+/// cache, as a flight of the C++ batch stays on its thread) and the threads do not write the
+/// same cache lines; a thread that has finished its part takes the indices still untaken in the
+/// others'. The caller never waits for a thread the system has not woken yet: it takes the whole
+/// of a sleeping thread's part itself, waits only for the indices taken by others to finish, and
+/// a thread that wakes after the work is all taken goes back to sleep.
 class Pool {
  public:
-  explicit Pool(unsigned threads) : n_(std::max(1u, threads)) {
-    for (unsigned w = 1; w < n_; ++w) workers_.emplace_back([this] { loop(); });
+  explicit Pool(unsigned threads) : n_(std::max(1u, threads)), parts_(new Part[n_]) {
+    for (unsigned w = 1; w < n_; ++w) workers_.emplace_back([this, w] { loop(w); });
   }
   ~Pool() {
     {
@@ -471,38 +475,49 @@ class Pool {
   unsigned size() const { return n_; }
 
   void run(std::size_t n, const std::function<void(std::size_t)>& f) {
-    Job job{&f, n};
+    f_ = &f;
+    done_.store(0, std::memory_order_relaxed);
+    for (unsigned p = 0; p < n_; ++p) {
+      parts_[p].next.store(n * p / n_, std::memory_order_relaxed);
+      parts_[p].end = n * (p + 1) / n_;
+    }
     if (n_ > 1) {
       {
-        std::lock_guard<std::mutex> l(m_);
-        job_ = &job;
+        std::lock_guard<std::mutex> l(m_);  // publishes the parts to the workers
+        open_ = true;
         ++generation_;
       }
       go_.notify_all();
     }
-    work(job);
-    while (job.done.load(std::memory_order_acquire) < n) std::this_thread::yield();
+    work(0);
+    while (done_.load(std::memory_order_acquire) < n) std::this_thread::yield();
     if (n_ > 1) {
       std::unique_lock<std::mutex> l(m_);
-      job_ = nullptr;
+      open_ = false;
       idle_.wait(l, [this] { return active_ == 0; });
     }
   }
 
  private:
-  struct Job {
-    const std::function<void(std::size_t)>* f;
-    std::size_t n;
+  /// One thread's share: the indices [next, end) not yet taken (next only grows).
+  struct alignas(64) Part {
     std::atomic<std::size_t> next{0};
-    std::atomic<std::size_t> done{0};
+    std::size_t end = 0;
   };
-  static void work(Job& j) {
-    for (std::size_t i = j.next++; i < j.n; i = j.next++) {
-      (*j.f)(i);
-      j.done.fetch_add(1, std::memory_order_release);
+  /// Thread `self`'s part, then whatever is left of the others'.
+  void work(unsigned self) {
+    std::size_t count = 0;
+    for (unsigned k = 0; k < n_; ++k) {
+      Part& p = parts_[(self + k) % n_];
+      for (std::size_t i = p.next.fetch_add(1, std::memory_order_relaxed); i < p.end;
+           i = p.next.fetch_add(1, std::memory_order_relaxed)) {
+        (*f_)(i);
+        ++count;
+      }
     }
+    if (count > 0) done_.fetch_add(count, std::memory_order_release);
   }
-  void loop() {
+  void loop(unsigned self) {
     std::uint64_t seen = 0;
     for (;;) {
       // The next step usually comes within microseconds (the caller's Python between two
@@ -512,27 +527,28 @@ class Pool {
         if ((k & 63) == 0 && std::chrono::steady_clock::now() > spin_until) break;
         std::this_thread::yield();
       }
-      Job* j = nullptr;
       {
         std::unique_lock<std::mutex> l(m_);
         go_.wait(l, [&] { return quit_ || generation_.load() != seen; });
         if (quit_) return;
         seen = generation_;
-        j = job_;
-        if (!j) continue;
+        if (!open_) continue;
         ++active_;
       }
-      work(*j);
+      work(self);
       std::lock_guard<std::mutex> l(m_);
       if (--active_ == 0) idle_.notify_all();
     }
   }
   unsigned n_;
+  std::unique_ptr<Part[]> parts_;  ///< one per thread; set by run() before the work is opened
+  const std::function<void(std::size_t)>* f_ = nullptr;
+  alignas(64) std::atomic<std::size_t> done_{0};  ///< indices finished
   std::vector<std::thread> workers_;
   std::mutex m_;
   std::condition_variable go_, idle_;
-  Job* job_ = nullptr;       ///< the work under way (null: none); guarded by m_
-  unsigned active_ = 0;      ///< workers inside work(*job_); guarded by m_
+  bool open_ = false;        ///< work under way (workers may join it); guarded by m_
+  unsigned active_ = 0;      ///< workers inside work(); guarded by m_
   std::atomic<std::uint64_t> generation_{0};  ///< written under m_, read by the spinning workers
   bool quit_ = false;
 };
@@ -602,18 +618,23 @@ class Sim {
 class VecSim {
  public:
   VecSim(ScenarioPtr sc, std::size_t n, std::optional<std::uint64_t> seed, const std::string& action,
-         const std::string& observation, std::optional<double> control_hz, double tilt_max_deg, unsigned threads)
-      : scenario_(sc), base_seed_(seed.value_or(sc->seed)),
+         const std::string& observation, std::optional<double> control_hz, double tilt_max_deg, unsigned threads,
+         bool copy)
+      : scenario_(sc), base_seed_(seed.value_or(sc->seed)), copy_(copy),
         pool_(threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads) {
     if (n == 0) throw std::invalid_argument("VecSim: n >= 1");
     const EnvOptions o = envOptions(action, observation, control_hz, tilt_max_deg);
     for (std::size_t i = 0; i < n; ++i) envs_.push_back(std::make_unique<Env>(sc, o));
     episodes_.assign(n, 0);
     errors_.resize(n);
+    final_obs_.resize(n * kObsSize);
+    ends_.resize(n);
+    done_.assign(n, 0);
   }
 
   std::size_t size() const { return envs_.size(); }
   unsigned threads() const { return pool_.size(); }
+  bool copy() const { return copy_; }
 
   /// Env i's e-th episode flies seed base + i + e n: the first episodes fly base .. base + n - 1.
   std::uint64_t seedOf(std::size_t i) const { return base_seed_ + i + episodes_[i] * envs_.size(); }
@@ -622,7 +643,7 @@ class VecSim {
     if (seed) base_seed_ = *seed;
     std::fill(episodes_.begin(), episodes_.end(), 0);
     const std::size_t n = envs_.size();
-    py::array_t<double> obs({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(kObsSize)});
+    py::array_t<double> obs = outputs().obs;
     double* o = obs.mutable_data();
     {
       py::gil_scoped_release nogil;
@@ -645,16 +666,12 @@ class VecSim {
       throw std::invalid_argument("step: actions of shape (" + std::to_string(n) + ", " + std::to_string(k) + ") expected");
     }
     const double* a = actions.data();
-    py::array_t<double> obs({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(kObsSize)});
-    py::array_t<double> rew(static_cast<py::ssize_t>(n));
-    py::array_t<bool> term(static_cast<py::ssize_t>(n)), trunc(static_cast<py::ssize_t>(n));
-    double* o = obs.mutable_data();
-    double* r = rew.mutable_data();
-    bool* te = term.mutable_data();
-    bool* tr = trunc.mutable_data();
-    final_obs_.resize(n * kObsSize);
-    ends_.resize(n);
-    done_.assign(n, 0);
+    Outputs out = outputs();
+    double* o = out.obs.mutable_data();
+    double* r = out.rew.mutable_data();
+    bool* te = out.term.mutable_data();
+    bool* tr = out.trunc.mutable_data();
+    std::fill(done_.begin(), done_.end(), 0);
     {
       py::gil_scoped_release nogil;
       parallel([&](std::size_t i) {
@@ -695,12 +712,29 @@ class VecSim {
       info["final_info"] = final_info;
       info["_final_info"] = mask;
     }
-    return py::make_tuple(obs, rew, term, trunc, info);
+    return py::make_tuple(out.obs, out.rew, out.term, out.trunc, info);
   }
 
   Env& env(std::size_t i) { return *envs_.at(i); }
 
  private:
+  /// The arrays step() and reset() return: new ones with copy (the caller keeps them), else the
+  /// same ones at every call, allocated once and overwritten (Gymnasium's vector `copy=False`).
+  struct Outputs {
+    py::array_t<double> obs, rew;
+    py::array_t<bool> term, trunc;
+  };
+  Outputs outputs() {
+    const auto n = static_cast<py::ssize_t>(envs_.size());
+    auto make = [n] {
+      return Outputs{py::array_t<double>({n, static_cast<py::ssize_t>(kObsSize)}), py::array_t<double>(n),
+                     py::array_t<bool>(n), py::array_t<bool>(n)};
+    };
+    if (copy_) return make();
+    if (!kept_) kept_ = make();
+    return *kept_;
+  }
+
   /// f(i) for every env on the pool (each env's numbers do not depend on the thread that steps
   /// it); the first exception, by env index, is rethrown.
   void parallel(const std::function<void(std::size_t)>& f) {
@@ -725,6 +759,8 @@ class VecSim {
   std::vector<double> final_obs_;
   std::vector<EpisodeEnd> ends_;
   std::vector<char> done_;
+  bool copy_;
+  std::optional<Outputs> kept_;  ///< the arrays returned without copy (created at first use)
   Pool pool_;
 };
 
@@ -930,13 +966,14 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<VecSim>(m, "VecSim")
       .def(py::init<ScenarioPtr, std::size_t, std::optional<std::uint64_t>, const std::string&, const std::string&,
-                    std::optional<double>, double, unsigned>(),
+                    std::optional<double>, double, unsigned, bool>(),
            "scenario"_a, "n"_a, "seed"_a = py::none(), "action"_a = "acceleration", "observation"_a = "estimate",
-           "control_hz"_a = py::none(), "tilt_max_deg"_a = 50.0, "threads"_a = 0)
+           "control_hz"_a = py::none(), "tilt_max_deg"_a = 50.0, "threads"_a = 0, "copy"_a = true)
       .def("reset", &VecSim::reset, "seed"_a = py::none())
       .def("step", &VecSim::step, "actions"_a)
       .def_property_readonly("num_envs", &VecSim::size)
       .def_property_readonly("threads", &VecSim::threads)
+      .def_property_readonly("copy", &VecSim::copy)
       .def_property_readonly("observation_names", [](const VecSim&) { return observationNames(); })
       .def_property_readonly("action_size", [](VecSim& v) { return actionSize(v.env(0).level(), v.env(0).rotors()); })
       .def_property_readonly("action_names", [](VecSim& v) { return actionNames(v.env(0).level(), v.env(0).rotors()); })

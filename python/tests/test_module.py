@@ -8,7 +8,9 @@
   the same PD as an in-process controller of y6sim.run, and in compare);
 - VecSim is byte-identical on 1 and 2 threads, through auto-resets, and follows Gymnasium's
   vector semantics (final observation in info);
-- Sim's terminated / truncated; y6sim.gym.Y6Env (gymnasium's check_env when importable).
+- Sim's terminated / truncated; y6sim.gym.Y6Env: gymnasium's check_env when gymnasium is
+  importable (skipped, with the reason, without it) and a gymnasium-free conformance test of
+  the same shape (spaces, dtypes, the tuples of reset and step, seeding determinism).
 """
 import argparse
 import json
@@ -205,14 +207,97 @@ class Module(unittest.TestCase):
         self.assertFalse(terminated or truncated)
         try:
             import gymnasium
-            from gymnasium.utils.env_checker import check_env
         except ImportError:
-            print("gymnasium not importable: check_env skipped; Y6Env is a plain class", file=sys.stderr)
-            self.assertEqual(y6sim.gym.Y6Env.__mro__[1], object)
+            self.assertEqual(y6sim.gym.Y6Env.__mro__[1], object)  # a plain class without gymnasium
             return
         self.assertTrue(issubclass(y6sim.gym.Y6Env, gymnasium.Env))
-        check_env(y6sim.gym.Y6Env(self.sc, seed=1))
 
+    def test_gym_check_env(self):
+        """gymnasium's own checker, when gymnasium is importable (Debian does not package it)."""
+        try:
+            from gymnasium.utils.env_checker import check_env
+        except ImportError:
+            self.skipTest("gymnasium not importable: check_env not run (test_env_api_conformance "
+                          "checks the same shape without it)")
+        for action in ("acceleration", "rates_thrust", "rotor_speeds"):
+            check_env(y6sim.gym.Y6Env(self.sc, seed=1, action=action), skip_render_check=True)
+
+    def test_env_api_conformance(self):
+        """What gymnasium's check_env checks, without gymnasium: the spaces' bounds and dtypes,
+        reset's and step's tuples and their types, observations inside the space, random actions
+        of the action space accepted, and seeding determinism (reset(seed=s) twice flies the same
+        flight; another seed of a random scenario another one)."""
+        sets = dict(PID_SETS, **{"wind.speed_m_s": "{uniform: [0, 8]}"})
+        sc = y6sim.load(SMOKE, set=sets)
+        n_obs = len(y6sim.observation_names)
+        for action in ("acceleration", "attitude_thrust", "rates_thrust", "thrust_torques", "rotor_speeds"):
+            env = y6sim.gym.Y6Env(sc, seed=1, action=action)
+            k = env.sim.action_size
+            self.assertEqual(len(env.sim.action_names), k)
+            for b in (env.action_low, env.action_high):
+                self.assertIsInstance(b, np.ndarray)
+                self.assertEqual((b.shape, b.dtype), ((k,), np.float64))
+                self.assertTrue(np.all(np.isfinite(b)))
+            self.assertTrue(np.all(env.action_low < env.action_high), action)
+            self.assertEqual(len(env.observation_names), n_obs)
+
+            def rollout(seed, steps=60):
+                ret = env.reset(seed=seed, options={})
+                self.assertIsInstance(ret, tuple)
+                self.assertEqual(len(ret), 2)
+                obs, info = ret
+                self.assertIsInstance(info, dict)
+                self.assertIsInstance(obs, np.ndarray)
+                self.assertEqual((obs.shape, obs.dtype), ((n_obs,), np.float64))
+                self.assertTrue(np.all(np.isfinite(obs)))
+                rng = np.random.default_rng(123)  # action_space.sample() of a Box seeded with 123
+                trace = [obs.tobytes()]
+                for _ in range(steps):
+                    a = rng.uniform(env.action_low, env.action_high)
+                    ret = env.step(a)
+                    self.assertIsInstance(ret, tuple)
+                    self.assertEqual(len(ret), 5)
+                    obs, reward, terminated, truncated, info = ret
+                    self.assertEqual((obs.shape, obs.dtype), ((n_obs,), np.float64))
+                    self.assertTrue(np.all(np.isfinite(obs)))
+                    self.assertIsInstance(reward, float)
+                    self.assertIsInstance(terminated, bool)
+                    self.assertIsInstance(truncated, bool)
+                    self.assertIsInstance(info, dict)
+                    trace.append(obs.tobytes() + np.float64(reward).tobytes() + bytes([terminated, truncated]))
+                    if terminated or truncated:
+                        self.assertIn("status", info)
+                        break
+                return b"".join(trace)
+
+            first = rollout(123)
+            self.assertEqual(first, rollout(123), action)  # reset(seed) then the same actions: the same flight
+            self.assertNotEqual(first, rollout(124), action)  # another seed draws another wind
+
+        # VecSim: the vector API's shapes and dtypes, and reset(seed) determinism.
+        for copy in (True, False):
+            vec = y6sim.VecSim(sc, 3, seed=1, action="acceleration", control_hz=50, threads=2, copy=copy)
+            runs = []
+            for _ in range(2):
+                obs, info = vec.reset(seed=7)
+                self.assertEqual((obs.shape, obs.dtype), ((3, n_obs), np.float64))
+                self.assertEqual(list(info["seed"]), [7, 8, 9])
+                chunks = [obs.tobytes()]
+                for _ in range(20):
+                    obs, rew, term, trunc, info = vec.step(pd(obs[:, 0:3], obs[:, 3:6]))
+                    self.assertEqual((obs.shape, obs.dtype), ((3, n_obs), np.float64))
+                    self.assertEqual((rew.shape, rew.dtype), ((3,), np.float64))
+                    self.assertEqual((term.shape, term.dtype, trunc.shape, trunc.dtype),
+                                     ((3,), np.bool_, (3,), np.bool_))
+                    self.assertIsInstance(info, dict)
+                    chunks.append(obs.tobytes() + rew.tobytes() + term.tobytes() + trunc.tobytes())
+                runs.append(b"".join(chunks))
+            self.assertEqual(runs[0], runs[1])
+            # copy=False: the same arrays, overwritten by each call (Gymnasium's vector `copy`).
+            again = vec.step(np.zeros((3, 3)))
+            for a, b in zip((obs, rew, term, trunc), again[:4]):
+                self.assertEqual(a is b, not copy)
+            self.assertEqual(vec.copy, copy)
 
 if __name__ == "__main__":
     p = argparse.ArgumentParser()
