@@ -492,9 +492,13 @@ class Pool {
     work(0);
     while (done_.load(std::memory_order_acquire) < n) std::this_thread::yield();
     if (n_ > 1) {
-      std::unique_lock<std::mutex> l(m_);
-      open_ = false;
-      idle_.wait(l, [this] { return active_ == 0; });
+      {
+        std::lock_guard<std::mutex> l(m_);
+        open_ = false;  // no worker joins any more
+      }
+      // The workers still inside work() have found nothing left to take: they leave at once.
+      // Spinning (not a condition variable) keeps a futex round trip off every step.
+      while (active_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
     }
   }
 
@@ -533,11 +537,10 @@ class Pool {
         if (quit_) return;
         seen = generation_;
         if (!open_) continue;
-        ++active_;
+        active_.fetch_add(1, std::memory_order_relaxed);  // under m_: before run() can close the work
       }
       work(self);
-      std::lock_guard<std::mutex> l(m_);
-      if (--active_ == 0) idle_.notify_all();
+      active_.fetch_sub(1, std::memory_order_release);
     }
   }
   unsigned n_;
@@ -546,9 +549,9 @@ class Pool {
   alignas(64) std::atomic<std::size_t> done_{0};  ///< indices finished
   std::vector<std::thread> workers_;
   std::mutex m_;
-  std::condition_variable go_, idle_;
+  std::condition_variable go_;
   bool open_ = false;        ///< work under way (workers may join it); guarded by m_
-  unsigned active_ = 0;      ///< workers inside work(); guarded by m_
+  std::atomic<unsigned> active_{0};  ///< workers inside work(); incremented under m_ while open_
   std::atomic<std::uint64_t> generation_{0};  ///< written under m_, read by the spinning workers
   bool quit_ = false;
 };
