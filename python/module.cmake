@@ -60,8 +60,16 @@ if(Y6SIM_BUILD_TESTS)
     endif()
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${Y6SIM_ASAN_RUNTIME}
                     OUTPUT_VARIABLE Y6SIM_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+    # The C++ runtime too: ASan finds the real __cxa_throw when it starts, and the interpreter
+    # does not link libstdc++ (without it the first C++ exception aborts in ASan's interceptor).
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE Y6SIM_LIBSTDCXX OUTPUT_STRIP_TRAILING_WHITESPACE)
     if(IS_ABSOLUTE "${Y6SIM_LIBASAN}" AND EXISTS "${Y6SIM_LIBASAN}")
-      list(APPEND Y6SIM_PYTHON_TEST_ENV "LD_PRELOAD=${Y6SIM_LIBASAN}" "ASAN_OPTIONS=detect_leaks=0")
+      set(Y6SIM_PRELOAD "${Y6SIM_LIBASAN}")
+      if(IS_ABSOLUTE "${Y6SIM_LIBSTDCXX}" AND EXISTS "${Y6SIM_LIBSTDCXX}")
+        string(APPEND Y6SIM_PRELOAD ":${Y6SIM_LIBSTDCXX}")
+      endif()
+      list(APPEND Y6SIM_PYTHON_TEST_ENV "LD_PRELOAD=${Y6SIM_PRELOAD}" "ASAN_OPTIONS=detect_leaks=0")
     else()
       set(Y6SIM_PYTHON_TEST_SKIP "no shared ASan runtime to preload into ${PYTHON_EXECUTABLE} (${CMAKE_CXX_COMPILER} -print-file-name=${Y6SIM_ASAN_RUNTIME} gives '${Y6SIM_LIBASAN}')")
     endif()
