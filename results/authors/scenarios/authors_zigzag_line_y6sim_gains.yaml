@@ -1,72 +1,36 @@
-# The scenario 'authors_zigzag_pid_ki0' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;
+# The scenario 'authors_zigzag_line_y6sim_gains' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;
 # paths in it resolve against the files recorded in ../manifest.json).
-name: authors_zigzag_pid_ki0
-description: authors_zigzag with pid_pos at k_i = 0 (the authors' GUI default)
-controllers: [pid_pos]
+name: authors_zigzag_line_y6sim_gains
+description: authors_zigzag_line with y6sim's gains and the velocity as measured
+controllers: [pid_pos, ann_pd]
 pid_pos:
-  ki_xy: 0.0
-  ki_z: 0.0
-  feedforward: none
-  controller_model: {mapping: authors}
+  authors_odometry: as_measured
   kp_xy: 2.0
   kd_xy: 2.2
+  ki_xy: 1.0
   kp_z: 4.0
   kd_z: 3.0
+  ki_z: 1.0
   integral_limit_xy_m_s2: 1.5
   integral_limit_z_m_s2: 1.0
   tilt_max_deg: 50.0
-trajectory:
-  speed_profile: step
-  kind: sequence
-  elements:
-    - kind: hover
-      name: hover_start
-      point_m: [0.0, -5.0, 10.0]
-      duration_s: 10.0
-    - kind: zigzag
-      name: zigzag
-      length_m: 30.0
-      amplitude_m: 5.0
-      legs: 6
-      speed_m_s: 5.0
-    - kind: hover
-      name: hover_end
-      duration_s: 5.0
-ann_pd:
   feedforward: none
   controller_model: {mapping: authors}
+ann_pd:
+  authors_odometry: as_measured
   ann:
-    time_base: per_update
-    dt_s: 0.001
-    alpha_rate_factor: 2
-    alpha0: 0.1
-    gamma: 1.0
     hidden_neurons: 3
+    alpha0: 0.1
+    gamma: 0.05
     alpha_max: 10.0
     weight_bound: 10.0
     e_scale_m: 1.0
     de_scale_m_s: 1.0
-seed: 1
-metrics:
-  start_s: 10.0
-  sample_rate_hz: 50
-wind:
-  speed_m_s: 5.0
-  direction_from_deg: 90.0
-  turbulence: dryden
-  turbulence_w20_m_s: 5.0
-gps:
-  preset: rtk
-estimator:
-  mode: kalman
-rates:
-  inner_hz: 250
-  position_hz: 30
-  log_hz: 50
-integrator:
-  method: cvode
-  rel_tol: 1.0e-5
-  abs_tol: 1.0e-6
+    time_base: per_update
+    dt_s: 0.001
+    alpha_rate_factor: 2
+  feedforward: none
+  controller_model: {mapping: authors}
 inner_loop:
   attitude_p: [6.5, 6.5, 2.8]
   rate_p: [0.15, 0.15, 0.2]
@@ -102,6 +66,49 @@ se3:
   k_R: [144, 144, 25]
   k_omega: [19, 19, 8]
   tilt_max_deg: 50.0
+trajectory:
+  speed_profile: step
+  kind: sequence
+  accel_limit_m_s2: 4.0
+  elements:
+    - kind: hover
+      name: hover_start
+      point_m: [0.0, -5.0, 10.0]
+      duration_s: 10.0
+    - kind: zigzag
+      name: zigzag
+      length_m: 55.0
+      amplitude_m: 5.0
+      legs: 6
+      speed_m_s: 5.0
+    - kind: line
+      name: line
+      to_m: [125.0, -5.0, 10.0]
+      speed_m_s: 15.0
+    - kind: hover
+      name: hover_end
+      duration_s: 8.0
+seed: 1
+metrics:
+  start_s: 10.0
+  sample_rate_hz: 50
+wind:
+  speed_m_s: 5.0
+  direction_from_deg: 90.0
+  turbulence: dryden
+  turbulence_w20_m_s: 5.0
+gps:
+  preset: rtk
+estimator:
+  mode: kalman
+rates:
+  inner_hz: 250
+  position_hz: 30
+  log_hz: 50
+integrator:
+  method: cvode
+  rel_tol: 1.0e-5
+  abs_tol: 1.0e-6
 vehicle:
   mass_kg: 2.2
   inertia_kg_m2: [0.018, 0.025, 0.033]

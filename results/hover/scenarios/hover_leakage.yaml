@@ -1,49 +1,42 @@
-# The scenario 'authors_circle_pid_ki0' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;
+# The scenario 'hover_leakage' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;
 # paths in it resolve against the files recorded in ../manifest.json).
-name: authors_circle_pid_ki0
-description: authors_circle with pid_pos at k_i = 0 (the authors' GUI default)
-controllers: [pid_pos]
-pid_pos:
-  ki_xy: 0.0
-  ki_z: 0.0
-  controller_model: {mapping: authors}
-  kp_xy: 2.0
-  kd_xy: 2.2
-  kp_z: 4.0
-  kd_z: 3.0
-  integral_limit_xy_m_s2: 1.5
-  integral_limit_z_m_s2: 1.0
-  tilt_max_deg: 50.0
-trajectory:
-  speed_profile: step
-  kind: sequence
-  elements:
-    - kind: hover
-      name: hover_start
-      point_m: [2.0, 0.0, 10.0]
-      duration_s: 10.0
-    - kind: circle
-      name: circle
-      centre_m: [0.0, 0.0, 10.0]
-      radius_m: 2.0
-      speed_m_s: 1.0
-      turns: 3
-    - kind: hover
-      name: hover_end
-      duration_s: 5.0
+name: hover_leakage
+description: hover_zigzag_line, ann_pd with leakage nu = 2 s
+controllers: [ann_pd]
 ann_pd:
-  controller_model: {mapping: authors}
   ann:
-    time_base: per_update
-    dt_s: 0.001
-    alpha_rate_factor: 2
-    alpha0: 0.1
-    gamma: 1.0
+    nu: 2.0
     hidden_neurons: 3
+    alpha0: 0.1
+    gamma: 0.05
     alpha_max: 10.0
     weight_bound: 10.0
     e_scale_m: 1.0
     de_scale_m_s: 1.0
+trajectory:
+  kind: sequence
+  accel_limit_m_s2: 4.0
+  elements:
+    - kind: hover
+      name: hover_start
+      point_m: [0.0, -5.0, 10.0]
+      duration_s: 10.0
+    - kind: zigzag
+      name: zigzag
+      length_m: 55.0
+      amplitude_m: 5.0
+      legs: 6
+      speed_m_s: 5.0
+    - kind: line
+      name: line
+      to_m: [125.0, -5.0, 10.0]
+      speed_m_s: 15.0
+    - kind: hover
+      name: hover_end
+      duration_s: 8.0
+    - kind: hover
+      name: hover_hold
+      duration_s: 20.0
 seed: 1
 metrics:
   start_s: 10.0
@@ -88,6 +81,16 @@ pid_fcu:
   MPC_TILTMAX_AIR_deg: 50.0
   MPC_VELD_LP: 5.0
   feedforward: none
+pid_pos:
+  kp_xy: 2.0
+  kd_xy: 2.2
+  ki_xy: 1.0
+  kp_z: 4.0
+  kd_z: 3.0
+  ki_z: 1.0
+  integral_limit_xy_m_s2: 1.5
+  integral_limit_z_m_s2: 1.0
+  tilt_max_deg: 50.0
 se3:
   kp_xy: 2.0
   kd_xy: 2.2

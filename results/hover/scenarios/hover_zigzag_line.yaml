@@ -1,22 +1,8 @@
-# The scenario 'authors_zigzag_line_pid_ki0' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;
+# The scenario 'hover_zigzag_line' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;
 # paths in it resolve against the files recorded in ../manifest.json).
-name: authors_zigzag_line_pid_ki0
-description: authors_zigzag_line with pid_pos at k_i = 0 (the authors' GUI default)
-controllers: [pid_pos]
-pid_pos:
-  ki_xy: 0.0
-  ki_z: 0.0
-  feedforward: none
-  controller_model: {mapping: authors}
-  kp_xy: 2.0
-  kd_xy: 2.2
-  kp_z: 4.0
-  kd_z: 3.0
-  integral_limit_xy_m_s2: 1.5
-  integral_limit_z_m_s2: 1.0
-  tilt_max_deg: 50.0
+name: hover_zigzag_line
+description: zigzag_line with its final hover continued 20 s (hover_hold), every controller
 trajectory:
-  speed_profile: step
   kind: sequence
   accel_limit_m_s2: 4.0
   elements:
@@ -37,20 +23,9 @@ trajectory:
     - kind: hover
       name: hover_end
       duration_s: 8.0
-ann_pd:
-  feedforward: none
-  controller_model: {mapping: authors}
-  ann:
-    time_base: per_update
-    dt_s: 0.001
-    alpha_rate_factor: 2
-    alpha0: 0.1
-    gamma: 1.0
-    hidden_neurons: 3
-    alpha_max: 10.0
-    weight_bound: 10.0
-    e_scale_m: 1.0
-    de_scale_m_s: 1.0
+    - kind: hover
+      name: hover_hold
+      duration_s: 20.0
 seed: 1
 metrics:
   start_s: 10.0
@@ -95,6 +70,25 @@ pid_fcu:
   MPC_TILTMAX_AIR_deg: 50.0
   MPC_VELD_LP: 5.0
   feedforward: none
+pid_pos:
+  kp_xy: 2.0
+  kd_xy: 2.2
+  ki_xy: 1.0
+  kp_z: 4.0
+  kd_z: 3.0
+  ki_z: 1.0
+  integral_limit_xy_m_s2: 1.5
+  integral_limit_z_m_s2: 1.0
+  tilt_max_deg: 50.0
+ann_pd:
+  ann:
+    hidden_neurons: 3
+    alpha0: 0.1
+    gamma: 0.05
+    alpha_max: 10.0
+    weight_bound: 10.0
+    e_scale_m: 1.0
+    de_scale_m_s: 1.0
 se3:
   kp_xy: 2.0
   kd_xy: 2.2
