@@ -773,8 +773,9 @@ def claim_relative(mf, values, counts, claim):
 
 
 def claim_final_hover(mf, values, counts, claim):
-    """A final_hover claim: the controller's mean speed (`mean_speed`) and peak-to-peak motion
-    in the segment after the reference stops, against the other controllers the paper flew, with
+    """A final_hover claim: the controller's mean speed (`mean_speed`) in the segment after the
+    reference stops (its peak-to-peak motion is in report_hover's section), against the other
+    controllers the paper flew, with
     the 95 % intervals of summary.csv. Verdict: reproduced when its interval reaches down to the
     others' (it is not above every one of them)."""
     scen, seg, c = claim["scenario"], claim["segment"], claim["controller"]
