@@ -187,7 +187,9 @@ if(Y6SIM_BUILD_TESTS)
     set_target_properties(y6sim_test_${plugin} PROPERTIES C_VISIBILITY_PRESET hidden)
     add_dependencies(y6sim_tests y6sim_test_${plugin})
   endforeach()
-  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
+  # The private headers too (src/): tests/test_json_writer.cpp tests the private JSON writer.
+  target_include_directories(y6sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
   target_compile_definitions(y6sim_tests PRIVATE
     Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     Y6SIM_BINARY="$<TARGET_FILE:y6sim>"

@@ -517,12 +517,7 @@ class ProcessController final : public Controller {
                          "earlier message twice)"};
     }
     if (proc_->json()) {
-      std::string line = "{\"type\":\"tick\",\"x\":[";
-      for (int i = 0; i < n_x; ++i) {
-        if (i) line += ',';
-        line += formatNumber(x[i], 17);
-      }
-      line += "]}";
+      const std::string line = nlohmann::json{{"type", "tick"}, {"x", std::vector<double>(x, x + n_x)}}.dump();
       proc_->send('L', line.data(), line.size());
       const auto [kind, body] = proc_->receive(spec_.timeout_s);
       const nlohmann::json j = nlohmann::json::parse(body, nullptr, false);

@@ -1,7 +1,9 @@
 #include "study/json_writer.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
+#include <string_view>
 #include <stdexcept>
 
 #include "y6sim/model/number_format.hpp"
@@ -11,7 +13,7 @@ namespace y6sim {
 
 namespace {
 
-void writeInline(const Json& v, std::string& out) {
+void writeInline(const Json& v, int digits, std::string& out) {
   switch (v.type()) {
     case Json::value_t::null:
     case Json::value_t::discarded:
@@ -28,7 +30,7 @@ void writeInline(const Json& v, std::string& out) {
       return;
     case Json::value_t::number_float: {
       const double x = v.get<double>();
-      out += std::isfinite(x) ? formatNumber(x, 17) : std::string("null");
+      out += std::isfinite(x) ? formatNumber(x, digits) : std::string("null");
       return;
     }
     case Json::value_t::string:
@@ -40,7 +42,7 @@ void writeInline(const Json& v, std::string& out) {
       for (const Json& item : v) {
         if (!first) out += ", ";
         first = false;
-        writeInline(item, out);
+        writeInline(item, digits, out);
       }
       out += ']';
       return;
@@ -53,7 +55,7 @@ void writeInline(const Json& v, std::string& out) {
         first = false;
         out += jsonString(key);
         out += ": ";
-        writeInline(item, out);
+        writeInline(item, digits, out);
       }
       out += '}';
       return;
@@ -64,38 +66,115 @@ void writeInline(const Json& v, std::string& out) {
   throw std::logic_error("inlineJson: a binary value has no JSON text");
 }
 
+/// Whether the pointer `pattern` ("/a/*/b") names the path `at` (its segments).
+bool names(const std::string& pattern, const std::vector<std::string>& at) {
+  std::size_t pos = 0;
+  for (const std::string& segment : at) {
+    if (pos >= pattern.size() || pattern[pos] != '/') return false;
+    const std::size_t end = std::min(pattern.find('/', pos + 1), pattern.size());
+    const std::string_view want(pattern.data() + pos + 1, end - pos - 1);
+    if (want != "*" && want != segment) return false;
+    pos = end;
+  }
+  return pos == pattern.size();
+}
+
+bool listed(const std::vector<std::string>& patterns, const std::vector<std::string>& at) {
+  for (const std::string& p : patterns) {
+    if (names(p, at)) return true;
+  }
+  return false;
+}
+
+struct LayoutWriter {
+  const JsonLayout& layout;
+  std::string out;
+  std::vector<std::string> at;  // the path of the value being written
+
+  /// `v` at path `at`; `level`: the containers broken above it (its items' indent is 2 more).
+  void write(const Json& v, int level, int digits) {
+    for (const auto& [path, d] : layout.digits) {
+      if (names(path, at)) digits = d;
+    }
+    if (listed(layout.compact, at)) {
+      out += v.dump();
+      return;
+    }
+    const bool container = v.is_object() || v.is_array();
+    const bool broken = container && listed(layout.broken, at);
+    const bool hugging = container && !broken && listed(layout.hugging, at);
+    if (!container || (!broken && !hugging && !below(v))) {
+      writeInline(v, digits, out);
+      return;
+    }
+    const bool object = v.is_object();
+    out += object ? '{' : '[';
+    const std::string indent(static_cast<std::size_t>(2 * (level + 1)), ' ');
+    const char* separator = broken || hugging ? "," : ", ";
+    std::size_t index = 0;
+    for (const auto& [key, item] : v.items()) {
+      if (index) out += separator;
+      if (broken || hugging) out += "\n" + indent;
+      if (object) out += jsonString(key) + ": ";
+      at.push_back(object ? key : std::to_string(index));
+      write(item, broken || hugging ? level + 1 : level, digits);
+      at.pop_back();
+      ++index;
+    }
+    if (broken) out += "\n" + std::string(static_cast<std::size_t>(2 * level), ' ');
+    out += object ? '}' : ']';
+  }
+
+  /// Whether a path beneath `at` is laid out otherwise than inline (then `v` is written item by
+  /// item on its line, so that the item can break).
+  bool below(const Json& v) {
+    (void)v;
+    const std::size_t depth = at.size();
+    for (const auto* list : {&layout.broken, &layout.hugging, &layout.compact}) {
+      for (const std::string& p : *list) {
+        if (prefixOf(p, depth)) return true;
+      }
+    }
+    for (const auto& [p, d] : layout.digits) {
+      if (prefixOf(p, depth)) return true;
+    }
+    return false;
+  }
+
+  /// Whether `pattern` names a path strictly beneath `at`.
+  bool prefixOf(const std::string& pattern, std::size_t depth) const {
+    std::size_t pos = 0, n = 0;
+    for (; n < depth; ++n) {
+      if (pos >= pattern.size()) return false;
+      const std::size_t end = std::min(pattern.find('/', pos + 1), pattern.size());
+      const std::string_view want(pattern.data() + pos + 1, end - pos - 1);
+      if (want != "*" && want != at[n]) return false;
+      pos = end;
+    }
+    return pos < pattern.size();
+  }
+};
+
 }  // namespace
 
 std::string inlineJson(const Json& v) {
   std::string out;
-  writeInline(v, out);
+  writeInline(v, 17, out);
   return out;
+}
+
+std::string writeJson(const Json& v, const JsonLayout& layout) {
+  LayoutWriter w{layout, {}, {}};
+  w.write(v, 0, 17);
+  return std::move(w.out);
 }
 
 std::string writeJsonFile(const Json& top, std::initializer_list<const char*> broken_lists) {
   if (!top.is_object()) throw std::logic_error("writeJsonFile: the top level must be an object");
-  std::string out = "{\n";
-  bool first = true;
-  for (const auto& [key, value] : top.items()) {
-    if (!first) out += ",\n";
-    first = false;
-    out += "  " + jsonString(key) + ": ";
-    bool broken = false;
-    for (const char* name : broken_lists) broken = broken || key == name;
-    if (broken && value.is_array()) {
-      out += "[\n";
-      for (std::size_t i = 0; i < value.size(); ++i) {
-        out += "    ";
-        writeInline(value[i], out);
-        out += i + 1 < value.size() ? ",\n" : "\n";
-      }
-      out += "  ]";
-    } else {
-      writeInline(value, out);
-    }
-  }
-  out += "\n}\n";
-  return out;
+  JsonLayout layout;
+  layout.broken.push_back("");
+  for (const char* name : broken_lists) layout.broken.push_back(std::string("/") + name);
+  return writeJson(top, layout) + "\n";
 }
 
 }  // namespace y6sim

@@ -11,6 +11,8 @@
 
 #include <initializer_list>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace y6sim {
 
@@ -19,6 +21,30 @@ struct RunRecord;
 
 /// `v` on one line: `{"k": v, "k2": v2}`, `[a, b]`, `{}` and `[]` when empty.
 std::string inlineJson(const Json& v);
+
+/// Where a value of a file breaks into lines. A path is a JSON pointer into the value ("" the
+/// value itself, "/paper/tables" a member, "*" any one key or index: "/paper/tables/*/columns").
+/// Every other value is written inline (inlineJson).
+struct JsonLayout {
+  /// Containers written one item (or key) per line, indented two spaces deeper than the
+  /// container's line, the closing bracket on a line of its own:
+  ///   "list": [
+  ///     item,
+  ///     item
+  ///   ]
+  /// (`[\n  ]` when empty).
+  std::vector<std::string> broken;
+  /// The same, but the closing bracket follows the last item (`...item]`; `[]` when empty).
+  std::vector<std::string> hugging;
+  /// Values written as nlohmann's compact dump (`{"k":v}`: no spaces, shortest round-trip floats).
+  std::vector<std::string> compact;
+  /// Significant digits of the floats beneath a path (the innermost listed path decides;
+  /// 17 beneath none: round-trip precision).
+  std::vector<std::pair<std::string, int>> digits;
+};
+
+/// `v` laid out by `layout`, without a final line break.
+std::string writeJson(const Json& v, const JsonLayout& layout);
 
 /// The object `top` one key per line, indented by two spaces, then a line break:
 ///   {
@@ -29,7 +55,7 @@ std::string inlineJson(const Json& v);
 ///     ]
 ///   }
 /// Values on one line, but for the lists named in `broken_lists`, one item per line indented by
-/// four spaces (`[\n  ]` when empty).
+/// four spaces (`[\n  ]` when empty). writeJson with `top` and those lists broken.
 std::string writeJsonFile(const Json& top, std::initializer_list<const char*> broken_lists = {});
 
 /// A run's `controller_info` (study/paper.cpp; controllerInfoJson of paper.hpp writes it inline).

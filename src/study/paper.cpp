@@ -2,7 +2,6 @@
 #include "y6sim/study/metrics.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "y6sim/config/config.hpp"
 #include "y6sim/control/registry.hpp"
@@ -138,82 +137,48 @@ PaperData parse() {
   return d;
 }
 
-void appendValues(std::ostringstream& o, const std::map<std::string, double>& values) {
-  o << "{";
-  bool first = true;
-  for (const auto& [k, v] : values) {
-    o << (first ? "" : ", ") << jsonString(k) << ": " << formatNumber(v);
-    first = false;
-  }
-  o << "}";
-}
-
-std::string paperJson() {
+/// The paper's data as the manifest's `paper` object.
+Json paperValue() {
   const PaperData& d = paperData();
-  std::ostringstream o;
-  o << "{\n    \"source\": " << jsonString(d.source) << ",\n    \"tables\": [";
-  for (std::size_t i = 0; i < d.tables.size(); ++i) {
-    const PaperTable& t = d.tables[i];
-    o << (i ? "," : "") << "\n      {\"id\": " << jsonString(t.id) << ", \"title\": " << jsonString(t.title)
-      << ", \"scenario\": " << jsonString(t.scenario) << ", \"label\": " << jsonString(t.label) << ", \"columns\": [";
-    for (std::size_t j = 0; j < t.columns.size(); ++j) {
-      const PaperColumn& c = t.columns[j];
-      o << (j ? "," : "") << "\n        {\"title\": " << jsonString(c.title) << ", \"metric\": " << jsonString(c.metric)
-        << ", \"higher_is_better\": " << (c.higher_is_better ? "true" : "false") << ", \"note\": " << jsonString(c.note)
-        << ", \"paper\": ";
-      appendValues(o, c.paper);
-      o << "}";
+  Json tables = Json::array();
+  for (const PaperTable& t : d.tables) {
+    Json columns = Json::array();
+    for (const PaperColumn& c : t.columns) {
+      columns.push_back({{"title", c.title}, {"metric", c.metric}, {"higher_is_better", c.higher_is_better},
+                         {"note", c.note}, {"paper", Json(c.paper)}});
     }
-    o << "]}";
+    tables.push_back({{"id", t.id}, {"title", t.title}, {"scenario", t.scenario}, {"label", t.label}, {"columns", columns}});
   }
-  o << "],\n    \"sweeps\": [";
-  for (std::size_t i = 0; i < d.sweeps.size(); ++i) {
-    const PaperSweep& s = d.sweeps[i];
-    o << (i ? "," : "") << "\n      {\"id\": " << jsonString(s.id) << ", \"title\": " << jsonString(s.title)
-      << ", \"key\": " << jsonString(s.key) << ", \"scenario\": " << jsonString(s.scenario)
-      << ", \"controller\": " << jsonString(s.controller) << ", \"note\": " << jsonString(s.note) << ", \"rows\": [";
-    for (std::size_t j = 0; j < s.rows.size(); ++j) {
-      o << (j ? ", " : "") << "{\"value\": " << jsonString(s.rows[j].value)
-        << ", \"time_ms\": " << formatNumber(s.rows[j].time_ms) << ", \"error_m\": " << formatNumber(s.rows[j].error_m)
-        << "}";
-    }
-    o << "]}";
+  Json sweeps = Json::array();
+  for (const PaperSweep& s : d.sweeps) {
+    Json rows = Json::array();
+    for (const PaperSweepRow& r : s.rows) rows.push_back({{"value", r.value}, {"time_ms", r.time_ms}, {"error_m", r.error_m}});
+    sweeps.push_back({{"id", s.id}, {"title", s.title}, {"key", s.key}, {"scenario", s.scenario},
+                      {"controller", s.controller}, {"note", s.note}, {"rows", rows}});
   }
-  o << "],\n    \"max_deviation\": {\"scenario\": " << jsonString(d.max_deviation_scenario) << ", \"segments\": {";
-  bool first = true;
-  for (const auto& [seg, values] : d.max_deviation) {
-    o << (first ? "" : ", ") << jsonString(seg) << ": ";
-    appendValues(o, values);
-    first = false;
-  }
-  o << "}},\n    \"claims\": [";
-  for (std::size_t i = 0; i < d.claims.size(); ++i) {
-    const PaperClaim& c = d.claims[i];
-    o << (i ? "," : "") << "\n      {\"id\": " << jsonString(c.id) << ", \"kind\": " << jsonString(c.kind)
-      << ", \"text\": " << jsonString(c.text);
+  Json claims = Json::array();
+  for (const PaperClaim& c : d.claims) {
+    Json claim = {{"id", c.id}, {"kind", c.kind}, {"text", c.text}};
     for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"table", &c.table}, {"metric", &c.metric},
                                      {"a", &c.a}, {"b", &c.b}, {"scenario", &c.scenario}, {"segment", &c.segment},
                                      {"controller", &c.controller}, {"sweep", &c.sweep}}) {
-      if (!value->empty()) o << ", " << jsonString(key) << ": " << jsonString(*value);
+      if (!value->empty()) claim[key] = *value;
     }
-    o << "}";
+    claims.push_back(std::move(claim));
   }
-  o << "],\n    \"figure_statements\": {\"scenario\": " << jsonString(d.statements_scenario) << ", \"statements\": [";
-  for (std::size_t i = 0; i < d.statements.size(); ++i) {
-    const PaperStatement& st = d.statements[i];
-    o << (i ? ", " : "") << "{\"check\": " << jsonString(st.check) << ", \"segment\": " << jsonString(st.segment);
-    if (!std::isnan(st.radius_m)) o << ", \"radius_m\": " << formatNumber(st.radius_m);
-    o << ", \"text\": " << jsonString(st.text) << "}";
+  Json statements = Json::array();
+  for (const PaperStatement& st : d.statements) {
+    Json e = {{"check", st.check}, {"segment", st.segment}};
+    if (!std::isnan(st.radius_m)) e["radius_m"] = st.radius_m;
+    e["text"] = st.text;
+    statements.push_back(std::move(e));
   }
-  o << "]}\n  }";
-  return o.str();
-}
-
-template <class T, class F>
-std::string jsonList(const std::vector<T>& items, F each) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + each(items[i]);
-  return out + "]";
+  return {{"source", d.source},
+          {"tables", tables},
+          {"sweeps", sweeps},
+          {"max_deviation", {{"scenario", d.max_deviation_scenario}, {"segments", Json(d.max_deviation)}}},
+          {"claims", claims},
+          {"figure_statements", {{"scenario", d.statements_scenario}, {"statements", statements}}}};
 }
 
 }  // namespace
@@ -260,48 +225,41 @@ void addExternal(ManifestBatch& batch, const ControllerDefinition& d) {
 }
 
 std::string manifestJson(const ManifestBatch& b) {
-  std::ostringstream o;
-  o << "{\n  \"y6sim_version\": " << jsonString(Y6SIM_VERSION) << ",\n  \"controllers\": [";
-  const auto& reg = controllerRegistry();
-  for (std::size_t i = 0; i < reg.size(); ++i) {
-    const ControllerSpec& s = reg[i];
-    o << (i ? "," : "") << "\n    {\"name\": " << jsonString(s.name) << ", \"display_name\": " << jsonString(s.display_name)
-      << ", \"summary\": " << jsonString(s.summary) << ", \"level\": " << jsonString(toString(s.level))
-      << ", \"rate\": " << jsonString(toString(s.rate)) << ", \"flies_reference\": " << (s.flies_reference ? "true" : "false")
-      << "}";
+  Json controllers = Json::array();
+  for (const ControllerSpec& s : controllerRegistry()) {
+    controllers.push_back({{"name", s.name}, {"display_name", s.display_name}, {"summary", s.summary},
+                           {"level", toString(s.level)}, {"rate", toString(s.rate)}, {"flies_reference", s.flies_reference}});
   }
   for (const ControllerDefinition& d : b.external) {
-    o << (reg.empty() ? "" : ",") << "\n    {\"name\": " << jsonString(d.name) << ", \"display_name\": " << jsonString(d.name)
-      << ", \"summary\": " << jsonString("external controller (" + d.external + ")")
-      << ", \"level\": " << jsonString(toString(d.level)) << ", \"rate\": " << jsonString(toString(d.rate))
-      << ", \"flies_reference\": true, \"external\": true}";
+    controllers.push_back({{"name", d.name}, {"display_name", d.name}, {"summary", "external controller (" + d.external + ")"},
+                           {"level", toString(d.level)}, {"rate", toString(d.rate)}, {"flies_reference", true},
+                           {"external", true}});
   }
   // The metric registry, for the scripts that read the outputs (scripts/report.py, plot.py).
-  o << "\n  ],\n  \"metrics\": [";
-  const auto& metrics = reportedMetricDefinitions();
-  for (std::size_t i = 0; i < metrics.size(); ++i) {
-    const MetricDefinition& d = metrics[i];
-    o << (i ? "," : "") << "\n    {\"name\": " << jsonString(d.name) << ", \"unit\": " << jsonString(d.unit)
-      << ", \"gated\": " << ((d.uses & kGated) ? "true" : "false")
-      << ", \"summary\": " << ((d.uses & kSummary) ? "true" : "false")
-      << ", \"lower_is_better\": " << (d.lower_is_better ? "true" : "false")
-      << ", \"definition\": " << jsonString(d.definition) << "}";
+  Json metrics = Json::array();
+  for (const MetricDefinition& d : reportedMetricDefinitions()) {
+    metrics.push_back({{"name", d.name}, {"unit", d.unit}, {"gated", (d.uses & kGated) != 0},
+                       {"summary", (d.uses & kSummary) != 0}, {"lower_is_better", d.lower_is_better},
+                       {"definition", d.definition}});
   }
-  auto str = [](const std::string& x) { return jsonString(x); };
-  o << "\n  ],\n  \"batch\": {\"command\": " << jsonString(b.command) << ", \"scenarios\": " << jsonList(b.scenarios, str)
-    << ", \"controllers\": " << jsonList(b.controllers, str)
-    << ", \"seeds\": " << jsonList(b.seeds, [](std::uint64_t s) { return std::to_string(s); }) << "},\n  \"sweep\": ";
+  Json top = {{"y6sim_version", Y6SIM_VERSION}, {"controllers", controllers}, {"metrics", metrics}};
+  top["batch"] = {{"command", b.command}, {"scenarios", b.scenarios}, {"controllers", b.controllers}, {"seeds", b.seeds}};
+  top["sweep"] = nullptr;
   if (b.sweep_key) {
-    o << "{\"key\": " << jsonString(*b.sweep_key) << ", \"values\": " << jsonList(b.sweep_values, str)
-      << ", \"scenario\": " << jsonString(b.scenarios.empty() ? "" : b.scenarios.front()) << "}";
-  } else {
-    o << "null";
+    top["sweep"] = {{"key", *b.sweep_key}, {"values", b.sweep_values},
+                    {"scenario", b.scenarios.empty() ? std::string() : b.scenarios.front()}};
   }
-  if (!b.invocation_json.empty()) o << ",\n  \"invocation\": " << b.invocation_json;
-  if (!b.rerun_json.empty()) o << ",\n  \"rerun_invocation\": " << b.rerun_json;
-  if (!b.reproduce_json.empty()) o << ",\n  \"reproduce\": " << b.reproduce_json;
-  o << ",\n  \"paper\": " << paperJson() << "\n}\n";
-  return o.str();
+  for (const auto& [key, text] : {std::pair<const char*, const std::string*>{"invocation", &b.invocation_json},
+                                  {"rerun_invocation", &b.rerun_json}, {"reproduce", &b.reproduce_json}}) {
+    if (!text->empty()) top[key] = Json::parse(*text);
+  }
+  top["paper"] = paperValue();
+  JsonLayout layout;
+  layout.broken = {"", "/controllers", "/metrics", "/paper"};
+  layout.hugging = {"/paper/tables", "/paper/tables/*/columns", "/paper/sweeps", "/paper/claims"};
+  layout.compact = {"/invocation", "/rerun_invocation", "/reproduce"};
+  layout.digits = {{"/paper", 10}};
+  return writeJson(top, layout) + "\n";
 }
 
 }  // namespace y6sim
