@@ -2,6 +2,7 @@
 #include "y6sim/study/flight_mcap.hpp"
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -156,63 +157,99 @@ FixedText<48> stampText(std::uint64_t ns) {
 /// Geometry that is only drawn (the airframe, the reference line) has 6 significant digits.
 constexpr int kDrawDigits = 6;
 
-// JSON schemas with the field names of Foxglove's published schemas (docs/replay.md, "Schemas").
-const char* const kTime = R"({"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}})";
-const char* const kVec3 = R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
-const char* const kQuat =
-    R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}})";
-const char* const kColor =
-    R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})";
-std::string poseSchema() {
-  return std::string(R"({"type":"object","properties":{"position":)") + kVec3 + R"(,"orientation":)" + kQuat + "}}";
+// JSON schemas with the field names of Foxglove's published schemas (docs/replay.md, "Schemas"),
+// built with the project's JSON library once per file (the messages, written for every row, are
+// formatted by hand: Json above).
+using Schema = nlohmann::ordered_json;
+/// {"type": type}
+Schema typed(const char* type) { return {{"type", type}}; }
+/// An object schema with these properties, and a title when given.
+Schema object(Schema properties, const char* title = nullptr) {
+  Schema s = Schema::object();
+  if (title) s["title"] = title;
+  s["type"] = "object";
+  s["properties"] = std::move(properties);
+  return s;
 }
+Schema arrayOf(Schema items) { return {{"type", "array"}, {"items", std::move(items)}}; }
+Schema timeSchema() { return object({{"sec", typed("integer")}, {"nsec", typed("integer")}}); }
+Schema vec3Schema() { return object({{"x", typed("number")}, {"y", typed("number")}, {"z", typed("number")}}); }
+Schema quatSchema() {
+  return object({{"x", typed("number")}, {"y", typed("number")}, {"z", typed("number")}, {"w", typed("number")}});
+}
+Schema colorSchema() {
+  return object({{"r", typed("number")}, {"g", typed("number")}, {"b", typed("number")}, {"a", typed("number")}});
+}
+Schema poseSchema() { return object({{"position", vec3Schema()}, {"orientation", quatSchema()}}); }
 std::string frameTransformSchema() {
-  return std::string(R"({"title":"foxglove.FrameTransform","type":"object","properties":{"timestamp":)") + kTime +
-         R"(,"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":)" + kVec3 +
-         R"(,"rotation":)" + kQuat + "}}";
+  return object({{"timestamp", timeSchema()},
+                 {"parent_frame_id", typed("string")},
+                 {"child_frame_id", typed("string")},
+                 {"translation", vec3Schema()},
+                 {"rotation", quatSchema()}},
+                "foxglove.FrameTransform")
+      .dump();
 }
 std::string poseInFrameSchema() {
-  return std::string(R"({"title":"foxglove.PoseInFrame","type":"object","properties":{"timestamp":)") + kTime +
-         R"(,"frame_id":{"type":"string"},"pose":)" + poseSchema() + "}}";
+  return object({{"timestamp", timeSchema()}, {"frame_id", typed("string")}, {"pose", poseSchema()}}, "foxglove.PoseInFrame")
+      .dump();
 }
 std::string sceneUpdateSchema() {
-  const std::string P = poseSchema();
-  const std::string arr = R"({"type":"array","items":)";
-  const std::string line = R"({"type":"object","properties":{"type":{"type":"integer"},"pose":)" + P +
-                           R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":)" + arr +
-                           kVec3 + R"(},"color":)" + kColor + R"(,"colors":)" + arr + kColor +
-                           R"(},"indices":{"type":"array","items":{"type":"integer"}}}})";
-  const std::string cylinder = R"({"type":"object","properties":{"pose":)" + P + R"(,"size":)" + kVec3 +
-                               R"(,"bottom_scale":{"type":"number"},"top_scale":{"type":"number"},"color":)" + kColor + "}}";
-  const std::string arrow = R"({"type":"object","properties":{"pose":)" + P +
-                            R"(,"shaft_length":{"type":"number"},"shaft_diameter":{"type":"number"},)"
-                            R"("head_length":{"type":"number"},"head_diameter":{"type":"number"},"color":)" + kColor + "}}";
-  const std::string any = R"({"type":"array","items":{"type":"object"}})";
-  const std::string entity = std::string(R"({"type":"object","properties":{"timestamp":)") + kTime +
-                             R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + kTime +
-                             R"(,"frame_locked":{"type":"boolean"},"metadata":)" + any + R"(,"arrows":)" + arr + arrow +
-                             R"(},"cubes":)" + any + R"(,"spheres":)" + any + R"(,"cylinders":)" + arr + cylinder +
-                             R"(},"lines":)" + arr + line + R"(},"triangles":)" + any + R"(,"texts":)" + any +
-                             R"(,"models":)" + any + "}}";
-  return R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":)" + any + R"(,"entities":)" + arr +
-         entity + "}}}";
+  const Schema line = object({{"type", typed("integer")},
+                              {"pose", poseSchema()},
+                              {"thickness", typed("number")},
+                              {"scale_invariant", typed("boolean")},
+                              {"points", arrayOf(vec3Schema())},
+                              {"color", colorSchema()},
+                              {"colors", arrayOf(colorSchema())},
+                              {"indices", arrayOf(typed("integer"))}});
+  const Schema cylinder = object({{"pose", poseSchema()},
+                                  {"size", vec3Schema()},
+                                  {"bottom_scale", typed("number")},
+                                  {"top_scale", typed("number")},
+                                  {"color", colorSchema()}});
+  const Schema arrow = object({{"pose", poseSchema()},
+                               {"shaft_length", typed("number")},
+                               {"shaft_diameter", typed("number")},
+                               {"head_length", typed("number")},
+                               {"head_diameter", typed("number")},
+                               {"color", colorSchema()}});
+  const Schema any = arrayOf(typed("object"));
+  const Schema entity = object({{"timestamp", timeSchema()},
+                                {"frame_id", typed("string")},
+                                {"id", typed("string")},
+                                {"lifetime", timeSchema()},
+                                {"frame_locked", typed("boolean")},
+                                {"metadata", any},
+                                {"arrows", arrayOf(arrow)},
+                                {"cubes", any},
+                                {"spheres", any},
+                                {"cylinders", arrayOf(cylinder)},
+                                {"lines", arrayOf(line)},
+                                {"triangles", any},
+                                {"texts", any},
+                                {"models", any}});
+  return object({{"deletions", any}, {"entities", arrayOf(entity)}}, "foxglove.SceneUpdate").dump();
 }
 std::string logSchema() {
-  return std::string(R"({"title":"foxglove.Log","type":"object","properties":{"timestamp":)") + kTime +
-         R"(,"level":{"type":"integer"},"message":{"type":"string"},"name":{"type":"string"},)"
-         R"("file":{"type":"string"},"line":{"type":"integer"}}})";
+  return object({{"timestamp", timeSchema()},
+                 {"level", typed("integer")},
+                 {"message", typed("string")},
+                 {"name", typed("string")},
+                 {"file", typed("string")},
+                 {"line", typed("integer")}},
+                "foxglove.Log")
+      .dump();
 }
 /// The fields /state adds to the CSV's columns: the position error p - p_ref and its norm (m).
 const char* const kErrorFields[4] = {"err_x", "err_y", "err_z", "err_norm"};
 
 std::string stateSchema(const std::vector<std::string>& columns) {
-  std::string s = R"({"title":"y6sim.State","type":"object","properties":{)";
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (i) s += ',';
-    s += jsonString(columns[i]) + R"(:{"type":["number","null"]})";
-  }
-  for (const char* e : kErrorFields) s += std::string(",\"") + e + R"(":{"type":["number","null"]})";
-  return s + "}}";
+  Schema properties = Schema::object();
+  const Schema number_or_null = {{"type", {"number", "null"}}};
+  for (const std::string& c : columns) properties[c] = number_or_null;
+  for (const char* e : kErrorFields) properties[e] = number_or_null;
+  return object(std::move(properties), "y6sim.State").dump();
 }
 
 /// A SceneEntity with every field Foxglove's schema requires, lifetime 0 (it stays until a
