@@ -584,7 +584,10 @@ def assumptions_list(mf, names, docs_dir):
 
 
 def scenario_headers(scen_dir):
-    """[(relative path, header text)] of scenario YAML files: top level first, then shared."""
+    """[(relative path, header as Markdown)] of scenario YAML files: top level first, then
+    shared. The header is the file's leading comment: its prose lines joined into paragraphs (a
+    bare `#` ends one), its indented lines (a table of overrides and their sources, say) kept as
+    they are laid out, in a text block."""
     files = sorted(glob.glob(os.path.join(scen_dir, "*.yaml")))
     files += sorted(glob.glob(os.path.join(scen_dir, "*", "*.yaml")))
     out = []
@@ -594,9 +597,37 @@ def scenario_headers(scen_dir):
             for line in f:
                 if not line.startswith("#"):
                     break
-                lines.append(line[1:].strip())
-        out.append((os.path.relpath(path, scen_dir), " ".join(l for l in lines if l)))
+                text = line[1:].rstrip("\n").rstrip()
+                lines.append(text[1:] if text.startswith(" ") else text)
+        out.append((os.path.relpath(path, scen_dir), header_markdown(lines)))
     return out
+
+
+def header_markdown(lines):
+    """Comment lines (without their `#`) as Markdown: paragraphs of the prose lines (a blank
+    line or a change of indentation ends one); a run of lines indented by two spaces or more
+    that is laid out in columns (a gap of three spaces inside a line, or lines indented deeper
+    than the run's first: a table of overrides and their sources) as a fenced text block."""
+    runs = []  # [(indented, [line])]: consecutive lines of one kind; a blank line ends a run
+    for line in lines:
+        if not line.strip():
+            runs.append((False, []))
+            continue
+        indented = line.startswith("  ")
+        if not runs or runs[-1][0] != indented or not runs[-1][1]:
+            runs.append((indented, []))
+        runs[-1][1].append(line)
+    blocks = []
+    for indented, run in runs:
+        if not run:
+            continue
+        first = len(run[0]) - len(run[0].lstrip())
+        columns = any("   " in l.strip() or len(l) - len(l.lstrip()) > first for l in run)
+        if indented and columns:
+            blocks.append("\n".join(["```text"] + run + ["```"]))
+        else:
+            blocks.append(" ".join(l.strip() for l in run))
+    return "\n\n".join(blocks)
 
 
 def sweep_files(results, ext):
@@ -1168,7 +1199,8 @@ def build_report(mf, results, scen_dir, series_dir, out_path, docs_dir="docs"):
     if shared:
         md += ["### Files included by the scenarios", ""]
         for p, h in shared:
-            md += [f"- `scenarios/{p}`: {h or '(no comment header)'}"]
+            item = f"- `scenarios/{p}`: {h or '(no comment header)'}"
+            md += [item.replace("\n", "\n  ")]  # a block of the header stays in the item
         md += [""]
     if not headers:
         md += [f"(no scenario files found under {scen_dir})", ""]

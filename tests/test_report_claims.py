@@ -4,7 +4,8 @@ on constructed pairs and summaries, a relative_difference claim is "reproduced" 
 paired test separates the two controllers in the paper's direction and the paper's value lies in
 our interval, "direction reproduced, size not" when only the first holds, and "not reproduced"
 otherwise; ordering sentences say ">" where higher is better; a scenario's sensitivity variants
-are the `<scenario>_<suffix>` runs that do not belong to a longer paper scenario.
+are the `<scenario>_<suffix>` runs that do not belong to a longer paper scenario; a scenario's
+comment header becomes paragraphs and, for a table laid out in columns, a text block.
 
 Usage: python3 tests/test_report_claims.py --source DIR   (exit 0 when every check passes)
 """
@@ -44,9 +45,10 @@ def main():
     spec = importlib.util.spec_from_file_location("report", os.path.join(args.source, "scripts", "report.py"))
     report = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(report)
-    failures = []
+    failures, checks = [], []
 
     def check(ok, what):
+        checks.append(what)
         if not ok:
             failures.append(what)
 
@@ -86,9 +88,17 @@ def main():
     got = report.variants_of(counts, "authors_zigzag_line")
     check(got == [("authors_zigzag_line_as_measured", "as measured")], f"variants of the longer base: {got}")
 
+    # A scenario's comment header in the report: prose joined into paragraphs, a table laid out
+    # in columns kept in a text block, indented prose still prose.
+    md = report.header_markdown(["Prose one", "and two:", "  key: v      source a", "               and more",
+                                 "", "Next.", "  indented prose", "  goes on"])
+    want = ("Prose one and two:\n\n```text\n  key: v      source a\n               and more\n```\n\n"
+            "Next.\n\nindented prose goes on")
+    check(md == want, f"header as Markdown: {md!r}")
+
     for f in failures:
         print("FAIL:", f)
-    print(f"{9 - len(failures)} checks passed, {len(failures)} failed")
+    print(f"{len(checks) - len(failures)} checks passed, {len(failures)} failed")
     return 1 if failures else 0
 
 
