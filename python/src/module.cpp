@@ -797,6 +797,9 @@ py::dict runToDict(const RunRecord& r, RunResult* run) {
   d["message"] = r.message;
   d["end_time_s"] = r.end_time_s;
   d["metrics"] = metricsDict(r.metrics);
+  py::dict internals;  // the controller's internal signals at the end (the run JSON's final_internals)
+  for (const auto& [name, value] : r.final_internals) internals[py::str(name)] = value;
+  d["final_internals"] = internals;
   d["controller_ms_per_update"] = r.controller_ms_per_update;
   d["wall_s"] = r.wall_s;
   if (run) {

@@ -93,6 +93,9 @@ class Module(unittest.TestCase):
             self.assertEqual(r.json, cli_json)
             self.assertEqual(r.status, "completed")
             self.assertEqual(r.metrics["whole"]["rmse"], json.loads(cli_json)["segments"][0]["rmse"])
+            self.assertEqual(r.final_internals, json.loads(cli_json).get("final_internals", {}))
+            if controller == "ann_pd":
+                self.assertIn("alpha_x", r.final_internals)
             # The time series: the CSV's columns, as arrays.
             self.assertEqual(r.array.shape, (len(r.series["t"]), len(r.columns)))
             self.assertAlmostEqual(r.series["t"][-1], r.end_time_s, places=9)

@@ -40,7 +40,8 @@ def load(path, set=None, include=None):
 
 
 class Result:
-    """One flight: status, message, metrics ({segment: {metric: value}}), json (the metrics JSON
+    """One flight: status, message, metrics ({segment: {metric: value}}), final_internals (the
+    controller's internal signals at the end, {name: value}; empty without), json (the metrics JSON
     `y6sim run` writes, byte for byte), and the time series: `array` (rows x columns, one copy of
     the C++ rows), `columns`, and `series` ({column: view into array})."""
 
@@ -50,6 +51,7 @@ class Result:
         self.message = d["message"]
         self.end_time_s = d["end_time_s"]
         self.metrics = d["metrics"]
+        self.final_internals = d["final_internals"]
         self.controller_ms_per_update = d["controller_ms_per_update"]
         self.wall_s = d["wall_s"]
         self.columns = d.get("columns", [])
