@@ -24,25 +24,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using test::CliResult;
 using test::readFile;
+using test::runCli;
 
 fs::path workDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("y6sim_build_id_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-struct CliResult {
-  int exit_code = -1;
-  std::string err;
-};
-
-CliResult runCli(const std::string& args, const fs::path& dir) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(Y6SIM_BINARY) + " " + args + " > /dev/null 2> " + err.string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(err.string())};
 }
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {

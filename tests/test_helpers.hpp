@@ -4,6 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <ostream>
 #include <sstream>
@@ -34,6 +38,18 @@ inline std::string withoutInvocation(const std::string& text) {
     if (line.rfind("  \"invocation\": ", 0) != 0) out += line + "\n";
   }
   return out;
+}
+
+/// What the y6sim program printed and returned for `args` (stdout and stderr kept in `dir`).
+struct CliResult {
+  int exit_code = -1;
+  std::string err, out;
+};
+inline CliResult runCli(const std::string& args, const std::filesystem::path& dir) {
+  const std::filesystem::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = std::string(Y6SIM_BINARY) + " " + args + " > " + out.string() + " 2> " + err.string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(err.string()), readFile(out.string())};
 }
 
 inline std::string sourcePath(const std::string& relative) { return std::string(Y6SIM_SOURCE_DIR) + "/" + relative; }

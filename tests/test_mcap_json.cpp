@@ -11,6 +11,11 @@
 #include <map>
 #include <string>
 
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "test_helpers.hpp"
 #include "y6sim/scenario/scenario.hpp"
 #include "y6sim/study/batch.hpp"
 #include "y6sim/study/flight_mcap.hpp"
@@ -129,6 +134,41 @@ TEST(McapJson, EverySchemaAndMessageOfAFlightParsesAndStateCarriesTheSeries) {
     for (const std::string& c : ts.columns) EXPECT_TRUE(s.at("properties").contains(c)) << c;
   }
   EXPECT_TRUE(state_schema);
+}
+
+// `export mcap` of a compare's run (no CSV beside it) flies the run again: the file is the one
+// written in flight, byte for byte; a run file whose metrics were edited is refused, naming the
+// metric, and nothing is written.
+TEST(ExportMcap, ACompareRunIsFlownAgainToTheInFlightFileAndAnEditedOneIsRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("y6sim_export_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const test::CliResult c = test::runCli("compare " + test::sourcePath("scenarios/circle.yaml") +
+                                             " --controllers pid_pos --seeds 2 --set duration_s=3 --set metrics.start_s=0 --mcap --out " +
+                                             (dir / "c").string(),
+                                         dir);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const fs::path json = dir / "c" / "runs" / "circle" / "pid_pos_seed2.json";
+  ASSERT_FALSE(fs::exists(dir / "c" / "runs" / "circle" / "pid_pos_seed2.csv"));
+  const test::CliResult e = test::runCli("export mcap " + json.string() + " --out " + (dir / "again.mcap").string(), dir);
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NE(e.out.find("flown again"), std::string::npos) << e.out;
+  const std::string in_flight = test::readFile((dir / "c" / "runs" / "circle" / "pid_pos_seed2.mcap").string());
+  ASSERT_FALSE(in_flight.empty());
+  EXPECT_TRUE(test::readFile((dir / "again.mcap").string()) == in_flight);
+
+  std::string text = test::readFile(json.string());
+  const std::size_t at = text.find("\"rmse\": ");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 8, "1");  // another number (a leading digit)
+  const fs::path edited = json.parent_path() / "pid_pos_seed2_edited.json";
+  { std::ofstream(edited) << text; }
+  const test::CliResult bad = test::runCli("export mcap " + edited.string() + " --out " + (dir / "bad.mcap").string(), dir);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("flown again the run differs from the file (rmse of whole"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "bad.mcap"));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // the per-run JSONs, with the same functions so that both give the same bytes.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -31,6 +33,12 @@ void writeSweepAggregates(const std::string& out, const std::string& scenario, c
 /// `out/scenarios/nominal/<name>.yaml`), before flying: `rerun` and `export` read them.
 void writeSnapshots(const std::string& out, const std::vector<std::string>& names,
                     const std::vector<ScenarioSnapshot>& snapshots);
+
+/// The snapshot's metadata (origins, values beneath, distributions) of one scenario entry of a
+/// manifest's `reproduce.scenarios`: with the folder's scenarios/<name>.yaml, what `rerun` and
+/// `export` load (loadSnapshot) to fly that scenario as the batch did. nlohmann's exceptions
+/// when the entry is malformed.
+ScenarioSnapshot snapshotOfReproduce(const nlohmann::ordered_json& entry);
 
 /// The leading fields of a run's row in the sweep timing CSV ("scenario,controller,seed,values...,").
 std::string sweepTimingRowKey(const RunRecord& r);

@@ -524,6 +524,16 @@ std::string reproduceJson(const std::string& command, const BatchOptions& o, con
 
 }  // namespace
 
+ScenarioSnapshot snapshotOfReproduce(const nlohmann::ordered_json& entry) {
+  ScenarioSnapshot snap;
+  for (const char* key : {"origins", "beneath", "distributions"}) {
+    if (!entry.contains(key)) continue;
+    auto& list = std::string(key) == "origins" ? snap.origins : std::string(key) == "beneath" ? snap.beneath : snap.distributions;
+    for (const auto& [k, v] : entry.at(key).items()) list.push_back({k, v.get<std::string>()});
+  }
+  return snap;
+}
+
 void writeSnapshots(const std::string& out, const std::vector<std::string>& names,
                     const std::vector<ScenarioSnapshot>& snapshots) {
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -820,14 +830,8 @@ int runRerun(const RerunOptions& r) {
         throw std::invalid_argument("scenario '" + name + "': its resolved YAML does not read back to the tree that was "
                                     "flown (see the warning the batch printed), so a rerun would not fly the same runs");
       }
-      ScenarioSnapshot snap;
-      for (const char* key : {"origins", "beneath", "distributions"}) {
-        if (!s.contains(key)) continue;
-        auto& list = std::string(key) == "origins" ? snap.origins : std::string(key) == "beneath" ? snap.beneath : snap.distributions;
-        for (const auto& [k, v] : s.at(key).items()) list.push_back({k, v.get<std::string>()});
-      }
       o.scenarios.push_back(outputPath(r.dir, {"scenarios", name + ".yaml"}));
-      o.snapshots.push_back(std::move(snap));
+      o.snapshots.push_back(snapshotOfReproduce(s));
     }
     o.controllers = rep.at("controllers").get<std::string>();
     o.seeds = rep.at("seeds").get<std::string>();
