@@ -21,7 +21,11 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # Boost.Math (header-only): the Student t, beta and binomial quantiles of study/stats.cpp.
 find_package(Boost 1.74 REQUIRED)
-find_package(ZLIB REQUIRED)  # crc32 of the MCAP files (study/mcap_writer.hpp)
+# The MCAP files' CRC-32 (study/mcap_writer.cpp): ISA-L's crc32_gzip_refl (libisal-dev,
+# cmake/FindISAL.cmake), zlib's crc32_combine to join the chunks' CRCs into the data section's.
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(ISAL REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(zstd REQUIRED)  # the MCAP files' optional zstd chunks (libzstd-dev)
 
 # Warnings and sanitizers apply to our own targets only.
@@ -144,7 +148,7 @@ function(y6sim_core_library target)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(${target}
     PUBLIC Eigen3::Eigen
-    PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Boost::headers> ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS}
+    PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:Boost::headers> ISAL::ISAL ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS}
             SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared
             $<BUILD_INTERFACE:y6sim_warnings>)
 endfunction()
@@ -187,7 +191,7 @@ if(Y6SIM_BUILD_TESTS)
     set_target_properties(y6sim_test_${plugin} PROPERTIES C_VISIBILITY_PRESET hidden)
     add_dependencies(y6sim_tests y6sim_test_${plugin})
   endforeach()
-  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
+  target_link_libraries(y6sim_tests PRIVATE y6sim_core yaml-cpp ISAL::ISAL ZLIB::ZLIB zstd::libzstd_shared ${CMAKE_DL_LIBS} GTest::gtest GTest::gtest_main y6sim_warnings)
   target_compile_definitions(y6sim_tests PRIVATE
     Y6SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     Y6SIM_BINARY="$<TARGET_FILE:y6sim>"

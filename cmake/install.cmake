@@ -22,5 +22,7 @@ configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/y6simConfig.cmak
                               ${CMAKE_CURRENT_BINARY_DIR}/y6simConfig.cmake INSTALL_DESTINATION ${Y6SIM_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/y6simConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
+# FindISAL.cmake beside them: ISA-L has no CMake package of its own.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/y6simConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/y6simConfigVersion.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindISAL.cmake
         DESTINATION ${Y6SIM_CMAKE_DIR})

@@ -7,7 +7,7 @@
 # (munged, slurmctld, slurmd) by a temporary /usr/sbin/policy-rc.d that answers 101 ("action
 # forbidden"), removed afterwards unless one was there before.
 set -euo pipefail
-packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev nlohmann-json3-dev zlib1g-dev libzstd-dev
+packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev nlohmann-json3-dev libisal-dev zlib1g-dev libzstd-dev
           libgtest-dev libbenchmark-dev python3-matplotlib pybind11-dev python3-dev python3-numpy nodejs npm clang-14 libfuzzer-14-dev slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,7 @@
 // The MCAP writer's record layout (study/mcap_writer.hpp, docs/replay.md "The file"): magic at
 // both ends, the footer pointing at the summary, the CRCs verified with zlib, chunk indexes
 // pointing at chunks and message indexes pointing at messages; and a flight's file.
+#include <isa-l/crc.h>
 #include <zlib.h>
 #include <zstd.h>
 
@@ -145,6 +146,60 @@ TEST(McapWriter, MagicFooterSummaryAndCrcs) {
     }
   }
   EXPECT_EQ(messages, 150u);
+}
+
+// The writer's CRC-32 is ISA-L's crc32_gzip_refl (docs/replay.md, "The file"): zlib's CRC, value
+// for value, from any starting CRC, at any length and alignment.
+TEST(McapWriter, IsaLCrcIsZlibs) {
+  std::mt19937_64 g(7);
+  std::string buf(std::size_t{3} << 20, '\0');
+  for (char& c : buf) c = static_cast<char>(g());
+  const auto* p = reinterpret_cast<const unsigned char*>(buf.data());
+  for (int i = 0; i < 20000; ++i) {
+    const std::size_t from = g() % 64, n = i < 100 ? static_cast<std::size_t>(i) : g() % (i % 10 == 0 ? 200000 : 5000);
+    const auto start = static_cast<std::uint32_t>(g());
+    ASSERT_EQ(crc32_gzip_refl(start, p + from, n), static_cast<std::uint32_t>(crc32_z(start, p + from, n)))
+        << "from " << from << ", " << n << " bytes";
+  }
+  EXPECT_EQ(crc32_gzip_refl(0, p, buf.size()), static_cast<std::uint32_t>(crc32_z(0, p, buf.size())));
+  EXPECT_EQ(crc32_gzip_refl(0, reinterpret_cast<const unsigned char*>("123456789"), 9), 0xCBF43926u);  // the check value
+}
+
+// Chunks of the default size (about 1 MiB, their CRC taken 16 KiB at a time as they fill, the
+// data section's combined from theirs): every CRC verifies with zlib in one pass.
+TEST(McapWriter, CrcsOfLargeChunksVerifyWithZlib) {
+  McapWriter w("", "test");
+  const auto s = w.addSchema("t.S", "jsonschema", "{}");
+  const auto a = w.addChannel(s, "/a", "json");
+  std::mt19937_64 g(3);
+  for (int i = 0; i < 3000; ++i) {
+    std::string m(100 + g() % 1900, 'x');
+    for (char& c : m) c = static_cast<char>('a' + g() % 26);
+    w.addMessage(a, 1000u * i, 1000u * i, m);
+  }
+  w.addAttachment("a.txt", "text/plain", 0, std::string(70000, 'a'));
+  const std::string f = w.finish();
+  const std::size_t footer = f.size() - 8 - 29;
+  const std::size_t summary = le(f, footer + 9, 8);
+  EXPECT_EQ(le(f, footer + 25, 4), zcrc(f, summary, footer + 25));
+  const std::vector<Record> data = records(f, 8, summary);
+  ASSERT_EQ(data.back().op, 0x0F);
+  EXPECT_EQ(le(f, data.back().body, 4), zcrc(f, 0, data.back().at));
+  int chunks = 0, attachments = 0;
+  for (const Record& r : data) {
+    if (r.op == 0x06) {
+      ++chunks;
+      const std::size_t size = le(f, r.body + 16, 8);
+      const std::size_t recs = r.body + 32 + 8;  // no compression
+      EXPECT_EQ(le(f, r.body + 24, 4), zcrc(f, recs, recs + size));
+    }
+    if (r.op == 0x09) {
+      ++attachments;
+      EXPECT_EQ(le(f, r.body + r.length - 4, 4), zcrc(f, r.body, r.body + r.length - 4));
+    }
+  }
+  EXPECT_GE(chunks, 3);
+  EXPECT_EQ(attachments, 1);
 }
 
 TEST(McapWriter, KnownBytesOfAnEmptyFile) {

@@ -1,6 +1,7 @@
 // The MCAP writer (include/y6sim/study/mcap_writer.hpp, docs/replay.md "The file").
 #include "y6sim/study/mcap_writer.hpp"
 
+#include <isa-l/crc.h>
 #include <zlib.h>
 #include <zstd.h>
 
@@ -45,18 +46,14 @@ void putRecord(std::string& b, Opcode op, const std::string& body) {
   put64(b, body.size());
   b += body;
 }
+/// CRC-32 (MCAP's: zlib's polynomial, reflected, initial and final XOR 0xFFFFFFFF) of data[0, n)
+/// extending `c`, the CRC of what comes before (0 for none): ISA-L's crc32_gzip_refl.
+std::uint32_t crcOf(std::uint32_t c, const char* data, std::size_t n) {
+  return crc32_gzip_refl(c, reinterpret_cast<const unsigned char*>(data), n);
+}
 std::uint32_t crc(const std::string& s, std::size_t from = 0, std::size_t to = std::string::npos) {
   if (to == std::string::npos) to = s.size();
-  uLong c = crc32(0L, Z_NULL, 0);
-  const auto* p = reinterpret_cast<const Bytef*>(s.data()) + from;
-  std::size_t n = to - from;
-  while (n > 0) {  // crc32 takes a uInt length
-    const uInt step = n > (1u << 30) ? (1u << 30) : static_cast<uInt>(n);
-    c = crc32(c, p, step);
-    p += step;
-    n -= step;
-  }
-  return static_cast<std::uint32_t>(c);
+  return crcOf(0, s.data() + from, to - from);
 }
 
 }  // namespace
@@ -174,8 +171,7 @@ void McapWriter::endMessage() {
   const std::uint64_t length = end - records_at_ - offset - 9;
   for (std::size_t i = 0; i < 8; ++i) out_[records_at_ + offset + 1 + i] = static_cast<char>((length >> (8 * i)) & 0xFF);
   if (end - records_crc_at_ >= kCrcStepBytes) {  // the chunk's CRC over what is still in the cache
-    records_crc_ = static_cast<std::uint32_t>(
-        crc32_z(records_crc_, reinterpret_cast<const Bytef*>(out_.data()) + records_crc_at_, end - records_crc_at_));
+    records_crc_ = crcOf(records_crc_, out_.data() + records_crc_at_, end - records_crc_at_);
     records_crc_at_ = end;
   }
   const std::uint64_t log_time_ns = open_time_ns_;
@@ -203,8 +199,7 @@ void McapWriter::openChunk() {
 }
 
 void McapWriter::crcDataTo(std::size_t end) {
-  data_crc_ = static_cast<std::uint32_t>(
-      crc32_z(data_crc_, reinterpret_cast<const Bytef*>(out_.data()) + data_crc_at_, end - data_crc_at_));
+  data_crc_ = crcOf(data_crc_, out_.data() + data_crc_at_, end - data_crc_at_);
   data_crc_at_ = end;
 }
 
@@ -218,8 +213,7 @@ void McapWriter::flushChunk() {
   ci.end_ns = chunk_has_messages_ ? chunk_end_ns_ : 0;
   ci.offset = chunk_at_;
   ci.records_size = out_.size() - records_at_;
-  const std::uint32_t records_crc = static_cast<std::uint32_t>(crc32_z(
-      records_crc_, reinterpret_cast<const Bytef*>(out_.data()) + records_crc_at_, out_.size() - records_crc_at_));
+  const std::uint32_t records_crc = crcOf(records_crc_, out_.data() + records_crc_at_, out_.size() - records_crc_at_);
   if (zstd_) {
     compressed_.resize(ZSTD_compressBound(ci.records_size));
     const std::size_t n =

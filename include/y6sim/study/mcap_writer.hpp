@@ -7,7 +7,7 @@
 // the summary section (Schemas, Channels, Statistics, Chunk Indexes, Attachment Indexes, Metadata
 // Indexes), one Summary Offset record per group, Footer (summary start, summary offset start, CRC
 // of the summary through the footer's second field) and the magic again. Integers are
-// little-endian; CRCs are zlib's crc32. Nothing of the wall clock is written: the same calls give
+// little-endian; CRCs are CRC-32 (zlib's crc32, computed by ISA-L's crc32_gzip_refl). Nothing of the wall clock is written: the same calls give
 // byte-identical files.
 #pragma once
 
