@@ -20,6 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 /// Reads `key` of `text` (a map {key: ...}) as a number (any value valid) with `draws`.
 double readPositive(const std::string& text, const std::shared_ptr<ParameterDraws>& draws,
@@ -264,6 +265,19 @@ TEST_F(RandomScenario, ListElementsAndSetOverridesAreReachable) {
   EXPECT_THROW(loadScenario(path, {{"vehicle.inertia_kg_m2[3]", "1"}}), ConfigError);
   EXPECT_THROW(loadScenario(path, {{"vehicle.inertia_kg_m2[x]", "1"}}), ConfigError);
   EXPECT_THROW(loadScenario(path, {{"vehicle.mass_kg[0]", "1"}}), ConfigError);
+}
+
+// snapshotYaml (what the replay file attaches) is snapshotOf's text, with and without the
+// include of what the distributions replaced.
+TEST_F(RandomScenario, SnapshotYamlIsTheSnapshotsText) {
+  const Scenario fixed = loadScenario(test::sourcePath("scenarios/circle.yaml"), {{"duration_s", "60"}});
+  EXPECT_EQ(snapshotYaml(fixed), snapshotOf(fixed).yaml);
+  EXPECT_THAT(snapshotYaml(fixed), Not(HasSubstr("include: [nominal/")));
+  const Scenario scaled = loadScenario(write("vehicle:\n  mass_kg: {scale_normal: 0.1, truncate: [1.5, 3]}\n"));
+  EXPECT_EQ(snapshotYaml(scaled), snapshotOf(scaled).yaml);
+  EXPECT_THAT(snapshotYaml(scaled), HasSubstr("include: [nominal/random.yaml]\n"));
+  const Scenario listed = loadScenario(write(""), {{"vehicle.inertia_kg_m2[0]", "{scale_normal: 0.05}"}});
+  EXPECT_EQ(snapshotYaml(listed), snapshotOf(listed).yaml);
 }
 
 TEST_F(RandomScenario, EveryControllerMeetsTheSameDrawAndTheRecordsCarryIt) {

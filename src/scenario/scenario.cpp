@@ -581,12 +581,11 @@ std::string oneLine(const YAML::Node& n) {
 
 }  // namespace
 
-ScenarioSnapshot snapshotOf(const Scenario& scenario) {
-  if (!scenario.source) throw std::logic_error("snapshotOf: the scenario has no merged tree");
-  const MergedYaml& merged = scenario.source->merged;
-  ScenarioSnapshot s;
-  // What the distributions replaced, as a fragment the snapshot includes: then the snapshot alone
-  // reads as the batch read it (validate, run), the include leaving no key of its own.
+namespace {
+
+/// What the distributions replaced, as the tree of the fragment a snapshot includes (a value
+/// inside a list is left out: it cannot be written so).
+YAML::Node nominalTree(const MergedYaml& merged) {
   YAML::Node nominal(YAML::NodeType::Map);
   for (const auto& [key, node] : *merged.beneath) {
     if (key.find('[') != std::string::npos) continue;
@@ -597,19 +596,36 @@ ScenarioSnapshot snapshotOf(const Scenario& scenario) {
     }
     at[key.substr(start)] = YAML::Clone(node);
   }
-  std::string include;
+  return nominal;
+}
+
+/// The snapshot's YAML text: its header, the include of its nominal fragment when it has one
+/// (`has_nominal`), the merged tree.
+std::string snapshotText(const Scenario& scenario, bool has_nominal) {
+  const std::string include = has_nominal ? "include: [nominal/" + scenario.name + ".yaml]\n" : "";
+  YAML::Emitter e;
+  e << scenario.source->merged.root;
+  return std::string("# The scenario '") + scenario.name +
+         "' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;\n"
+         "# paths in it resolve against the files recorded in ../manifest.json).\n" + include + e.c_str() + "\n";
+}
+
+}  // namespace
+
+ScenarioSnapshot snapshotOf(const Scenario& scenario) {
+  if (!scenario.source) throw std::logic_error("snapshotOf: the scenario has no merged tree");
+  const MergedYaml& merged = scenario.source->merged;
+  ScenarioSnapshot s;
+  // What the distributions replaced, as a fragment the snapshot includes: then the snapshot alone
+  // reads as the batch read it (validate, run), the include leaving no key of its own.
+  const YAML::Node nominal = nominalTree(merged);
   if (nominal.size() > 0) {
     YAML::Emitter n;
     n << nominal;
     s.nominal_yaml = "# The numbers the distributions of ../" + scenario.name +
                      ".yaml replaced in the batch's includes and --set: what a scale_normal scales.\n" + n.c_str() + "\n";
-    include = "include: [nominal/" + scenario.name + ".yaml]\n";
   }
-  YAML::Emitter e;
-  e << merged.root;
-  s.yaml = std::string("# The scenario '") + scenario.name +
-           "' as this folder's batch flew it: its includes, --include and --set applied (y6sim rerun reads it;\n"
-           "# paths in it resolve against the files recorded in ../manifest.json).\n" + include + e.c_str() + "\n";
+  s.yaml = snapshotText(scenario, nominal.size() > 0);
   YAML::Node back = YAML::Load(s.yaml);
   back.remove("include");
   s.faithful = canonicalText(back) == scenario.canonical_config;
@@ -623,6 +639,13 @@ ScenarioSnapshot snapshotOf(const Scenario& scenario) {
     s.distributions.push_back({p.key_path, n ? oneLine(n) : std::string()});
   }
   return s;
+}
+
+std::string snapshotYaml(const Scenario& scenario) {
+  if (!scenario.source) throw std::logic_error("snapshotYaml: the scenario has no merged tree");
+  bool has_nominal = false;  // nominalTree(...).size() > 0 without building it
+  for (const auto& entry : *scenario.source->merged.beneath) has_nominal = has_nominal || entry.first.find('[') == std::string::npos;
+  return snapshotText(scenario, has_nominal);
 }
 
 Scenario loadSnapshot(const std::string& yaml_path, const ScenarioSnapshot& meta,

@@ -518,7 +518,7 @@ std::string runMcap(const Scenario& scenario, const RunRecord& record, const Run
                  {"version", Y6SIM_VERSION},
                  {"config_hash", record.config_hash}};
   in.config_text = scenario.canonical_config;
-  in.scenario_yaml = snapshotOf(scenario).yaml;
+  in.scenario_yaml = snapshotYaml(scenario);
   in.events = runEvents(record);
   in.zstd = zstd;
   return flightMcap(in);

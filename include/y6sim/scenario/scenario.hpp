@@ -105,6 +105,11 @@ struct ScenarioSnapshot {
 /// The snapshot of a loaded scenario (its merged tree, before any draw).
 ScenarioSnapshot snapshotOf(const Scenario& scenario);
 
+/// snapshotOf(scenario).yaml alone, without the rest of the snapshot (the read-back check, the
+/// origins, the distributions): what the replay file attaches (study/flight_mcap.hpp), a
+/// fraction of the cost.
+std::string snapshotYaml(const Scenario& scenario);
+
 /// Loads a scenario from a snapshot's YAML file with the snapshot's origins and what its
 /// distributions replaced, then `overrides` (a sweep point's keys) as loadScenario does.
 Scenario loadSnapshot(const std::string& yaml_path, const ScenarioSnapshot& meta,
