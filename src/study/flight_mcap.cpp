@@ -31,8 +31,6 @@ struct FixedText {
   std::size_t size = 0;
 };
 using Text = FixedText<32>;
-/// A number as Json::num writes it (kDataDigits).
-Text dataText(double x);
 
 /// A std::string as Json's output (the text formatted once per file).
 struct StringOut {
@@ -125,8 +123,9 @@ struct Json {
   }
 };
 
-Text dataText(double x) {
-  Text t;
+/// A number as Json::num writes it (kDataDigits), written into t in place: a copy of a text just
+/// written would wait for its bytes (a load over several fresh stores is not forwarded from them).
+void setDataText(Text& t, double x) {
   if (!std::isfinite(x)) {
     std::memcpy(t.text, "null", 4);
     t.size = 4;
@@ -136,7 +135,6 @@ Text dataText(double x) {
   } else {
     t.size = static_cast<std::size_t>(writeSignificant(t.text, x, kDataDigits) - t.text);
   }
-  return t;
 }
 
 /// Json::stamp's text.
@@ -338,15 +336,14 @@ std::string flightMcap(const FlightMcapInput& in) {
 
   const std::string discs_sep = ",";
   std::size_t before_second_row = 0;
-  // Where the row before's /state has each column's text (a fifth of the values repeat the row
-  // before's: GPS at its own rate, constant references): copied from there when the value is the
-  // same to the bit and no chunk was closed since (a zstd chunk is compressed in place).
-  struct LastText {
-    std::uint64_t bits = 0;
-    std::size_t at = 0, size = 0;  // in the file's buffer
-  };
-  std::vector<LastText> last(ts.columns.size());
-  std::size_t last_chunks = std::numeric_limits<std::size_t>::max();
+  // Each row's numbers at 10 digits, formatted in one pass before its messages are written (one
+  // tight loop rather than a call between every piece of text): the columns (p and p_ref are in
+  // /tf, /vehicle/pose, /reference/pose and /state), the error and the attitude. A value equal to
+  // the row before's, to the bit (a fifth of them: GPS at its own rate, constant references),
+  // keeps the row before's text.
+  const std::size_t columns = ts.columns.size();
+  std::vector<Text> text(columns), text_before(columns);
+  std::vector<std::uint64_t> bits_before(columns);
   for (std::size_t k = 0; k < ts.rows.size(); ++k) {
     if (k == 1) before_second_row = w.bytesSoFar();
     const std::vector<double>& row = ts.rows[k];
@@ -356,15 +353,40 @@ std::string flightMcap(const FlightMcapInput& in) {
                                  Eigen::AngleAxisd(row[pitch] * d, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(row[roll] * d, Eigen::Vector3d::UnitX());
     writeEvents(std::max(0.0, row[t]), false);
-    // The numbers written more than once, formatted once: p and p_ref (/tf, /vehicle/pose,
-    // /reference/pose, /state) and the attitude (/tf, /vehicle/pose).
-    Text pt[6];  // p, p_ref
-    for (std::size_t i = 0; i < 3; ++i) {
-      pt[i] = dataText(row[px + i]);
-      pt[3 + i] = dataText(row[rx + i]);
+    // The attitude (/tf, /vehicle/pose), formatted before the columns so that its text has
+    // reached the cache when /tf copies it.
+    Text qt[4];
+    setDataText(qt[0], q.x());
+    setDataText(qt[1], q.y());
+    setDataText(qt[2], q.z());
+    setDataText(qt[3], q.w());
+    text.swap(text_before);
+    for (std::size_t c = 0; c < columns; ++c) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &row[c], sizeof bits);
+      if (k > 0 && bits == bits_before[c]) {
+        text[c] = text_before[c];
+      } else {
+        setDataText(text[c], row[c]);
+        bits_before[c] = bits;
+      }
     }
+    const Text* pt = &text[px];  // p
+    const Text* rt = &text[rx];  // p_ref
+    // The error from p and p_ref as written (the CSV's text, read back), so that a file exported
+    // from the CSV has the same.
+    double v[6];
+    for (std::size_t i = 0; i < 3; ++i) {
+      v[i] = readBack(pt[i].text, pt[i].text + pt[i].size);
+      v[3 + i] = readBack(rt[i].text, rt[i].text + rt[i].size);
+    }
+    const Eigen::Vector3d err(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
+    Text et[4];
+    setDataText(et[0], err.x());
+    setDataText(et[1], err.y());
+    setDataText(et[2], err.z());
+    setDataText(et[3], err.norm());
     const FixedText<48> stamp_text = stampText(ns);  // the same in the row's four messages that have one
-    const Text qt[4] = {dataText(q.x()), dataText(q.y()), dataText(q.z()), dataText(q.w())};
     auto vec3 = [](Json<McapWriter::Data>& j, const Text* xyz) {
       j.raw("{\"x\":").raw(xyz[0]).raw(",\"y\":").raw(xyz[1]).raw(",\"z\":").raw(xyz[2]).raw("}");
     };
@@ -392,7 +414,7 @@ std::string flightMcap(const FlightMcapInput& in) {
     {
       Json<McapWriter::Data> j{w.beginMessage(reference_pose, ns, ns)};
       j.raw("{\"timestamp\":").raw(stamp_text).raw(",\"frame_id\":\"world\",\"pose\":{\"position\":");
-      vec3(j, pt + 3);
+      vec3(j, rt);
       j.raw(",\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}}");
       w.endMessage();
     }
@@ -434,39 +456,15 @@ std::string flightMcap(const FlightMcapInput& in) {
     {
       Json<McapWriter::Data> j{w.beginMessage(state, ns, ns)};
       j.raw("{");
-      // The error from p and p_ref as written here (the CSV's text, read back), so that a file
-      // exported from the CSV has the same.
-      const bool reuse = w.chunksWritten() == last_chunks;
-      last_chunks = w.chunksWritten();
-      double v[6];  // p and p_ref as their text reads back
-      for (std::size_t i = 0; i < 6; ++i) v[i] = readBack(pt[i].text, pt[i].text + pt[i].size);
-      for (std::size_t c = 0; c < ts.columns.size(); ++c) {
+      for (std::size_t c = 0; c < columns; ++c) {
         if (keys_short) {
           j.raw(short_keys[c]);
         } else {
           j.raw(keys[c]);
         }
-        const int slot = c >= px && c < px + 3 ? static_cast<int>(c - px) : c >= rx && c < rx + 3 ? static_cast<int>(3 + c - rx) : -1;
-        if (slot >= 0) {
-          j.raw(pt[slot]);
-          continue;
-        }
-        std::uint64_t bits = 0;
-        std::memcpy(&bits, &row[c], sizeof bits);
-        LastText& l = last[c];
-        if (reuse && bits == l.bits) {  // 32 bytes from the row before's message (there are more after it)
-          char* to = j.b.room(32);
-          std::memcpy(to, j.b.at(l.at), 32);
-          j.b.advance(to + l.size);
-          continue;
-        }
-        l.bits = bits;
-        l.at = j.b.offset();
-        j.num(row[c]);
-        l.size = j.b.offset() - l.at;
+        j.raw(text[c]);
       }
-      const Eigen::Vector3d e(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
-      j.raw(",\"err_x\":").num(e.x()).raw(",\"err_y\":").num(e.y()).raw(",\"err_z\":").num(e.z()).raw(",\"err_norm\":").num(e.norm());
+      j.raw(",\"err_x\":").raw(et[0]).raw(",\"err_y\":").raw(et[1]).raw(",\"err_z\":").raw(et[2]).raw(",\"err_norm\":").raw(et[3]);
       j.raw("}");
       w.endMessage();
     }
