@@ -337,7 +337,7 @@ TEST(WriteSignificant, SameTextAsToChars) {
     xs.push_back(static_cast<double>(k) * 1e5 + 0.5);
   }
   int mismatches = 0;
-  for (const int digits : {1, 3, 6, 9, 10, 12, 15}) {
+  for (int digits = 1; digits <= 17; ++digits) {  // each of writeSignificant's forms (1 to 12), then std::to_chars's
     for (const double x : xs) {
       char a[64], b[64];
       const std::string ours(a, writeSignificant(a, x, digits));

@@ -41,18 +41,35 @@ constexpr char kDigitPairs[] =
     "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
-void write4(char* p, std::uint32_t v) {  // the 4 digits of v < 10^4
-  std::memcpy(p, kDigitPairs + 2 * (v / 100), 2);
-  std::memcpy(p + 2, kDigitPairs + 2 * (v % 100), 2);
+/// Two digits (v < 100) as characters in a word, the first in its lowest byte.
+std::uint64_t pairWord(std::uint64_t v) {
+  std::uint16_t p = 0;
+  std::memcpy(&p, kDigitPairs + 2 * v, 2);
+  return static_cast<std::uint64_t>(p);
 }
-/// The 12 digits of v < 10^12 (leading zeros included) at p: three groups of four, computed
-/// side by side rather than two digits at a time in one chain of divisions.
-void write12(char* p, std::uint64_t v) {
-  const std::uint64_t hi = v / 100000000u, lo = v % 100000000u;
-  write4(p, static_cast<std::uint32_t>(hi));
-  write4(p + 4, static_cast<std::uint32_t>(lo / 10000u));
-  write4(p + 8, static_cast<std::uint32_t>(lo % 10000u));
+/// The 8 digits of v < 10^8 (leading zeros included) as characters in a word, the first in its
+/// lowest byte: two at a time from v / 10^6 in fixed point (57 fraction bits), each next pair
+/// one multiplication by 100 away rather than a division (exact for every v < 10^8: all 10^8
+/// were checked against v / 10^6, v / 10^4 % 100, v / 100 % 100 and v % 100 when it was written).
+std::uint64_t digits8(std::uint64_t v) {
+  constexpr int kBits = 57;
+  constexpr std::uint64_t kFraction = (std::uint64_t{1} << kBits) - 1;
+  std::uint64_t t = v * 144115188076u;  // ceil(2^57 / 10^6)
+  std::uint64_t w = pairWord(t >> kBits);
+  t = (t & kFraction) * 100;
+  w |= pairWord(t >> kBits) << 16;
+  t = (t & kFraction) * 100;
+  w |= pairWord(t >> kBits) << 32;
+  t = (t & kFraction) * 100;
+  return w | pairWord(t >> kBits) << 48;
 }
+/// Whether a word's lowest byte is its first in memory (digits8's words are stored as they are);
+/// elsewhere std::to_chars writes every number.
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+constexpr bool kLittleEndian = true;
+#else
+constexpr bool kLittleEndian = false;
+#endif
 /// The text of m / 1000 at 3 significant digits for m in [100, 1000] ("0.1" .. "0.999", "1"), its
 /// length in the last byte: the replay files' colours (docs/replay.md) are such numbers.
 struct Thousandths {
@@ -89,10 +106,16 @@ char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v, 
 }
 }  // namespace
 
-char* writeSignificant(char* first, double x, int digits) {
-  auto exact = [&] { return std::to_chars(first, first + 32, x, std::chars_format::general, digits).ptr; };
-  if (!std::isfinite(x) || digits < 1 || digits > 12) return exact();
-  if (digits == 3 && x >= 0.1 && x <= 1.0) {  // from the table, unless x * 1000 is too near a half
+namespace {
+
+/// writeSignificant for D significant digits (D a constant: its powers of ten and the digits'
+/// layout fold away); nullptr where std::to_chars decides.
+template <int D>
+char* significant(char* first, double x) {
+  static_assert(D >= 1 && D <= 12, "1 to 12 digits");
+  if (!kLittleEndian) return nullptr;
+  constexpr double kTop = kPow10[D], kBottom = kPow10[D - 1];
+  if (D == 3 && x >= 0.1 && x <= 1.0) {  // from the table, unless x * 1000 is too near a half
     const double y = x * 1000.0;
     constexpr double kTwo52 = 4503599627370496.0;
     const double r = (y + kTwo52) - kTwo52;  // y to the nearest integer (ties are decided exactly)
@@ -102,58 +125,77 @@ char* writeSignificant(char* first, double x, int digits) {
       return first + t[7];
     }
   }
-  if (x == 0.0) {
-    char* p = first;
-    if (std::signbit(x)) *p++ = '-';
-    *p++ = '0';
-    return p;
-  }
-  const double a = std::fabs(x);
   std::uint64_t bits = 0;
-  std::memcpy(&bits, &a, sizeof bits);
-  const int e2 = static_cast<int>(bits >> 52) - 1023;    // 2^e2 <= a < 2^(e2+1) (normal a)
-  if (e2 < -1000) return exact();                         // subnormal
-  int e = (e2 * 78913) >> 18;                             // floor(e2 log10 2): e or e - 1 of 10^e <= a
-  const double top = kPow10[digits], bottom = kPow10[digits - 1];
-  double y = 0.0;  // a * 10^(digits - 1 - e), in [10^(digits-1), 10^digits)
-  const int s = digits - 1 - e;
-  if (s >= 1 && s <= 22) {  // both candidates by multiplication, the right one chosen without a branch
+  std::memcpy(&bits, &x, sizeof bits);
+  const std::uint64_t abs_bits = bits & ~(std::uint64_t{1} << 63);
+  const int biased = static_cast<int>(abs_bits >> 52);
+  if (biased == 0 || biased == 0x7FF) {  // zero, subnormal, infinite, NaN
+    if (abs_bits != 0) return nullptr;
+    char* p = first;
+    *p = '-';
+    p += bits >> 63;
+    *p = '0';
+    return p + 1;
+  }
+  double a = 0.0;
+  std::memcpy(&a, &abs_bits, sizeof a);
+  int e = ((biased - 1023) * 78913) >> 18;  // floor(e2 log10 2) of 2^e2 <= a: e or e - 1 of 10^e <= a
+  double y = 0.0;  // a * 10^(D - 1 - e), in [10^(D-1), 10^D)
+  const int s = D - 1 - e;
+  if (s >= 1 && s <= 22) {  // both candidates by multiplication, the right one chosen
     const double y_lo = a * kPow10[s], y_hi = a * kPow10[s - 1];
-    const bool up = y_lo >= top;
+    const bool up = y_lo >= kTop;
     y = up ? y_hi : y_lo;
     e += up ? 1 : 0;
   } else {
     for (int attempt = 0;; ++attempt) {
-      if (attempt == 3 || !scaled(a, digits - 1 - e, y)) return exact();
-      if (y >= top) { ++e; continue; }
-      if (y < bottom) { --e; continue; }
+      if (attempt == 3 || !scaled(a, D - 1 - e, y)) return nullptr;
+      if (y >= kTop) { ++e; continue; }
+      if (y < kBottom) { --e; continue; }
       break;
     }
   }
-  if (!(y >= bottom && y < top)) return exact();
-  // y to the nearest integer (y < 2^52: adding and taking away 2^52 rounds it); y carries a
-  // relative error of at most 2^-53, so a fraction that close to 1/2 is decided exactly.
+  if (!(y >= kBottom && y < kTop)) return nullptr;
+  // y to the nearest integer m (y < 2^52: adding 2^52 rounds it and leaves it in the low bits of
+  // the sum); y carries a relative error of at most 2^-53, so a fraction that close to 1/2 is
+  // decided exactly.
   constexpr double kTwo52 = 4503599627370496.0;
-  const double r = (y + kTwo52) - kTwo52;
-  if (0.5 - std::fabs(y - r) <= y * 4.5e-16) return exact();
-  auto m = static_cast<std::uint64_t>(r);
-  if (r >= top) {  // 9.99..95 rounded up to 10^digits: one decade up
+  const double sum = y + kTwo52;
+  const double r = sum - kTwo52;
+  if (0.5 - std::fabs(y - r) <= y * 4.5e-16) return nullptr;
+  std::uint64_t m = 0;
+  std::memcpy(&m, &sum, sizeof m);
+  m &= (std::uint64_t{1} << 52) - 1;
+  if (m >= static_cast<std::uint64_t>(kTop)) {  // 9.99..95 rounded up to 10^D: one decade up
     m /= 10;
     ++e;
   }
-  // field: four '0's, the 12-digit field whose last `digits` are m's, then '0's; d: m's digits,
-  // n of them before its trailing zeros. Each piece is copied with a fixed length of 16 (first
-  // has room for 32 characters).
-  char field[32];
-  std::memset(field, '0', sizeof field);
-  write12(field + 4, m);
-  const char* d = field + 16 - digits;
-  int n = digits;
-  while (n > 1 && d[n - 1] == '0') --n;
+  // m's D digits as characters, the first in the lowest byte: `high` the four before the last
+  // eight (D > 8), `low` the last eight (leading '0's included); n of them before m's trailing
+  // zeros (from the words: no loop).
+  constexpr std::uint64_t kZeros = 0x3030303030303030u;  // "00000000"
+  std::uint64_t high = kZeros, low = 0;
+  if (D > 8) {
+    const std::uint64_t hi = m / 100000000u;  // < 10^4
+    low = digits8(m % 100000000u);
+    high = (kZeros >> 16) | pairWord(hi % 100) << 48;
+    if (D > 10) high = (kZeros >> 32) | pairWord(hi / 100) << 32 | pairWord(hi % 100) << 48;
+  } else {
+    low = digits8(m);
+  }
+  const std::uint64_t low_nonzero = low ^ kZeros;  // a zero byte per '0'; m > 0: not all of them
+  const int trailing =
+      low_nonzero != 0 ? __builtin_clzll(low_nonzero) >> 3 : 8 + (__builtin_clzll(high ^ kZeros) >> 3);
+  const int n = D - trailing;
+  char field[32];  // m's digits at [16 - D, 16), after at least four '0's, then '0's
+  std::memcpy(field, &high, 8);
+  std::memcpy(field + 8, &low, 8);
+  std::memset(field + 16, '0', 16);
+  const char* d = field + 16 - D;
   char* p = first;
   *p = '-';
-  p += x < 0 ? 1 : 0;
-  if (e >= -4 && e < digits) {
+  p += bits >> 63;
+  if (e >= -4 && e < D) {
     // Fixed notation: 0.000ddd as the digits of 000ddd with one whole digit.
     const int z = e < 0 ? -e : 0;
     const int whole = e < 0 ? 1 : e + 1;
@@ -174,6 +216,28 @@ char* writeSignificant(char* first, double x, int digits) {
   *p++ = e < 0 ? '-' : '+';
   const int ae = e < 0 ? -e : e;
   return ae >= 100 ? writeDigits(p, static_cast<std::uint64_t>(ae), 3) : writeDigits(p, static_cast<std::uint64_t>(ae), 2);
+}
+
+}  // namespace
+
+char* writeSignificant(char* first, double x, int digits) {
+  char* end = nullptr;
+  switch (digits) {
+    case 1: end = significant<1>(first, x); break;
+    case 2: end = significant<2>(first, x); break;
+    case 3: end = significant<3>(first, x); break;
+    case 4: end = significant<4>(first, x); break;
+    case 5: end = significant<5>(first, x); break;
+    case 6: end = significant<6>(first, x); break;
+    case 7: end = significant<7>(first, x); break;
+    case 8: end = significant<8>(first, x); break;
+    case 9: end = significant<9>(first, x); break;
+    case 10: end = significant<10>(first, x); break;
+    case 11: end = significant<11>(first, x); break;
+    case 12: end = significant<12>(first, x); break;
+    default: break;
+  }
+  return end ? end : std::to_chars(first, first + 32, x, std::chars_format::general, digits).ptr;
 }
 
 }  // namespace y6sim
