@@ -6,6 +6,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace y6sim {
@@ -114,10 +115,14 @@ namespace {
 constexpr std::size_t kGrowBytes = std::size_t{16} << 10;
 /// The open chunk's CRC is extended over its last messages when they reach this many bytes.
 constexpr std::size_t kCrcStepBytes = std::size_t{16} << 10;
-/// v as `n` little-endian bytes at p.
+/// v as sizeof(T) little-endian bytes at p (one store where the machine is little-endian).
 template <typename T>
 char* storeLE(char* p, T v) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  std::memcpy(p, &v, sizeof(T));
+#else
   for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF);
+#endif
   return p + sizeof(T);
 }
 }  // namespace
