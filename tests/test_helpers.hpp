@@ -6,6 +6,7 @@
 
 #include <sys/wait.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -50,6 +51,13 @@ inline CliResult runCli(const std::string& args, const std::filesystem::path& di
   const std::string cmd = std::string(Y6SIM_BINARY) + " " + args + " > " + out.string() + " 2> " + err.string();
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(err.string()), readFile(out.string())};
+}
+
+/// The little-endian unsigned integer of `bytes` bytes at `at` of `b` (MCAP's integers).
+inline std::uint64_t le(const std::string& b, std::size_t at, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(b.at(at + static_cast<std::size_t>(i)));
+  return v;
 }
 
 inline std::string sourcePath(const std::string& relative) { return std::string(Y6SIM_SOURCE_DIR) + "/" + relative; }

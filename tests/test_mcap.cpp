@@ -24,11 +24,7 @@
 namespace y6sim {
 namespace {
 
-std::uint64_t le(const std::string& b, std::size_t at, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(b.at(at + static_cast<std::size_t>(i)));
-  return v;
-}
+using test::le;
 std::uint32_t zcrc(const std::string& b, std::size_t from, std::size_t to) {
   return static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(b.data()) + from,
                                           static_cast<uInt>(to - from)));

@@ -25,11 +25,7 @@
 namespace y6sim {
 namespace {
 
-std::uint64_t le(const std::string& b, std::size_t at, int bytes) {
-  std::uint64_t v = 0;
-  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(b.at(at + static_cast<std::size_t>(i)));
-  return v;
-}
+using test::le;
 std::string str(const std::string& b, std::size_t& at) {  // an MCAP string: u32 length, bytes
   const std::size_t n = le(b, at, 4);
   const std::string s = b.substr(at + 4, n);
