@@ -57,10 +57,6 @@ class McapWriter {
       p_ += n;
     }
     void append(const std::string& s) { append(s.data(), s.size()); }
-    /// Where the next byte goes, as an offset in the file's buffer; the byte at such an offset
-    /// (valid until the chunk it is in is closed: a zstd chunk is compressed in place).
-    std::size_t offset() const { return static_cast<std::size_t>(p_ - w_.out_.data()); }
-    const char* at(std::size_t offset) const { return w_.out_.data() + offset; }
     template <std::size_t N>
     void append(const char (&s)[N]) { append(s, N - 1); }  // a literal: its length known
 
