@@ -1,11 +1,13 @@
 #include "y6sim/model/number_format.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
+#include <utility>
 
 namespace y6sim {
 
@@ -104,9 +106,6 @@ char* writeDigits(char* p, std::uint64_t v, int n) {  // exactly n digits of v, 
   if (i == 1) p[0] = static_cast<char>('0' + v % 10);
   return p + n;
 }
-}  // namespace
-
-namespace {
 
 /// writeSignificant for D significant digits (D a constant: its powers of ten and the digits'
 /// layout fold away); nullptr where std::to_chars decides.
@@ -218,25 +217,20 @@ char* significant(char* first, double x) {
   return ae >= 100 ? writeDigits(p, static_cast<std::uint64_t>(ae), 3) : writeDigits(p, static_cast<std::uint64_t>(ae), 2);
 }
 
+/// significant<1> .. significant<12>, by precision.
+using Significant = char* (*)(char*, double);
+template <std::size_t... I>
+constexpr std::array<Significant, sizeof...(I)> significants(std::index_sequence<I...>) {
+  return {&significant<static_cast<int>(I) + 1>...};
+}
+constexpr auto kSignificant = significants(std::make_index_sequence<12>{});
+
 }  // namespace
 
 char* writeSignificant(char* first, double x, int digits) {
-  char* end = nullptr;
-  switch (digits) {
-    case 1: end = significant<1>(first, x); break;
-    case 2: end = significant<2>(first, x); break;
-    case 3: end = significant<3>(first, x); break;
-    case 4: end = significant<4>(first, x); break;
-    case 5: end = significant<5>(first, x); break;
-    case 6: end = significant<6>(first, x); break;
-    case 7: end = significant<7>(first, x); break;
-    case 8: end = significant<8>(first, x); break;
-    case 9: end = significant<9>(first, x); break;
-    case 10: end = significant<10>(first, x); break;
-    case 11: end = significant<11>(first, x); break;
-    case 12: end = significant<12>(first, x); break;
-    default: break;
-  }
+  char* end = digits >= 1 && digits <= static_cast<int>(kSignificant.size())
+                  ? kSignificant[static_cast<std::size_t>(digits - 1)](first, x)
+                  : nullptr;
   return end ? end : std::to_chars(first, first + 32, x, std::chars_format::general, digits).ptr;
 }
 

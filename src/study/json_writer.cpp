@@ -66,22 +66,23 @@ void writeInline(const Json& v, int digits, std::string& out) {
   throw std::logic_error("inlineJson: a binary value has no JSON text");
 }
 
-/// Whether the pointer `pattern` ("/a/*/b") names the path `at` (its segments).
-bool names(const std::string& pattern, const std::vector<std::string>& at) {
+/// How the pointer `pattern` ("/a/*/b") stands to the path `at` (its segments).
+enum class Match { kNone, kNames, kBeneath };  // kBeneath: it names a path strictly beneath `at`
+Match match(const std::string& pattern, const std::vector<std::string>& at) {
   std::size_t pos = 0;
   for (const std::string& segment : at) {
-    if (pos >= pattern.size() || pattern[pos] != '/') return false;
+    if (pos >= pattern.size() || pattern[pos] != '/') return Match::kNone;
     const std::size_t end = std::min(pattern.find('/', pos + 1), pattern.size());
     const std::string_view want(pattern.data() + pos + 1, end - pos - 1);
-    if (want != "*" && want != segment) return false;
+    if (want != "*" && want != segment) return Match::kNone;
     pos = end;
   }
-  return pos == pattern.size();
+  return pos == pattern.size() ? Match::kNames : Match::kBeneath;
 }
 
 bool listed(const std::vector<std::string>& patterns, const std::vector<std::string>& at) {
   for (const std::string& p : patterns) {
-    if (names(p, at)) return true;
+    if (match(p, at) == Match::kNames) return true;
   }
   return false;
 }
@@ -94,7 +95,7 @@ struct LayoutWriter {
   /// `v` at path `at`; `level`: the containers broken above it (its items' indent is 2 more).
   void write(const Json& v, int level, int digits) {
     for (const auto& [path, d] : layout.digits) {
-      if (names(path, at)) digits = d;
+      if (match(path, at) == Match::kNames) digits = d;
     }
     if (listed(layout.compact, at)) {
       out += v.dump();
@@ -103,7 +104,7 @@ struct LayoutWriter {
     const bool container = v.is_object() || v.is_array();
     const bool broken = container && listed(layout.broken, at);
     const bool hugging = container && !broken && listed(layout.hugging, at);
-    if (!container || (!broken && !hugging && !below(v))) {
+    if (!container || (!broken && !hugging && !below())) {
       writeInline(v, digits, out);
       return;
     }
@@ -125,33 +126,18 @@ struct LayoutWriter {
     out += object ? '}' : ']';
   }
 
-  /// Whether a path beneath `at` is laid out otherwise than inline (then `v` is written item by
-  /// item on its line, so that the item can break).
-  bool below(const Json& v) {
-    (void)v;
-    const std::size_t depth = at.size();
+  /// Whether a path beneath `at` is laid out otherwise than inline (then the value is written
+  /// item by item on its line, so that the item can break).
+  bool below() const {
     for (const auto* list : {&layout.broken, &layout.hugging, &layout.compact}) {
       for (const std::string& p : *list) {
-        if (prefixOf(p, depth)) return true;
+        if (match(p, at) == Match::kBeneath) return true;
       }
     }
     for (const auto& [p, d] : layout.digits) {
-      if (prefixOf(p, depth)) return true;
+      if (match(p, at) == Match::kBeneath) return true;
     }
     return false;
-  }
-
-  /// Whether `pattern` names a path strictly beneath `at`.
-  bool prefixOf(const std::string& pattern, std::size_t depth) const {
-    std::size_t pos = 0, n = 0;
-    for (; n < depth; ++n) {
-      if (pos >= pattern.size()) return false;
-      const std::size_t end = std::min(pattern.find('/', pos + 1), pattern.size());
-      const std::string_view want(pattern.data() + pos + 1, end - pos - 1);
-      if (want != "*" && want != at[n]) return false;
-      pos = end;
-    }
-    return pos < pattern.size();
   }
 };
 

@@ -21,10 +21,21 @@ enum Opcode : std::uint8_t {
   kMetadata = 0x0C, kMetadataIndex = 0x0D, kSummaryOffset = 0x0E, kDataEnd = 0x0F,
 };
 
+/// v as sizeof(T) little-endian bytes at p (one store where the machine is little-endian).
+template <typename T>
+char* storeLE(char* p, T v) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  std::memcpy(p, &v, sizeof(T));
+#else
+  for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF);
+#endif
+  return p + sizeof(T);
+}
 void put8(std::string& b, std::uint8_t v) { b.push_back(static_cast<char>(v)); }
 template <typename T>
 void putLE(std::string& b, T v) {
-  for (std::size_t i = 0; i < sizeof(T); ++i) b.push_back(static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF));
+  char bytes[sizeof(T)];
+  b.append(bytes, static_cast<std::size_t>(storeLE(bytes, v) - bytes));
 }
 void put16(std::string& b, std::uint16_t v) { putLE(b, v); }
 void put32(std::string& b, std::uint32_t v) { putLE(b, v); }
@@ -115,16 +126,6 @@ namespace {
 constexpr std::size_t kGrowBytes = std::size_t{16} << 10;
 /// The open chunk's CRC is extended over its last messages when they reach this many bytes.
 constexpr std::size_t kCrcStepBytes = std::size_t{16} << 10;
-/// v as sizeof(T) little-endian bytes at p (one store where the machine is little-endian).
-template <typename T>
-char* storeLE(char* p, T v) {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  std::memcpy(p, &v, sizeof(T));
-#else
-  for (std::size_t i = 0; i < sizeof(T); ++i) p[i] = static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF);
-#endif
-  return p + sizeof(T);
-}
 }  // namespace
 
 void McapWriter::Data::grow(std::size_t n) {
