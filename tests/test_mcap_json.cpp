@@ -134,7 +134,7 @@ TEST(McapJson, EverySchemaAndMessageOfAFlightParsesAndStateCarriesTheSeries) {
 
 // `export mcap` of a compare's run (no CSV beside it) flies the run again: the file is the one
 // written in flight, byte for byte; a run file whose metrics were edited is refused, naming the
-// metric, and nothing is written.
+// metric, and nothing is written; so is one whose scenario name has a slash.
 TEST(ExportMcap, ACompareRunIsFlownAgainToTheInFlightFileAndAnEditedOneIsRefused) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("y6sim_export_" + std::to_string(::getpid()));
@@ -164,6 +164,18 @@ TEST(ExportMcap, ACompareRunIsFlownAgainToTheInFlightFileAndAnEditedOneIsRefused
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("flown again the run differs from the file (rmse of whole"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir / "bad.mcap"));
+  // A scenario name with a slash would point the search for the folder's scenario outside it.
+  std::string slashed = test::readFile(json.string());
+  const std::string name_key = "\"scenario\": \"circle\"";
+  ASSERT_NE(slashed.find(name_key), std::string::npos);
+  slashed.replace(slashed.find(name_key), name_key.size(), "\"scenario\": \"../../etc/circle\"");
+  const fs::path slash = json.parent_path() / "pid_pos_seed2_slash.json";
+  { std::ofstream(slash) << slashed; }
+  const test::CliResult s = test::runCli("export mcap " + slash.string() + " --out " + (dir / "slash.mcap").string(), dir);
+  EXPECT_EQ(s.exit_code, 1);
+  EXPECT_NE(s.err.find("scenario: "), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("'../../etc/circle'"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(dir / "slash.mcap"));
   fs::remove_all(dir);
 }
 

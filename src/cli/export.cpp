@@ -10,6 +10,7 @@
 
 #include "cli/batch_outputs.hpp"
 #include "cli/commands.hpp"
+#include "y6sim/config/config.hpp"
 #include "study/json_file.hpp"
 #include "y6sim/model/number_format.hpp"
 #include "y6sim/scenario/scenario.hpp"
@@ -34,6 +35,11 @@ struct ExportOptions {
 /// (`run`: OUT/<name>/x.json; compare and sweep: OUT/runs/<name>/x.json).
 std::string findScenario(const std::string& run_json, const std::string& name) {
   namespace fs = std::filesystem;
+  // The name comes from the file: one that is not a scenario's name (a slash, "..") would look
+  // outside the folder.
+  if (const std::string problem = outputNameProblem(name); !problem.empty()) {
+    throw std::runtime_error(run_json + ": scenario: " + problem + ", got '" + printableText(name) + "'");
+  }
   fs::path dir = fs::path(run_json).parent_path();
   for (int up = 0; up < 3; ++up) {
     const fs::path candidate = dir / "scenarios" / (name + ".yaml");
